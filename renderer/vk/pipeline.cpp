@@ -145,8 +145,14 @@ Result<Pipeline> PipelineBuilder::graphics(Context& ctx, const GraphicsPipelineD
     VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vertexInput.vertexBindingDescriptionCount = uint32_t(d.vertexBindings.size());
     vertexInput.pVertexBindingDescriptions = d.vertexBindings.data();
-    vertexInput.vertexAttributeDescriptionCount = uint32_t(d.vertexAttributes.size());
-    vertexInput.pVertexAttributeDescriptions = d.vertexAttributes.data();
+    // Only the attributes the shader reads: one vertex layout serves pipelines that read subsets of it (the
+    // shadow pass reads positions and uvs only), without "attribute not consumed" warnings.
+    std::vector<VkVertexInputAttributeDescription> attributes;
+    for (const auto& a : d.vertexAttributes)
+        for (const shader::VertexInput& in : vs->vertexInputs)
+            if (in.location == a.location) attributes.push_back(a);
+    vertexInput.vertexAttributeDescriptionCount = uint32_t(attributes.size());
+    vertexInput.pVertexAttributeDescriptions = attributes.data();
     VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     assembly.topology = d.topology;
     VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
@@ -198,6 +204,10 @@ Result<Pipeline> PipelineBuilder::graphics(Context& ctx, const GraphicsPipelineD
 
     std::vector<VkDynamicState> dynamic = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     if (d.depthBias) dynamic.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
+    if (d.dynamicCulling) {
+        dynamic.push_back(VK_DYNAMIC_STATE_CULL_MODE);
+        dynamic.push_back(VK_DYNAMIC_STATE_FRONT_FACE);
+    }
     VkPipelineDynamicStateCreateInfo dynamicState{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dynamicState.dynamicStateCount = uint32_t(dynamic.size());
     dynamicState.pDynamicStates = dynamic.data();

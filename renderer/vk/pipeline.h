@@ -70,6 +70,7 @@ struct GraphicsPipelineDesc {
     bool depthTest = false, depthWrite = false;
     VkCompareOp depthCompare = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reversed-Z
     bool depthBias = false;  // depth bias as dynamic state (shadow maps)
+    bool dynamicCulling = false;  // cull mode and front face as dynamic state (per-draw double-sided / mirrored)
     BlendMode blend = BlendMode::None;
     bool alphaToCoverage = false;
     // Vertex buffers: bindings and attributes. Every vertex input the shader declares must have an attribute.

@@ -111,9 +111,10 @@ Image::Image(Context& ctx, const ImageDesc& desc) : ctx_(&ctx), desc_(desc) {
     };
     VkImageViewType full = VK_IMAGE_VIEW_TYPE_2D;
     if (desc.cube) full = desc.layers > 6 ? VK_IMAGE_VIEW_TYPE_CUBE_ARRAY : VK_IMAGE_VIEW_TYPE_CUBE;
-    else if (desc.layers > 1) full = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    else if (desc.layers > 1 || desc.array) full = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
     view_ = makeView(full, 0, desc.mipLevels);
-    const VkImageViewType perLevel = desc.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+    const VkImageViewType perLevel =
+        desc.layers > 1 || desc.array ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
     if (desc.mipLevels > 1 || desc.cube)
         for (uint32_t l = 0; l < desc.mipLevels; ++l) levelViews_.push_back(makeView(perLevel, l, 1));
     else
@@ -161,6 +162,9 @@ Sampler::Sampler(Context& ctx, const SamplerDesc& desc) : ctx_(&ctx) {
     info.maxAnisotropy = std::min(desc.maxAnisotropy, ctx.properties().limits.maxSamplerAnisotropy);
     info.minLod = 0.0f;
     info.maxLod = desc.maxLod;
+    info.compareEnable = desc.compare;
+    info.compareOp = desc.compareOp;
+    info.borderColor = desc.border;
     VK_CHECK(vkCreateSampler(ctx.device(), &info, nullptr, &sampler_));
     ctx.setName(sampler_, VK_OBJECT_TYPE_SAMPLER, desc.name);
 }

@@ -57,6 +57,7 @@ struct ImageDesc {
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
     VkImageUsageFlags usage = 0;
     const char* name = nullptr;
+    bool array = false;  // view as a 2D array even with one layer (sampler2DArray* bindings)
 };
 
 // Number of mip levels of a full chain down to 1x1.
@@ -103,6 +104,9 @@ struct SamplerDesc {
     float maxAnisotropy = 1.0f;  // > 1 enables anisotropy when the device supports it
     float maxLod = VK_LOD_CLAMP_NONE;
     const char* name = nullptr;
+    bool compare = false;  // depth comparison (shadow maps: sampler2DShadow)
+    VkCompareOp compareOp = VK_COMPARE_OP_GREATER_OR_EQUAL;
+    VkBorderColor border = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;  // for CLAMP_TO_BORDER
 };
 
 class Sampler {

@@ -24,10 +24,10 @@ float schlickWeight(float vh) {
     return m2 * m2 * m;
 }
 
-#endif
-
 // Smith G1 for GGX (the masking of one direction).
 float smithG1Ggx(float nx, float alpha) {
     const float a2 = alpha * alpha;
     return 2.0 * nx / (nx + sqrt(a2 + (1.0 - a2) * nx * nx));
 }
+
+#endif
