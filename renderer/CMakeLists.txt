@@ -7,4 +7,7 @@ add_subdirectory(shader)
 add_subdirectory(vk)
 
 add_subdirectory(ibl)
+add_subdirectory(scene)
+add_subdirectory(gpu)
+add_subdirectory(passes)
 add_subdirectory(app)

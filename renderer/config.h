@@ -67,3 +67,32 @@ inline constexpr uint32_t kMaxBrightClusters = 1024; // = the SH pass's spare gr
 // Half floats overflow at 65504: radiance above this is divided by a power of two while it is filtered.
 inline constexpr float kHalfSafeMax = 32768.0f;
 }  // namespace prism::config
+
+// --- GPU scene (renderer/gpu) ---
+namespace prism::config {
+// Anisotropic filtering for material textures on GPUs (not on CPU devices: see gpu_scene.cpp). 8x removes the
+// blur of grazing-angle floors and costs little; 16x is rarely distinguishable.
+inline constexpr float kTextureMaxAnisotropy = 8.0f;
+// Scene uploads go through one staging buffer and one submit per batch of at most this many bytes: one batch for
+// any ordinary scene (DamagedHelmet is ~85 MB), while a scene of dozens of 4k textures does not need a staging
+// buffer as large as all of them at once.
+inline constexpr uint64_t kUploadBatchBytes = 256ull << 20;
+// A Uniform environment's cubes are filled with the constant directly (every prefiltered texel and E/pi of a
+// constant are the constant), so tiny cubes are exact: 16x16 specular (2 mips: roughness 0 and 1), 8x8 irradiance.
+inline constexpr uint32_t kUniformSpecularSize = 16;
+inline constexpr uint32_t kUniformIrradianceSize = 8;
+}  // namespace prism::config
+
+// --- Forward renderer (renderer/passes) ---
+namespace prism::config {
+// Shadow map side per caster (D32, one array layer each). 2048 keeps the default scene's contact shadows
+// sharp; lavapipe fills a 2048^2 depth-only layer in a few ms.
+inline constexpr uint32_t kShadowMapSize = 2048;
+// PCF: four hardware-bilinear compare taps this many texels off the lookup point diagonally, a smooth
+// 4x4-texel footprint. Four taps, not a 3x3 grid of nine: texture fetches are what lavapipe pays for.
+inline constexpr float kShadowPcfOffset = 1.0f;
+// Depth bias of the shadow pass (seed notes' polygon offset: constant + slope-scaled). Negative: reversed Z
+// stores the caster nearest the light as the LARGEST depth, so the bias pushes casters away from the light.
+inline constexpr float kShadowBiasConstant = -2.0f;
+inline constexpr float kShadowBiasSlope = -2.5f;
+}  // namespace prism::config

@@ -16,6 +16,14 @@ set(PRISM_SHADER_SOURCES
   ibl/convolve.comp          # IBL bake: brute-force E/pi and rough GGX mips over a small radiance level
   ibl/sh_project.comp        # IBL bake: SH9 projection, per-group partial sums
   ibl/brdf_lut.comp          # IBL bake: split-sum BRDF LUT
+  render/forward.vert   # forward pass: glTF metallic-roughness + lights + shadows + IBL
+  render/forward.frag
+  render/shadow.vert    # shadow maps (depth only; MASK materials cut holes)
+  render/shadow.frag
+  render/shadow_opaque.frag
+  render/fullscreen.vert  # full-screen triangle
+  render/composite.frag   # background behind the resolved image, exposure, tone map -> 8-bit sRGB
+  render/composite_hdr.frag  # the same, also writing the scene-linear image (EXR)
   test/pattern.comp     # GPU round-trip test: patternValue() into an SSBO and an r32ui image
   test/triangle.vert    # raster smoke test
   test/triangle.frag

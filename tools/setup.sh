@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets Prism up on a Debian bookworm machine and runs a job:
-#   tools/setup.sh            install what is missing, build (release), run the default job on bundled data
+#   tools/setup.sh            install what is missing, build (release), render the bundled default scene
 #   tools/setup.sh --test     install what is missing, build, run the whole test suite (what CI runs)
 #   tools/setup.sh --build    install and build only
 # Options: --preset release|debug|asan (default release).
@@ -61,10 +61,11 @@ case "$job" in
     ctest --preset "$preset"
     ;;
   run)
-    env_file=/usr/share/blender/datafiles/studiolights/world/studio.exr
-    out=build/out/studio-ibl
+    # The main job: the bundled default scene (procedural spheres, floor and studio environment; no downloads).
+    scene=renderer/scene/default/default.json
+    out=build/out/default.png
     mkdir -p build/out
-    "$bin/prism-bake" "$env_file" --out "$out" --preview "$out/preview.png"
-    echo "setup: baked $env_file into $out (preview: $out/preview.png)"
+    "$bin/prism-render" "$scene" -o "$out" --stats
+    echo "setup: rendered $scene into $out"
     ;;
 esac

@@ -2,3 +2,8 @@
 # PRISM_DEVICE), a progress bar for TTYs, and the one-line "TOOL: message" error exit.
 add_library(prism_cli STATIC devices.cpp progress.cpp errors.cpp)
 target_link_libraries(prism_cli PUBLIC prism_vk CLI11::CLI11 PRIVATE prism_warnings)
+
+# prism-render: the forward renderer's command line (a thin main over prism_passes).
+add_executable(prism-render render_main.cpp)
+target_link_libraries(prism-render PRIVATE prism_passes prism_cli CLI11::CLI11 nlohmann_json::nlohmann_json
+                      prism_warnings)

@@ -40,18 +40,30 @@ using ivec4 = glm::ivec4;
 using uvec2 = glm::uvec2;
 using uvec3 = glm::uvec3;
 using uvec4 = glm::uvec4;
+using mat3 = glm::mat3;  // for functions only (see the layout rules: never in a shared struct)
 using mat4 = glm::mat4;
+// GLSL built-ins that shared functions call unqualified.
+using glm::clamp;
+using glm::dot;
+using glm::exp2;
+using glm::log2;
+using glm::max;
+using glm::min;
+using glm::mix;
+using glm::pow;
 }  // namespace prism::gpu
 
 #define PRISM_GPU_BEGIN namespace prism::gpu {
 #define PRISM_GPU_END }
 #define PRISM_CONST inline constexpr
 #define PRISM_FN inline constexpr
+#define PRISM_INLINE inline  // functions calling GLSL built-ins (glm's are not constexpr)
 #else
 #define PRISM_GPU_BEGIN
 #define PRISM_GPU_END
 #define PRISM_CONST const
 #define PRISM_FN
+#define PRISM_INLINE
 #endif
 
 #endif  // PRISM_SHARED_GLSL_CPP_H

@@ -1,0 +1,309 @@
+// prism-render: a scene file (or a .gltf/.glb) to a PNG or EXR with the forward PBR renderer, on any Vulkan
+// device (lavapipe included). A thin main: options, scene, device, GPU resources, frame(s), output, summary.
+// Exit status: 0 success; 1 runtime error (ONE stderr line "prism-render: <file>: <problem>", no output file
+// left behind); 2 usage error.
+#include <malloc.h>
+#include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app/devices.h"
+#include "app/errors.h"
+#include "app/progress.h"
+#include "core/log.h"
+#include "gpu/environment.h"
+#include "gpu/gpu_scene.h"
+#include "image/image.h"
+#include "passes/renderer.h"
+#include "shared/frame.h"
+#include "scene/scene_file.h"
+#include "vk/context.h"
+
+namespace {
+
+using namespace prism;
+constexpr const char* kTool = "prism-render";
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+double peakRssMb() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / 1024.0;  // KiB on Linux
+}
+
+struct Options {
+    std::string scene, output, size, tonemap, camera, debug, layers;
+    int64_t msaa = -1;
+    float exposure = 0;
+    bool exposureSet = false;
+    int64_t bench = 0;
+    bool stats = false, json = false, quiet = false, noCache = false;
+    app::DeviceOptions device;
+};
+
+const char* const kDebugViews[] = {"none", "base-color", "normal", "roughness", "metallic", "occlusion", "emissive"};
+
+Status applyOverrides(const Options& o, scene::Scene& s) {
+    if (!o.size.empty()) {
+        unsigned w = 0, h = 0;
+        char x = 0, extra = 0;
+        if (std::sscanf(o.size.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w == 0 ||
+            h == 0 || w > 16384 || h > 16384)
+            return fail("--size %s: expected WIDTHxHEIGHT, each 1..16384", o.size.c_str());
+        s.render.width = w;
+        s.render.height = h;
+    }
+    if (o.msaa != -1) {
+        if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8)
+            return fail("--msaa %lld: expected 1, 2, 4 or 8", (long long)o.msaa);
+        s.render.msaa = uint32_t(o.msaa);
+    }
+    if (o.exposureSet) {
+        if (!std::isfinite(o.exposure)) return fail("--exposure: not a finite number");
+        s.render.exposure = o.exposure;
+    }
+    if (!o.tonemap.empty() && !scene::parseToneMapper(o.tonemap, s.render.tonemap))
+        return fail("--tonemap %s: expected aces, khronos-neutral, agx, reinhard or none", o.tonemap.c_str());
+    if (!o.camera.empty()) {
+        const auto& cams = s.model.cameras;
+        const scene::Camera* found = nullptr;
+        for (const auto& c : cams)
+            if (c.name == o.camera) found = &c;
+        if (!found && !o.camera.empty() && std::all_of(o.camera.begin(), o.camera.end(), ::isdigit)) {
+            const size_t i = std::stoul(o.camera);
+            if (i < cams.size()) found = &cams[i];
+        }
+        if (!found) return fail("--camera %s: no such camera (the scene has %zu)", o.camera.c_str(), cams.size());
+        s.camera = *found;
+    }
+    return {};
+}
+
+nlohmann::ordered_json passesJson(const std::vector<vk::PassTime>& passes) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (const auto& p : passes) j[p.name] = p.ms;
+    return j;
+}
+
+int run(const Options& o, Clock::time_point start) {
+    const std::string& tool = kTool;
+    app::ProgressBar progress(!o.quiet && !o.json);
+
+    auto loaded = scene::loadScene(o.scene);
+    if (!loaded) return app::printError(tool, loaded.error());
+    scene::Scene s = std::move(*loaded);
+    if (Status st = applyOverrides(o, s); !st) return app::printError(tool, st.error(), app::kExitUsage);
+    uint32_t debugView = 0;
+    if (!o.debug.empty()) {
+        bool ok = false;
+        for (uint32_t i = 0; i < std::size(kDebugViews); ++i)
+            if (o.debug == kDebugViews[i]) debugView = i, ok = true;
+        if (!ok) return app::printError(tool, "--debug " + o.debug + ": expected none, base-color, normal, roughness, "
+                                              "metallic, occlusion or emissive", app::kExitUsage);
+    }
+
+    // --exr-layers: each layer is one more frame in a debug view, without background or tone mapping.
+    struct Layer {
+        uint32_t view;
+        std::vector<std::string> channels;
+    };
+    std::vector<Layer> layers;
+    if (!o.layers.empty()) {
+        std::string rest = o.layers + ",";
+        for (size_t pos; (pos = rest.find(',')) != std::string::npos; rest.erase(0, pos + 1)) {
+            const std::string name = rest.substr(0, pos);
+            if (name == "depth") layers.push_back({gpu::kDebugDepth, {"Z"}});
+            else if (name == "normal") layers.push_back({gpu::kDebugWorldNormal, {"N.X", "N.Y", "N.Z"}});
+            else if (name == "base-color") layers.push_back({gpu::kDebugBaseColor, {"albedo.R", "albedo.G", "albedo.B"}});
+            else return app::printError(tool, "--exr-layers " + o.layers + ": '" + name +
+                                              "' is not one of depth, normal, base-color", app::kExitUsage);
+        }
+    }
+
+    fs::path output = !o.output.empty() ? fs::path(o.output)
+                      : !s.render.output.empty() ? s.render.output
+                                                 : fs::path(fs::path(o.scene).stem().string() + ".png");
+    const image::FileFormat format = image::formatFromExtension(output);
+    if (format != image::FileFormat::Png && format != image::FileFormat::Exr)
+        return app::printError(tool, output.string() + ": output must be .png or .exr", app::kExitUsage);
+    if (!layers.empty() && format != image::FileFormat::Exr)
+        return app::printError(tool, "--exr-layers needs an .exr output", app::kExitUsage);
+    {
+        const fs::path dir = output.has_parent_path() ? output.parent_path() : fs::path(".");
+        std::error_code ec;
+        if (!fs::is_directory(dir, ec)) return app::printError(tool, output.string() + ": no such directory " + dir.string());
+    }
+
+    auto ctx = app::createContext(o.device);
+    if (!ctx) return app::printError(tool, ctx.error());
+    vk::Context& c = **ctx;
+
+    const auto envStart = Clock::now();
+    gpu::EnvironmentOptions eo;
+    eo.useCache = !o.noCache;
+    eo.progress = [&](const char* stage, float done) { progress.update(stage, done); };
+    auto env = gpu::loadEnvironment(c, s.environment, eo);
+    progress.clear();
+    if (!env) return app::printError(tool, env.error());
+    const double envMs = msSince(envStart);
+
+    const auto uploadStart = Clock::now();
+    auto gs = gpu::GpuScene::create(c, s.model);
+    if (!gs) return app::printError(tool, std::string(o.scene) + ": " + gs.error());
+    const double uploadMs = msSince(uploadStart);
+
+    auto renderer = passes::Renderer::create(c, s.render.width, s.render.height, s.render.msaa);
+    if (!renderer) return app::printError(tool, renderer.error());
+
+    passes::RenderOptions ro;
+    ro.debugView = debugView;
+    ro.readLdr = format == image::FileFormat::Png;
+    ro.readHdr = format == image::FileFormat::Exr;
+    // --bench N: one warm-up frame (pipeline JIT, first-touch of memory), then N timed frames.
+    std::vector<double> frameMs;
+    std::vector<vk::PassTime> passSum;
+    const int64_t frames = o.bench > 0 ? o.bench + 1 : 1;
+    passes::RenderOutput last;
+    for (int64_t f = 0; f < frames; ++f) {
+        passes::RenderOptions fro = ro;
+        const bool final = f + 1 == frames;
+        fro.readLdr = fro.readLdr && final;
+        fro.readHdr = fro.readHdr && final;
+        auto r = (*renderer)->render(s, **gs, *env, fro);
+        if (!r) return app::printError(tool, r.error());
+        if (f == 0)
+            for (const auto& w : r->warnings) PRISM_WARN("%s: %s", o.scene.c_str(), w.c_str());
+        if (o.bench > 0 && f > 0) {
+            frameMs.push_back(r->gpuMs);
+            if (passSum.empty()) passSum = r->passes;
+            else
+                for (size_t i = 0; i < passSum.size() && i < r->passes.size(); ++i) passSum[i].ms += r->passes[i].ms;
+        }
+        if (final) last = std::move(*r);
+    }
+
+    image::ExrOptions exr;
+    for (const Layer& layer : layers) {
+        scene::Scene ls = s;
+        ls.environment.background = scene::BackgroundKind::Transparent;
+        ls.render.exposure = 0;
+        passes::RenderOptions lo;
+        lo.debugView = layer.view;
+        lo.readLdr = false;
+        lo.readHdr = true;
+        auto r = (*renderer)->render(ls, **gs, *env, lo);
+        if (!r) return app::printError(tool, r.error());
+        for (size_t k = 0; k < layer.channels.size(); ++k) {
+            image::ExrChannel ch{layer.channels[k], std::vector<float>(size_t(r->hdr.width) * r->hdr.height)};
+            for (size_t i = 0; i < ch.values.size(); ++i) ch.values[i] = r->hdr.pixels[i * 4 + k];
+            exr.extra.push_back(std::move(ch));
+        }
+    }
+    Status written = format == image::FileFormat::Png ? image::writePng(output, last.ldr)
+                                                      : image::writeExr(output, last.hdr, exr);
+    if (!written) return app::printError(tool, written.error());
+    const double wallMs = msSince(start);
+
+    if (o.bench > 0) {
+        std::vector<double> sorted = frameMs;
+        std::sort(sorted.begin(), sorted.end());
+        const double median = sorted[sorted.size() / 2];
+        for (auto& p : passSum) p.ms /= double(frameMs.size());
+        if (o.json) {
+            nlohmann::ordered_json j;
+            j["frames"] = o.bench;
+            j["frameMs"] = {{"median", median}, {"min", sorted.front()}, {"max", sorted.back()}};
+            j["passes"] = passesJson(passSum);
+            j["wallMs"] = wallMs;
+            j["peakRssMb"] = peakRssMb();
+            j["width"] = s.render.width;
+            j["height"] = s.render.height;
+            j["msaa"] = (*renderer)->samples();
+            j["triangles"] = last.triangles;
+            j["drawCalls"] = last.drawCalls;
+            j["device"] = c.deviceInfo().name;
+            std::printf("%s\n", j.dump().c_str());
+        } else {
+            std::fprintf(stderr, "%s: %lld frames: median %.2f ms, min %.2f ms (GPU), wall %.0f ms, peak RSS %.0f MB\n",
+                         kTool, (long long)o.bench, median, sorted.front(), wallMs, peakRssMb());
+        }
+        return 0;
+    }
+    if (o.json || o.stats) {
+        if (o.json) {
+            nlohmann::ordered_json j;
+            j["output"] = output.string();
+            j["width"] = s.render.width;
+            j["height"] = s.render.height;
+            j["msaa"] = (*renderer)->samples();
+            j["frameMs"] = last.gpuMs;
+            j["passes"] = passesJson(last.passes);
+            j["triangles"] = last.triangles;
+            j["drawCalls"] = last.drawCalls;
+            j["environmentMs"] = envMs;
+            j["environmentCached"] = env->fromCache;
+            j["uploadMs"] = uploadMs;
+            j["wallMs"] = wallMs;
+            j["peakRssMb"] = peakRssMb();
+            j["device"] = c.deviceInfo().name;
+            std::printf("%s\n", j.dump().c_str());
+        } else {
+            std::fprintf(stderr, "%s: %ux%u msaa %u, %llu triangles, %u draw calls\n", kTool, s.render.width,
+                         s.render.height, (*renderer)->samples(), (unsigned long long)last.triangles, last.drawCalls);
+            for (const auto& p : last.passes) std::fprintf(stderr, "  %-10s %8.2f ms\n", p.name.c_str(), p.ms);
+            std::fprintf(stderr, "  frame      %8.2f ms (GPU)\n  environment %7.0f ms%s, upload %.0f ms\n", last.gpuMs,
+                         envMs, env->fromCache ? " (cached)" : "", uploadMs);
+            std::fprintf(stderr, "  wall       %8.0f ms, peak RSS %.0f MB\n", wallMs, peakRssMb());
+        }
+    }
+    if (!o.quiet && !o.json) std::fprintf(stderr, "%s: wrote %s (%ux%u)\n", kTool, output.string().c_str(),
+                                          s.render.width, s.render.height);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const auto start = Clock::now();
+    // lavapipe's per-draw scratch memory is returned to the OS and re-faulted every draw without this
+    // (shared/lavapipe.md measured ~27% of a large draw in page faults).
+    mallopt(M_TOP_PAD, 256 << 20);
+
+    Options o;
+    CLI::App app{"Renders a scene file (.json) or a glTF 2.0 model (.gltf/.glb) to PNG or EXR with the forward PBR "
+                 "renderer.",
+                 kTool};
+    app.add_option("scene", o.scene, "Scene file (.json, see README) or glTF model (.gltf/.glb)")->required();
+    app.add_option("-o,--output", o.output,
+                   "Output image, .png (tone-mapped sRGB, 8-bit) or .exr (linear radiance x exposure, half); "
+                   "default: the scene's render.output, else SCENE-NAME.png");
+    app.add_option("--size", o.size, "Image size WIDTHxHEIGHT (default: the scene's, else 1280x720)");
+    app.add_option("--msaa", o.msaa, "Samples per pixel: 1, 2, 4 or 8 (default: the scene's, else 4)");
+    app.add_option("--exposure", o.exposure, "Exposure in EV (radiance x 2^EV; default: the scene's, else 0)")
+        ->each([&](const std::string&) { o.exposureSet = true; });
+    app.add_option("--tonemap", o.tonemap, "aces | khronos-neutral | agx | reinhard | none (default: the scene's, "
+                                           "else khronos-neutral)");
+    app.add_option("--camera", o.camera, "Use a glTF camera of the scene, by name or index");
+    app.add_option("--debug", o.debug, "Debug view: base-color, normal, roughness, metallic, occlusion, emissive");
+    app.add_option("--bench", o.bench, "Render N timed frames after one warm-up; print frame statistics")
+        ->check(CLI::Range(int64_t(1), int64_t(100000)));
+    app.add_option("--exr-layers", o.layers,
+                   "Extra EXR channels, comma-separated: depth (Z: distance along the view axis), normal (N.X N.Y "
+                   "N.Z: world-space shading normal), base-color (albedo.R/G/B); premultiplied by coverage like RGB");
+    app.add_flag("--stats", o.stats, "Print per-pass GPU ms, frame ms, triangles, draw calls, peak memory");
+    app.add_flag("--json", o.json, "Print the statistics as one JSON object on stdout (no other stdout output)");
+    app.add_flag("--no-cache", o.noCache, "Bake the environment even if a cached bake exists (and do not cache it)");
+    app.add_flag("-q,--quiet", o.quiet, "No progress bar and no summary line");
+    app::addDeviceOptions(app, o.device);
+    if (auto code = app::parseCommandLine(app, argc, argv, kTool)) return *code;
+    if (o.device.listDevices) {
+        Status st = app::printDeviceList(stdout);
+        return st ? 0 : app::printError(kTool, st.error());
+    }
+    return run(o, start);
+}

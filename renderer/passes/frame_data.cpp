@@ -1,0 +1,207 @@
+#include "passes/frame_data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "config.h"
+#include "scene/camera.h"
+
+namespace prism::passes {
+namespace {
+
+constexpr float kPi = 3.14159265358979323846f;
+
+// An orthonormal camera-to-world matrix at `eye` looking along unit `dir`.
+glm::mat4 frameAlong(const glm::vec3& eye, const glm::vec3& dir) {
+    const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    const glm::vec3 z = -dir;  // cameras look down -Z
+    const glm::vec3 x = glm::normalize(glm::cross(up, z));
+    const glm::vec3 y = glm::cross(z, x);
+    glm::mat4 m(1);
+    m[0] = glm::vec4(x, 0);
+    m[1] = glm::vec4(y, 0);
+    m[2] = glm::vec4(z, 0);
+    m[3] = glm::vec4(eye, 1);
+    return m;
+}
+
+// The corners of the part of the view frustum that can hold scene geometry: from the near plane to the farthest
+// corner of the bounds (an infinite far plane is cut there).
+std::array<glm::vec3, 8> visibleFrustum(const scene::Camera& cam, const glm::mat4& camWorld, float aspect,
+                                        const scene::Bounds& bounds) {
+    const glm::vec3 eye(camWorld[3]);
+    float far = 0;
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 p((i & 1) ? bounds.max.x : bounds.min.x, (i & 2) ? bounds.max.y : bounds.min.y,
+                          (i & 4) ? bounds.max.z : bounds.min.z);
+        far = std::max(far, glm::length(p - eye));
+    }
+    if (cam.zfar > cam.znear) far = std::min(far, cam.zfar);
+    const float near = std::min(cam.znear, far);
+    std::array<glm::vec3, 8> out{};
+    for (int i = 0; i < 8; ++i) {
+        const float t = (i & 4) ? far : near;
+        float h = cam.ymag;
+        if (cam.projection == scene::Projection::Perspective) h = t * std::tan(cam.yfov * 0.5f);
+        const float w = h * aspect;
+        const glm::vec3 local((i & 1) ? w : -w, (i & 2) ? h : -h, -t);
+        out[i] = glm::vec3(camWorld * glm::vec4(local, 1.0f));
+    }
+    return out;
+}
+
+// Directional light: an orthographic camera whose box holds every caster (the whole scene along the light) and,
+// across the light, the part of the scene the camera can see (a large ground plane then does not dilute the
+// shadow map's resolution).
+ShadowCaster directionalShadow(const scene::Bounds& bounds, const std::array<glm::vec3, 8>& visible,
+                               const glm::vec3& dir, uint32_t mapSize) {
+    const glm::vec3 c = bounds.center();
+    const float r = std::max(bounds.radius(), 1e-3f);
+    scene::Camera cam;
+    cam.projection = scene::Projection::Orthographic;
+    cam.world = frameAlong(c - dir * (2.0f * r), dir);
+    // Tight box in light space around the 8 corners.
+    const glm::mat4 view = scene::viewMatrix(cam);
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 p((i & 1) ? bounds.max.x : bounds.min.x, (i & 2) ? bounds.max.y : bounds.min.y,
+                          (i & 4) ? bounds.max.z : bounds.min.z);
+        const glm::vec3 q(view * glm::vec4(p, 1));
+        lo = glm::min(lo, q);
+        hi = glm::max(hi, q);
+    }
+    glm::vec3 vlo(1e30f), vhi(-1e30f);
+    for (const glm::vec3& p : visible) {
+        const glm::vec3 q(view * glm::vec4(p, 1));
+        vlo = glm::min(vlo, q);
+        vhi = glm::max(vhi, q);
+    }
+    const glm::vec2 xlo = glm::max(glm::vec2(lo), glm::vec2(vlo)), xhi = glm::min(glm::vec2(hi), glm::vec2(vhi));
+    if (xlo.x < xhi.x && xlo.y < xhi.y) {
+        lo = glm::vec3(xlo, lo.z);
+        hi = glm::vec3(xhi, hi.z);
+    }
+    // Centre the camera on the box so the symmetric projection fits it; pad by a few texels for PCF.
+    const glm::vec3 mid = (lo + hi) * 0.5f;
+    const float half = std::max(hi.x - lo.x, hi.y - lo.y) * 0.5f;
+    const float pad = half * 8.0f / float(mapSize);
+    cam.world = cam.world * glm::translate(glm::mat4(1), glm::vec3(mid.x, mid.y, 0));
+    cam.xmag = cam.ymag = half + pad;
+    cam.znear = std::max(-hi.z - r * 0.01f, 1e-3f);
+    cam.zfar = -lo.z + r * 0.01f;
+    ShadowCaster s;
+    s.viewProj = scene::projectionMatrix(cam, 1.0f) * scene::viewMatrix(cam);
+    s.texelWorld = 2.0f * cam.ymag / float(mapSize);
+    return s;
+}
+
+// Spot light: a perspective camera covering the outer cone.
+ShadowCaster spotShadow(const scene::Bounds& bounds, const scene::Light& light, uint32_t mapSize) {
+    const float r = std::max(bounds.radius(), 1e-3f);
+    const float reach = glm::length(light.position - bounds.center()) + r;
+    scene::Camera cam;
+    cam.projection = scene::Projection::Perspective;
+    cam.yfov = std::min(2.0f * light.outerConeAngle + 0.05f, 3.0f);
+    cam.znear = std::max(reach * 1e-3f, 1e-3f);
+    cam.zfar = light.range > 0 ? std::min(light.range, reach) : reach;
+    cam.world = frameAlong(light.position, light.direction);
+    ShadowCaster s;
+    s.viewProj = scene::projectionMatrix(cam, 1.0f) * scene::viewMatrix(cam);
+    // Texel size at the middle of the scene's depth range.
+    const float dist = glm::length(light.position - bounds.center());
+    s.texelWorld = 2.0f * dist * std::tan(cam.yfov * 0.5f) / float(mapSize);
+    return s;
+}
+
+}  // namespace
+
+FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, const FrameOptions& options) {
+    FrameData out;
+    gpu::Frame& f = out.frame;
+    const float aspect = float(options.width) / float(std::max(options.height, 1u));
+    const scene::Camera& cam = scene.camera;
+    f.view = scene::viewMatrix(cam);
+    f.proj = scene::projectionMatrix(cam, cam.aspectRatio > 0 ? cam.aspectRatio : aspect);
+    f.viewProj = f.proj * f.view;
+    f.invViewProj = glm::inverse(f.viewProj);
+    const glm::mat4 camWorld = glm::inverse(f.view);
+    const bool perspective = cam.projection == scene::Projection::Perspective;
+    f.cameraPos = glm::vec4(glm::vec3(camWorld[3]), perspective ? 1.0f : 0.0f);
+    f.cameraDir = glm::vec4(-glm::normalize(glm::vec3(camWorld[2])), 0.0f);
+    f.viewport = glm::vec4(float(options.width), float(options.height), 1.0f / float(std::max(options.width, 1u)),
+                           1.0f / float(std::max(options.height, 1u)));
+
+    // Environment.
+    const scene::Environment& e = scene.environment;
+    const float rot = e.rotationDegrees * kPi / 180.0f;
+    const auto mips = uint32_t(std::min<size_t>(env.roughness.size(), PRISM_MAX_SPECULAR_MIPS));
+    f.env = glm::vec4(env.present ? e.intensity : 0.0f, std::cos(rot), std::sin(rot), float(std::max(mips, 1u)));
+    for (uint32_t m = 0; m < mips; ++m) f.mipRoughness[m / 4][m % 4] = env.roughness[m];
+    for (int i = 0; i < 9; ++i) f.sh9[i] = glm::vec4(env.sh9[i][0], env.sh9[i][1], env.sh9[i][2], 0);
+    // Blur background: the LOD whose roughness is the requested one (same piecewise-linear map as the shader).
+    float blurLod = 0;
+    if (e.background == scene::BackgroundKind::Blur && mips > 1) {
+        blurLod = float(mips - 1);
+        for (uint32_t m = 1; m < mips; ++m)
+            if (e.blurRoughness <= env.roughness[m]) {
+                const float r0 = env.roughness[m - 1], r1 = env.roughness[m];
+                blurLod = float(m - 1) + (e.blurRoughness - r0) / std::max(r1 - r0, 1e-6f);
+                break;
+            }
+    }
+    f.background = glm::vec4(e.backgroundColor, blurLod);
+    uint32_t flags = 0;
+    if (env.present) flags |= gpu::kFrameIbl;
+    if (env.useSh) flags |= gpu::kFrameShIrradiance;
+    f.counts = glm::uvec4(0, options.debugView, flags, uint32_t(e.background));
+
+    // Lights, and the shadow casters among them.
+    const scene::Bounds bounds = scene.model.bounds();
+    const std::array<glm::vec3, 8> visible =
+        visibleFrustum(cam, camWorld, cam.aspectRatio > 0 ? cam.aspectRatio : aspect, bounds);
+    uint32_t n = 0;
+    for (size_t i = 0; i < scene.model.lights.size(); ++i) {
+        const scene::Light& l = scene.model.lights[i];
+        if (n == PRISM_MAX_LIGHTS) {
+            char msg[128];
+            std::snprintf(msg, sizeof msg, "%zu lights: only the first %d are rendered", scene.model.lights.size(),
+                          PRISM_MAX_LIGHTS);
+            out.warnings.push_back(msg);
+            break;
+        }
+        gpu::Light& g = f.lights[n++];
+        g.position = glm::vec4(l.position, l.range);
+        g.direction = glm::vec4(glm::normalize(l.direction), float(uint32_t(l.type)));
+        g.color = glm::vec4(l.color * l.intensity, -1.0f);
+        const float cosOuter = std::cos(l.outerConeAngle), cosInner = std::cos(l.innerConeAngle);
+        const float scale = 1.0f / std::max(1e-3f, cosInner - cosOuter);
+        g.spot = glm::vec4(scale, -cosOuter * scale, 0, 0);
+        if (!l.castShadows || bounds.empty()) continue;
+        if (l.type == scene::LightType::Point) {
+            out.warnings.push_back("light '" + l.name + "': point-light shadows are not supported; rendered without");
+            continue;
+        }
+        if (out.shadows.size() == PRISM_MAX_SHADOWS) {
+            out.warnings.push_back("light '" + l.name + "': more than " + std::to_string(PRISM_MAX_SHADOWS) +
+                                   " shadow casters; rendered without a shadow");
+            continue;
+        }
+        ShadowCaster s = l.type == scene::LightType::Directional
+                             ? directionalShadow(bounds, visible, glm::normalize(l.direction), options.shadowMapSize)
+                             : spotShadow(bounds, l, options.shadowMapSize);
+        s.light = uint32_t(i);
+        const auto layer = uint32_t(out.shadows.size());
+        g.color.w = float(layer);
+        f.shadows[layer].viewProj = s.viewProj;
+        f.shadows[layer].params = glm::vec4(1.0f / float(options.shadowMapSize), s.texelWorld,
+                                            config::kShadowPcfOffset, 0);
+        out.shadows.push_back(s);
+    }
+    f.counts.x = n;
+    return out;
+}
+
+}  // namespace prism::passes

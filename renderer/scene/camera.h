@@ -1,0 +1,73 @@
+// Camera maths on scene::Camera: view and projection matrices for Vulkan, the orbit / look-at placements the
+// scene file offers, automatic framing of a model's bounds, and projection of a point to pixels (for tests).
+//
+// Conventions: a camera looks down its local -Z with +Y up (glTF). Clip space is Vulkan's with REVERSED Z: the
+// near plane has depth 1 and depth falls towards the far plane (0 at far, or towards 0 at infinity when
+// zfar == 0), which spreads float depth precision evenly over distance; clear depth to 0 and test GREATER.
+// NDC y points down in Vulkan, so the projection flips y: world +Y appears at the top of the image (row 0)
+// with the standard viewport (y = 0, positive height). Neither matrix needs a flip anywhere else.
+#pragma once
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "scene/model.h"
+
+namespace prism::scene {
+
+// World to view: the inverse of camera.world after orthonormalising it (the view direction and the up vector
+// are kept, scale and shear from scaled parent nodes are dropped), so that the view never skews the image.
+glm::mat4 viewMatrix(const Camera& camera);
+
+// View to Vulkan clip space, reversed Z, y flipped (see above). The aspect is camera.aspectRatio when it is
+// positive (a glTF camera that fixes its own), else imageAspect (width / height).
+//   perspective: yfov, znear, zfar (0 = infinite far plane);
+//   orthographic: half height ymag and half width ymag * aspect, so pixels stay square (xmag is not used);
+//                 zfar <= znear gets a far plane kOrthoDefaultDepth beyond znear.
+glm::mat4 projectionMatrix(const Camera& camera, float imageAspect);
+inline constexpr float kOrthoDefaultDepth = 1000.0f;
+
+// A camera at `eye` looking at `target`. `up` only picks the roll; when it is (nearly) parallel to the view
+// direction, the roll continues the one an orbit with theta 0 has near the pole: looking straight down the
+// image's up is -Z, looking straight up it is +Z (for up = +Y). eye == target looks down -Z.
+Camera lookAtCamera(glm::vec3 eye, glm::vec3 target, glm::vec3 up = {0, 1, 0});
+
+// A camera on a sphere about `target`, looking at it. Angles in degrees: theta is the azimuth about +Y with
+// theta 0 putting the camera on +Z and theta 90 on +X; phi is the polar angle from +Y (0 above the target,
+// 90 on the horizon, 180 below).
+Camera orbitCamera(glm::vec3 target, float thetaDeg, float phiDeg, float radius, glm::vec3 up = {0, 1, 0});
+glm::vec3 orbitEye(glm::vec3 target, float thetaDeg, float phiDeg, float radius);
+
+// The framing defaults: a perspective camera 15 degrees above the horizon in front of the bounds (+Z side),
+// the view a little from above as a photographer would take a product shot, with 5% of air around the
+// bounding sphere.
+inline constexpr float kFrameThetaDeg = 0.0f;
+inline constexpr float kFramePhiDeg = 75.0f;
+inline constexpr float kFrameMargin = 1.05f;
+inline constexpr float kDefaultFovYDeg = 45.0f;
+
+// Distance from the centre at which a sphere of `radius` just fits (times kFrameMargin) both the vertical field
+// yfov (radians) and the horizontal field that yfov and `aspect` give.
+float frameDistance(float radius, float yfov, float aspect);
+
+// Near plane for an eye `distance` from the centre of a bounding sphere of `radius`: a quarter of the gap to the
+// sphere (at least 1/1000 of the distance), or 1/1000 of the radius when the eye is inside it. With reversed Z
+// a small near costs no precision, so this errs small; the far plane of a perspective camera is infinite.
+float defaultNear(float distance, float radius);
+
+// The default view of `bounds` (empty bounds: a unit sphere at the origin): orbit about the centre at
+// (thetaDeg, phiDeg) at frameDistance, perspective yfov (radians), infinite far, aspectRatio 0.
+Camera frameBounds(const Bounds& bounds, float aspect = 16.0f / 9.0f, float yfov = glm::radians(kDefaultFovYDeg),
+                   float thetaDeg = kFrameThetaDeg, float phiDeg = kFramePhiDeg);
+
+// Where `world` lands in a width x height image: pixel coordinates with (0, 0) the top-left corner of the
+// top-left pixel (pixel centres at +0.5), and the reversed-Z depth. inFront is false for points behind the
+// camera (their pixel is meaningless).
+struct PixelPoint {
+    glm::vec2 pixel{0};
+    float depth = 0;
+    bool inFront = false;
+};
+PixelPoint projectToPixel(const Camera& camera, glm::vec3 world, uint32_t width, uint32_t height);
+
+}  // namespace prism::scene

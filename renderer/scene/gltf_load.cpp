@@ -1,0 +1,180 @@
+// File -> tinygltf::Model. tinygltf parses; around it we (1) check a GLB's chunk layout ourselves before
+// tinygltf sees it (its own check lets a BIN chunk run 8 bytes past the file), (2) check the JSON's version,
+// required extensions and schema types first (scene/gltf_validate.h: tinygltf skips wrongly typed
+// properties silently), (3) resolve external files only
+// inside the model's directory tree (tinygltf also tries the current directory), (4) keep images encoded (our
+// loader callback copies the bytes; prism_image decodes them later, in parallel), and (5) turn tinygltf's
+// multi-line error text into one line.
+#include <cstring>
+#include <string_view>
+
+#include "core/files.h"
+#include "core/log.h"
+#include "scene/gltf_internal.h"
+#include "scene/gltf_validate.h"
+
+namespace prism::scene::gltf {
+
+namespace {
+
+constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr uint32_t kChunkJson = 0x4E4F534A, kChunkBin = 0x004E4942;
+
+uint32_t readU32(const uint8_t* p) {
+    uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;  // GLB is little-endian, as is every target of this project
+}
+
+// The GLB container (glTF 2.0, "Binary glTF Layout"): 12-byte header, a JSON chunk, optionally a BIN chunk;
+// every chunk is 8 bytes of length + type, then the payload, all inside the declared length.
+Status checkGlb(const std::vector<uint8_t>& bytes) {
+    if (bytes.size() < 20) return fail("truncated GLB header");
+    const uint32_t version = readU32(&bytes[4]), length = readU32(&bytes[8]);
+    if (version != 2) return fail("GLB version %u is not supported (2 only)", version);
+    if (length > bytes.size()) return fail("truncated GLB (header says %u bytes, file has %zu)", length, bytes.size());
+    const uint64_t jsonLength = readU32(&bytes[12]);
+    if (readU32(&bytes[16]) != kChunkJson) return fail("GLB: first chunk is not JSON");
+    if (jsonLength == 0 || 20 + jsonLength > length) return fail("GLB: JSON chunk exceeds the file");
+    const uint64_t binStart = 20 + ((jsonLength + 3) & ~uint64_t(3));  // chunks are 4-byte aligned
+    if (binStart + 8 <= length) {
+        const uint64_t binLength = readU32(&bytes[binStart]);
+        if (readU32(&bytes[binStart + 4]) == kChunkBin && binStart + 8 + binLength > length)
+            return fail("GLB: BIN chunk exceeds the file");
+    }
+    return {};
+}
+
+// tinygltf's image callback: keep the encoded bytes (URI images) for prism_image. Images in a bufferView are
+// read later from the view, after its bounds are checked (tinygltf hands us a pointer it never checked).
+bool keepEncoded(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
+                 const unsigned char* bytes, int size, void* user) {
+    auto* encoded = static_cast<std::vector<std::vector<uint8_t>>*>(user);
+    if (index < 0 || size < 0) return false;
+    if (size_t(index) >= encoded->size()) encoded->resize(size_t(index) + 1);
+    if (image->bufferView < 0 && bytes) (*encoded)[size_t(index)].assign(bytes, bytes + size);
+    return true;
+}
+
+// External files: only paths under the model's directory (the URI is joined to it), never the current
+// directory that tinygltf tries second.
+bool fileExistsUnderBase(const std::string& path, void* user) {
+    const std::string& base = *static_cast<const std::string*>(user);
+    if (path.compare(0, base.size(), base) != 0) return false;
+    std::error_code ec;
+    return std::filesystem::is_regular_file(path, ec);
+}
+
+std::string firstLine(const std::string& text) {
+    size_t start = text.find_first_not_of(" \n\r\t");
+    if (start == std::string::npos) return "";
+    size_t end = text.find_first_of("\r\n", start);
+    std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    while (!line.empty() && (line.back() == ' ' || line.back() == '.')) line.pop_back();
+    return line;
+}
+
+// tinygltf's messages, made into this project's one-liners where we know them.
+std::string translate(const std::string& err, const std::string& base) {
+    std::string line = firstLine(err);
+    auto relative = [&](std::string p) {
+        if (p.compare(0, base.size(), base) == 0) p = p.substr(base.size());
+        while (!p.empty() && p.front() == '/') p.erase(0, 1);
+        return p;
+    };
+    constexpr std::string_view notFound = "File not found : ";
+    if (line.compare(0, notFound.size(), notFound) == 0)
+        return "missing buffer file '" + line.substr(notFound.size()) + "'";
+    constexpr std::string_view mismatch = "File size mismatch : ";
+    if (line.compare(0, mismatch.size(), mismatch) == 0) {
+        // "File size mismatch : PATH, requestedBytes N, but got M"
+        std::string rest = line.substr(mismatch.size());
+        const size_t comma = rest.find(", requestedBytes ");
+        if (comma != std::string::npos) {
+            const std::string numbers = rest.substr(comma + 17);
+            const size_t got = numbers.find(", but got ");
+            if (got != std::string::npos)
+                return "buffer file '" + relative(rest.substr(0, comma)) + "' has " + numbers.substr(got + 10) +
+                       " bytes, its byteLength is " + numbers.substr(0, got);
+        }
+    }
+    if (line.empty()) return "invalid glTF";
+    return "invalid glTF: " + line;
+}
+
+// The checks tinygltf does not make, on the document it is about to parse.
+Status precheck(const char* text, size_t length) {
+    nlohmann::json doc;
+    try {
+        doc = nlohmann::json::parse(text, text + length);
+    } catch (const nlohmann::json::exception& e) {
+        std::string what = e.what();  // "[json.exception.parse_error.101] parse error at line 1, ..."
+        if (what.size() && what[0] == '[' && what.find("] ") != std::string::npos) what = what.substr(what.find("] ") + 2);
+        return fail("invalid JSON: %s", what.c_str());
+    }
+    // The version first: a glTF 1.0 file fails 2.0's schema in ways that would hide the real reason.
+    // (Old exporters wrote the 1.0 version as a number.)
+    if (doc.is_object() && doc.contains("asset") && doc["asset"].is_object() && doc["asset"].contains("version") &&
+        (doc["asset"]["version"].is_string() || doc["asset"]["version"].is_number())) {
+        const nlohmann::json& v = doc["asset"]["version"];
+        const std::string version = v.is_string() ? v.get<std::string>() : v.dump();
+        if (version.compare(0, 2, "2.") != 0)
+            return fail("glTF version %s is not supported (2.x only)", version.c_str());
+    }
+    PRISM_TRY(validateJson(doc));
+    if (auto it = doc.find("extensionsRequired"); it != doc.end())
+        for (const auto& e : *it)
+            if (!isSupportedExtension(e.get<std::string>()))
+                return fail("required extension %s is not supported", e.get<std::string>().c_str());
+    return {};
+}
+
+}  // namespace
+
+Result<Loaded> load(const std::filesystem::path& path) {
+    auto bytes = readFile(path);
+    if (!bytes) {
+        // readFile names the file itself; importGltf adds the name again, so keep only the problem.
+        std::string msg = bytes.error();
+        const std::string prefix = path.string() + ": ";
+        if (msg.compare(0, prefix.size(), prefix) == 0) msg = msg.substr(prefix.size());
+        return Error{msg};
+    }
+    if (bytes->size() >= 0xFFFFFFFFull) return fail("file too large (4 GiB or more)");
+    if (bytes->empty()) return fail("empty file");
+
+    std::error_code ec;
+    std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
+    std::string base = dir.lexically_normal().string();
+    while (base.size() > 1 && base.back() == '/') base.pop_back();
+
+    Loaded out;
+    tinygltf::TinyGLTF parser;
+    parser.SetImageLoader(&keepEncoded, &out.encoded);
+    tinygltf::FsCallbacks fsCallbacks{&fileExistsUnderBase, &tinygltf::ExpandFilePath, &tinygltf::ReadWholeFile,
+                                      &tinygltf::WriteWholeFile, &base};
+    parser.SetFsCallbacks(fsCallbacks);
+
+    std::string err, warn;
+    bool ok = false;
+    const bool glb = bytes->size() >= 4 && readU32(bytes->data()) == kGlbMagic;
+    try {
+        if (glb) {
+            PRISM_TRY(checkGlb(*bytes));
+            PRISM_TRY(precheck(reinterpret_cast<const char*>(bytes->data()) + 20, readU32(&(*bytes)[12])));
+            ok = parser.LoadBinaryFromMemory(&out.model, &err, &warn, bytes->data(), unsigned(bytes->size()), base);
+        } else {
+            PRISM_TRY(precheck(reinterpret_cast<const char*>(bytes->data()), bytes->size()));
+            ok = parser.LoadASCIIFromString(&out.model, &err, &warn, reinterpret_cast<const char*>(bytes->data()),
+                                            unsigned(bytes->size()), base);
+        }
+    } catch (const std::exception& e) {  // tinygltf catches nlohmann's parse errors, not every type error
+        return fail("invalid glTF: %s", e.what());
+    }
+    if (!warn.empty()) PRISM_DEBUG("%s: tinygltf: %s", path.c_str(), firstLine(warn).c_str());
+    if (!ok) return Error{translate(err, base)};
+    out.encoded.resize(out.model.images.size());
+    return out;
+}
+
+}  // namespace prism::scene::gltf

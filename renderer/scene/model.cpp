@@ -1,0 +1,70 @@
+#include "scene/model.h"
+
+namespace prism::scene {
+
+void Bounds::extend(const Bounds& b, const glm::mat4& m) {
+    if (b.empty()) return;
+    for (int i = 0; i < 8; ++i) {
+        glm::vec3 c((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z);
+        extend(glm::vec3(m * glm::vec4(c, 1.0f)));
+    }
+}
+
+Bounds Model::bounds() const {
+    Bounds out;
+    for (const Instance& inst : instances)
+        for (const Primitive& p : meshes[inst.mesh].primitives) out.extend(p.bounds, inst.world);
+    return out;
+}
+
+size_t Model::triangleCount() const {
+    size_t n = 0;
+    for (const Instance& inst : instances)
+        for (const Primitive& p : meshes[inst.mesh].primitives) n += p.indices.size() / 3;
+    return n;
+}
+
+void appendModel(Model& dst, Model&& src, const glm::mat4& transform) {
+    const auto meshBase = uint32_t(dst.meshes.size());
+    const auto materialBase = int32_t(dst.materials.size());
+    const auto textureBase = int32_t(dst.textures.size());
+    const auto imageBase = uint32_t(dst.images.size());
+    const auto samplerBase = uint32_t(dst.samplers.size());
+
+    for (Mesh& mesh : src.meshes) {
+        for (Primitive& p : mesh.primitives)
+            if (p.material >= 0) p.material += materialBase;
+        dst.meshes.push_back(std::move(mesh));
+    }
+    for (Material& m : src.materials) {
+        for (TextureRef* t : {&m.baseColor, &m.metallicRoughness, &m.normal, &m.occlusion, &m.emissive, &m.specular,
+                              &m.specularColor})
+            if (t->valid()) t->texture += textureBase;
+        dst.materials.push_back(std::move(m));
+    }
+    for (Texture t : src.textures) {
+        t.image += imageBase;
+        t.sampler += samplerBase;
+        dst.textures.push_back(t);
+    }
+    for (TextureImage& i : src.images) dst.images.push_back(std::move(i));
+    for (Sampler& s : src.samplers) dst.samplers.push_back(s);
+    for (Instance& i : src.instances) {
+        i.mesh += meshBase;
+        i.world = transform * i.world;
+        dst.instances.push_back(std::move(i));
+    }
+    const glm::mat3 linear(transform);
+    for (Light& l : src.lights) {
+        l.position = glm::vec3(transform * glm::vec4(l.position, 1.0f));
+        glm::vec3 d = linear * l.direction;
+        if (glm::length(d) > 0) l.direction = glm::normalize(d);
+        dst.lights.push_back(std::move(l));
+    }
+    for (Camera& c : src.cameras) {
+        c.world = transform * c.world;
+        dst.cameras.push_back(std::move(c));
+    }
+}
+
+}  // namespace prism::scene

@@ -1,0 +1,169 @@
+// The CPU scene model: what a glTF file (or a procedural shape) becomes before anything touches Vulkan.
+// Everything is flattened and in world space: meshes hold ready-to-upload vertices, instances hold world
+// matrices, lights and cameras hold world transforms. scene/gltf.h fills it from glTF 2.0, scene/procedural.h
+// from shapes; gpu/ uploads it. This module knows nothing of Vulkan.
+//
+// Conventions: right-handed, +Y up, metres; a camera looks down its local -Z with +Y up (glTF). Texture
+// coordinates as glTF: (0,0) is the top-left of the image (row 0), no flip anywhere.
+#pragma once
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace prism::scene {
+
+// One interleaved vertex, as uploaded (gpu/ mirrors the layout in its vertex input description).
+struct Vertex {
+    glm::vec3 position{0};
+    glm::vec3 normal{0, 0, 1};
+    glm::vec4 tangent{1, 0, 0, 1};  // xyz = tangent, w = bitangent sign (+1/-1), glTF convention
+    glm::vec2 uv0{0}, uv1{0};
+    glm::vec4 color{1};  // COLOR_0, linear, RGBA (RGB inputs get alpha 1)
+};
+static_assert(sizeof(Vertex) == 72);
+
+struct Bounds {
+    glm::vec3 min{std::numeric_limits<float>::max()};
+    glm::vec3 max{-std::numeric_limits<float>::max()};
+    bool empty() const { return min.x > max.x; }
+    void extend(const glm::vec3& p) { min = glm::min(min, p); max = glm::max(max, p); }
+    void extend(const Bounds& b) { if (!b.empty()) { extend(b.min); extend(b.max); } }
+    // The box of the 8 corners of `b` transformed by `m`.
+    void extend(const Bounds& b, const glm::mat4& m);
+    glm::vec3 center() const { return (min + max) * 0.5f; }
+    float radius() const { return empty() ? 0.0f : glm::length(max - min) * 0.5f; }  // bounding-sphere radius
+};
+
+enum class AlphaMode : uint32_t { Opaque = 0, Mask = 1, Blend = 2 };
+
+// KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * uv, as the extension specifies.
+struct TextureTransform {
+    glm::vec2 offset{0}, scale{1};
+    float rotation = 0;  // radians
+    bool identity() const { return offset == glm::vec2(0) && scale == glm::vec2(1) && rotation == 0; }
+};
+
+struct TextureRef {
+    int32_t texture = -1;  // index into Model::textures; -1 = none
+    uint32_t texCoord = 0; // 0 or 1 (KHR_texture_transform's texCoord override already applied)
+    float scale = 1;       // normalTexture.scale or occlusionTexture.strength; 1 otherwise
+    TextureTransform transform;
+    bool valid() const { return texture >= 0; }
+};
+
+// glTF 2.0 metallic-roughness material plus the supported KHR_materials_* extensions. Defaults are glTF's.
+struct Material {
+    std::string name;
+    glm::vec4 baseColorFactor{1};
+    float metallicFactor = 1, roughnessFactor = 1;
+    glm::vec3 emissiveFactor{0};
+    float emissiveStrength = 1;  // KHR_materials_emissive_strength
+    float ior = 1.5f;            // KHR_materials_ior
+    float specularFactor = 1;    // KHR_materials_specular
+    glm::vec3 specularColorFactor{1};
+    AlphaMode alphaMode = AlphaMode::Opaque;
+    float alphaCutoff = 0.5f;
+    bool doubleSided = false;
+    bool unlit = false;  // KHR_materials_unlit
+    TextureRef baseColor, metallicRoughness, normal, occlusion, emissive;
+    TextureRef specular, specularColor;  // KHR_materials_specular: A channel, RGB (sRGB)
+};
+
+enum class Filter : uint8_t { Nearest, Linear };
+enum class MipFilter : uint8_t { None, Nearest, Linear };  // None: sample level 0 only
+enum class Wrap : uint8_t { Repeat, ClampToEdge, MirroredRepeat };
+
+// glTF sampler; an undefined glTF filter becomes Linear (+ MipFilter::Linear), the viewer default.
+struct Sampler {
+    Filter magFilter = Filter::Linear, minFilter = Filter::Linear;
+    MipFilter mipFilter = MipFilter::Linear;
+    Wrap wrapS = Wrap::Repeat, wrapT = Wrap::Repeat;
+    bool operator==(const Sampler&) const = default;
+};
+
+// A decoded image: 8-bit RGBA, row 0 on top, as stored (no colour conversion). Which materials' slots use it
+// decides the view format: colour slots (base colour, emissive, specular colour) read it as sRGB, the others as
+// linear; an image used both ways gets both (gpu/ makes two views).
+struct TextureImage {
+    std::string name;  // URI or "image N" (for messages)
+    uint32_t width = 0, height = 0;
+    std::vector<uint8_t> rgba8;  // width * height * 4
+    bool usedAsSrgb = false, usedAsLinear = false;
+};
+
+struct Texture {
+    uint32_t image = 0;    // index into Model::images
+    uint32_t sampler = 0;  // index into Model::samplers (the importer adds a default sampler when needed)
+};
+
+struct Primitive {
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;  // triangle list, always indexed (non-indexed input gets 0..n-1)
+    int32_t material = -1;          // index into Model::materials; -1 = the glTF default material
+    bool hasTangents = false;       // false: no TANGENT and none generated: the shader derives a frame per pixel
+    Bounds bounds;                  // object space
+};
+
+struct Mesh {
+    std::string name;
+    std::vector<Primitive> primitives;
+};
+
+// One placed mesh (a glTF node with a mesh, after flattening the hierarchy).
+struct Instance {
+    uint32_t mesh = 0;
+    glm::mat4 world{1};
+    std::string node;  // node name, for messages
+    // determinant(world) < 0: triangles wind the other way (the renderer flips the front face).
+    bool mirrored() const { return glm::determinant(glm::mat3(world)) < 0; }
+};
+
+// KHR_lights_punctual, in world space. Units as the extension: intensity in lux (directional) or candela
+// (point, spot); attenuation 1/d^2 with the range window max(min(1 - (d/range)^4, 1), 0)^2 when range > 0.
+enum class LightType : uint32_t { Directional = 0, Point = 1, Spot = 2 };
+struct Light {
+    std::string name;
+    LightType type = LightType::Directional;
+    glm::vec3 color{1};
+    float intensity = 1;
+    glm::vec3 position{0};
+    glm::vec3 direction{0, 0, -1};  // where the light travels (unit); glTF: the node's -Z
+    float range = 0;                // 0 = infinite
+    float innerConeAngle = 0, outerConeAngle = 0.7853981633974483f;  // radians (spot)
+    bool castShadows = false;
+};
+
+enum class Projection : uint32_t { Perspective, Orthographic };
+struct Camera {
+    std::string name;
+    Projection projection = Projection::Perspective;
+    float yfov = 0.7853981633974483f;  // radians (perspective)
+    float aspectRatio = 0;             // 0 = the output image's
+    float xmag = 1, ymag = 1;          // half extents (orthographic)
+    float znear = 0.05f, zfar = 0;     // zfar 0 = infinite (perspective only)
+    glm::mat4 world{1};                // camera to world; looks down local -Z, +Y up, no scale
+};
+
+struct Model {
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<TextureImage> images;
+    std::vector<Sampler> samplers;
+    std::vector<Instance> instances;
+    std::vector<Light> lights;
+    std::vector<Camera> cameras;
+
+    // World-space bounds of every instance.
+    Bounds bounds() const;
+    size_t triangleCount() const;  // over instances
+};
+
+// Moves `src` into `dst` with every index offset and every world transform (instances, lights, cameras)
+// premultiplied by `transform`.
+void appendModel(Model& dst, Model&& src, const glm::mat4& transform);
+
+}  // namespace prism::scene

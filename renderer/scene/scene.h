@@ -1,0 +1,57 @@
+// A scene: the merged model (every glTF file and shape of the scene file, placed), the camera, the environment
+// and the render settings. scene/scene_file.h reads it from a scene JSON file or straight from a .gltf/.glb.
+// No Vulkan here: gpu/ and passes/ consume it.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "scene/model.h"
+
+namespace prism::scene {
+
+namespace fs = std::filesystem;
+
+enum class EnvironmentSource : uint32_t {
+    Procedural,  // the built-in studio environment (scene/procedural.h), needs no file
+    Hdr,         // an equirect .hdr/.exr, baked on the fly (cached by content hash)
+    Ibl,         // a prism-bake output: the ibl.json file (or its directory)
+    Uniform,     // constant radiance `uniform` in every direction (white furnace)
+};
+
+enum class BackgroundKind : uint32_t { Skybox, Blur, Color, Transparent };
+
+struct Environment {
+    EnvironmentSource source = EnvironmentSource::Procedural;
+    fs::path file;                 // Hdr / Ibl, resolved against the scene file's directory
+    glm::vec3 uniform{1};          // Uniform radiance
+    float intensity = 1;           // multiplies the environment's radiance (lighting and background)
+    float rotationDegrees = 0;     // about +Y
+    BackgroundKind background = BackgroundKind::Skybox;
+    glm::vec3 backgroundColor{0};  // Color (linear)
+    float blurRoughness = 0.5f;    // Blur: roughness of the prefiltered specular level shown
+};
+
+enum class ToneMapper : uint32_t { Aces = 0, KhronosNeutral = 1, Agx = 2, Reinhard = 3, None = 4 };
+const char* toneMapperName(ToneMapper t);  // "aces", "khronos-neutral", "agx", "reinhard", "none"
+bool parseToneMapper(const std::string& name, ToneMapper& out);
+
+struct RenderSettings {
+    uint32_t width = 1280, height = 720;
+    uint32_t msaa = 4;          // 1, 2, 4 or 8
+    float exposure = 0;         // EV: radiance is multiplied by 2^exposure before tone mapping (and in EXR)
+    ToneMapper tonemap = ToneMapper::KhronosNeutral;
+    fs::path output;            // empty: chosen by the caller (-o)
+};
+
+struct Scene {
+    fs::path file;  // the scene file as given (for messages)
+    Model model;
+    Camera camera;  // world transform and projection, ready to use (aspectRatio 0 = from the image)
+    Environment environment;
+    RenderSettings render;
+};
+
+}  // namespace prism::scene

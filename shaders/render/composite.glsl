@@ -1,0 +1,50 @@
+// The last pass, one fragment per output pixel (no MSAA): the background behind the resolved geometry, then
+// exposure, tone mapping and the sRGB encode (done by the R8G8B8A8_SRGB attachment's store).
+//
+// The forward pass clears to transparent black and draws premultiplied radiance, so after the MSAA resolve
+// alpha is the geometry's coverage (and the opacity of blended layers). Putting the background behind it is one
+// premultiplied "over": c + (1 - a) * background. "over" is associative, so this equals drawing the sky first,
+// including anti-aliased silhouettes and blended layers; and the sky is evaluated once per pixel instead of once
+// per sample inside the MSAA pass (on lavapipe the difference is ~15 ms at 1280x720 with 4 samples).
+#include "shared/frame.h"
+#include "shared/tonemap.h"
+
+layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
+layout(set = 0, binding = 1) uniform sampler2D hdr;  // resolved, premultiplied, scene-linear
+layout(set = 0, binding = 10) uniform samplerCube specularMap;
+layout(push_constant, std430) uniform Push { TonemapPush p; };
+
+layout(location = 0) in vec2 inNdc;
+layout(location = 0) out vec4 outLdr;  // display-linear; the SRGB attachment encodes it
+#ifdef PRISM_COMPOSITE_HDR
+layout(location = 1) out vec4 outHdr;  // scene-linear x exposure, premultiplied (EXR)
+#endif
+
+vec3 background() {
+    const uint kind = frame.counts.w;  // scene::BackgroundKind: 0 skybox, 1 blur, 2 colour, 3 transparent
+    if (kind == 2u) return frame.background.rgb;
+    // The view ray through this pixel: unproject a point at small depth (depth 0 is at infinity for an infinite
+    // perspective projection) and take the direction from the eye; orthographic rays are all parallel.
+    vec3 d;
+    if (frame.cameraPos.w > 0.5) {
+        const vec4 q = frame.invViewProj * vec4(inNdc, 1e-3, 1.0);
+        d = normalize(q.xyz / q.w - frame.cameraPos.xyz);
+    } else {
+        d = normalize(frame.cameraDir.xyz);
+    }
+    const float c = frame.env.y, s = frame.env.z;
+    const vec3 e = vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z);
+    return textureLod(specularMap, e, frame.background.w).rgb * frame.env.x;
+}
+
+void main() {
+    vec4 color = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0);
+    if (frame.counts.w != 3u) color = vec4(color.rgb + (1.0 - color.a) * background(), 1.0);
+    const float a = clamp(color.a, 0.0, 1.0);
+#ifdef PRISM_COMPOSITE_HDR
+    outHdr = vec4(color.rgb * p.exposure, color.a);
+#endif
+    // Un-premultiply before the (non-linear) tone curve: PNG stores straight alpha.
+    const vec3 straight = a > 0.0 ? color.rgb / a : vec3(0.0);
+    outLdr = vec4(toneMap(straight * p.exposure, p.mapper), a);
+}

@@ -1,0 +1,100 @@
+// The forward renderer's GPU interface, shared by renderer/passes (C++) and shaders/render/* (GLSL): the
+// per-frame uniform block, per-draw push constants and the binding numbers of set 0 (a push-descriptor set).
+#ifndef PRISM_SHARED_FRAME_H
+#define PRISM_SHARED_FRAME_H
+
+#include "shared/glsl_cpp.h"
+
+#define PRISM_MAX_LIGHTS 16   // punctual lights per frame (the rest are dropped with a warning)
+#define PRISM_MAX_SHADOWS 4   // shadow-casting lights per frame (layers of the shadow map array)
+#define PRISM_MAX_SPECULAR_MIPS 16
+
+PRISM_GPU_BEGIN
+
+// Set 0 bindings of forward.frag / forward.vert.
+PRISM_CONST uint kBindingFrame = 0u;            // uniform Frame
+PRISM_CONST uint kBindingMaterial = 1u;         // uniform Material (shared/material.h), one record
+PRISM_CONST uint kBindingMaterialTextures = 2u; // sampler2D[kMaterialTextureCount], one per material slot
+PRISM_CONST uint kBindingIrradiance = 9u;       // samplerCube E/pi
+PRISM_CONST uint kBindingSpecular = 10u;        // samplerCube GGX-prefiltered radiance, roughness per mip
+PRISM_CONST uint kBindingBrdfLut = 11u;         // sampler2D split-sum (A, B)
+PRISM_CONST uint kBindingShadowMap = 12u;       // sampler2DArrayShadow, one layer per shadow caster
+
+// Light.direction.w: type (scene::LightType).
+PRISM_CONST uint kLightDirectional = 0u;
+PRISM_CONST uint kLightPoint = 1u;
+PRISM_CONST uint kLightSpot = 2u;
+
+struct Light {
+    vec4 position;   // xyz world position, w = range (0: infinite)
+    vec4 direction;  // xyz unit direction the light travels, w = type
+    vec4 color;      // rgb = colour * intensity (lux or candela), w = shadow layer (-1: none)
+    vec4 spot;       // x = cone scale 1/(cos inner - cos outer), y = offset -cos outer * scale (KHR formula)
+};
+
+struct Shadow {
+    mat4 viewProj;  // world -> light clip space (reversed-Z: the caster nearest the light has the largest depth)
+    vec4 params;    // x = 1 / map size, y = normal offset (world units per texel), z = PCF tap offset (texels), w unused
+};
+
+// Frame.flags bits.
+PRISM_CONST uint kFrameIbl = 1u;           // image-based lighting on
+PRISM_CONST uint kFrameShIrradiance = 2u;  // diffuse from SH9 instead of the irradiance cube
+
+// Frame.counts.y: debug view.
+PRISM_CONST uint kDebugNone = 0u;
+PRISM_CONST uint kDebugBaseColor = 1u;
+PRISM_CONST uint kDebugNormal = 2u;
+PRISM_CONST uint kDebugRoughness = 3u;
+PRISM_CONST uint kDebugMetallic = 4u;
+PRISM_CONST uint kDebugOcclusion = 5u;
+PRISM_CONST uint kDebugEmissive = 6u;
+PRISM_CONST uint kDebugDepth = 7u;        // distance from the eye plane (view-space -z), world units
+PRISM_CONST uint kDebugWorldNormal = 8u;  // the shading normal, world space, unencoded (-1..1)
+
+struct Frame {
+    mat4 view;
+    mat4 proj;
+    mat4 viewProj;
+    mat4 invViewProj;
+    vec4 cameraPos;    // xyz world position; w = 1 for perspective, 0 for orthographic
+    vec4 cameraDir;    // xyz forward (orthographic view direction)
+    vec4 env;          // x intensity, y cos(rotation), z sin(rotation), w specular mip count
+    vec4 background;   // rgb colour (linear, before exposure), w = blur LOD (skybox)
+    uvec4 counts;      // x lights, y debug view, z flags (kFrame*), w background kind (scene::BackgroundKind)
+    vec4 viewport;     // width, height, 1/width, 1/height
+    vec4 sh9[9];       // E/pi SH coefficients (rgb)
+    vec4 mipRoughness[PRISM_MAX_SPECULAR_MIPS / 4];  // roughness of specular mip m in component m % 4 of [m / 4]
+    Light lights[PRISM_MAX_LIGHTS];
+    Shadow shadows[PRISM_MAX_SHADOWS];
+};
+
+// Per-draw push constants (128 bytes, the guaranteed minimum).
+struct DrawPush {
+    mat4 world;
+    vec4 normal0, normal1, normal2;  // columns of the normal matrix (inverse transpose of world's 3x3)
+    uint flags;                      // kDraw* bits
+    uint shadowLayer;                // shadow pass: which Shadow to use
+    uint pad0, pad1;
+};
+
+PRISM_CONST uint kDrawHasTangents = 1u;   // vertex tangents are valid (else: per-pixel frame from derivatives)
+PRISM_CONST uint kDrawMirrored = 2u;      // det(world) < 0
+
+// Composite pass (render/composite.glsl): set 0 = {0: Frame, 1: sampler2D resolved HDR, 10: specular cube}.
+struct TonemapPush {
+    float exposure;  // 2^EV
+    uint mapper;     // shared/tonemap.h kTone*
+    uint pad0, pad1;
+};
+
+PRISM_GPU_END
+
+#ifdef __cplusplus
+static_assert(sizeof(prism::gpu::Light) == 64);
+static_assert(sizeof(prism::gpu::Shadow) == 80);
+static_assert(sizeof(prism::gpu::DrawPush) == 128);
+static_assert(sizeof(prism::gpu::Frame) % 16 == 0);
+#endif
+
+#endif  // PRISM_SHARED_FRAME_H

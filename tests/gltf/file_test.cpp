@@ -1,0 +1,197 @@
+// Containers and file-level errors: data URI / external .bin / GLB round trips, GLB damage, missing files,
+// extension policy, version, malformed JSON.
+#include <gtest/gtest.h>
+
+#include "gltf_builder.h"
+#include "scene/gltf.h"
+
+namespace prism::test {
+namespace {
+
+using scene::importGltf;
+
+GltfBuilder quad() {
+    GltfBuilder b;
+    const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
+    const int uv = b.data(std::vector<float>{0, 0, 1, 0, 1, 1, 0, 1}, kFloat, "VEC2", 2);
+    const int idx = b.data(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kUShort, "SCALAR", 1);
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}}, {"indices", idx}},
+               {{"translation", {1, 2, 3}}});
+    return b;
+}
+
+void expectQuad(const Result<scene::Model>& model) {
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->meshes.size(), 1u);
+    const scene::Primitive& p = model->meshes[0].primitives.at(0);
+    EXPECT_EQ(p.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3}));
+    ASSERT_EQ(p.vertices.size(), 4u);
+    EXPECT_EQ(p.vertices[2].position, glm::vec3(1, 1, 0));
+    EXPECT_EQ(p.vertices[3].uv0, glm::vec2(0, 1));
+    EXPECT_EQ(p.vertices[1].normal, glm::vec3(0, 0, 1));
+    ASSERT_EQ(model->instances.size(), 1u);
+    EXPECT_EQ(model->instances[0].world[3], glm::vec4(1, 2, 3, 1));
+}
+
+TEST(GltfFiles, DataUriExternalBinAndGlbGiveTheSameModel) {
+    const fs::path dir = testDir();
+    GltfBuilder b = quad();
+    expectQuad(importGltf(b.write(dir, "uri", GltfBuilder::Buffers::DataUri)));
+    expectQuad(importGltf(b.write(dir, "ext", GltfBuilder::Buffers::External)));
+    expectQuad(importGltf(b.write(dir, "bin", GltfBuilder::Buffers::Glb)));
+}
+
+TEST(GltfFiles, ExternalBufferWithUrlEncodedName) {
+    const fs::path dir = testDir();
+    GltfBuilder b = quad();
+    writeBytes(dir / "my data.bin", b.bin);
+    // The URI of "my data.bin" is "my%20data.bin" (URIs are percent-encoded).
+    GltfBuilder g = b;
+    g.j["buffers"] = json::array({{{"byteLength", b.bin.size()}, {"uri", "my%20data.bin"}}});
+    writeText(dir / "x.gltf", g.j.dump());
+    expectQuad(importGltf(dir / "x.gltf"));
+}
+
+TEST(GltfFiles, MissingBufferFile) {
+    const fs::path dir = testDir();
+    const fs::path file = quad().write(dir, "model", GltfBuilder::Buffers::External);
+    fs::remove(dir / "model.bin");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": missing buffer file 'model.bin'");
+}
+
+TEST(GltfFiles, BufferFileOfTheWrongSize) {
+    const fs::path dir = testDir();
+    GltfBuilder b = quad();
+    const fs::path file = b.write(dir, "model", GltfBuilder::Buffers::External);
+    writeBytes(dir / "model.bin", std::vector<uint8_t>(8, 0));
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": buffer file 'model.bin' has 8 bytes, its byteLength is " +
+                                 std::to_string(b.bin.size()));
+}
+
+TEST(GltfFiles, MissingFile) {
+    auto model = importGltf(testDir() / "nothing.gltf");
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("nothing.gltf: "), std::string::npos);
+    EXPECT_EQ(model.error().find('\n'), std::string::npos);
+}
+
+TEST(GltfFiles, DamagedGlbsAreErrors) {
+    const fs::path dir = testDir();
+    const std::vector<uint8_t> good = readBytes(quad().write(dir, "good", GltfBuilder::Buffers::Glb));
+    auto expectError = [&](std::vector<uint8_t> bytes, const std::string& what) {
+        writeBytes(dir / "bad.glb", bytes);
+        auto model = importGltf(dir / "bad.glb");
+        ASSERT_FALSE(model.ok()) << what;
+        EXPECT_NE(model.error().find(what), std::string::npos) << model.error();
+        EXPECT_EQ(model.error().find('\n'), std::string::npos) << model.error();
+    };
+    expectError({good.begin(), good.begin() + 14}, "truncated GLB header");
+    expectError({good.begin(), good.end() - 16}, "truncated GLB");
+    auto badBin = good;
+    const uint32_t jsonLen = uint32_t(good[12]) | uint32_t(good[13]) << 8 | uint32_t(good[14]) << 16;
+    badBin[20 + jsonLen] += 8;  // the BIN chunk claims 8 more bytes than the file has
+    expectError(badBin, "BIN chunk exceeds the file");
+    auto badVersion = good;
+    badVersion[4] = 1;
+    expectError(badVersion, "GLB version 1 is not supported");
+    // Every truncation of the file is an error, never a crash.
+    for (size_t n = 0; n < good.size(); n += 7) {
+        writeBytes(dir / "cut.glb", {good.begin(), good.begin() + long(n)});
+        EXPECT_FALSE(importGltf(dir / "cut.glb").ok()) << n;
+    }
+}
+
+TEST(GltfFiles, RequiredUnsupportedExtensionIsAnError) {
+    GltfBuilder b = quad();
+    b.j["extensionsUsed"] = {"KHR_texture_transform", "KHR_draco_mesh_compression"};
+    b.j["extensionsRequired"] = {"KHR_texture_transform", "KHR_draco_mesh_compression"};
+    const fs::path file = b.write(testDir(), "draco");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": required extension KHR_draco_mesh_compression is not supported");
+}
+
+TEST(GltfFiles, OptionalUnsupportedExtensionsGiveOneWarning) {
+    GltfBuilder b = quad();
+    b.j["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_lights_punctual", "KHR_materials_sheen"};
+    b.j["extensionsRequired"] = {"KHR_lights_punctual"};
+    LogCapture log;
+    const fs::path file = b.write(testDir(), "opt");
+    expectQuad(importGltf(file));
+    ASSERT_EQ(log.warnings.size(), 1u);
+    EXPECT_EQ(log.warnings[0], file.string() + ": extensions not supported, rendered without them: "
+                                               "KHR_materials_clearcoat, KHR_materials_sheen");
+}
+
+TEST(GltfFiles, Gltf1IsRefused) {
+    const fs::path dir = testDir();
+    writeText(dir / "old.gltf", R"({"asset": {"version": "1.0"}, "scene": "defaultScene", "scenes": {}})");
+    auto model = importGltf(dir / "old.gltf");
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), (dir / "old.gltf").string() + ": glTF version 1.0 is not supported (2.x only)");
+}
+
+TEST(GltfFiles, MalformedJsonIsAOneLineError) {
+    const fs::path dir = testDir();
+    for (const char* text : {"", "{", "[1, 2]", "{\"asset\": {}}", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": 5}",
+                             "{\"asset\": {\"version\": \"2.0\"}, \"accessors\": [{\"count\": -1}]}", "\x89PNG"}) {
+        writeText(dir / "bad.gltf", text);
+        auto model = importGltf(dir / "bad.gltf");
+        if (model.ok()) {
+            // Tolerated shapes must still give an empty, valid model.
+            EXPECT_TRUE(model->meshes.empty()) << text;
+            continue;
+        }
+        EXPECT_EQ(model.error().rfind((dir / "bad.gltf").string() + ": ", 0), 0u) << model.error();
+        EXPECT_EQ(model.error().find('\n'), std::string::npos) << model.error();
+    }
+}
+
+TEST(GltfFiles, ExternalFilesResolveOnlyAgainstTheModelDirectory) {
+    // A buffer named like a file in the current directory must not be found there.
+    const fs::path dir = testDir();
+    GltfBuilder b = quad();
+    writeBytes(fs::current_path() / "cwd_only.bin", b.bin);
+    GltfBuilder g = b;
+    g.j["buffers"] = json::array({{{"byteLength", b.bin.size()}, {"uri", "cwd_only.bin"}}});
+    writeText(dir / "x.gltf", g.j.dump());
+    auto model = importGltf(dir / "x.gltf");
+    fs::remove(fs::current_path() / "cwd_only.bin");
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("missing buffer file 'cwd_only.bin'"), std::string::npos) << model.error();
+}
+
+TEST(GltfFiles, MutatedFilesNeverCrash) {
+    // Deterministic byte mutations of a valid GLB (JSON and BIN) and of a .gltf: each must import or fail with
+    // a one-line error; a crash or hang fails the test run.
+    const fs::path dir = testDir();
+    GltfBuilder b = quad();
+    for (auto mode : {GltfBuilder::Buffers::Glb, GltfBuilder::Buffers::DataUri}) {
+        const std::vector<uint8_t> good = readBytes(b.write(dir, "good", mode));
+        uint32_t seed = 12345;
+        auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
+        for (int i = 0; i < 300; ++i) {
+            std::vector<uint8_t> bytes = good;
+            for (int k = 0, n = 1 + int(next() % 4); k < n; ++k) {
+                const size_t at = next() % bytes.size();
+                const uint32_t r = next();
+                bytes[at] = r & 1 ? uint8_t(r >> 8) : uint8_t("0123456789-.e\"\"[]{}:,"[(r >> 8) % 22]);
+            }
+            const fs::path file = dir / (mode == GltfBuilder::Buffers::Glb ? "m.glb" : "m.gltf");
+            writeBytes(file, bytes);
+            LogCapture quiet;
+            auto model = importGltf(file);
+            if (!model.ok()) {
+                EXPECT_EQ(model.error().find('\n'), std::string::npos) << model.error();
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace prism::test

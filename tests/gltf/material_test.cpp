@@ -1,0 +1,258 @@
+// Materials, textures, samplers, images and the material/texture extensions.
+#include <gtest/gtest.h>
+
+#include "gltf_builder.h"
+#include "image/image.h"
+#include "scene/gltf.h"
+
+namespace prism::test {
+namespace {
+
+using scene::importGltf;
+
+// A 2x1 PNG: left pixel (255, 0, 0, 255), right (0, 128, 255, 64) as 8-bit codes.
+std::vector<uint8_t> twoPixelPng(const fs::path& dir, uint32_t bits = 8) {
+    image::Image img(2, 1, 4);
+    const float px[8] = {1, 0, 0, 1, 0, 128.0f / 255.0f, 1, 64.0f / 255.0f};
+    std::copy(px, px + 8, img.pixels.begin());
+    EXPECT_TRUE(image::writePng(dir / "tmp.png", img, {bits, false}).ok());
+    return readBytes(dir / "tmp.png");
+}
+
+GltfBuilder withTriangle(int material) {
+    GltfBuilder b;
+    const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
+    const int uv = b.data(std::vector<float>{0, 0, 1, 0, 0, 1}, kFloat, "VEC2", 2);
+    json prim = {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}, {"TEXCOORD_1", uv}}}};
+    if (material >= 0) prim["material"] = material;
+    b.meshNode(prim);
+    return b;
+}
+
+TEST(GltfMaterials, MetallicRoughnessWithEveryTextureAndExtension) {
+    const fs::path dir = testDir();
+    writeBytes(dir / "a.png", twoPixelPng(dir));
+    GltfBuilder b = withTriangle(0);
+    b.j["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_ior",
+                             "KHR_materials_specular", "KHR_materials_unlit"};
+    b.j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "a.png"}}});
+    b.j["samplers"] = json::array({{{"magFilter", 9728}, {"minFilter", 9986}, {"wrapS", 33071}, {"wrapT", 33648}},
+                                   json::object()});
+    b.j["textures"] = json::array({{{"source", 0}, {"sampler", 0}},  // 0: colour and data
+                                   {{"source", 1}},                   // 1: no sampler -> default
+                                   {{"source", 1}, {"sampler", 1}}});
+    json transform = {{"offset", {0.5, 0.25}}, {"rotation", 1.5}, {"scale", {2, 3}}, {"texCoord", 1}};
+    b.j["materials"] = json::array({{
+        {"name", "everything"},
+        {"pbrMetallicRoughness",
+         {{"baseColorFactor", {0.5, 0.6, 0.7, 0.8}},
+          {"metallicFactor", 0.25},
+          {"roughnessFactor", 0.75},
+          {"baseColorTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", transform}}}}},
+          {"metallicRoughnessTexture", {{"index", 2}, {"texCoord", 1}}}}},
+        {"normalTexture", {{"index", 0}, {"scale", 0.5}}},
+        {"occlusionTexture", {{"index", 1}, {"strength", 0.3}, {"texCoord", 1}}},
+        {"emissiveTexture", {{"index", 1}}},
+        {"emissiveFactor", {1, 0.5, 0}},
+        {"alphaMode", "MASK"},
+        {"alphaCutoff", 0.3},
+        {"doubleSided", true},
+        {"extensions",
+         {{"KHR_materials_emissive_strength", {{"emissiveStrength", 5}}},
+          {"KHR_materials_ior", {{"ior", 1.33}}},
+          {"KHR_materials_specular",
+           {{"specularFactor", 0.4},
+            {"specularColorFactor", {0.1, 0.2, 0.3}},
+            {"specularTexture", {{"index", 2}}},
+            {"specularColorTexture", {{"index", 2}, {"texCoord", 1}}}}},
+          {"KHR_materials_unlit", json::object()}}},
+    }});
+    LogCapture log;
+    auto model = importGltf(b.write(dir, "mat"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    EXPECT_TRUE(log.warnings.empty()) << log.warnings[0];
+    ASSERT_EQ(model->materials.size(), 1u);
+    const scene::Material& m = model->materials[0];
+    EXPECT_EQ(m.name, "everything");
+    EXPECT_EQ(m.baseColorFactor, glm::vec4(0.5f, 0.6f, 0.7f, 0.8f));
+    EXPECT_EQ(m.metallicFactor, 0.25f);
+    EXPECT_EQ(m.roughnessFactor, 0.75f);
+    EXPECT_EQ(m.emissiveFactor, glm::vec3(1, 0.5f, 0));
+    EXPECT_EQ(m.alphaMode, scene::AlphaMode::Mask);
+    EXPECT_FLOAT_EQ(m.alphaCutoff, 0.3f);
+    EXPECT_TRUE(m.doubleSided);
+    EXPECT_EQ(m.emissiveStrength, 5.0f);
+    EXPECT_FLOAT_EQ(m.ior, 1.33f);
+    EXPECT_FLOAT_EQ(m.specularFactor, 0.4f);
+    EXPECT_EQ(m.specularColorFactor, glm::vec3(0.1f, 0.2f, 0.3f));
+    EXPECT_TRUE(m.unlit);
+    // Texture infos: index, texCoord (transform override), scale/strength, transform.
+    EXPECT_EQ(m.baseColor.texture, 0);
+    EXPECT_EQ(m.baseColor.texCoord, 1u);  // KHR_texture_transform's texCoord wins
+    EXPECT_EQ(m.baseColor.transform.offset, glm::vec2(0.5f, 0.25f));
+    EXPECT_EQ(m.baseColor.transform.rotation, 1.5f);
+    EXPECT_EQ(m.baseColor.transform.scale, glm::vec2(2, 3));
+    EXPECT_FALSE(m.baseColor.transform.identity());
+    EXPECT_EQ(m.metallicRoughness.texture, 2);
+    EXPECT_EQ(m.metallicRoughness.texCoord, 1u);
+    EXPECT_TRUE(m.metallicRoughness.transform.identity());
+    EXPECT_EQ(m.normal.texture, 0);
+    EXPECT_EQ(m.normal.scale, 0.5f);
+    EXPECT_EQ(m.occlusion.texture, 1);
+    EXPECT_FLOAT_EQ(m.occlusion.scale, 0.3f);
+    EXPECT_EQ(m.occlusion.texCoord, 1u);
+    EXPECT_EQ(m.emissive.texture, 1);
+    EXPECT_EQ(m.specular.texture, 2);
+    EXPECT_EQ(m.specularColor.texture, 2);
+    EXPECT_EQ(m.specularColor.texCoord, 1u);
+    // Samplers: two from the file plus one default for texture 1.
+    ASSERT_EQ(model->samplers.size(), 3u);
+    const scene::Sampler& s0 = model->samplers[0];
+    EXPECT_EQ(s0.magFilter, scene::Filter::Nearest);
+    EXPECT_EQ(s0.minFilter, scene::Filter::Nearest);
+    EXPECT_EQ(s0.mipFilter, scene::MipFilter::Linear);
+    EXPECT_EQ(s0.wrapS, scene::Wrap::ClampToEdge);
+    EXPECT_EQ(s0.wrapT, scene::Wrap::MirroredRepeat);
+    EXPECT_EQ(model->samplers[1], scene::Sampler{});
+    ASSERT_EQ(model->textures.size(), 3u);
+    EXPECT_EQ(model->textures[0].sampler, 0u);
+    EXPECT_EQ(model->textures[1].sampler, 2u);  // the added default
+    EXPECT_EQ(model->textures[2].sampler, 1u);
+    // Images: 0 is base colour (sRGB) and normal (linear); 1 is occlusion, emissive, metallicRoughness,
+    // specular (linear) and specular colour (sRGB).
+    ASSERT_EQ(model->images.size(), 2u);
+    EXPECT_TRUE(model->images[0].usedAsSrgb);
+    EXPECT_TRUE(model->images[0].usedAsLinear);
+    EXPECT_TRUE(model->images[1].usedAsSrgb);
+    EXPECT_TRUE(model->images[1].usedAsLinear);
+    EXPECT_EQ(model->images[0].name, "a.png");
+    EXPECT_EQ(model->images[0].width, 2u);
+    EXPECT_EQ(model->images[0].rgba8, (std::vector<uint8_t>{255, 0, 0, 255, 0, 128, 255, 64}));
+}
+
+TEST(GltfMaterials, DefaultsAndSlotFlags) {
+    const fs::path dir = testDir();
+    writeBytes(dir / "a.png", twoPixelPng(dir));
+    GltfBuilder b = withTriangle(0);
+    b.j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "a.png"}}});
+    b.j["textures"] = json::array({{{"source", 0}}, {{"source", 1}}});
+    b.j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}},
+                                     {"normalTexture", {{"index", 1}}}}});
+    auto model = importGltf(b.write(dir, "mat"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const scene::Material& m = model->materials[0];
+    EXPECT_EQ(m.baseColorFactor, glm::vec4(1));
+    EXPECT_EQ(m.metallicFactor, 1.0f);
+    EXPECT_EQ(m.alphaMode, scene::AlphaMode::Opaque);
+    EXPECT_EQ(m.alphaCutoff, 0.5f);
+    EXPECT_FALSE(m.doubleSided);
+    EXPECT_FALSE(m.unlit);
+    EXPECT_EQ(m.ior, 1.5f);
+    EXPECT_FALSE(m.emissive.valid());
+    EXPECT_TRUE(model->images[0].usedAsSrgb);
+    EXPECT_FALSE(model->images[0].usedAsLinear);
+    EXPECT_FALSE(model->images[1].usedAsSrgb);
+    EXPECT_TRUE(model->images[1].usedAsLinear);
+}
+
+TEST(GltfMaterials, ImagesFromBufferViewDataUriAndFile) {
+    const fs::path dir = testDir();
+    const std::vector<uint8_t> png8 = twoPixelPng(dir), png16 = twoPixelPng(dir, 16);
+    writeBytes(dir / "file.png", png8);
+    GltfBuilder b = withTriangle(0);
+    const int view = b.view(png16);
+    b.j["images"] = json::array({{{"bufferView", view}, {"mimeType", "image/png"}},
+                                 {{"uri", "data:image/png;base64," + base64(png8)}},
+                                 {{"uri", "file.png"}}});
+    b.j["textures"] = json::array({{{"source", 0}}, {{"source", 1}}, {{"source", 2}}});
+    b.j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}},
+                                     {"emissiveTexture", {{"index", 1}}},
+                                     {"occlusionTexture", {{"index", 2}}}}});
+    for (auto mode : {GltfBuilder::Buffers::DataUri, GltfBuilder::Buffers::Glb}) {
+        auto model = importGltf(b.write(dir, "img", mode));
+        ASSERT_TRUE(model.ok()) << model.error();
+        ASSERT_EQ(model->images.size(), 3u);
+        for (const scene::TextureImage& img : model->images) {
+            EXPECT_EQ(img.width, 2u);
+            EXPECT_EQ(img.height, 1u);
+            // The 16-bit PNG holds 128/255 * 65535 = 32896, back to 8 bits: 128.
+            EXPECT_EQ(img.rgba8, (std::vector<uint8_t>{255, 0, 0, 255, 0, 128, 255, 64})) << img.name;
+        }
+        EXPECT_EQ(model->images[0].name, "image 0");
+        EXPECT_EQ(model->images[2].name, "file.png");
+    }
+}
+
+TEST(GltfMaterials, GreyImagesAreReplicatedToRgb) {
+    const fs::path dir = testDir();
+    image::Image grey(1, 1, 1, 0.2f);
+    ASSERT_TRUE(image::writePng(dir / "g.png", grey).ok());
+    GltfBuilder b = withTriangle(0);
+    b.j["images"] = json::array({{{"uri", "g.png"}}});
+    b.j["textures"] = json::array({{{"source", 0}}});
+    b.j["materials"] = json::array({{{"occlusionTexture", {{"index", 0}}}}});
+    auto model = importGltf(b.write(dir, "grey"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    EXPECT_EQ(model->images[0].rgba8, (std::vector<uint8_t>{51, 51, 51, 255}));
+}
+
+TEST(GltfMaterials, UnsupportedTextureSourcesAreDroppedWithAWarning) {
+    GltfBuilder b = withTriangle(0);
+    b.j["extensionsUsed"] = {"EXT_texture_webp"};
+    b.j["images"] = json::array({{{"uri", "x.webp"}}});
+    b.j["textures"] = json::array({{{"extensions", {{"EXT_texture_webp", {{"source", 0}}}}}}});
+    b.j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+    LogCapture log;
+    auto model = importGltf(b.write(testDir(), "webp"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    EXPECT_FALSE(model->materials[0].baseColor.valid());
+    EXPECT_TRUE(model->textures.empty());
+    EXPECT_TRUE(model->images.empty());  // the webp image is never decoded
+    ASSERT_EQ(log.warnings.size(), 2u);  // the unsupported extension, the dropped texture
+    EXPECT_NE(log.warnings[0].find("extensions not supported, rendered without them: EXT_texture_webp"),
+              std::string::npos);
+    EXPECT_NE(log.warnings[1].find("1 textures have only an unsupported source"), std::string::npos);
+}
+
+TEST(GltfMaterials, TextureWithoutAnySourceIsAnError) {
+    GltfBuilder b = withTriangle(-1);
+    b.j["textures"] = json::array({json::object()});
+    const fs::path file = b.write(testDir(), "nosource");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": texture 0 has no source image");
+}
+
+TEST(GltfMaterials, MissingImageFileIsAnError) {
+    GltfBuilder b = withTriangle(0);
+    b.j["images"] = json::array({{{"uri", "gone.png"}}});
+    b.j["textures"] = json::array({{{"source", 0}}});
+    b.j["materials"] = json::array({{{"emissiveTexture", {{"index", 0}}}}});
+    const fs::path file = b.write(testDir(), "gone");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": missing image file 'gone.png'");
+}
+
+TEST(GltfMaterials, CorruptImageIsAnError) {
+    GltfBuilder b = withTriangle(0);
+    std::vector<uint8_t> junk = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 1, 2, 3};
+    b.j["images"] = json::array({{{"uri", "data:image/png;base64," + base64(junk)}}});
+    b.j["textures"] = json::array({{{"source", 0}}});
+    b.j["materials"] = json::array({{{"emissiveTexture", {{"index", 0}}}}});
+    const fs::path file = b.write(testDir(), "junk");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error().rfind(file.string() + ": image 0 'image 0': ", 0), 0u) << model.error();
+}
+
+TEST(GltfMaterials, MaterialIndexOutOfRangeIsAnError) {
+    GltfBuilder b = withTriangle(3);
+    auto model = importGltf(b.write(testDir(), "mat"));
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("mesh 0 primitive 0: material 3 does not exist"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace prism::test

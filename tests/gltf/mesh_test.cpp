@@ -1,0 +1,168 @@
+// Primitives: topology conversion, non-indexed input, flat normals, vertex colours, skipped modes, index checks.
+#include <gtest/gtest.h>
+
+#include "gltf_builder.h"
+#include "scene/gltf.h"
+
+namespace prism::test {
+namespace {
+
+using scene::importGltf;
+
+// Five vertices in a zig-zag with normals (so no unwelding changes the indices).
+json fiveVertexPrimitive(GltfBuilder& b, int mode) {
+    const int pos = b.data(std::vector<float>{0, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 2, 0, 0}, kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
+    return {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"mode", mode}};
+}
+
+TEST(GltfMesh, TriangleStripBecomesAListWithAlternatingWinding) {
+    GltfBuilder b;
+    b.meshNode(fiveVertexPrimitive(b, 5));
+    auto model = importGltf(b.write(testDir(), "strip"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    // glTF: strip triangle i = {v_i, v_{i+1+i%2}, v_{i+2-i%2}}.
+    EXPECT_EQ(model->meshes[0].primitives[0].indices, (std::vector<uint32_t>{0, 1, 2, 1, 3, 2, 2, 3, 4}));
+}
+
+TEST(GltfMesh, TriangleFanBecomesAList) {
+    GltfBuilder b;
+    b.meshNode(fiveVertexPrimitive(b, 6));
+    auto model = importGltf(b.write(testDir(), "fan"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    // glTF: fan triangle i = {v_{i+1}, v_{i+2}, v_0}.
+    EXPECT_EQ(model->meshes[0].primitives[0].indices, (std::vector<uint32_t>{1, 2, 0, 2, 3, 0, 3, 4, 0}));
+}
+
+TEST(GltfMesh, IndexedStripUsesTheIndexOrder) {
+    GltfBuilder b;
+    json prim = fiveVertexPrimitive(b, 5);
+    prim["indices"] = b.data(std::vector<uint16_t>{4, 3, 2, 1}, kUShort, "SCALAR", 1);
+    b.meshNode(prim);
+    auto model = importGltf(b.write(testDir(), "strip"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    EXPECT_EQ(model->meshes[0].primitives[0].indices, (std::vector<uint32_t>{4, 3, 2, 3, 1, 2}));
+}
+
+TEST(GltfMesh, NonIndexedTrianglesGetSequentialIndices) {
+    GltfBuilder b;
+    const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1}, kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>(18, 0.0f), kFloat, "VEC3", 3);
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}});
+    auto model = importGltf(b.write(testDir(), "list"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const auto& p = model->meshes[0].primitives[0];
+    EXPECT_EQ(p.indices, (std::vector<uint32_t>{0, 1, 2, 3, 4, 5}));
+    EXPECT_EQ(p.vertices.size(), 6u);
+    EXPECT_EQ(p.material, -1);  // no material: the glTF default
+    EXPECT_EQ(p.bounds.min, glm::vec3(0));
+    EXPECT_EQ(p.bounds.max, glm::vec3(1));
+    EXPECT_EQ(model->triangleCount(), 2u);
+}
+
+TEST(GltfMesh, MissingNormalsGiveFlatNormalsOnUnweldedVertices) {
+    // A tetrahedron sharing its 4 vertices between 4 faces.
+    GltfBuilder b;
+    const std::vector<float> p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const int pos = b.data(p, kFloat, "VEC3", 3);
+    const int idx = b.data(std::vector<uint8_t>{0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}, kUByte, "SCALAR", 1);
+    b.meshNode({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
+    auto model = importGltf(b.write(testDir(), "tet"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const auto& prim = model->meshes[0].primitives[0];
+    ASSERT_EQ(prim.vertices.size(), 12u);  // one vertex per corner
+    ASSERT_EQ(prim.indices.size(), 12u);
+    for (size_t t = 0; t < 4; ++t) {
+        const auto& a = prim.vertices[prim.indices[3 * t]];
+        const auto& c1 = prim.vertices[prim.indices[3 * t + 1]];
+        const auto& c2 = prim.vertices[prim.indices[3 * t + 2]];
+        const glm::vec3 face = glm::normalize(glm::cross(c1.position - a.position, c2.position - a.position));
+        for (const auto* v : {&a, &c1, &c2}) {
+            EXPECT_NEAR(glm::length(v->normal), 1.0f, 1e-6f);
+            EXPECT_NEAR(glm::dot(v->normal, face), 1.0f, 1e-6f);  // along the face normal, same orientation
+            EXPECT_NEAR(glm::dot(v->normal, c1.position - a.position), 0.0f, 1e-6f);
+            EXPECT_NEAR(glm::dot(v->normal, c2.position - a.position), 0.0f, 1e-6f);
+        }
+    }
+    // The first face (0, 2, 1) lies in z = 0 and winds clockwise seen from +Z: its normal is -Z.
+    EXPECT_EQ(prim.vertices[0].normal, glm::vec3(0, 0, -1));
+    EXPECT_FALSE(prim.hasTangents);
+}
+
+TEST(GltfMesh, VertexColoursFromNormalizedIntegersAndFloats) {
+    GltfBuilder b;
+    const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
+    const int c3 = b.data(std::vector<uint8_t>{255, 0, 51, 0, 255, 0, 0, 0, 255}, kUByte, "VEC3", 3, true);
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"COLOR_0", c3}}}});
+    const int c4 = b.data(std::vector<uint16_t>{65535, 0, 0, 32768, 0, 65535, 0, 65535, 0, 0, 65535, 0},
+                          kUShort, "VEC4", 4, true);
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"COLOR_0", c4}}}});
+    const int cf = b.data(std::vector<float>{0.5f, 0.25f, 1, 0.75f, 0, 0, 0, 0, 0, 0, 0, 0}, kFloat, "VEC4", 4);
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"COLOR_0", cf}}}});
+    auto model = importGltf(b.write(testDir(), "colors"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const auto& v0 = model->meshes[0].primitives[0].vertices;
+    EXPECT_EQ(v0[0].color, glm::vec4(1, 0, 0.2f, 1));  // RGB: alpha 1
+    EXPECT_EQ(v0[2].color, glm::vec4(0, 0, 1, 1));
+    const auto& v1 = model->meshes[1].primitives[0].vertices;
+    EXPECT_FLOAT_EQ(v1[0].color.a, 32768.0f / 65535.0f);
+    EXPECT_EQ(v1[1].color, glm::vec4(0, 1, 0, 1));
+    const auto& v2 = model->meshes[2].primitives[0].vertices;
+    EXPECT_EQ(v2[0].color, glm::vec4(0.5f, 0.25f, 1, 0.75f));
+}
+
+TEST(GltfMesh, PointsAndLinesAreSkippedWithOneWarning) {
+    GltfBuilder b;
+    const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
+    b.j["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", pos}}}, {"mode", 0}},
+                                                              {{"attributes", {{"POSITION", pos}}}, {"mode", 1}},
+                                                              {{"attributes", {{"POSITION", pos}}}, {"mode", 3}},
+                                                              {{"attributes", {{"POSITION", pos}}}}})}}});
+    b.j["nodes"] = json::array({{{"mesh", 0}}});
+    LogCapture log;
+    auto model = importGltf(b.write(testDir(), "lines"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->meshes[0].primitives.size(), 1u);  // the triangle
+    EXPECT_EQ(model->meshes[0].primitives[0].indices.size(), 3u);
+    ASSERT_EQ(log.warnings.size(), 1u);
+    EXPECT_NE(log.warnings[0].find("3 point/line primitives skipped"), std::string::npos) << log.warnings[0];
+}
+
+TEST(GltfMesh, IndexBeyondTheVertexCountIsAnError) {
+    GltfBuilder b;
+    const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
+    const int idx = b.data(std::vector<uint16_t>{0, 1, 7}, kUShort, "SCALAR", 1);
+    b.meshNode({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
+    const fs::path file = b.write(testDir(), "bad");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": mesh 0 primitive 0: indices: accessor 1 has index 7 >= vertex count 3");
+}
+
+TEST(GltfMesh, AttributeCountMismatchIsAnError) {
+    GltfBuilder b;
+    const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}});
+    auto model = importGltf(b.write(testDir(), "bad"));
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("NORMAL: accessor 1 has 2 elements, POSITION has 3"), std::string::npos)
+        << model.error();
+}
+
+TEST(GltfMesh, GivenTangentsAreKept) {
+    GltfBuilder b;
+    const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
+    const int tan = b.data(std::vector<float>{0, 2, 0, -1, 0, 1, 0, -1, 0, 1, 0, 1}, kFloat, "VEC4", 4);
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TANGENT", tan}}}});
+    auto model = importGltf(b.write(testDir(), "tan"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const auto& p = model->meshes[0].primitives[0];
+    EXPECT_TRUE(p.hasTangents);
+    EXPECT_EQ(p.vertices[0].tangent, glm::vec4(0, 1, 0, -1));  // renormalised
+    EXPECT_EQ(p.vertices[2].tangent, glm::vec4(0, 1, 0, 1));
+}
+
+}  // namespace
+}  // namespace prism::test

@@ -1,0 +1,182 @@
+// Nodes, scenes, cameras, lights.
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gltf_builder.h"
+#include "scene/gltf.h"
+
+namespace prism::test {
+namespace {
+
+using scene::importGltf;
+
+void expectMat(const glm::mat4& got, const glm::mat4& want) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_NEAR(got[c][r], want[c][r], 1e-5f) << "column " << c << " row " << r;
+}
+
+// A builder with one triangle mesh (mesh 0) and no nodes yet.
+GltfBuilder withTriangle() {
+    GltfBuilder b;
+    const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
+    b.j["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", pos}}}}})}}});
+    b.j["nodes"] = json::array();
+    return b;
+}
+
+TEST(GltfScene, HierarchyComposesTrsAndMatrices) {
+    GltfBuilder b = withTriangle();
+    const float s = std::sqrt(0.5f);
+    // Node 0: T(1,2,3) R(90 deg about +Y) S(2); child node 1: a matrix translating by (0,0,5), with the mesh.
+    b.j["nodes"].push_back({{"translation", {1, 2, 3}}, {"rotation", {0, s, 0, s}}, {"scale", {2, 2, 2}},
+                            {"children", {1}}, {"name", "parent"}});
+    b.j["nodes"].push_back({{"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1}}, {"mesh", 0}, {"name", "kid"}});
+    b.j["scenes"] = json::array({{{"nodes", {0}}}});
+    auto model = importGltf(b.write(testDir(), "tree"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->instances.size(), 1u);
+    const scene::Instance& inst = model->instances[0];
+    EXPECT_EQ(inst.node, "kid");
+    EXPECT_EQ(inst.mesh, 0u);
+    // By hand: the child's origin (0,0,5) scaled by 2 -> (0,0,10), turned 90 deg about +Y -> (10,0,0),
+    // translated -> (11,2,3). The child's +X axis: scaled (2,0,0), turned -> (0,0,-2).
+    EXPECT_NEAR(inst.world[3].x, 11.0f, 1e-5f);
+    EXPECT_NEAR(inst.world[3].y, 2.0f, 1e-5f);
+    EXPECT_NEAR(inst.world[3].z, 3.0f, 1e-5f);
+    expectMat(inst.world, glm::mat4(glm::vec4(0, 0, -2, 0), glm::vec4(0, 2, 0, 0), glm::vec4(2, 0, 0, 0),
+                                     glm::vec4(11, 2, 3, 1)));
+    EXPECT_FALSE(inst.mirrored());
+    // World bounds follow: the triangle (0..1 in x and y) lands at x = 11, y 2..4, z 1..3.
+    const scene::Bounds bounds = model->bounds();
+    EXPECT_NEAR(bounds.min.x, 11, 1e-5f);
+    EXPECT_NEAR(bounds.max.y, 4, 1e-5f);
+    EXPECT_NEAR(bounds.min.z, 1, 1e-5f);
+}
+
+TEST(GltfScene, NegativeScaleIsKeptAndMirrored) {
+    GltfBuilder b = withTriangle();
+    b.j["nodes"].push_back({{"scale", {-1, 1, 1}}, {"mesh", 0}});
+    b.j["nodes"].push_back({{"scale", {-1, -1, 1}}, {"mesh", 0}});  // two flips: a rotation, not mirrored
+    auto model = importGltf(b.write(testDir(), "mirror"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->instances.size(), 2u);
+    EXPECT_EQ(model->instances[0].world[0][0], -1.0f);
+    EXPECT_TRUE(model->instances[0].mirrored());
+    EXPECT_FALSE(model->instances[1].mirrored());
+}
+
+TEST(GltfScene, DefaultSceneIsChosenOverSceneZero) {
+    GltfBuilder b = withTriangle();
+    for (int i = 0; i < 3; ++i) b.j["nodes"].push_back({{"mesh", 0}, {"name", "n" + std::to_string(i)}});
+    b.j["scenes"] = json::array({{{"nodes", {0}}}, {{"nodes", {1, 2}}}});
+    b.j["scene"] = 1;
+    auto model = importGltf(b.write(testDir(), "scenes"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->instances.size(), 2u);
+    EXPECT_EQ(model->instances[0].node, "n1");
+    EXPECT_EQ(model->instances[1].node, "n2");
+    b.j.erase("scene");
+    model = importGltf(b.write(testDir(), "scene0"));
+    ASSERT_TRUE(model.ok());
+    ASSERT_EQ(model->instances.size(), 1u);
+    EXPECT_EQ(model->instances[0].node, "n0");
+}
+
+TEST(GltfScene, WithoutScenesEveryRootNodeIsUsed) {
+    GltfBuilder b = withTriangle();
+    b.j["nodes"].push_back({{"mesh", 0}, {"children", {1}}, {"translation", {1, 0, 0}}});
+    b.j["nodes"].push_back({{"mesh", 0}, {"translation", {1, 0, 0}}});
+    b.j["nodes"].push_back({{"mesh", 0}});
+    auto model = importGltf(b.write(testDir(), "roots"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->instances.size(), 3u);  // roots 0 and 2, child 1 once
+    EXPECT_EQ(model->instances[1].world[3].x, 2.0f);
+}
+
+TEST(GltfScene, CyclesAreErrors) {
+    GltfBuilder b = withTriangle();
+    b.j["nodes"].push_back({{"children", {1}}});
+    b.j["nodes"].push_back({{"children", {0}}, {"mesh", 0}});
+    b.j["scenes"] = json::array({{{"nodes", {0}}}});
+    const fs::path file = b.write(testDir(), "cycle");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": node 0 is reached twice (a cycle or a shared child)");
+}
+
+TEST(GltfScene, CamerasWithTheirNodeTransforms) {
+    GltfBuilder b = withTriangle();
+    b.j["cameras"] = json::array({{{"type", "perspective"},
+                                   {"name", "persp"},
+                                   {"perspective", {{"yfov", 0.5}, {"znear", 0.1}, {"aspectRatio", 1.5}}}},
+                                  {{"type", "orthographic"},
+                                   {"orthographic", {{"xmag", 2}, {"ymag", 3}, {"znear", 0}, {"zfar", 50}}}}});
+    b.j["nodes"].push_back({{"camera", 0}, {"translation", {0, 1, 5}}, {"scale", {3, 3, 3}}});
+    b.j["nodes"].push_back({{"camera", 1}, {"rotation", {0, 1, 0, 0}}});  // 180 deg about +Y
+    auto model = importGltf(b.write(testDir(), "cams"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->cameras.size(), 2u);
+    const scene::Camera& p = model->cameras[0];
+    EXPECT_EQ(p.name, "persp");
+    EXPECT_EQ(p.projection, scene::Projection::Perspective);
+    EXPECT_FLOAT_EQ(p.yfov, 0.5f);
+    EXPECT_FLOAT_EQ(p.aspectRatio, 1.5f);
+    EXPECT_FLOAT_EQ(p.znear, 0.1f);
+    EXPECT_EQ(p.zfar, 0.0f);  // absent: infinite
+    expectMat(p.world, glm::translate(glm::mat4(1), glm::vec3(0, 1, 5)));  // scale removed
+    const scene::Camera& o = model->cameras[1];
+    EXPECT_EQ(o.projection, scene::Projection::Orthographic);
+    EXPECT_EQ(o.xmag, 2.0f);
+    EXPECT_EQ(o.ymag, 3.0f);
+    EXPECT_EQ(o.zfar, 50.0f);
+    // Looks down its local -Z, i.e. world +Z after the half turn.
+    const glm::vec3 forward = glm::mat3(o.world) * glm::vec3(0, 0, -1);
+    EXPECT_NEAR(forward.z, 1.0f, 1e-6f);
+}
+
+TEST(GltfScene, PunctualLightsWithNodeTransforms) {
+    GltfBuilder b = withTriangle();
+    b.j["extensionsUsed"] = {"KHR_lights_punctual"};
+    b.j["extensions"]["KHR_lights_punctual"]["lights"] = json::array(
+        {{{"type", "spot"},
+          {"name", "spot"},
+          {"color", {1, 0.5, 0.25}},
+          {"intensity", 40},
+          {"range", 12},
+          {"spot", {{"innerConeAngle", 0.2}, {"outerConeAngle", 0.6}}}},
+         {{"type", "directional"}},
+         {{"type", "point"}, {"intensity", 3}}});
+    const float s = std::sqrt(0.5f);
+    // Spot at (1,2,3) turned -90 deg about +X: its -Z points down (-Y).
+    b.j["nodes"].push_back({{"translation", {1, 2, 3}}, {"rotation", {-s, 0, 0, s}},
+                            {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    b.j["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
+    b.j["nodes"].push_back({{"translation", {0, 4, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 2}}}}}});
+    LogCapture log;
+    auto model = importGltf(b.write(testDir(), "lights"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    EXPECT_TRUE(log.warnings.empty());
+    ASSERT_EQ(model->lights.size(), 3u);
+    const scene::Light& spot = model->lights[0];
+    EXPECT_EQ(spot.type, scene::LightType::Spot);
+    EXPECT_EQ(spot.name, "spot");
+    EXPECT_EQ(spot.color, glm::vec3(1, 0.5f, 0.25f));
+    EXPECT_EQ(spot.intensity, 40.0f);
+    EXPECT_EQ(spot.range, 12.0f);
+    EXPECT_FLOAT_EQ(spot.innerConeAngle, 0.2f);
+    EXPECT_FLOAT_EQ(spot.outerConeAngle, 0.6f);
+    EXPECT_EQ(spot.position, glm::vec3(1, 2, 3));
+    EXPECT_NEAR(spot.direction.y, -1.0f, 1e-6f);
+    const scene::Light& sun = model->lights[1];
+    EXPECT_EQ(sun.type, scene::LightType::Directional);
+    EXPECT_EQ(sun.direction, glm::vec3(0, 0, -1));
+    EXPECT_EQ(sun.color, glm::vec3(1));
+    EXPECT_EQ(sun.range, 0.0f);
+    EXPECT_EQ(model->lights[2].type, scene::LightType::Point);
+    EXPECT_EQ(model->lights[2].position, glm::vec3(0, 4, 0));
+    EXPECT_EQ(model->lights[2].intensity, 3.0f);
+}
+
+}  // namespace
+}  // namespace prism::test

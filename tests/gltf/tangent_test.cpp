@@ -1,0 +1,154 @@
+// Tangent generation (scene/tangents.h) and when the importer runs it.
+#include <gtest/gtest.h>
+
+#include "gltf_builder.h"
+#include "image/image.h"
+#include "scene/gltf.h"
+#include "scene/tangents.h"
+
+namespace prism::test {
+namespace {
+
+using scene::Vertex;
+
+// A grid quad in z = 0 (normal +Z) from x0..x1, y 0..1, with uv = uvOf(position).
+template <class F>
+void addQuad(std::vector<Vertex>& v, std::vector<uint32_t>& idx, float x0, float x1, F uvOf) {
+    const auto base = uint32_t(v.size());
+    for (glm::vec3 p : {glm::vec3(x0, 0, 0), glm::vec3(x1, 0, 0), glm::vec3(x1, 1, 0), glm::vec3(x0, 1, 0)}) {
+        Vertex x;
+        x.position = p;
+        x.normal = glm::vec3(0, 0, 1);
+        x.uv0 = uvOf(p);
+        v.push_back(x);
+    }
+    idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+}
+
+void expectFrame(const Vertex& v, glm::vec3 tangent, float sign) {
+    EXPECT_NEAR(glm::length(glm::vec3(v.tangent)), 1.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(glm::vec3(v.tangent), v.normal), 0.0f, 1e-5f);
+    EXPECT_NEAR(glm::dot(glm::vec3(v.tangent), tangent), 1.0f, 1e-5f) << v.tangent.x << " " << v.tangent.y;
+    EXPECT_EQ(v.tangent.w, sign);
+}
+
+TEST(GltfTangents, AlignedWithDPDuOnAPlane) {
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    // u along +X, v along +Y: T = +X, B = +Y = cross(N, T): sign +1.
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, p.y); });
+    scene::generateTangents(v, idx, 0);
+    ASSERT_EQ(v.size(), 4u);
+    for (const Vertex& x : v) expectFrame(x, {1, 0, 0}, 1.0f);
+}
+
+TEST(GltfTangents, GltfStyleVDownGivesNegativeSign) {
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    // v grows downwards (image rows): B = -Y, opposite to cross(N, T) = +Y: sign -1.
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, 1 - p.y); });
+    scene::generateTangents(v, idx, 0);
+    for (const Vertex& x : v) expectFrame(x, {1, 0, 0}, -1.0f);
+}
+
+TEST(GltfTangents, RotatedUvsRotateTheTangent) {
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.y, -p.x) * 3.0f; });  // u along +Y
+    scene::generateTangents(v, idx, 0);
+    for (const Vertex& x : v) expectFrame(x, {0, 1, 0}, 1.0f);
+}
+
+TEST(GltfTangents, UsesTheRequestedUvSet) {
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, p.y); });
+    for (Vertex& x : v) x.uv1 = glm::vec2(-x.position.y, x.position.x);  // u along -Y
+    scene::generateTangents(v, idx, 1);
+    for (const Vertex& x : v) expectFrame(x, {0, -1, 0}, 1.0f);
+}
+
+TEST(GltfTangents, MirroredUvsSplitSharedSeamVertices) {
+    // Two quads side by side sharing the seam x = 1; the right one mirrors u (u = 2 - x), as symmetric models
+    // do. The seam vertices are shared by the index buffer, so they must be split to keep one sign each.
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, p.y); });
+    addQuad(v, idx, 1, 2, [](glm::vec3 p) { return glm::vec2(2 - p.x, p.y); });
+    // Weld: the right quad's x = 1 corners (4 and 7) become the left quad's 1 and 2.
+    for (uint32_t& i : idx) i = i == 4 ? 1 : i == 7 ? 2 : i;
+    const size_t before = v.size();
+    scene::generateTangents(v, idx, 0);
+    EXPECT_EQ(v.size(), before + 2);  // the two seam vertices got a mirrored copy
+    // Every triangle's corners agree on the sign; left triangles +1 with T = +X, right -1 with T = -X.
+    for (size_t t = 0; t < idx.size(); t += 3) {
+        const bool right = t >= 6;
+        for (size_t k = 0; k < 3; ++k)
+            expectFrame(v[idx[t + k]], right ? glm::vec3(-1, 0, 0) : glm::vec3(1, 0, 0), right ? -1.0f : 1.0f);
+    }
+}
+
+TEST(GltfTangents, DegenerateUvsGetAFallbackFrame) {
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    addQuad(v, idx, 0, 1, [](glm::vec3) { return glm::vec2(0.5f); });
+    for (Vertex& x : v) x.normal = glm::normalize(glm::vec3(0.3f, -0.2f, 1));
+    scene::generateTangents(v, idx, 0);
+    for (const Vertex& x : v) {
+        EXPECT_NEAR(glm::length(glm::vec3(x.tangent)), 1.0f, 1e-5f);
+        EXPECT_NEAR(glm::dot(glm::vec3(x.tangent), x.normal), 0.0f, 1e-5f);
+        EXPECT_EQ(x.tangent.w, 1.0f);
+    }
+}
+
+TEST(GltfTangents, CurvedSurfaceTangentsAreOrthogonalToTheirNormals) {
+    // A bent strip: per-vertex normals differ from face normals; the result must still be orthonormal.
+    std::vector<Vertex> v;
+    std::vector<uint32_t> idx;
+    for (int i = 0; i <= 8; ++i)
+        for (int j = 0; j <= 1; ++j) {
+            const float a = float(i) * 0.2f;
+            Vertex x;
+            x.position = glm::vec3(std::sin(a), float(j), std::cos(a));
+            x.normal = glm::vec3(std::sin(a), 0, std::cos(a));
+            x.uv0 = glm::vec2(float(i) / 8.0f, float(j));
+            v.push_back(x);
+        }
+    for (uint32_t i = 0; i < 8; ++i) idx.insert(idx.end(), {2 * i, 2 * i + 2, 2 * i + 3, 2 * i, 2 * i + 3, 2 * i + 1});
+    scene::generateTangents(v, idx, 0);
+    for (const Vertex& x : v) {
+        const glm::vec3 t(x.tangent);
+        EXPECT_NEAR(glm::dot(t, x.normal), 0.0f, 1e-5f);
+        // dP/du goes around the bend: (cos a, 0, -sin a).
+        const float a = std::atan2(x.normal.x, x.normal.z);
+        EXPECT_NEAR(glm::dot(t, glm::vec3(std::cos(a), 0, -std::sin(a))), 1.0f, 1e-4f);
+    }
+}
+
+// Import: tangents are generated exactly when a material has a normal texture and TANGENT is absent.
+TEST(GltfTangents, GeneratedOnImportForNormalMappedPrimitives) {
+    const fs::path dir = testDir();
+    ASSERT_TRUE(image::writePng(dir / "n.png", image::Image(2, 2, 3, 0.5f)).ok());
+    GltfBuilder b;
+    const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0}, kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
+    const int uv = b.data(std::vector<float>{0, 1, 1, 1, 1, 0}, kFloat, "VEC2", 2);  // v down
+    b.j["images"] = json::array({{{"uri", "n.png"}}});
+    b.j["textures"] = json::array({{{"source", 0}}});
+    b.j["materials"] = json::array({{{"normalTexture", {{"index", 0}}}}, json::object()});
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}}, {"material", 0}});
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}}, {"material", 1}});
+    const fs::path file = b.write(dir, "nm");
+    auto model = scene::importGltf(file);
+    ASSERT_TRUE(model.ok()) << model.error();
+    const auto& mapped = model->meshes[0].primitives[0];
+    EXPECT_TRUE(mapped.hasTangents);
+    for (const Vertex& x : mapped.vertices) expectFrame(x, {1, 0, 0}, -1.0f);
+    EXPECT_FALSE(model->meshes[1].primitives[0].hasTangents);
+    auto off = scene::importGltf(file, {.generateTangents = false});
+    ASSERT_TRUE(off.ok());
+    EXPECT_FALSE(off->meshes[0].primitives[0].hasTangents);
+}
+
+}  // namespace
+}  // namespace prism::test

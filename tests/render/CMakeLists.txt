@@ -1,0 +1,16 @@
+# The forward renderer's tests: analytic cases (white furnace, Lambert, inverse square, camera markers) and
+# golden images on the device, and the prism-render CLI's contract.
+prism_add_test(prism_render_tests GPU SOURCES analytic_test.cpp LIBS prism_passes)
+prism_add_test(prism_render_golden_tests GPU SOURCES golden_test.cpp LIBS prism_passes)
+if(PRISM_HAVE_SHARED)  # extended goldens on ../shared/assets/models
+  target_compile_definitions(prism_render_golden_tests PRIVATE PRISM_SHARED_DIR="${PRISM_SHARED_DIR}")
+endif()
+
+# The CLI on the device with the validation layer on: outputs, --json/--bench, overrides, bad input, no device.
+add_test(NAME prism_render_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh all $<TARGET_FILE:prism-render> ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set_tests_properties(prism_render_cli PROPERTIES LABELS "cli;gpu" TIMEOUT 600
+                     ENVIRONMENT "PRISM_VALIDATION=1;PRISM_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-cache")
+add_test(NAME prism_render_cli_usage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh usage $<TARGET_FILE:prism-render> ${CMAKE_CURRENT_BINARY_DIR}/cli-usage)
+set_tests_properties(prism_render_cli_usage PROPERTIES LABELS cli)

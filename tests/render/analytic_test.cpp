@@ -1,0 +1,193 @@
+// The renderer against closed-form answers: the white furnace (energy conservation with multiple-scattering
+// compensation), a Lambertian sphere under a directional light, inverse-square falloff of a point light, and
+// the camera conventions (a marker lands on the pixel the projection maths predicts).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render_fixture.h"
+#include "scene/camera.h"
+#include "scene/procedural.h"
+
+namespace prism {
+namespace {
+
+constexpr float kPi = 3.14159265358979323846f;
+
+scene::Scene baseScene(uint32_t w, uint32_t h) {
+    scene::Scene s;
+    s.render.width = w;
+    s.render.height = h;
+    s.render.msaa = 1;
+    s.render.tonemap = scene::ToneMapper::None;
+    s.environment.source = scene::EnvironmentSource::Uniform;
+    s.environment.uniform = glm::vec3(0);
+    s.environment.background = scene::BackgroundKind::Transparent;  // alpha 0 off the geometry
+    return s;
+}
+
+// Pixels whose 3x3 neighbourhood is entirely covered (alpha 1): interior of the silhouettes.
+bool interior(const image::Image& img, uint32_t x, uint32_t y) {
+    if (x == 0 || y == 0 || x + 1 >= img.width || y + 1 >= img.height) return false;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+            if (img.at(x + dx, y + dy, 3) < 0.999f) return false;
+    return true;
+}
+
+// White furnace: base colour 1 under a uniform environment of radiance 1, no lights, no tone mapping: a sphere
+// of any roughness, metal or dielectric, reflects exactly what it receives, so every pixel is 1 (2% allowed).
+TEST(Analytic, WhiteFurnace) {
+    const float roughness[] = {0.0f, 0.25f, 0.5f, 0.75f, 1.0f};
+    scene::Scene s = baseScene(640, 256);
+    s.environment.uniform = glm::vec3(1);
+    for (int metal = 0; metal < 2; ++metal)
+        for (int i = 0; i < 5; ++i) {
+            scene::Material m;
+            m.baseColorFactor = glm::vec4(1);
+            m.metallicFactor = float(metal);
+            m.roughnessFactor = roughness[i];
+            scene::Model sphere = scene::makeSphere(0.45f, 64, m);
+            scene::appendModel(s.model, std::move(sphere),
+                               glm::translate(glm::mat4(1), glm::vec3(float(i) - 2.0f, metal ? -0.5f : 0.5f, 0)));
+        }
+    s.camera.projection = scene::Projection::Orthographic;
+    s.camera.ymag = 1.0f;
+    s.camera.znear = 0.1f;
+    s.camera.zfar = 10.0f;
+    s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 5));
+    test::Rendered r = test::renderScene(s);
+    ASSERT_FALSE(r.hdr.empty());
+    size_t count = 0, bad = 0;
+    float worst = 0;
+    for (uint32_t y = 0; y < r.hdr.height; ++y)
+        for (uint32_t x = 0; x < r.hdr.width; ++x) {
+            if (!interior(r.hdr, x, y)) continue;
+            ++count;
+            for (int c = 0; c < 3; ++c) {
+                const float err = std::abs(r.hdr.at(x, y, c) - 1.0f);
+                worst = std::max(worst, err);
+                if (err > 0.02f) ++bad;
+            }
+        }
+    EXPECT_GT(count, 20000u);  // ten spheres of ~50 px radius
+    EXPECT_EQ(bad, 0u) << "worst |L - 1| = " << worst;
+    std::printf("white furnace: %zu pixels, worst |L - 1| = %.4f\n", count, worst);
+}
+
+// A Lambertian sphere (KHR_materials_specular factor 0 removes the specular lobe) under one directional light
+// seen by an orthographic camera: at pixel (x, y) the normal is known in closed form, and the radiance must be
+// albedo / pi * E * max(0, n.l).
+TEST(Analytic, LambertianSphereUnderDirectionalLight) {
+    scene::Scene s = baseScene(256, 256);
+    scene::Material m;
+    m.baseColorFactor = glm::vec4(0.6f, 0.5f, 0.4f, 1);
+    m.metallicFactor = 0;
+    m.roughnessFactor = 0.5f;
+    m.specularFactor = 0;
+    const float radius = 0.9f;
+    scene::appendModel(s.model, scene::makeSphere(radius, 256, m), glm::mat4(1));
+    scene::Light light;
+    light.type = scene::LightType::Directional;
+    light.direction = glm::normalize(glm::vec3(-0.4f, -0.5f, -0.75f));
+    light.intensity = 3.0f;
+    s.model.lights.push_back(light);
+    s.camera.projection = scene::Projection::Orthographic;
+    s.camera.ymag = 1.0f;
+    s.camera.znear = 0.1f;
+    s.camera.zfar = 10.0f;
+    s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 5));
+    test::Rendered r = test::renderScene(s);
+    ASSERT_FALSE(r.hdr.empty());
+    const glm::vec3 l = -light.direction;
+    size_t checked = 0;
+    float worst = 0;
+    for (uint32_t y = 8; y < 256; y += 7)
+        for (uint32_t x = 8; x < 256; x += 7) {
+            // Pixel centre in world units (ortho: ymag 1 maps rows to y in [1, -1]).
+            const float wx = ((float(x) + 0.5f) / 128.0f - 1.0f), wy = 1.0f - (float(y) + 0.5f) / 128.0f;
+            const float rr = (wx * wx + wy * wy) / (radius * radius);
+            if (rr > 0.9f) continue;  // keep away from the silhouette (faceting, coverage)
+            const glm::vec3 n(wx / radius, wy / radius, std::sqrt(1.0f - rr));
+            const float nl = std::max(0.0f, glm::dot(n, l));
+            for (int c = 0; c < 3; ++c) {
+                const float expected = m.baseColorFactor[c] / kPi * light.intensity * nl;
+                const float got = r.hdr.at(x, y, c);
+                const float err = std::abs(got - expected);
+                worst = std::max(worst, err);
+                EXPECT_NEAR(got, expected, 0.01f * expected + 2e-3f) << "pixel " << x << "," << y << " channel " << c;
+            }
+            ++checked;
+        }
+    EXPECT_GT(checked, 500u);
+    std::printf("lambert: %zu pixels, worst abs error %.5f\n", checked, worst);
+}
+
+// A point light in front of a Lambertian wall: the irradiance at the foot of the perpendicular is I / d^2.
+TEST(Analytic, PointLightInverseSquare) {
+    for (float d : {1.0f, 2.0f, 4.0f}) {
+        scene::Scene s = baseScene(64, 64);
+        scene::Material m;
+        m.baseColorFactor = glm::vec4(0.8f, 0.8f, 0.8f, 1);
+        m.metallicFactor = 0;
+        m.specularFactor = 0;
+        // makePlane faces +Y; turn it to face +Z.
+        scene::appendModel(s.model, scene::makePlane(40.0f, m),
+                           glm::rotate(glm::mat4(1), glm::radians(90.0f), glm::vec3(1, 0, 0)));
+        scene::Light light;
+        light.type = scene::LightType::Point;
+        light.position = glm::vec3(0, 0, d);
+        light.intensity = 10.0f;
+        s.model.lights.push_back(light);
+        s.camera.projection = scene::Projection::Orthographic;
+        s.camera.ymag = 0.05f;  // a tiny patch around the foot point
+        s.camera.znear = 0.01f;
+        s.camera.zfar = 100.0f;
+        s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 10));
+        test::Rendered r = test::renderScene(s);
+        ASSERT_FALSE(r.hdr.empty());
+        // Centre pixels: distance d (to within the patch's 0.05 / d relative offset, < 0.2%).
+        const float got = 0.25f * (r.hdr.at(31, 31, 0) + r.hdr.at(32, 31, 0) + r.hdr.at(31, 32, 0) + r.hdr.at(32, 32, 0));
+        const float expected = 0.8f / kPi * light.intensity / (d * d);
+        EXPECT_NEAR(got, expected, 0.005f * expected) << "distance " << d;
+    }
+}
+
+// Camera conventions end to end: small emissive markers at known world points land where projectToPixel says,
+// for an orbit camera (perspective) and a lookAt camera.
+TEST(Analytic, MarkersLandWhereTheProjectionSays) {
+    const glm::vec3 points[] = {{0, 0, 0}, {1, 0.5f, 0}, {-1, -0.5f, 0.5f}, {0.3f, 1.0f, -1.0f}};
+    const scene::Camera cams[] = {scene::orbitCamera({0, 0, 0}, 30.0f, 70.0f, 6.0f),
+                                  scene::lookAtCamera({2, 1, 5}, {0, 0, 0})};
+    for (const scene::Camera& cam : cams) {
+        scene::Scene s = baseScene(320, 200);
+        s.camera = cam;
+        scene::Material m;
+        m.unlit = true;
+        for (const glm::vec3& p : points)
+            scene::appendModel(s.model, scene::makeSphere(0.05f, 16, m), glm::translate(glm::mat4(1), p));
+        // One marker at a time would need many renders: instead find each marker's blob near its prediction.
+        test::Rendered r = test::renderScene(s);
+        ASSERT_FALSE(r.hdr.empty());
+        for (const glm::vec3& p : points) {
+            const scene::PixelPoint pp = scene::projectToPixel(cam, p, 320, 200);
+            ASSERT_TRUE(pp.inFront);
+            double sx = 0, sy = 0, sw = 0;
+            for (int y = int(pp.pixel.y) - 12; y <= int(pp.pixel.y) + 12; ++y)
+                for (int x = int(pp.pixel.x) - 12; x <= int(pp.pixel.x) + 12; ++x) {
+                    if (x < 0 || y < 0 || x >= 320 || y >= 200) continue;
+                    const float a = r.hdr.at(uint32_t(x), uint32_t(y), 3);
+                    sx += a * (x + 0.5);
+                    sy += a * (y + 0.5);
+                    sw += a;
+                }
+            ASSERT_GT(sw, 3.0) << "no marker near the predicted pixel " << pp.pixel.x << "," << pp.pixel.y;
+            EXPECT_NEAR(sx / sw, pp.pixel.x, 0.75) << "marker " << p.x << "," << p.y << "," << p.z;
+            EXPECT_NEAR(sy / sw, pp.pixel.y, 0.75) << "marker " << p.x << "," << p.y << "," << p.z;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace prism

@@ -1,0 +1,129 @@
+#!/usr/bin/env bash
+# prism-render's command-line contract: cli_test.sh usage|all PRISM_RENDER WORKDIR
+#   usage: --help and usage errors (exit 2, one line); no device needed.
+#   all:   real renders with the validation layer on (PRISM_VALIDATION=1: stderr must never mention validation):
+#          PNG and EXR outputs, --json and --bench schema, CLI overrides, bad input (exit 1, ONE stderr line
+#          "prism-render: ..." naming the file and the problem, no output file and no temporary left), no device.
+set -u
+mode=$1
+tool=$(realpath "$2")
+dir=$3
+src=$(cd "$(dirname "$0")/../.." && pwd)
+rm -rf "$dir" && mkdir -p "$dir" && cd "$dir" || exit 1
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+assimp=/usr/share/assimp/models/glTF2
+
+run() {
+  "$tool" "$@" >out.txt 2>err.txt
+  rc=$?
+}
+
+# expect_error CODE NEEDLE OUTPUT -- ARGS...
+expect_error() {
+  local code=$1 needle=$2 output=$3
+  shift 4
+  run "$@"
+  local lines
+  lines=$(wc -l <err.txt)
+  [ "$rc" -eq "$code" ] || fail "$*: exit $rc, expected $code: $(cat err.txt)"
+  [ "$lines" -eq 1 ] || fail "$*: $lines stderr lines, expected 1: $(cat err.txt)"
+  grep -q '^prism-render: ' err.txt || fail "$*: stderr does not start with 'prism-render: ': $(cat err.txt)"
+  grep -qF -- "$needle" err.txt || fail "$*: stderr does not name '$needle': $(cat err.txt)"
+  [ ! -s out.txt ] || fail "$*: wrote to stdout: $(head -c 200 out.txt)"
+  if [ "$output" != - ]; then [ ! -e "$output" ] || fail "$*: $output was left behind"; fi
+  ! ls ./*.tmp* >/dev/null 2>&1 || fail "$*: temporaries left behind: $(ls ./*.tmp*)"
+}
+
+expect_ok() {
+  run "$@"
+  [ "$rc" -eq 0 ] || fail "$*: exit $rc: $(cat err.txt)"
+  if grep -qi validation err.txt; then fail "$*: validation messages: $(grep -i validation err.txt | head -3)"; fi
+}
+
+png_size() { python3 -c "import struct,sys; d=open(sys.argv[1],'rb').read(24); assert d[:8]==b'\x89PNG\r\n\x1a\n'; print('%dx%d'%struct.unpack('>II',d[16:24]))" "$1"; }
+
+if [ "$mode" = usage ]; then
+  run --help
+  [ "$rc" -eq 0 ] || fail "--help: exit $rc"
+  for opt in --size --msaa --exposure --tonemap --camera --bench --json --stats -o; do
+    grep -qF -- "$opt" out.txt || fail "--help does not document $opt"
+  done
+  expect_error 2 "scene" - -- 
+  expect_error 2 "--nope" - -- --nope x.json
+  expect_error 2 "--bench" - -- x.json --bench 0
+  echo "usage checks: $failures failures"
+  exit $((failures > 0))
+fi
+
+scene=$src/renderer/scene/default/default.json
+
+# --- outputs ---
+expect_ok "$scene" -o a.png --size 160x90 --msaa 4 -q
+[ "$(png_size a.png 2>/dev/null)" = 160x90 ] || fail "a.png: expected 160x90, got $(png_size a.png 2>&1)"
+[ ! -s err.txt ] || fail "-q printed: $(cat err.txt)"
+expect_ok "$scene" -o b.exr --size 96x64 --msaa 1 -q
+head -c 4 b.exr | od -An -tx1 | grep -q "76 2f 31 01" || fail "b.exr is not an OpenEXR file"
+expect_ok "$scene" -o layers.exr --size 64x36 --msaa 1 --exr-layers depth,normal,base-color -q
+for ch in Z N.X N.Y N.Z albedo.R albedo.G albedo.B; do
+  head -c 2000 layers.exr | grep -aq "$ch" || fail "layers.exr has no channel $ch"
+done
+expect_error 2 "--exr-layers" x.png -- "$scene" -o x.png --exr-layers depth
+expect_error 2 "speed" x.exr -- "$scene" -o x.exr --exr-layers depth,speed
+expect_ok "$scene" -o m2.png --size 32x32 --msaa 2 -q
+expect_ok "$assimp/BoxTextured-glTF/BoxTextured.gltf" -o box.png --size 64x64 --tonemap aces --exposure 1 -q
+[ "$(png_size box.png 2>/dev/null)" = 64x64 ] || fail "box.png: expected 64x64"
+expect_ok "$assimp/cameras/Cameras.gltf" -o cam.png --size 64x48 --camera 1 -q
+# Default output name: SCENE-NAME.png in the current directory.
+expect_ok "$assimp/BoxTextured-glTF/BoxTextured.gltf" --size 32x32 -q
+[ -f BoxTextured.png ] || fail "default output BoxTextured.png not written"
+
+# --- machine-readable output ---
+expect_ok "$scene" -o j.png --size 64x36 --json
+python3 - out.txt <<'PY' || fail "--json: $(cat out.txt)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+for k in ("output", "width", "height", "frameMs", "passes", "triangles", "drawCalls", "wallMs", "peakRssMb"):
+    assert k in j, k
+assert j["width"] == 64 and j["height"] == 36, j
+assert j["triangles"] > 1000 and j["drawCalls"] >= 26, j
+assert "forward" in j["passes"] and "composite" in j["passes"] and "shadow" in j["passes"], j["passes"]
+PY
+expect_ok "$scene" -o k.png --size 64x36 --bench 3 --json
+python3 - out.txt <<'PY' || fail "--bench --json: $(cat out.txt)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["frames"] == 3, j
+assert 0 < j["frameMs"]["min"] <= j["frameMs"]["median"], j
+assert set(j["passes"]) >= {"shadow", "forward", "composite"}, j
+assert j["wallMs"] > 0 and j["peakRssMb"] > 0, j
+PY
+expect_ok "$scene" -o s.png --size 64x36 --stats
+grep -q "forward" err.txt || fail "--stats does not list the forward pass: $(cat err.txt)"
+
+# --- bad input: one line naming the file and the problem, exit 1, no output ---
+printf '{"models": [' > broken.json
+expect_error 1 "broken.json" out.png -- broken.json -o out.png
+printf '{"lights": [{"type": "directional", "intensity": "bright"}]}' > badtype.json
+expect_error 1 "/lights/0/intensity" out.png -- badtype.json -o out.png
+expect_error 1 "missing.json" out.png -- missing.json -o out.png
+expect_error 1 "IndexOutOfRange" out.png -- "$assimp/IndexOutOfRange/IndexOutOfRange.gltf" -o out.png
+expect_error 1 "BoxTextured.gltf" out.png -- "$assimp/MissingBin/BoxTextured.gltf" -o out.png
+printf '{"environment": {"hdr": "nope.hdr"}}' > nohdr.json
+expect_error 1 "nope.hdr" out.png -- nohdr.json -o out.png
+head -c 100 /usr/share/blender/datafiles/studiolights/world/studio.exr > trunc.exr
+printf '{"environment": {"hdr": "trunc.exr"}}' > trunc.json
+expect_error 1 "trunc.exr" out.png -- trunc.json -o out.png
+expect_error 2 "--size" out.png -- "$scene" -o out.png --size 0x10
+expect_error 2 "--size" out.png -- "$scene" -o out.png --size 99999x10
+expect_error 2 "--msaa" out.png -- "$scene" -o out.png --msaa 3
+expect_error 2 "--tonemap" out.png -- "$scene" -o out.png --tonemap filmic
+expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 7
+expect_error 2 "out.jpg" out.jpg -- "$scene" -o out.jpg
+expect_error 1 "no/such/dir" - -- "$scene" -o no/such/dir/x.png
+
+# --- no Vulkan driver ---
+VK_ICD_FILENAMES=$dir/none.json VK_DRIVER_FILES=$dir/none.json expect_error 1 "Vulkan" out.png -- "$scene" -o out.png
+
+echo "all checks: $failures failures"
+exit $((failures > 0))

@@ -1,0 +1,112 @@
+// Golden images: scenes rendered headless on the device and compared with reviewed PNGs in tests/render/golden
+// by PSNR over the 8-bit sRGB RGBA pixels. On a mismatch the test writes NAME.actual.png and NAME.diff.png
+// (|difference| x 8) next to the test binary (golden-out/) and names them.
+//
+// Updating goldens is an explicit, reviewed step:
+//   PRISM_UPDATE_GOLDENS=1 build/release/bin/prism_render_golden_tests   # writes tests/render/golden/*.png
+//   then LOOK at every changed image before committing it (git diff --stat tests/render/golden).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "render_fixture.h"
+#include "scene/scene_file.h"
+
+namespace prism {
+namespace {
+
+namespace fs = std::filesystem;
+
+// 40 dB: lavapipe reproduces its own images exactly (infinite PSNR); a GPU's different texture filtering and
+// float rounding stay well above it, while a wrong material, light or camera falls far below.
+constexpr double kMinPsnr = 40.0;
+
+double psnr(const image::Image& a, const image::Image& b) {
+    double se = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        const double d = (double(a.pixels[i]) - double(b.pixels[i])) * 255.0;
+        se += d * d;
+    }
+    const double mse = se / double(a.pixels.size());
+    return mse == 0 ? 1e9 : 10.0 * std::log10(255.0 * 255.0 / mse);
+}
+
+struct GoldenCase {
+    std::string name;
+    std::string file;  // scene file or glTF model
+    std::string camera;  // glTF camera index, or empty
+};
+void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.name; }
+
+void checkGolden(const GoldenCase& c) {
+    auto loaded = scene::loadScene(c.file);
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    scene::Scene s = std::move(*loaded);
+    s.render.width = 320;
+    s.render.height = 180;
+    s.render.msaa = 4;
+    if (!c.camera.empty()) {
+        ASSERT_LT(std::stoul(c.camera), s.model.cameras.size());
+        s.camera = s.model.cameras[std::stoul(c.camera)];
+    }
+    test::Rendered r = test::renderScene(s, true);
+    ASSERT_FALSE(r.ldr.empty());
+
+    const fs::path golden = fs::path(PRISM_SOURCE_DIR) / "tests/render/golden" / (c.name + ".png");
+    if (std::getenv("PRISM_UPDATE_GOLDENS")) {
+        fs::create_directories(golden.parent_path());
+        ASSERT_TRUE(image::writePng(golden, r.ldr).ok());
+        std::printf("updated %s: review it before committing\n", golden.c_str());
+        return;
+    }
+    auto expected = image::readImage(golden, {false, 4});
+    ASSERT_TRUE(expected.ok()) << expected.error() << " (PRISM_UPDATE_GOLDENS=1 writes it)";
+    ASSERT_EQ(expected->image.width, r.ldr.width);
+    ASSERT_EQ(expected->image.height, r.ldr.height);
+    const double p = psnr(expected->image, r.ldr);
+    std::printf("%s: PSNR %.1f dB\n", c.name.c_str(), p);
+    if (p < kMinPsnr) {
+        const fs::path out = fs::path(PRISM_BINARY_DIR) / "tests/render/golden-out";
+        fs::create_directories(out);
+        image::Image diff = r.ldr;
+        for (size_t i = 0; i < diff.pixels.size(); ++i)
+            diff.pixels[i] = (i % 4 == 3) ? 1.0f : std::min(1.0f, 8.0f * std::abs(r.ldr.pixels[i] - expected->image.pixels[i]));
+        EXPECT_TRUE(image::writePng(out / (c.name + ".actual.png"), r.ldr).ok());
+        EXPECT_TRUE(image::writePng(out / (c.name + ".diff.png"), diff).ok());
+        ADD_FAILURE() << c.name << ": PSNR " << p << " dB < " << kMinPsnr << " dB; wrote "
+                      << (out / (c.name + ".actual.png")) << " and " << (out / (c.name + ".diff.png"));
+    }
+}
+
+class Golden : public ::testing::TestWithParam<GoldenCase> {};
+TEST_P(Golden, MatchesReviewedImage) { checkGolden(GetParam()); }
+
+const std::string kAssimp = "/usr/share/assimp/models/glTF2/";
+INSTANTIATE_TEST_SUITE_P(
+    Core, Golden,
+    ::testing::Values(GoldenCase{"sphere_grid", PRISM_SOURCE_DIR "/renderer/scene/default/default.json", ""},
+                      GoldenCase{"box_textured", kAssimp + "BoxTextured-glTF/BoxTextured.gltf", ""},
+                      GoldenCase{"two_cylinder_engine", kAssimp + "2CylinderEngine-glTF-Binary/2CylinderEngine.glb", ""},
+                      GoldenCase{"texture_transform", kAssimp + "textureTransform/TextureTransformTest.gltf", ""},
+                      GoldenCase{"cameras_camera1", kAssimp + "cameras/Cameras.gltf", "1"}),
+    [](const auto& p) { return p.param.name; });
+
+#ifdef PRISM_SHARED_DIR
+const std::string kShared = PRISM_SHARED_DIR "/assets/models/";
+INSTANTIATE_TEST_SUITE_P(
+    Extended, Golden,
+    ::testing::Values(GoldenCase{"damaged_helmet", kShared + "DamagedHelmet/glTF-Binary/DamagedHelmet.glb", ""},
+                      GoldenCase{"flight_helmet", kShared + "FlightHelmet/glTF/FlightHelmet.gltf", ""},
+                      GoldenCase{"normal_tangent", kShared + "NormalTangentTest/glTF-Binary/NormalTangentTest.glb", ""},
+                      GoldenCase{"normal_tangent_mirror",
+                                 kShared + "NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb", ""},
+                      GoldenCase{"texture_coordinate",
+                                 kShared + "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb", ""},
+                      GoldenCase{"two_sided_plane", kShared + "TwoSidedPlane/glTF/TwoSidedPlane.gltf", ""}),
+    [](const auto& p) { return p.param.name; });
+#endif
+
+}  // namespace
+}  // namespace prism

@@ -1,0 +1,50 @@
+// Shared by the renderer's GPU tests: render a scene::Scene on the validated test context and get the
+// linear HDR (and tone-mapped) images back.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "gpu/environment.h"
+#include "gpu/gpu_scene.h"
+#include "image/image.h"
+#include "passes/renderer.h"
+#include "scene/scene.h"
+#include "gpu_test.h"
+
+namespace prism::test {
+
+struct Rendered {
+    image::Image hdr, ldr;
+    passes::RenderOutput output;
+};
+
+// Renders `scene` at its render settings. The environment cache lives in a per-process scratch directory.
+inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false) {
+    Rendered r;
+    vk::Context& ctx = gpu();
+    gpu::EnvironmentOptions eo;
+    static const std::filesystem::path cache = scratchDir("render-env-cache");
+    eo.cacheDir = cache;
+    auto env = gpu::loadEnvironment(ctx, scene.environment, eo);
+    EXPECT_TRUE(env.ok()) << (env.ok() ? "" : env.error());
+    if (!env) return r;
+    auto gs = gpu::GpuScene::create(ctx, scene.model);
+    EXPECT_TRUE(gs.ok()) << (gs.ok() ? "" : gs.error());
+    if (!gs) return r;
+    auto renderer = passes::Renderer::create(ctx, scene.render.width, scene.render.height, scene.render.msaa);
+    EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error());
+    if (!renderer) return r;
+    passes::RenderOptions ro;
+    ro.readHdr = true;
+    ro.readLdr = readLdr;
+    auto out = (*renderer)->render(scene, **gs, *env, ro);
+    EXPECT_TRUE(out.ok()) << (out.ok() ? "" : out.error());
+    if (!out) return r;
+    r.hdr = out->hdr;
+    r.ldr = out->ldr;
+    r.output = std::move(*out);
+    return r;
+}
+
+}  // namespace prism::test

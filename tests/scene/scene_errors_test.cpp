@@ -1,0 +1,239 @@
+// Scene files that must not load: each gives exactly one line, "FILE: /pointer: problem" (or "FILE: line L
+// column C: ..." for syntax), and no scene.
+#include <gtest/gtest.h>
+
+#include "scene/scene_file.h"
+#include "scene_test_util.h"
+
+namespace prism::scene {
+namespace {
+
+using test::FakeGltf;
+using test::LogCapture;
+using test::ScratchDir;
+
+std::string errorOf(const std::string& text, const LoadOptions& options = {}) {
+    auto s = parseScene(text, "scene.json", options);
+    if (s.ok()) return "(loaded)";
+    EXPECT_EQ(s.error().find('\n'), std::string::npos) << s.error();
+    return s.error();
+}
+
+struct Case {
+    const char* document;
+    const char* message;
+};
+
+TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
+    const Case cases[] = {
+        // The document and its sections.
+        {R"([])", "scene.json: /: expected object"},
+        {R"({"models": {}})", "scene.json: /models: expected array"},
+        {R"({"lights": 3})", "scene.json: /lights: expected array"},
+        {R"({"camera": []})", "scene.json: /camera: expected object"},
+        {R"({"environment": "studio"})", "scene.json: /environment: expected object"},
+        {R"({"render": null})", "scene.json: /render: expected object"},
+        // render
+        {R"({"render": {"width": 0}})", "scene.json: /render/width: must be in 1..16384, got 0"},
+        {R"({"render": {"height": 16385}})", "scene.json: /render/height: must be in 1..16384, got 16385"},
+        {R"({"render": {"width": -5}})", "scene.json: /render/width: must be in 1..16384, got -5"},
+        {R"({"render": {"width": 12.5}})", "scene.json: /render/width: expected integer"},
+        {R"({"render": {"width": "1280"}})", "scene.json: /render/width: expected integer"},
+        {R"({"render": {"msaa": 3}})", "scene.json: /render/msaa: must be 1, 2, 4 or 8, got 3"},
+        {R"({"render": {"exposure": "high"}})", "scene.json: /render/exposure: expected number"},
+        {R"({"render": {"exposure": 1e300}})", "scene.json: /render/exposure: number out of range"},
+        {R"({"render": {"tonemap": "filmic"}})",
+         "scene.json: /render/tonemap: unknown value 'filmic' (allowed: aces, khronos-neutral, agx, reinhard, none)"},
+        {R"({"render": {"tonemap": 1}})", "scene.json: /render/tonemap: expected string"},
+        {R"({"render": {"output": 7}})", "scene.json: /render/output: expected string"},
+        {R"({"render": {"output": ""}})", "scene.json: /render/output: empty path"},
+        // models
+        {R"({"models": [7]})", "scene.json: /models/0: expected object"},
+        {R"({"models": [{"shape": "cube"}, {"gltf": "a.glb", "shape": "cube"}]})",
+         "scene.json: /models/1: has both gltf and shape (give one)"},
+        {R"({"models": [{"translation": [0, 0, 0]}]})",
+         "scene.json: /models/0: needs gltf (a file) or shape (sphere, cube, plane, sphereGrid)"},
+        {R"({"models": [{"shape": "torus"}]})",
+         "scene.json: /models/0/shape: unknown value 'torus' (allowed: sphere, cube, plane, sphereGrid)"},
+        {R"({"models": [{"gltf": 3}]})", "scene.json: /models/0/gltf: expected string"},
+        {R"({"models": [{"shape": "sphere", "radius": -1}]})", "scene.json: /models/0/radius: must be > 0, got -1"},
+        {R"({"models": [{"shape": "sphere", "radius": 0}]})", "scene.json: /models/0/radius: must be > 0, got 0"},
+        {R"({"models": [{"shape": "sphere", "segments": 2.5}]})", "scene.json: /models/0/segments: expected integer"},
+        {R"({"models": [{"shape": "sphere", "segments": 2}]})", "scene.json: /models/0/segments: must be in 3..1024, got 2"},
+        {R"({"models": [{"shape": "cube", "size": 0}]})", "scene.json: /models/0/size: must be > 0, got 0"},
+        {R"({"models": [{"shape": "plane", "size": "big"}]})", "scene.json: /models/0/size: expected number"},
+        {R"({"models": [{"shape": "sphereGrid", "rows": 0}]})", "scene.json: /models/0/rows: must be in 1..64, got 0"},
+        {R"({"models": [{"shape": "sphereGrid", "spacing": -2}]})", "scene.json: /models/0/spacing: must be > 0, got -2"},
+        {R"({"models": [{"shape": "sphereGrid", "baseColor": [1, 2, 0]}]})",
+         "scene.json: /models/0/baseColor/1: must be in [0, 1], got 2"},
+        {R"({"models": [{"shape": "cube", "translation": [0, 0]}]})",
+         "scene.json: /models/0/translation: expected array of 3 numbers"},
+        {R"({"models": [{"shape": "cube", "translation": [0, "1", 0]}]})",
+         "scene.json: /models/0/translation: expected array of 3 numbers"},
+        {R"({"models": [{"shape": "cube", "rotation": [0, 0, 0]}]})",
+         "scene.json: /models/0/rotation: expected array of 4 numbers"},
+        {R"({"models": [{"shape": "cube", "rotation": [0, 0, 0, 0]}]})",
+         "scene.json: /models/0/rotation: must not be the zero quaternion"},
+        {R"({"models": [{"shape": "cube", "scale": "2"}]})", "scene.json: /models/0/scale: expected array of 3 numbers"},
+        {R"({"models": [{"shape": "cube", "matrix": [1, 0, 0, 1]}]})",
+         "scene.json: /models/0/matrix: expected array of 16 numbers"},
+        {R"({"models": [{"shape": "cube", "scale": [1, 1, 1], "matrix": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]}]})",
+         "scene.json: /models/0/matrix: cannot be combined with scale"},
+        {R"({"models": [{"shape": "cube", "material": []}]})", "scene.json: /models/0/material: expected object"},
+        {R"({"models": [{"shape": "cube", "material": {"baseColor": [1, 1]}}]})",
+         "scene.json: /models/0/material/baseColor: expected array of 3 or 4 numbers"},
+        {R"({"models": [{"shape": "cube", "material": {"roughness": 1.5}}]})",
+         "scene.json: /models/0/material/roughness: must be in [0, 1], got 1.5"},
+        {R"({"models": [{"shape": "cube", "material": {"metallic": -0.1}}]})",
+         "scene.json: /models/0/material/metallic: must be in [0, 1], got -0.1"},
+        {R"({"models": [{"shape": "cube", "material": {"emissive": [0, -1, 0]}}]})",
+         "scene.json: /models/0/material/emissive/1: must be >= 0, got -1"},
+        {R"({"models": [{"shape": "cube", "material": {"ior": 0.5}}]})",
+         "scene.json: /models/0/material/ior: must be >= 1, got 0.5"},
+        {R"({"models": [{"shape": "cube", "material": {"alphaMode": "blend"}}]})",
+         "scene.json: /models/0/material/alphaMode: unknown value 'blend' (allowed: OPAQUE, MASK, BLEND)"},
+        {R"({"models": [{"shape": "cube", "material": {"doubleSided": 1}}]})",
+         "scene.json: /models/0/material/doubleSided: expected boolean"},
+        // camera
+        {R"({"camera": {"type": "fisheye"}})",
+         "scene.json: /camera/type: unknown value 'fisheye' (allowed: perspective, orthographic)"},
+        {R"({"camera": {"fovY": 180}})", "scene.json: /camera/fovY: must be in (0, 180), got 180"},
+        {R"({"camera": {"fovY": 0}})", "scene.json: /camera/fovY: must be in (0, 180), got 0"},
+        {R"({"camera": {"type": "orthographic", "ymag": 0}})", "scene.json: /camera/ymag: must be > 0, got 0"},
+        {R"({"camera": {"near": 0}})", "scene.json: /camera/near: must be > 0, got 0"},
+        {R"({"camera": {"near": 1, "far": 0.5}})", "scene.json: /camera/far: must be greater than near (1), got 0.5"},
+        {R"({"camera": {"lookAt": {"eye": [0, 0, 1]}, "orbit": {}}})",
+         "scene.json: /camera: give one of lookAt, orbit or gltf, not lookAt and orbit"},
+        {R"({"camera": {"lookAt": {"target": [0, 0, 0]}}})", "scene.json: /camera/lookAt/eye: missing"},
+        {R"({"camera": {"lookAt": {"eye": [1, 2, 3], "target": [1, 2, 3]}}})",
+         "scene.json: /camera/lookAt/target: must differ from eye"},
+        {R"({"camera": {"lookAt": {"eye": [0, 0, 1], "up": [0, 0, 0]}}})",
+         "scene.json: /camera/lookAt/up: must not be the zero vector"},
+        {R"({"camera": {"orbit": {"radius": 0}}})", "scene.json: /camera/orbit/radius: must be > 0, got 0"},
+        {R"({"camera": {"orbit": {"phi": 190}}})", "scene.json: /camera/orbit/phi: must be in [0, 180], got 190"},
+        {R"({"camera": {"orbit": {"theta": "north"}}})", "scene.json: /camera/orbit/theta: expected number"},
+        {R"({"camera": {"orbit": [0, 90, 3]}})", "scene.json: /camera/orbit: expected object"},
+        {R"({"camera": {"gltf": "hero"}})", "scene.json: /camera/gltf: no camera named 'hero' (the models have no cameras)"},
+        {R"({"camera": {"gltf": 0}})", "scene.json: /camera/gltf: no camera 0 (the models have no cameras)"},
+        {R"({"camera": {"gltf": true}})",
+         "scene.json: /camera/gltf: expected string (a camera name) or integer (an index)"},
+        // environment
+        {R"({"environment": {"uniform": 1, "procedural": "studio"}})",
+         "scene.json: /environment: give one of hdr, ibl, uniform or procedural, not uniform and procedural"},
+        {R"({"environment": {"procedural": "forest"}})",
+         "scene.json: /environment/procedural: unknown value 'forest' (allowed: studio)"},
+        {R"({"environment": {"uniform": "white"}})",
+         "scene.json: /environment/uniform: expected number or array of 3 numbers"},
+        {R"({"environment": {"uniform": -1}})", "scene.json: /environment/uniform: must be >= 0, got -1"},
+        {R"({"environment": {"intensity": -1}})", "scene.json: /environment/intensity: must be >= 0, got -1"},
+        {R"({"environment": {"rotation": [90]}})", "scene.json: /environment/rotation: expected number"},
+        {R"({"environment": {"background": "black"}})",
+         "scene.json: /environment/background: unknown value 'black' (allowed: skybox, transparent)"},
+        {R"({"environment": {"background": 3}})",
+         "scene.json: /environment/background: expected \"skybox\", \"transparent\", [r, g, b] or {\"blur\": roughness}"},
+        {R"({"environment": {"background": {"blur": 2}}})",
+         "scene.json: /environment/background/blur: must be in [0, 1], got 2"},
+        {R"({"environment": {"hdr": ""}})", "scene.json: /environment/hdr: empty path"},
+        // lights
+        {R"({"lights": [{"type": "point"}, {"type": "point", "intensity": "bright"}]})",
+         "scene.json: /lights/1/intensity: expected number"},
+        {R"({"lights": [{"type": "point", "intensity": -1}]})", "scene.json: /lights/0/intensity: must be >= 0, got -1"},
+        {R"({"lights": [{"intensity": 1}]})", "scene.json: /lights/0/type: missing"},
+        {R"({"lights": [{"type": "area"}]})",
+         "scene.json: /lights/0/type: unknown value 'area' (allowed: directional, point, spot)"},
+        {R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})",
+         "scene.json: /lights/0/direction: must not be the zero vector"},
+        {R"({"lights": [{"type": "point", "color": [-1, 0, 0]}]})", "scene.json: /lights/0/color/0: must be >= 0, got -1"},
+        {R"({"lights": [{"type": "point", "position": 3}]})", "scene.json: /lights/0/position: expected array of 3 numbers"},
+        {R"({"lights": [{"type": "point", "range": 0}]})", "scene.json: /lights/0/range: must be > 0, got 0"},
+        {R"({"lights": [{"type": "spot", "innerConeAngle": 30, "outerConeAngle": 30}]})",
+         "scene.json: /lights/0/innerConeAngle: must be less than outerConeAngle (30)"},
+        {R"({"lights": [{"type": "spot", "outerConeAngle": 100}]})",
+         "scene.json: /lights/0/outerConeAngle: must be in (0, 90], got 100"},
+        {R"({"lights": [{"type": "spot", "innerConeAngle": -5}]})",
+         "scene.json: /lights/0/innerConeAngle: must be in [0, 90), got -5"},
+        {R"({"lights": [{"type": "spot", "shadows": "yes"}]})", "scene.json: /lights/0/shadows: expected boolean"},
+    };
+    LogCapture log;
+    for (const Case& c : cases) EXPECT_EQ(errorOf(c.document), c.message) << c.document;
+    EXPECT_TRUE(log.messages.empty());
+}
+
+TEST(SceneFileErrors, SyntaxErrorsGiveLineAndColumn) {
+    EXPECT_EQ(errorOf("{\n  \"models\": [}\n"),
+              "scene.json: line 2 column 14: syntax error while parsing value - unexpected '}'; expected '[', '{', or a literal");
+    EXPECT_EQ(errorOf(""), "scene.json: line 1 column 1: syntax error while parsing value - unexpected end of input; "
+                           "expected '[', '{', or a literal");
+    EXPECT_EQ(errorOf("{\"render\": {\"width\": 1280,}}"),
+              "scene.json: line 1 column 27: syntax error while parsing object key - unexpected '}'; expected string literal");
+    // A raw newline inside a string: the message stays one line (errorOf checks) and keeps the position.
+    const std::string broken = errorOf("{\"a\": \"x\ny\"}");
+    EXPECT_EQ(broken.rfind("scene.json: line 2 column 0: syntax error while parsing value - invalid string", 0), 0u)
+        << broken;
+}
+
+TEST(SceneFileErrors, ReferencedFilesMustExist) {
+    ScratchDir dir;
+    const std::string d = dir.path().string();
+    dir.write("empty-bake/readme.txt", "no ibl.json here");
+    const Case cases[] = {
+        {R"({"models": [{"gltf": "missing.glb"}]})", "/models/0/gltf: file not found: {D}/missing.glb"},
+        {R"({"models": [{"gltf": "sub/../missing.gltf"}]})", "/models/0/gltf: file not found: {D}/missing.gltf"},
+        {R"({"environment": {"hdr": "sky.hdr"}})", "/environment/hdr: file not found: {D}/sky.hdr"},
+        {R"({"environment": {"ibl": "bake"}})", "/environment/ibl: file not found: {D}/bake"},
+        {R"({"environment": {"ibl": "empty-bake"}})", "/environment/ibl: file not found: {D}/empty-bake/ibl.json"},
+    };
+    for (const Case& c : cases) {
+        const fs::path file = dir.write("scene.json", c.document);
+        std::string expected = file.string() + ": " + c.message;
+        expected.replace(expected.find("{D}"), 3, d);
+        auto s = loadScene(file);
+        ASSERT_FALSE(s.ok()) << c.document;
+        EXPECT_EQ(s.error(), expected);
+    }
+    auto missing = loadScene(dir.path() / "nope.json");
+    ASSERT_FALSE(missing.ok());
+    EXPECT_EQ(missing.error().rfind((dir.path() / "nope.json").string() + ": ", 0), 0u) << missing.error();
+}
+
+TEST(SceneFileErrors, GltfImportFailuresKeepTheirMessage) {
+    ScratchDir dir;
+    dir.write("broken.glb", "x");
+    const fs::path file = dir.write("scene.json", R"({"models": [{"shape": "cube"}, {"gltf": "broken.glb"}]})");
+    LoadOptions options;
+    options.importModel = [](const fs::path& p) -> Result<Model> {
+        return fail("%s: accessor 3 reads past its buffer view", p.filename().c_str());
+    };
+    auto s = loadScene(file, options);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error(), file.string() + ": /models/1/gltf: broken.glb: accessor 3 reads past its buffer view");
+    // A .glb given as the scene: the importer's message as it is.
+    auto direct = loadScene(dir.path() / "broken.glb", options);
+    ASSERT_FALSE(direct.ok());
+    EXPECT_EQ(direct.error(), "broken.glb: accessor 3 reads past its buffer view");
+}
+
+TEST(SceneFileErrors, GltfCameraNotFoundListsTheAvailableOnes) {
+    ScratchDir dir;
+    dir.write("m.glb", "x");
+    FakeGltf fake;
+    for (const auto& [camera, message] : {std::pair{R"("hero")", "no camera named 'hero' (the models have 2: 'front', 'side')"},
+                                          std::pair{"2", "no camera 2 (the models have 2: 'front', 'side')"},
+                                          std::pair{"-1", "no camera -1 (the models have 2: 'front', 'side')"}}) {
+        const fs::path file =
+            dir.write("scene.json", std::string(R"({"models": [{"gltf": "m.glb"}], "camera": {"gltf": )") + camera + "}}");
+        auto s = loadScene(file, fake.options());
+        ASSERT_FALSE(s.ok());
+        EXPECT_EQ(s.error(), file.string() + ": /camera/gltf: " + message);
+    }
+}
+
+TEST(SceneFileErrors, UnknownKeysAreStillReportedWhenAnotherKeyFails) {
+    LogCapture log;
+    EXPECT_EQ(errorOf(R"({"colour": 1, "render": {"msaa": 3}})"), "scene.json: /render/msaa: must be 1, 2, 4 or 8, got 3");
+    ASSERT_EQ(log.messages.size(), 1u);
+    EXPECT_EQ(log.messages[0], "scene.json: unknown keys ignored: /colour");
+}
+
+}  // namespace
+}  // namespace prism::scene

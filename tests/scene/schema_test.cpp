@@ -1,0 +1,98 @@
+// scene.schema.json and the reader must describe the same format. There is no JSON Schema validator among the
+// project's dependencies, so this checks consistency instead: every key the reader accepts is a property of the
+// matching schema object, and every property the schema lists is a key the reader accepts.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "scene/scene_file.h"
+
+namespace prism::scene {
+namespace {
+
+using Json = nlohmann::json;
+
+Json readSchema() {
+    std::ifstream in(std::string(PRISM_SOURCE_DIR) + "/renderer/scene/scene.schema.json");
+    std::stringstream text;
+    text << in.rdbuf();
+    return Json::parse(text.str());  // throws (and fails the test) on a syntax error
+}
+
+// Follows "$ref": "#/$defs/name" and picks the object form of a oneOf / anyOf.
+const Json& resolve(const Json& root, const Json& node) {
+    if (auto ref = node.find("$ref"); ref != node.end()) {
+        const std::string r = ref->get<std::string>();
+        EXPECT_EQ(r.rfind("#/$defs/", 0), 0u) << r;
+        return resolve(root, root.at("$defs").at(r.substr(8)));
+    }
+    for (const char* k : {"oneOf", "anyOf"})
+        if (auto alt = node.find(k); alt != node.end())
+            for (const Json& a : *alt)
+                if (resolve(root, a).contains("properties")) return resolve(root, a);
+    return node;
+}
+
+// The schema object at a knownKeys() path ("/models/*/material").
+const Json& objectAt(const Json& root, const std::string& path) {
+    const Json* node = &root;
+    std::stringstream parts(path);
+    std::string part;
+    std::getline(parts, part, '/');  // the empty segment before the first "/"
+    while (std::getline(parts, part, '/')) {
+        node = &resolve(root, *node);
+        node = part == "*" ? &node->at("items") : &node->at("properties").at(part);
+    }
+    return resolve(root, *node);
+}
+
+TEST(SceneSchema, IsDraft2020_12) {
+    const Json schema = readSchema();
+    EXPECT_EQ(schema.at("$schema"), "https://json-schema.org/draft/2020-12/schema");
+    EXPECT_EQ(schema.at("type"), "object");
+}
+
+TEST(SceneSchema, AgreesWithTheReaderOnEveryKey) {
+    const Json schema = readSchema();
+    ASSERT_FALSE(knownKeys().empty());
+    for (const KnownKeys& object : knownKeys()) {
+        SCOPED_TRACE("object '" + object.object + "'");
+        const Json& node = objectAt(schema, object.object);
+        ASSERT_TRUE(node.contains("properties"));
+        std::set<std::string> schemaKeys;
+        for (auto it = node.at("properties").begin(); it != node.at("properties").end(); ++it) schemaKeys.insert(it.key());
+        const std::set<std::string> readerKeys(object.keys.begin(), object.keys.end());
+        for (const std::string& k : readerKeys) EXPECT_TRUE(schemaKeys.count(k)) << k << " is read but not in the schema";
+        for (const std::string& k : schemaKeys) EXPECT_TRUE(readerKeys.count(k)) << k << " is in the schema but not read";
+    }
+}
+
+TEST(SceneSchema, EveryEnumMatchesTheReader) {
+    // The enums the reader accepts, and where the schema lists them; a value added to one side only fails here.
+    const Json schema = readSchema();
+    auto enumAt = [&](const std::string& path, const char* key) {
+        return objectAt(schema, path).at("properties").at(key);
+    };
+    EXPECT_EQ(enumAt("/models/*", "shape").at("enum"), Json({"sphere", "cube", "plane", "sphereGrid"}));
+    EXPECT_EQ(enumAt("/models/*/material", "alphaMode").at("enum"), Json({"OPAQUE", "MASK", "BLEND"}));
+    EXPECT_EQ(enumAt("/camera", "type").at("enum"), Json({"perspective", "orthographic"}));
+    EXPECT_EQ(enumAt("/environment", "procedural").at("enum"), Json({"studio"}));
+    EXPECT_EQ(enumAt("/lights/*", "type").at("enum"), Json({"directional", "point", "spot"}));
+    EXPECT_EQ(enumAt("/render", "msaa").at("enum"), Json({1, 2, 4, 8}));
+    Json tonemaps = Json::array();
+    for (ToneMapper t : {ToneMapper::Aces, ToneMapper::KhronosNeutral, ToneMapper::Agx, ToneMapper::Reinhard,
+                         ToneMapper::None})
+        tonemaps.push_back(toneMapperName(t));
+    EXPECT_EQ(enumAt("/render", "tonemap").at("enum"), tonemaps);
+    // Each of these values loads (and a value outside them does not: scene_errors_test).
+    for (const Json& shape : enumAt("/models/*", "shape").at("enum"))
+        EXPECT_TRUE(parseScene(R"({"models": [{"shape": )" + shape.dump() + "}]}", "s.json").ok()) << shape;
+    for (const Json& type : enumAt("/lights/*", "type").at("enum"))
+        EXPECT_TRUE(parseScene(R"({"lights": [{"type": )" + type.dump() + "}]}", "s.json").ok()) << type;
+}
+
+}  // namespace
+}  // namespace prism::scene
