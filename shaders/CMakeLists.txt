@@ -16,6 +16,9 @@ set(PRISM_SHADER_SOURCES
   ibl/convolve.comp          # IBL bake: brute-force E/pi and rough GGX mips over a small radiance level
   ibl/sh_project.comp        # IBL bake: SH9 projection, per-group partial sums
   ibl/brdf_lut.comp          # IBL bake: split-sum BRDF LUT
+  ibl/sheen_prefilter.comp   # IBL bake (--sheen): Charlie-prefiltered sheen mips, brute force over a radiance level
+  ibl/sheen_upsample.comp    # IBL bake (--sheen): sheen mips larger than their compute level, seamless bilinear
+  ibl/sheen_lut.comp         # IBL bake (--sheen): sheen LUT (DFG with Ashikhmin V, E with Charlie V)
   render/forward.vert   # forward pass: glTF metallic-roughness + lights + shadows + IBL
   render/forward.frag
   render/shadow.vert    # shadow maps (depth only; MASK materials cut holes)

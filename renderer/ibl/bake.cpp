@@ -8,8 +8,10 @@
 #include <map>
 
 #include "config.h"
+#include "ibl/sheen.h"
 #include "shader/embedded.h"
 #include "shared/ibl.h"
+#include "shared/sheen.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "vk/pipeline.h"
@@ -25,9 +27,10 @@ bool isPow2(uint32_t v) { return v && !(v & (v - 1)); }
 // The passes' pipelines, created concurrently: each one is an LLVM JIT on lavapipe (tens of ms).
 struct Pipelines {
     vk::Pipeline equirect, downsample, prefilter, convolve, sh, lut;
+    vk::Pipeline sheenPrefilter, sheenUpsample, sheenLut;  // only with BakeSettings::sheen
 };
 
-Result<Pipelines> createPipelines(vk::Context& ctx, bool lutOnly) {
+Result<Pipelines> createPipelines(vk::Context& ctx, bool lutOnly, bool sheen) {
     auto make = [&ctx](const char* name) {
         return std::async(std::launch::async, [&ctx, name] {
             return vk::createComputePipeline(ctx, shader::embedded(name), name);
@@ -35,6 +38,15 @@ Result<Pipelines> createPipelines(vk::Context& ctx, bool lutOnly) {
     };
     auto lut = make("ibl/brdf_lut.comp");
     Pipelines p;
+    using Future = decltype(lut);
+    std::vector<std::pair<vk::Pipeline*, Future>> sheenPipelines;
+    if (sheen) {
+        sheenPipelines.emplace_back(&p.sheenLut, make("ibl/sheen_lut.comp"));
+        if (!lutOnly) {
+            sheenPipelines.emplace_back(&p.sheenPrefilter, make("ibl/sheen_prefilter.comp"));
+            sheenPipelines.emplace_back(&p.sheenUpsample, make("ibl/sheen_upsample.comp"));
+        }
+    }
     if (!lutOnly) {
         auto equirect = make("ibl/equirect_to_cube.comp"), downsample = make("ibl/downsample.comp"),
              prefilter = make("ibl/prefilter.comp"), convolve = make("ibl/convolve.comp"),
@@ -49,6 +61,11 @@ Result<Pipelines> createPipelines(vk::Context& ctx, bool lutOnly) {
     auto l = lut.get();
     if (!l) return std::move(l).takeError();
     p.lut = std::move(*l);
+    for (auto& [dst, fut] : sheenPipelines) {
+        auto r = fut.get();
+        if (!r) return std::move(r).takeError();
+        *dst = std::move(*r);
+    }
     return p;
 }
 
@@ -259,6 +276,11 @@ uint32_t specularMipCount(uint32_t size) {
 
 float mipRoughness(uint32_t m, uint32_t count) { return count > 1 ? float(m) / float(count - 1) : 0.0f; }
 
+float sheenAlpha(float roughness) {
+    const float r = std::clamp(roughness, 0.0f, 1.0f);
+    return std::max(r * r, kSheenMinAlpha);
+}
+
 Status validateSettings(const BakeSettings& s) {
     if (s.specularSize && (!isPow2(s.specularSize) || s.specularSize < config::kSpecularMinSize ||
                            s.specularSize > config::kSpecularMaxSize))
@@ -288,7 +310,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         if (env.channels < 3) return fail("environment must have RGB channels (has %u)", env.channels);
     }
     report("pipelines", 0);
-    auto pipelines = createPipelines(ctx, s.lutOnly);
+    auto pipelines = createPipelines(ctx, s.lutOnly, s.sheen);
     if (!pipelines) return std::move(pipelines).takeError();
     Pipelines& P = *pipelines;
 
@@ -387,6 +409,35 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     vk::Image lut(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, out.lutSize, out.lutSize, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                         storageRead, "ibl brdf lut"});
 
+    // Sheen: the cube (same size and mips as specular), its compute levels, the LUT and its quadrature nodes.
+    vk::Image sheenCube, sheenLut;
+    std::vector<vk::Image> sheenLevels, sheenBrightLevels;  // per compute level: rest and bright parts
+    std::vector<sheen::MipPlan> sheenPlans;
+    vk::Buffer sheenNodes;
+    if (s.sheen) {
+        sheenLut = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, out.lutSize, out.lutSize, 1, 1, false,
+                                   VK_SAMPLE_COUNT_1_BIT, storageRead, "ibl sheen lut"});
+        const auto nodes = sheen::lutNodes();
+        sheenNodes = vk::Buffer(ctx, {nodes.size() * sizeof(gpu::vec4), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                      vk::MemoryUsage::Upload, "ibl sheen lut nodes"});
+        std::memcpy(sheenNodes.mapped(), nodes.data(), nodes.size() * sizeof(gpu::vec4));
+        if (!s.lutOnly) {
+            uint32_t levels = 0;
+            sheenPlans = sheen::planMips(size, specMips, &levels);
+            sheenCube = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, size, size, specMips, 6, true,
+                                        VK_SAMPLE_COUNT_1_BIT, storageRead, "ibl sheen"});
+            const uint32_t brightSize = std::min(size, sheen::kBrightSize);
+            for (uint32_t i = 0; i < levels; ++i) {
+                sheenLevels.emplace_back(ctx, vk::ImageDesc{VK_FORMAT_R32G32B32A32_SFLOAT, sheen::kRestSize,
+                                                            sheen::kRestSize, 1, 6, true, VK_SAMPLE_COUNT_1_BIT,
+                                                            VK_IMAGE_USAGE_STORAGE_BIT, "ibl sheen rest level"});
+                sheenBrightLevels.emplace_back(ctx, vk::ImageDesc{VK_FORMAT_R32G32B32A32_SFLOAT, brightSize,
+                                                                  brightSize, 1, 6, true, VK_SAMPLE_COUNT_1_BIT,
+                                                                  VK_IMAGE_USAGE_STORAGE_BIT, "ibl sheen bright level"});
+            }
+        }
+    }
+
     // --- Passes, one submission ---
     report("baking", 0.1f);
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
@@ -479,6 +530,77 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
             vkCmdDispatch(cmd, shGroups, 1, 1);
             timer.end(cmd);
         }
+        if (s.sheen && !s.lutOnly) {
+            timer.begin(cmd, "sheen prefilter");
+            for (auto& level : sheenLevels) toGeneral(cmd, level);
+            for (auto& level : sheenBrightLevels) toGeneral(cmd, level);
+            toGeneral(cmd, sheenCube);
+            P.sheenPrefilter.bind(cmd);
+            // Compute levels first (one per distinct alpha of the upsampled mips), then the mips made directly.
+            std::vector<bool> done(sheenLevels.size(), false);
+            for (uint32_t m = 0; m < specMips; ++m) {
+                const sheen::MipPlan& plan = sheenPlans[m];
+                const bool upsampled = plan.computeLevel >= 0;
+                if (upsampled && done[size_t(plan.computeLevel)]) continue;
+                const vk::Image& dst = upsampled ? sheenLevels[size_t(plan.computeLevel)] : sheenCube;
+                vk::Descriptors(P.sheenPrefilter)
+                    .image(0, radiance.levelView(uint32_t(std::countr_zero(size / plan.sourceSize))),
+                           VK_IMAGE_LAYOUT_GENERAL)
+                    .image(1, dst.levelView(upsampled ? 0 : m), VK_IMAGE_LAYOUT_GENERAL)
+                    .buffer(2, bright)
+                    .push(cmd);
+                // An upsampled mip: a rest level without the bright texels, and a finer level of them alone.
+                const float k = 0.5f / plan.alpha, inv = float(1.0 / sheen::kernelIntegral(double(k)));
+                P.sheenPrefilter.pushConstants(
+                    cmd, gpu::SheenPrefilterParams{plan.computeSize, plan.sourceSize, out.radianceScale, k,
+                                                   upsampled ? 0u : out.brightTexels, out.radianceScale, inv, 0});
+                vkCmdDispatch(cmd, groups(plan.computeSize), groups(plan.computeSize), 6);
+                if (upsampled) {
+                    const vk::Image& b = sheenBrightLevels[size_t(plan.computeLevel)];
+                    const uint32_t bn = b.width();
+                    vk::Descriptors(P.sheenPrefilter)
+                        .image(0, radiance.levelView(0), VK_IMAGE_LAYOUT_GENERAL)  // unused: srcSize 0
+                        .image(1, b.levelView(0), VK_IMAGE_LAYOUT_GENERAL)
+                        .buffer(2, bright)
+                        .push(cmd);
+                    P.sheenPrefilter.pushConstants(
+                        cmd, gpu::SheenPrefilterParams{bn, 0, out.radianceScale, k, out.brightTexels,
+                                                       out.radianceScale, inv, 0});
+                    vkCmdDispatch(cmd, groups(bn), groups(bn), 6);
+                }
+                if (upsampled) done[size_t(plan.computeLevel)] = true;
+            }
+            if (!sheenLevels.empty()) {
+                writesToReads(cmd);
+                P.sheenUpsample.bind(cmd);
+                for (uint32_t m = 0; m < specMips; ++m) {
+                    const sheen::MipPlan& plan = sheenPlans[m];
+                    if (plan.computeLevel < 0) continue;
+                    const uint32_t n = std::max(1u, size >> m);
+                    const vk::Image& b = sheenBrightLevels[size_t(plan.computeLevel)];
+                    vk::Descriptors(P.sheenUpsample)
+                        .image(0, sheenLevels[size_t(plan.computeLevel)].levelView(0), VK_IMAGE_LAYOUT_GENERAL)
+                        .image(1, sheenCube.levelView(m), VK_IMAGE_LAYOUT_GENERAL)
+                        .image(2, b.levelView(0), VK_IMAGE_LAYOUT_GENERAL)
+                        .push(cmd);
+                    P.sheenUpsample.pushConstants(cmd, gpu::SheenUpsampleParams{n, plan.computeSize, b.width(), 0});
+                    vkCmdDispatch(cmd, groups(n), groups(n), 6);
+                }
+            }
+            timer.end(cmd);
+        }
+        if (s.sheen) {
+            timer.begin(cmd, "sheen lut");
+            toGeneral(cmd, sheenLut);
+            P.sheenLut.bind(cmd);
+            vk::Descriptors(P.sheenLut)
+                .image(0, sheenLut.view(), VK_IMAGE_LAYOUT_GENERAL)
+                .buffer(1, sheenNodes)
+                .push(cmd);
+            P.sheenLut.pushConstants(cmd, gpu::SheenLutParams{out.lutSize, kSheenMinAlpha, 0, 0});
+            vkCmdDispatch(cmd, groups(out.lutSize), groups(out.lutSize), 1);
+            timer.end(cmd);
+        }
         timer.begin(cmd, "brdf lut");
         P.lut.bind(cmd);
         vk::Descriptors(P.lut).image(0, lut.view(), VK_IMAGE_LAYOUT_GENERAL).push(cmd);
@@ -499,6 +621,25 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         for (size_t i = 0; i < out.lut.size() / 2; ++i) {
             out.lut[2 * i] = texels[4 * i];
             out.lut[2 * i + 1] = texels[4 * i + 1];
+        }
+    }
+    if (s.sheen) {
+        auto texels = toFloats(vk::readbackImage(ctx, sheenLut, 0, VK_IMAGE_LAYOUT_GENERAL));
+        out.sheenLutSize = out.lutSize;
+        out.sheenLut.resize(size_t(out.lutSize) * out.lutSize * 2);
+        for (size_t i = 0; i < out.sheenLut.size() / 2; ++i) {
+            out.sheenLut[2 * i] = texels[4 * i];
+            out.sheenLut[2 * i + 1] = texels[4 * i + 1];
+        }
+        if (!s.lutOnly) {
+            out.sheen.size = size;
+            for (uint32_t m = 0; m < specMips; ++m) {
+                out.sheen.levels.push_back(toFloats(vk::readbackImage(ctx, sheenCube, m, VK_IMAGE_LAYOUT_GENERAL)));
+                out.sheenRoughness.push_back(sheenPlans[m].roughness);
+                out.sheenAlphas.push_back(sheenPlans[m].alpha);
+                out.sheenComputeSize.push_back(sheenPlans[m].computeSize);
+                out.sheenSourceSize.push_back(sheenPlans[m].sourceSize);
+            }
         }
     }
     if (!s.lutOnly) {

@@ -4,6 +4,10 @@
 //               roughness roughness[m] (linear in m up to 1 at the last, smallest mip)
 //   irradiance  E(n)/pi as a small cube, and as 9 SH coefficients per channel (cosine lobe and 1/pi included)
 //   brdfLut     split-sum A (scale on F0) and B (bias) for the glTF BRDF, x = n.v, y = roughness
+//   sheen       (BakeSettings::sheen) Charlie-prefiltered radiance cube for KHR_materials_sheen, the same size
+//               and roughness per mip as specular; every mip is a convolution (the Charlie lobe is never a delta)
+//   sheenLut    (BakeSettings::sheen) r = DFG (Ashikhmin V: the scale on the sheen cube), g = E (Estevez-Kulla
+//               V: the directional albedo for the base layer's albedo scaling), x = n.v, y = sheen roughness
 // This module knows nothing of files or scenes: the caller reads the environment and writes the results
 // (ibl/manifest.h writes the ibl.json + KTX2 directory that the renderer loads).
 #pragma once
@@ -29,7 +33,8 @@ struct BakeSettings {
     uint32_t lutSize = 0;          // 0 = config::kBrdfLutSize
     uint32_t lutSamples = 0;       // 0 = config::kBrdfLutSamples
     float rotationDegrees = 0;     // environment rotation about +Y
-    bool lutOnly = false;          // only the BRDF LUT (no environment needed)
+    bool lutOnly = false;          // only the BRDF LUT (no environment needed; with sheen, the sheen LUT too)
+    bool sheen = false;            // also the sheen cube and the sheen LUT (KHR_materials_sheen)
     // Progress for a UI: stage name and fraction done in [0, 1]. Called from the baking thread.
     std::function<void(const char* stage, float done)> progress;
 };
@@ -57,6 +62,13 @@ struct BakeResult {
     std::vector<MipMethod> methods;           // how each specular mip was made
     std::vector<uint32_t> convolveSourceSize;  // face size of the radiance level a convolved mip sums over
     uint32_t brightTexels = 0;      // texels taken out of the environment and integrated exactly
+    // Sheen (BakeSettings::sheen; empty otherwise). sheenAlphas[m] = sheenAlpha(sheenRoughness[m]).
+    CubeMips sheen;                            // empty with lutOnly
+    std::vector<float> sheenRoughness, sheenAlphas;
+    std::vector<uint32_t> sheenComputeSize;    // face size each sheen mip was convolved at (< size: upsampled)
+    std::vector<uint32_t> sheenSourceSize;     // face size of the radiance level it summed over
+    uint32_t sheenLutSize = 0;
+    std::vector<float> sheenLut;  // sheenLutSize^2 texels of (DFG, E), row 0 = roughness at the first texel centre
     float radianceScale = 1;        // power of two the half-float radiance pyramid was divided by
     std::vector<vk::PassTime> gpuTimes;
 };
@@ -67,6 +79,12 @@ uint32_t defaultSpecularSize(uint32_t equirectWidth);
 uint32_t specularMipCount(uint32_t size);
 // Roughness of mip m of a chain of `count` mips: m / (count - 1).
 float mipRoughness(uint32_t m, uint32_t count);
+
+// The sheen model (KHR_materials_sheen, Estevez & Kulla 2017): Charlie D with alpha = sheen roughness^2,
+// clamped below at kSheenMinAlpha (the Enterprise PBR model's floor: under it the Lambda fit is out of range and
+// the directional albedo exceeds 1). The sheen cube and LUT both use it, so that they stay consistent.
+inline constexpr float kSheenMinAlpha = 0.07f;
+float sheenAlpha(float roughness);  // max(roughness^2, kSheenMinAlpha), roughness clamped to [0, 1]
 
 // Checks sizes (powers of two, within limits) before any GPU work; messages name the setting.
 Status validateSettings(const BakeSettings& settings);

@@ -11,6 +11,7 @@
 
 #include "ibl/preview.h"
 #include "image/ktx2.h"
+#include "shared/sheen.h"
 
 namespace prism::ibl {
 
@@ -114,6 +115,21 @@ void pretty(std::string& out, const Json& j, int indent) {
     }
 }
 
+// Added to "conventions" only in a sheen bake (other manifests keep their bytes).
+void sheenConventions(Json& c, bool cube) {
+    if (cube)
+        c["sheen"] = "Charlie-prefiltered radiance for KHR_materials_sheen, split sum with n = v = r: LD(n) = "
+                     "integral of L(l) D(h) (n.l) dl / integral of D(h) (n.l) dl, Charlie D(h) = (2 + 1/alpha) "
+                     "sin(theta_h)^(1/alpha) / (2 pi); mip m is for sheen roughness sheen.roughness[m] (the "
+                     "specular chain's mapping), alpha = sheen.alpha[m] = max(roughness^2, 0.07); every mip is "
+                     "filtered (the Charlie lobe is never a delta)";
+    c["sheenLut"] = "x = n.v, y = sheen roughness, both at texel centres (i + 0.5) / size; row 0 is the first "
+                    "roughness; alpha = max(roughness^2, 0.07); R = integral of D V (n.l) dl with Ashikhmin's V = "
+                    "1 / (4 (n.l + n.v - n.l n.v)): sheen = sheenColor * sheen cube * R; G = E, the same integral "
+                    "with the Estevez-Kulla V = 1 / ((1 + Lambda(v) + Lambda(l)) 4 n.l n.v): the directional "
+                    "albedo, base layer scaled by 1 - max3(sheenColor) * E(n.v)";
+}
+
 Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritten, double writeMs) {
     const char* formatName = image::formatName(vkFormat(info.format));
     Json j;
@@ -129,6 +145,7 @@ Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritt
                        {"kind", info.sourceKind}};
     }
     j["conventions"] = conventions();
+    if (info.sheen) sheenConventions(j["conventions"], !info.lutOnly);
     if (!info.lutOnly) {
         Json samples = Json::array();
         for (uint32_t n : r.samplesPerMip) samples.push_back(n);
@@ -151,11 +168,35 @@ Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritt
                     {"format", image::formatName(kBrdfLutFormat)},
                     {"size", r.lutSize},
                     {"samples", info.lutSamples}};
+    if (info.sheen) {
+        if (!info.lutOnly) {
+            Json compute = Json::array(), source = Json::array();
+            for (uint32_t n : r.sheenComputeSize) compute.push_back(n);
+            for (uint32_t n : r.sheenSourceSize) source.push_back(n);
+            j["sheen"] = {{"file", kSheenFile},
+                          {"format", formatName},
+                          {"size", r.sheen.size},
+                          {"mipCount", r.sheen.levels.size()},
+                          {"roughness", floats(r.sheenRoughness)},
+                          {"alpha", floats(r.sheenAlphas)},
+                          {"computeSize", compute},   // informative: < size means upsampled from that face size
+                          {"sourceSize", source}};    // informative: radiance level convolved
+        }
+        j["sheenLut"] = {{"file", kSheenLutFile},
+                         {"format", image::formatName(kSheenLutFormat)},
+                         {"size", r.sheenLutSize},
+                         {"quadrature", std::to_string(PRISM_SHEEN_LUT_THETA) + " Gauss-Legendre x " +
+                                            std::to_string(PRISM_SHEEN_LUT_PHI) + " midpoint nodes"}};
+    }
     if (exrWritten) {
         Json e = {{"brdfLut", "exr/brdf_lut.exr"}};
         if (!info.lutOnly) {
             e["specular"] = "exr/specular_m{mip}_f{face}.exr";
             e["irradiance"] = "exr/irradiance_f{face}.exr";
+        }
+        if (info.sheen) {
+            if (!info.lutOnly) e["sheen"] = "exr/sheen_m{mip}_f{face}.exr";
+            e["sheenLut"] = "exr/sheen_lut.exr";
         }
         j["exr"] = e;
     }
@@ -167,6 +208,7 @@ Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritt
                      {"format", cubeFormatName(info.format)},
                      {"lutOnly", info.lutOnly},
                      {"prefilterSamples", r.prefilterSamples}};
+    if (info.sheen) j["settings"]["sheen"] = true;
     // Last, so that dropping it leaves a deterministic document.
     Json gpu = Json::object();
     for (const vk::PassTime& t : r.gpuTimes) gpu[t.name] = t.ms;
@@ -203,16 +245,17 @@ Status writeCube(const fs::path& path, const CubeMips& cube, VkFormat format, co
     return image::writeKtx2(path, *texture);
 }
 
-image::Image lutImage(const BakeResult& r, uint32_t channels) {
-    image::Image img(r.lutSize, r.lutSize, channels);
-    for (size_t i = 0; i < size_t(r.lutSize) * r.lutSize; ++i) {
-        img.pixels[i * channels] = r.lut[2 * i];
-        img.pixels[i * channels + 1] = r.lut[2 * i + 1];
+image::Image pairImage(uint32_t size, const std::vector<float>& pairs, uint32_t channels) {
+    image::Image img(size, size, channels);
+    for (size_t i = 0; i < size_t(size) * size; ++i) {
+        img.pixels[i * channels] = pairs[2 * i];
+        img.pixels[i * channels + 1] = pairs[2 * i + 1];
     }
     return img;
 }
+image::Image lutImage(const BakeResult& r, uint32_t channels) { return pairImage(r.lutSize, r.lut, channels); }
 
-Status writeExrs(const fs::path& dir, const BakeResult& r, bool lutOnly) {
+Status writeExrs(const fs::path& dir, const BakeResult& r, bool lutOnly, bool sheen) {
     std::error_code ec;
     fs::create_directory(dir, ec);
     if (ec) return fail("%s: cannot create directory: %s", dir.c_str(), ec.message().c_str());
@@ -226,6 +269,14 @@ Status writeExrs(const fs::path& dir, const BakeResult& r, bool lutOnly) {
         for (uint32_t f = 0; f < 6; ++f)
             PRISM_TRY(image::writeExr(dir / ("irradiance_f" + std::to_string(f) + ".exr"),
                                       rgb(faceImage(r.irradiance, 0, f)), opt));
+    }
+    if (sheen) {
+        if (!lutOnly)
+            for (uint32_t m = 0; m < r.sheen.levels.size(); ++m)
+                for (uint32_t f = 0; f < 6; ++f)
+                    PRISM_TRY(image::writeExr(dir / ("sheen_m" + std::to_string(m) + "_f" + std::to_string(f) + ".exr"),
+                                              rgb(faceImage(r.sheen, m, f)), opt));
+        PRISM_TRY(image::writeExr(dir / "sheen_lut.exr", pairImage(r.sheenLutSize, r.sheenLut, 3), opt));
     }
     // RGB with B = 0: a two-channel EXR would read as luminance + alpha in viewers.
     return image::writeExr(dir / "brdf_lut.exr", lutImage(r, 3), opt);
@@ -297,6 +348,16 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     }
     if (r.lutSize == 0 || r.lut.size() != size_t(r.lutSize) * r.lutSize * 2)
         return fail("%s: the bake result has no BRDF LUT", out.c_str());
+    if (info.sheen) {
+        if (r.sheenLutSize == 0 || r.sheenLut.size() != size_t(r.sheenLutSize) * r.sheenLutSize * 2)
+            return fail("%s: the bake result has no sheen LUT", out.c_str());
+        if (!info.lutOnly) {
+            PRISM_TRY(checkCube(r.sheen, "sheen"));
+            if (r.sheenRoughness.size() != r.sheen.levels.size() || r.sheenAlphas.size() != r.sheen.levels.size())
+                return fail("%s: %zu sheen roughness values for %zu sheen mips", out.c_str(), r.sheenRoughness.size(),
+                            r.sheen.levels.size());
+        }
+    }
 
     const fs::path dir = withoutTrailingSlash(out);
     const fs::path tmp = sibling(dir, ".tmp-");
@@ -319,8 +380,20 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         PRISM_TRY(image::writeKtx2(tmp / kBrdfLutFile, *texture));
         files.push_back(kBrdfLutFile);
     }
+    if (info.sheen) {
+        if (!info.lutOnly) {
+            PRISM_TRY(writeCube(tmp / kSheenFile, r.sheen, vkFormat(info.format), info.generator));
+            files.push_back(kSheenFile);
+        }
+        auto texture = image::buildTexture(kSheenLutFormat, 0, 1, {{pairImage(r.sheenLutSize, r.sheenLut, 2)}},
+                                           kSheenLutFile);
+        if (!texture) return std::move(texture).takeError();
+        texture->keyValues = {{"KTXwriter", info.generator}};
+        PRISM_TRY(image::writeKtx2(tmp / kSheenLutFile, *texture));
+        files.push_back(kSheenLutFile);
+    }
     if (info.exr) {
-        PRISM_TRY(writeExrs(tmp / "exr", r, info.lutOnly));
+        PRISM_TRY(writeExrs(tmp / "exr", r, info.lutOnly, info.sheen));
         for (const auto& e : fs::directory_iterator(tmp / "exr")) files.push_back("exr/" + e.path().filename().string());
     }
     // A preview inside DIR goes into the new directory with the rest; one elsewhere is written beside it.
@@ -533,6 +606,39 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
     if (lutFormat != kBrdfLutFormat) return c.error("/brdfLut/format", "expected R16G16_SFLOAT");
     if (lutSize == 0) return c.error("/brdfLut/size", "must be positive");
     m.brdfLut = {lutFile, lutFormat, lutSize, lutSamples};
+
+    // Optional sheen products (--sheen).
+    if (j.contains("sheen")) {
+        PRISM_GET(sheen, c.object(j, "", "sheen"));
+        Manifest::Sheen sh;
+        PRISM_GET(file, c.file(*sheen, "/sheen", "file", dir));
+        PRISM_GET(format, c.format(*sheen, "/sheen", "format"));
+        PRISM_GET(size, c.count(*sheen, "/sheen", "size"));
+        PRISM_GET(mipCount, c.count(*sheen, "/sheen", "mipCount"));
+        PRISM_GET(roughness, c.numbers(*sheen, "/sheen", "roughness"));
+        PRISM_GET(alpha, c.numbers(*sheen, "/sheen", "alpha"));
+        if (size == 0) return c.error("/sheen/size", "must be positive");
+        if (mipCount == 0 || mipCount > 32 || (size >> (mipCount - 1)) == 0)
+            return c.error("/sheen/mipCount", std::to_string(mipCount) + " mips do not fit size " + std::to_string(size));
+        if (roughness.size() != mipCount)
+            return c.error("/sheen/roughness", "has " + std::to_string(roughness.size()) + " values for " +
+                                                   std::to_string(mipCount) + " mips");
+        if (alpha.size() != mipCount)
+            return c.error("/sheen/alpha", "has " + std::to_string(alpha.size()) + " values for " +
+                                               std::to_string(mipCount) + " mips");
+        sh.file = file, sh.format = format, sh.size = size, sh.mipCount = mipCount;
+        sh.roughness = roughness, sh.alpha = alpha;
+        m.sheen = sh;
+    }
+    if (j.contains("sheenLut")) {
+        PRISM_GET(sl, c.object(j, "", "sheenLut"));
+        PRISM_GET(file, c.file(*sl, "/sheenLut", "file", dir));
+        PRISM_GET(format, c.format(*sl, "/sheenLut", "format"));
+        PRISM_GET(size, c.count(*sl, "/sheenLut", "size"));
+        if (format != kSheenLutFormat) return c.error("/sheenLut/format", "expected R16G16_SFLOAT");
+        if (size == 0) return c.error("/sheenLut/size", "must be positive");
+        m.sheenLut = Manifest::SheenLut{file, format, size};
+    }
     return m;
 }
 
@@ -614,6 +720,17 @@ Result<LoadedIbl> loadBakeOutput(const fs::path& dir) {
     const image::Image img = image::textureImage(*lut, 0);
     out.lutSize = m.brdfLut.size;
     out.lut = img.pixels;  // R16G16 decodes to 2 channels (A, B)
+    if (m.sheen) {
+        auto sheen = readChecked(m.sheen->file, m.sheen->format, 6, m.sheen->size, m.sheen->mipCount);
+        if (!sheen) return std::move(sheen).takeError();
+        out.sheen = toCube(*sheen);
+    }
+    if (m.sheenLut) {
+        auto sl = readChecked(m.sheenLut->file, m.sheenLut->format, 1, m.sheenLut->size, 1);
+        if (!sl) return std::move(sl).takeError();
+        out.sheenLutSize = m.sheenLut->size;
+        out.sheenLut = image::textureImage(*sl, 0).pixels;  // (DFG, E)
+    }
     return out;
 }
 

@@ -6,6 +6,8 @@
 //   DIR/specular.ktx2     cube, mip chain, the chosen format (default R16G16B16A16_SFLOAT)
 //   DIR/irradiance.ktx2   cube, one level, the chosen format
 //   DIR/brdf_lut.ktx2     2D, R16G16_SFLOAT always (R = A scale, G = B bias)
+//   DIR/sheen.ktx2        (--sheen) cube, mip chain like specular, the chosen format: Charlie-prefiltered radiance
+//   DIR/sheen_lut.ktx2    (--sheen) 2D, R16G16_SFLOAT (R = DFG with Ashikhmin V, G = E with Estevez-Kulla V)
 //   DIR/exr/...           with OutputOptions::exr: every face of every mip as float EXR, for inspection
 //
 // Determinism: with the same input and options every byte of the directory is the same, except the "timings"
@@ -33,6 +35,9 @@ inline constexpr const char* kSpecularFile = "specular.ktx2";
 inline constexpr const char* kIrradianceFile = "irradiance.ktx2";
 inline constexpr const char* kBrdfLutFile = "brdf_lut.ktx2";
 inline constexpr VkFormat kBrdfLutFormat = VK_FORMAT_R16G16_SFLOAT;
+inline constexpr const char* kSheenFile = "sheen.ktx2";
+inline constexpr const char* kSheenLutFile = "sheen_lut.ktx2";
+inline constexpr VkFormat kSheenLutFormat = VK_FORMAT_R16G16_SFLOAT;
 
 // Storage formats for the specular and irradiance cubes (the --format names).
 enum class CubeFormat { Rgba16f, Rgba32f, Rgb9e5, B10g11r11 };
@@ -51,6 +56,7 @@ struct BakeOutputInfo {
     uint32_t specularSize = 0, irradianceSize = 0, lutSize = 0, lutSamples = 0;
     float rotationDegrees = 0;
     bool lutOnly = false;
+    bool sheen = false;  // the manifest says so (settings.sheen) only when set: default manifests are unchanged
     // Output options.
     CubeFormat format = CubeFormat::Rgba16f;
     bool exr = false;
@@ -98,6 +104,21 @@ struct Manifest {
         VkFormat format = VK_FORMAT_UNDEFINED;
         uint32_t size = 0, samples = 0;
     } brdfLut;
+    // Optional (--sheen; absent in other manifests, which stay version 1).
+    struct Sheen {
+        fs::path file;
+        VkFormat format = VK_FORMAT_UNDEFINED;
+        uint32_t size = 0, mipCount = 0;
+        std::vector<float> roughness;  // sheen roughness per mip
+        std::vector<float> alpha;      // Charlie alpha per mip, max(roughness^2, 0.07)
+    };
+    std::optional<Sheen> sheen;  // present with --sheen unless lutOnly
+    struct SheenLut {
+        fs::path file;
+        VkFormat format = VK_FORMAT_UNDEFINED;
+        uint32_t size = 0;
+    };
+    std::optional<SheenLut> sheenLut;  // present with --sheen
 };
 
 // Errors: "PATH: /json/pointer: problem", e.g. "out/ibl.json: /specular/roughness: expected an array of numbers".
@@ -110,6 +131,9 @@ struct LoadedIbl {
     CubeMips irradiance;  // empty when lutOnly
     uint32_t lutSize = 0;
     std::vector<float> lut;  // lutSize^2 (A, B) pairs, row 0 = roughness at the first texel centre
+    CubeMips sheen;          // empty without manifest.sheen
+    uint32_t sheenLutSize = 0;
+    std::vector<float> sheenLut;  // sheenLutSize^2 (DFG, E) pairs; empty without manifest.sheenLut
 };
 
 // Reads DIR/ibl.json and its KTX2 files; each texture must match the manifest (format, size, faces, mips).

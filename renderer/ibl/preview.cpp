@@ -24,8 +24,8 @@ Layout layout(const BakeResult& r) {
     l.cell = env ? std::min(r.specular.size, kPreviewMaxCell) : std::min(std::max(r.lutSize, 1u), kPreviewMaxCell);
     l.cell = std::max(l.cell, 1u);
     l.gap = std::max(2u, l.cell / 32);
-    l.columns = env ? 6 : 1;
-    l.rows = env ? uint32_t(r.specular.levels.size()) + 2 : 1;
+    l.columns = env ? 6 : (r.sheenLut.empty() ? 1 : 2);
+    l.rows = env ? uint32_t(r.specular.levels.size() + r.sheen.levels.size()) + 2 : 1;
     return l;
 }
 
@@ -66,17 +66,17 @@ void drawFace(image::Image& sheet, const Layout& l, const CubeMips& cube, uint32
     }
 }
 
-void drawLut(image::Image& sheet, const Layout& l, const BakeResult& r, uint32_t row) {
-    const uint32_t n = r.lutSize;
+void drawLut(image::Image& sheet, const Layout& l, uint32_t n, const std::vector<float>& lut, uint32_t row,
+             uint32_t column) {
     if (!n) return;
     for (uint32_t y = 0; y < l.cell; ++y) {
         const uint32_t sy = uint32_t(uint64_t(y) * n / l.cell);
         for (uint32_t x = 0; x < l.cell; ++x) {
             const uint32_t sx = uint32_t(uint64_t(x) * n / l.cell);
             const size_t k = (size_t(sy) * n + sx) * 2;
-            sheet.at(l.x(0) + x, l.y(row) + y, 0) = std::clamp(r.lut[k], 0.0f, 1.0f);
-            sheet.at(l.x(0) + x, l.y(row) + y, 1) = std::clamp(r.lut[k + 1], 0.0f, 1.0f);
-            sheet.at(l.x(0) + x, l.y(row) + y, 2) = 0.0f;
+            sheet.at(l.x(column) + x, l.y(row) + y, 0) = std::clamp(lut[k], 0.0f, 1.0f);
+            sheet.at(l.x(column) + x, l.y(row) + y, 1) = std::clamp(lut[k + 1], 0.0f, 1.0f);
+            sheet.at(l.x(column) + x, l.y(row) + y, 2) = 0.0f;
         }
     }
 }
@@ -100,8 +100,11 @@ image::Image previewImage(const BakeResult& r) {
         if (!r.irradiance.levels.empty())
             for (uint32_t f = 0; f < 6; ++f) drawFace(sheet, l, r.irradiance, 0, f, f, row, exposure);
         ++row;
+        for (uint32_t m = 0; m < r.sheen.levels.size(); ++m, ++row)
+            for (uint32_t f = 0; f < 6; ++f) drawFace(sheet, l, r.sheen, m, f, f, row, exposure);
     }
-    drawLut(sheet, l, r, row);
+    drawLut(sheet, l, r.lutSize, r.lut, row, 0);
+    if (!r.sheenLut.empty()) drawLut(sheet, l, r.sheenLutSize, r.sheenLut, row, 1);
     return sheet;
 }
 

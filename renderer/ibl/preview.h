@@ -2,7 +2,9 @@
 //   one row per specular mip: the six faces +X -X +Y -Y +Z -Z left to right, each scaled with nearest filtering
 //     to the cell size (the mip-0 face size, at most kPreviewMaxCell), so blur is seen, not shrinkage;
 //   one row with the six irradiance faces;
-//   one row with the BRDF LUT (R = A, G = B, shown as stored, x = n.v to the right, roughness downwards).
+//   with --sheen, one row per sheen mip after the irradiance row, like the specular rows;
+//   one row with the BRDF LUT (R = A, G = B, shown as stored, x = n.v to the right, roughness downwards), and
+//     with --sheen the sheen LUT beside it (R = DFG, G = E).
 // Cells are separated by a thin dark-grey gap; nothing is labelled (position says what a cell is). Radiance is
 // tone mapped with an exposure that puts the environment's mean luminance at middle grey (0.18), then
 // Reinhard x / (1 + x) and the sRGB curve. A --lut-only bake shows the LUT row alone. Deterministic; atomic.

@@ -71,6 +71,7 @@ usage_checks() {
   grep -q 'rgba16f,rgba32f,rgb9e5,b10g11r11}=rgba16f' out.txt || fail "--help does not list the formats"
   grep -q 'ACCEPTED with a warning' out.txt || fail "--help does not say what happens to non-2:1 input"
   grep -q -- '--list-devices' out.txt || fail "--help does not list --list-devices"
+  grep -q -- '--sheen' out.txt && grep -q 'sheen_lut.ktx2' out.txt || fail "--help does not document --sheen"
   run --version
   [ "$rc" -eq 0 ] && grep -q '^prism-bake [0-9]' out.txt || fail "--version: exit $rc: $(cat out.txt)"
 
@@ -175,6 +176,41 @@ j = json.load(open("out.txt")); m = json.load(open("lut/ibl.json"))
 assert j["lutSize"] == 32 and j["input"] is None and m["source"] is None and m["brdfLut"]["size"] == 32
 assert "specular" not in m and m["settings"]["lutOnly"] is True
 ' || fail "--lut-only outputs"
+
+  # --sheen: the sheen cube and LUT beside the rest, in the manifest, the --json summary and the GPU stages;
+  # byte-identical twice; the files of a bake without --sheen unchanged by it.
+  expect_ok "$studio" --out s1 --size 32 --sheen --exr --preview s1/p.png --json
+  cp out.txt s1.json
+  for f in sheen.ktx2 sheen_lut.ktx2 exr/sheen_m2_f5.exr exr/sheen_lut.exr p.png; do [ -s "s1/$f" ] || fail "--sheen: s1/$f missing"; done
+  grep -q 'sheen prefilter' err.txt && grep -q 'sheen lut' err.txt || fail "--sheen: no sheen stages in the summary: $(cat err.txt)"
+  py '
+import json
+m = json.load(open("s1/ibl.json")); j = json.load(open("s1.json"))
+s = m["sheen"]
+assert m["version"] == 1 and m["settings"]["sheen"] is True
+assert s["file"] == "sheen.ktx2" and s["format"] == "R16G16B16A16_SFLOAT" and s["size"] == 32 and s["mipCount"] == 3, s
+assert s["roughness"] == m["specular"]["roughness"] and s["alpha"][0] == 0.07 and s["alpha"][-1] == 1, s
+l = m["sheenLut"]
+assert l["file"] == "sheen_lut.ktx2" and l["format"] == "R16G16_SFLOAT" and l["size"] == 128, l
+assert "sheen" in m["conventions"] and "sheenLut" in m["conventions"] and m["exr"]["sheenLut"] == "exr/sheen_lut.exr"
+assert "sheen prefilter" in m["timings"]["gpuMs"] and "sheen lut" in j["gpuMs"], j["gpuMs"]
+assert j["sheen"]["size"] == 32 and j["sheen"]["mips"] == 3 and j["sheen"]["lutSize"] == 128, j["sheen"]
+assert "s1/sheen.ktx2" in j["files"] and "s1/sheen_lut.ktx2" in j["files"], j["files"]
+png = open("s1/p.png", "rb").read()
+w, h = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradiance + 3 sheen + LUT rows
+' || fail "--sheen manifest / --json checks"
+  expect_ok "$studio" --out s2 --size 32 --sheen --exr --preview s2/p.png --quiet
+  for f in sheen.ktx2 sheen_lut.ktx2 specular.ktx2 p.png; do cmp -s "s1/$f" "s2/$f" || fail "--sheen: $f differs between runs"; done
+  diff -r s1/exr s2/exr >/dev/null || fail "--sheen: EXR files differ between runs"
+  head -c "$(grep -b '"timings"' s1/ibl.json | cut -d: -f1)" s1/ibl.json >a.txt
+  head -c "$(grep -b '"timings"' s2/ibl.json | cut -d: -f1)" s2/ibl.json >b.txt
+  cmp -s a.txt b.txt || fail "--sheen: ibl.json bytes before \"timings\" differ between runs"
+  expect_ok "$studio" --out s0 --size 32 --quiet
+  for f in specular.ktx2 irradiance.ktx2 brdf_lut.ktx2; do cmp -s "s0/$f" "s1/$f" || fail "--sheen changed $f"; done
+  ! grep -q sheen s0/ibl.json || fail "a bake without --sheen mentions sheen in ibl.json"
+  expect_ok --lut-only --sheen --out sl --lut-size 16
+  [ "$(ls sl | tr '\n' ' ')" = "brdf_lut.ktx2 ibl.json sheen_lut.ktx2 " ] || fail "--lut-only --sheen wrote: $(ls sl)"
 
   # (c) bad input: exit 1, one line naming the problem, nothing left behind.
   : >empty.exr

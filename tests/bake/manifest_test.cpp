@@ -434,3 +434,114 @@ TEST(Preview, InsideTheOutputDirectoryItGoesIntoTheNewDirectory) {
 
 }  // namespace
 }  // namespace prism::ibl
+
+// --- Sheen (--sheen): optional products, absent from other manifests ---
+
+namespace prism::ibl {
+namespace {
+
+BakeResult withSheen(BakeResult r) {
+    r.sheen = test::syntheticCube(16, 2, 2.0f);
+    r.sheenRoughness = {0.0f, 1.0f};
+    r.sheenAlphas = {sheenAlpha(0.0f), sheenAlpha(1.0f)};
+    r.sheenComputeSize = {16, 8};
+    r.sheenSourceSize = {16, 16};
+    r.sheenLutSize = 8;
+    for (uint32_t i = 0; i < 64; ++i) {
+        r.sheenLut.push_back(float(i) / 80.0f);
+        r.sheenLut.push_back(float(63 - i) / 128.0f);
+    }
+    return r;
+}
+
+TEST(BakeOutput, SheenProductsRoundTripAndAreAbsentWithoutSheen) {
+    const fs::path root = scratch("sheen");
+    BakeOutputInfo info = syntheticInfo();
+    info.sheen = true;
+    info.exr = true;
+    const BakeResult r = withSheen(syntheticResult());
+    auto files = writeBakeOutput(root / "on", r, info);
+    ASSERT_TRUE(files) << files.error();
+    EXPECT_NE(std::find(files->begin(), files->end(), "sheen.ktx2"), files->end());
+    EXPECT_NE(std::find(files->begin(), files->end(), "sheen_lut.ktx2"), files->end());
+    EXPECT_NE(std::find(files->begin(), files->end(), "exr/sheen_m1_f5.exr"), files->end());
+    EXPECT_NE(std::find(files->begin(), files->end(), "exr/sheen_lut.exr"), files->end());
+    const Json j = Json::parse(slurp(root / "on" / "ibl.json"));
+    EXPECT_EQ(j["version"], 1);
+    EXPECT_EQ(j["sheen"]["file"], "sheen.ktx2");
+    EXPECT_EQ(j["sheen"]["format"], "R16G16B16A16_SFLOAT");
+    EXPECT_EQ(j["sheen"]["size"], 16);
+    EXPECT_EQ(j["sheen"]["mipCount"], 2);
+    EXPECT_EQ(j["sheen"]["roughness"], Json::parse("[0.0, 1.0]"));
+    EXPECT_EQ(j["sheen"]["alpha"], Json::parse("[0.07, 1.0]"));
+    EXPECT_EQ(j["sheenLut"]["file"], "sheen_lut.ktx2");
+    EXPECT_EQ(j["sheenLut"]["format"], "R16G16_SFLOAT");
+    EXPECT_EQ(j["sheenLut"]["size"], 8);
+    EXPECT_EQ(j["settings"]["sheen"], true);
+    EXPECT_EQ(j["exr"]["sheen"], "exr/sheen_m{mip}_f{face}.exr");
+    EXPECT_NE(j["conventions"]["sheenLut"].get<std::string>().find("G = E"), std::string::npos);
+
+    auto loaded = loadBakeOutput(root / "on");
+    ASSERT_TRUE(loaded) << loaded.error();
+    ASSERT_TRUE(loaded->manifest.sheen && loaded->manifest.sheenLut);
+    EXPECT_EQ(loaded->manifest.sheen->roughness, r.sheenRoughness);
+    EXPECT_EQ(loaded->manifest.sheen->alpha, r.sheenAlphas);
+    EXPECT_LE(compareCubes(r.sheen, loaded->sheen, CubeFormat::Rgba16f), 1.0 / 2048);
+    ASSERT_EQ(loaded->sheenLutSize, 8u);
+    ASSERT_EQ(loaded->sheenLut.size(), r.sheenLut.size());
+    for (size_t i = 0; i < r.sheenLut.size(); ++i)
+        ASSERT_EQ(loaded->sheenLut[i], image::halfToFloat(image::floatToHalf(r.sheenLut[i]))) << "sheen LUT value " << i;
+
+    // Without --sheen: no sheen key anywhere, byte-identical to a bake that never had sheen data.
+    ASSERT_TRUE(writeBakeOutput(root / "off", r, syntheticInfo()));
+    ASSERT_TRUE(writeBakeOutput(root / "plain", syntheticResult(), syntheticInfo()));
+    const std::string off = slurp(root / "off" / "ibl.json"), plain = slurp(root / "plain" / "ibl.json");
+    EXPECT_EQ(off.find("sheen"), std::string::npos);
+    EXPECT_EQ(off.substr(0, off.find("\"timings\"")), plain.substr(0, plain.find("\"timings\"")));
+    EXPECT_FALSE(fs::exists(root / "off" / "sheen.ktx2"));
+    auto old = loadBakeOutput(root / "plain");
+    ASSERT_TRUE(old) << old.error();
+    EXPECT_FALSE(old->manifest.sheen);
+    EXPECT_TRUE(old->sheen.levels.empty() && old->sheenLut.empty());
+
+    // --lut-only --sheen: the sheen LUT without a cube.
+    BakeResult lut;
+    lut.lutSize = 8;
+    lut.lut = r.lut;
+    lut.sheenLutSize = 8;
+    lut.sheenLut = r.sheenLut;
+    BakeOutputInfo lutInfo;
+    lutInfo.lutOnly = lutInfo.sheen = true;
+    lutInfo.lutSize = 8;
+    auto lutFiles = writeBakeOutput(root / "lut", lut, lutInfo);
+    ASSERT_TRUE(lutFiles) << lutFiles.error();
+    EXPECT_EQ(*lutFiles, (std::vector<std::string>{"brdf_lut.ktx2", "ibl.json", "sheen_lut.ktx2"}));
+    auto lutLoaded = loadBakeOutput(root / "lut");
+    ASSERT_TRUE(lutLoaded) << lutLoaded.error();
+    EXPECT_FALSE(lutLoaded->manifest.sheen);
+    EXPECT_TRUE(lutLoaded->manifest.sheenLut);
+
+    // A sheen key that is wrong is an error naming it.
+    Json broken = j;
+    broken["sheen"]["alpha"] = Json::parse("[0.07]");
+    spit(root / "on" / "ibl.json", broken.dump());
+    auto bad = readManifest(root / "on" / "ibl.json");
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().find("/sheen/alpha: has 1 values for 2 mips"), std::string::npos) << bad.error();
+}
+
+TEST(Preview, SheenAddsOneRowPerSheenMipAndTheSheenLut) {
+    const BakeResult plain = syntheticResult(), r = withSheen(syntheticResult());
+    const auto [w0, h0] = previewSize(plain);
+    const auto [w1, h1] = previewSize(r);
+    EXPECT_EQ(w1, w0);
+    const uint32_t cell = 16, gap = 2;
+    EXPECT_EQ(h1, h0 + 2 * (cell + gap));
+    const image::Image sheet = previewImage(r);
+    // The sheen LUT sits in the second cell of the last row: its first texel's R is DFG(0) = 0, G = 63/128.
+    const uint32_t x = gap + cell + gap, y = h1 - gap - cell;
+    EXPECT_NEAR(sheet.at(x, y, 1), 63.0f / 128.0f, 1e-6);
+}
+
+}  // namespace
+}  // namespace prism::ibl

@@ -185,6 +185,51 @@ std::vector<glm::dvec2> referenceBrdfLutVisibleTable(int size, uint32_t samples 
 std::vector<glm::dvec2> referenceBrdfLutTable(int size, uint32_t samples = 65536);
 
 // ---------------------------------------------------------------------------------------------------------------
+// Sheen (KHR_materials_sheen; Estevez & Kulla 2017, "Production Friendly Microfacet Sheen BRDF")
+// ---------------------------------------------------------------------------------------------------------------
+// Project convention: sheen roughness r, α = max(r², kSheenMinAlpha) (the Enterprise PBR model's floor: below it
+// the Λ fit is out of range and the directional albedo exceeds 1). Charlie D(h) = (2 + 1/α) sin^(1/α)θh / (2π)
+// (normalised: ∫ D (n·h) dh = 1). Two visibilities, both containing the 1/(4 n·l n·v), f = D·V:
+// Ashikhmin/Neubelt V = 1 / (4 (n·l + n·v − n·l n·v)); Estevez–Kulla V = 1 / ((1 + Λ(v) + Λ(l)) 4 n·l n·v), Λ from
+// the published 5-parameter fit interpolated in (1 − α)², not clamped.
+
+inline constexpr double kSheenMinAlpha = 0.07;
+double sheenAlpha(double roughness);  // max(clamp(r, 0, 1)², kSheenMinAlpha)
+double charlieD(double NdotH, double alpha);
+double sheenVisibilityAshikhmin(double NdotV, double NdotL);
+double sheenLambda(double cosTheta, double alpha);
+double sheenVisibilityCharlie(double NdotV, double NdotL, double alpha);
+// ∫ D(h)(n·l) dl over n·l > 0 with v = n (a 1-D integral about n, fine midpoint rule).
+double sheenLobeIntegral(double alpha);
+
+// Charlie-prefiltered radiance (split sum, n = v = r): LD(n) = ∫ L(l) D(h)(n·l) dl / ∫ D(h)(n·l) dl,
+// h = normalize(n + l). Brute force over every texel of the image, each at its centre direction with its exact
+// solid angle (no sampling). The lobe is ≥ 15° wide for every α ≥ 0.07 (a ring 60–90° from n at the floor), so
+// texel-centre sums are exact to O(δ²) of the texel angle δ (sheen_test.cpp: its weight sum matches
+// sheenLobeIntegral within 1e-4 at 256×128). ~15 ms per direction for a 1024×512 image.
+std::vector<glm::dvec3> referenceSheenLDBatch(const EquirectImage& env, std::span<const glm::dvec3> normals,
+                                              double roughness);
+// Its denominator with D's constant: ≈ sheenLobeIntegral(α).
+double referenceSheenLDWeightSum(const EquirectImage& env, const glm::dvec3& n, double roughness);
+// The same LD by Charlie importance sampling (h from D(h)(n·h): sinθh = ξ^(α/(2α+1)), the glTF-IBL-Sampler's
+// sampler), l = reflect(−n, h), bilinear lookups, weights n·l: a different route for cross-checks.
+glm::dvec3 monteCarloSheenLD(const EquirectImage& env, const glm::dvec3& n, double roughness, uint32_t samples);
+
+// The sheen LUT at (NdotV, r), n = (0,0,1), v = (sqrt(1 − NdotV²), 0, NdotV):
+//   x = DFG = ∫ D V_Ashikhmin (n·l) dl (the split-sum scale of the Charlie-prefiltered radiance: no Fresnel),
+//   y = E   = ∫ D V_Charlie (n·l) dl (the directional albedo used for albedo scaling of the base layer).
+// A deterministic midpoint product rule in (cos θl, φl) with the definitions evaluated directly (V once per
+// row). Measured against 4096×1024 steps: ≤ 1.0e-4 at 1024×64 (65536 nodes), 3.8e-4 at 512×32, worst at grazing
+// n·v where the integrands crowd toward grazing l.
+glm::dvec2 sheenLutQuadrature(double NdotV, double roughness, int thetaSteps = 2048, int phiSteps = 512);
+// The cross-check, a different route: uniform-hemisphere Hammersley samples of l in double (weights 2π D V n·l,
+// bounded for α ≥ 0.07); ~5e-3 at 16384 samples for grazing n·v, ~1e-4 elsewhere.
+glm::dvec2 referenceSheenLut(double NdotV, double roughness, uint32_t samples = 65536);
+// size×size table at texel centres like referenceBrdfLutVisibleTable ([j*size + i]: NdotV (i+0.5)/size,
+// r (j+0.5)/size), by sheenLutQuadrature. Rows spread over threads. ~4 s for 128² at the defaults on 2 cores.
+std::vector<glm::dvec2> referenceSheenLutTable(int size, int thetaSteps = 1024, int phiSteps = 64);
+
+// ---------------------------------------------------------------------------------------------------------------
 // Helpers for the GPU tests
 // ---------------------------------------------------------------------------------------------------------------
 

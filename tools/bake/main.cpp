@@ -35,7 +35,7 @@ struct Options {
     int64_t lutSize = config::kBrdfLutSize;
     int64_t lutSamples = config::kBrdfLutSamples;
     float rotate = 0;
-    bool exr = false, lutOnly = false, json = false, quiet = false;
+    bool exr = false, lutOnly = false, sheen = false, json = false, quiet = false;
     app::DeviceOptions device;
 };
 
@@ -82,6 +82,13 @@ void printSummary(const Options& o, const bake::Environment* env, const ibl::Bak
                      r.specular.levels.size(), o.format.c_str(), r.irradiance.size, r.lutSize);
     else
         std::fprintf(stderr, "%s: BRDF LUT %u -> %s\n", kTool, r.lutSize, o.out.c_str());
+    if (o.sheen) {
+        if (!r.sheen.levels.empty())
+            std::fprintf(stderr, "  sheen %u (%zu mips), sheen LUT %u\n", r.sheen.size, r.sheen.levels.size(),
+                         r.sheenLutSize);
+        else
+            std::fprintf(stderr, "  sheen LUT %u\n", r.sheenLutSize);
+    }
     double gpuTotal = 0;
     for (const auto& t : r.gpuTimes) {
         std::fprintf(stderr, "  %-18s %9.2f ms GPU\n", t.name.c_str(), t.ms);
@@ -120,6 +127,17 @@ void printJson(const Options& o, const bake::Environment* env, const ibl::BakeRe
         j["sh9"] = sh;
     }
     j["lutSize"] = r.lutSize;
+    if (o.sheen) {
+        Json sheen = {{"lutSize", r.sheenLutSize}};
+        if (env) {
+            sheen["size"] = r.sheen.size;
+            sheen["mips"] = r.sheen.levels.size();
+            sheen["roughness"] = r.sheenRoughness;
+            sheen["alpha"] = r.sheenAlphas;
+            sheen["computeSize"] = r.sheenComputeSize;
+        }
+        j["sheen"] = sheen;
+    }
     j["gpuMs"] = gpuMs(r);
     double total = 0;
     for (const auto& t : r.gpuTimes) total += t.ms;
@@ -163,6 +181,7 @@ int run(const Options& o, Clock::time_point start) {
     settings.lutSamples = uint32_t(o.lutSamples);
     settings.rotationDegrees = o.rotate;
     settings.lutOnly = o.lutOnly;
+    settings.sheen = o.sheen;
     settings.progress = [&progress](const char* stage, float done) { progress.update(stage, done); };
     if (auto s = ibl::validateSettings(settings); !s) return app::printError(kTool, s.error());
 
@@ -193,6 +212,7 @@ int run(const Options& o, Clock::time_point start) {
     info.lutSamples = settings.lutSamples;
     info.rotationDegrees = o.rotate;
     info.lutOnly = o.lutOnly;
+    info.sheen = o.sheen;
     info.format = *ibl::parseCubeFormat(o.format);
     info.exr = o.exr;
     info.preview = o.preview;
@@ -215,14 +235,16 @@ int main(int argc, char** argv) {
     Options o;
     CLI::App app{
         "prism-bake: image-based-lighting assets (GGX specular cube with mips, irradiance cube + SH9, split-sum "
-        "BRDF LUT) from an HDR environment, baked by Vulkan compute passes.",
+        "BRDF LUT; with --sheen the KHR_materials_sheen cube and LUT) from an HDR environment, baked by Vulkan "
+        "compute passes.",
         kTool};
     app.footer(
         "ENV: an equirect .hdr/.exr, 2:1 expected; other shapes are ACCEPTED with a warning and stretched to 2:1; "
         "images smaller than 8x4 are refused. Or a KTX2 cube map: resampled on the CPU into a 4N x 2N equirect "
         "(bilinear inside each face, N = face size), then baked.\n"
-        "Output: DIR/ibl.json (manifest), specular.ktx2, irradiance.ktx2, brdf_lut.ktx2, written as DIR.tmp-PID "
-        "and renamed to DIR (an existing DIR is replaced; on error nothing is left).\n"
+        "Output: DIR/ibl.json (manifest), specular.ktx2, irradiance.ktx2, brdf_lut.ktx2 (with --sheen also "
+        "sheen.ktx2 and sheen_lut.ktx2), written as DIR.tmp-PID and renamed to DIR (an existing DIR is replaced; "
+        "on error nothing is left).\n"
         "Device: --device, else $PRISM_DEVICE; PRISM_VALIDATION=1 turns on the Khronos validation layer.\n"
         "Exit status: 0 ok, 1 error (one line on stderr), 2 usage error.");
     app.set_version_flag("--version", std::string(kTool) + " " + PRISM_VERSION);
@@ -253,7 +275,12 @@ int main(int argc, char** argv) {
     app.add_option("--preview", o.preview, "Write a PNG contact sheet of the bake (faces of each mip, the "
                                            "irradiance faces, the LUT); a path inside DIR goes into DIR")
         ->type_name("FILE.png");
-    app.add_flag("--lut-only", o.lutOnly, "Bake only the BRDF LUT (no ENV)");
+    app.add_flag("--lut-only", o.lutOnly, "Bake only the BRDF LUT (no ENV); with --sheen also the sheen LUT");
+    app.add_flag("--sheen", o.sheen,
+                 "Also bake KHR_materials_sheen's IBL: sheen.ktx2, the Charlie-prefiltered cube (specular's size, "
+                 "mips and roughness per mip; alpha = max(roughness^2, 0.07)), and sheen_lut.ktx2, R16G16_SFLOAT "
+                 "x = n.v, y = sheen roughness: R = DFG (Ashikhmin V, scales the cube), G = E (Charlie V, the "
+                 "directional albedo for the base layer's albedo scaling)");
     app.add_flag("--json", o.json, "Print a machine-readable summary on stdout");
     app.add_flag("--quiet,-q", o.quiet, "No progress bar, summary or warnings (errors are still printed)");
     app::addDeviceOptions(app, o.device);
