@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -94,7 +95,18 @@ int run(const Options& o, Clock::time_point start) {
     const std::string& tool = kTool;
     app::ProgressBar progress(!o.quiet && !o.json);
 
+    // The Vulkan instance and device come up on another thread while the scene loads (the loader opening
+    // every ICD is ~0.1 s of mostly waiting; the glTF images decode meanwhile).
+    double contextMsValue = 0;
+    auto contextFuture = std::async(std::launch::async, [&] {
+        const auto contextStart = Clock::now();
+        auto c = app::createContext(o.device);
+        contextMsValue = msSince(contextStart);
+        return c;
+    });
+    const auto sceneStart = Clock::now();
     auto loaded = scene::loadScene(o.scene);
+    const double sceneMs = msSince(sceneStart);
     if (!loaded) return app::printError(tool, loaded.error());
     scene::Scene s = std::move(*loaded);
     if (Status st = applyOverrides(o, s); !st) return app::printError(tool, st.error(), app::kExitUsage);
@@ -139,7 +151,8 @@ int run(const Options& o, Clock::time_point start) {
         if (!fs::is_directory(dir, ec)) return app::printError(tool, output.string() + ": no such directory " + dir.string());
     }
 
-    auto ctx = app::createContext(o.device);
+    auto ctx = contextFuture.get();
+    const double contextMs = contextMsValue;
     if (!ctx) return app::printError(tool, ctx.error());
     vk::Context& c = **ctx;
 
@@ -204,9 +217,11 @@ int run(const Options& o, Clock::time_point start) {
             exr.extra.push_back(std::move(ch));
         }
     }
+    const auto writeStart = Clock::now();
     Status written = format == image::FileFormat::Png ? image::writePng(output, last.ldr)
                                                       : image::writeExr(output, last.hdr, exr);
     if (!written) return app::printError(tool, written.error());
+    const double writeMs = msSince(writeStart);
     const double wallMs = msSince(start);
 
     if (o.bench > 0) {
@@ -245,9 +260,12 @@ int run(const Options& o, Clock::time_point start) {
             j["passes"] = passesJson(last.passes);
             j["triangles"] = last.triangles;
             j["drawCalls"] = last.drawCalls;
+            j["sceneMs"] = sceneMs;
+            j["contextMs"] = contextMs;
             j["environmentMs"] = envMs;
             j["environmentCached"] = env->fromCache;
             j["uploadMs"] = uploadMs;
+            j["writeMs"] = writeMs;
             j["wallMs"] = wallMs;
             j["peakRssMb"] = peakRssMb();
             j["device"] = c.deviceInfo().name;
@@ -256,8 +274,10 @@ int run(const Options& o, Clock::time_point start) {
             std::fprintf(stderr, "%s: %ux%u msaa %u, %llu triangles, %u draw calls\n", kTool, s.render.width,
                          s.render.height, (*renderer)->samples(), (unsigned long long)last.triangles, last.drawCalls);
             for (const auto& p : last.passes) std::fprintf(stderr, "  %-10s %8.2f ms\n", p.name.c_str(), p.ms);
-            std::fprintf(stderr, "  frame      %8.2f ms (GPU)\n  environment %7.0f ms%s, upload %.0f ms\n", last.gpuMs,
-                         envMs, env->fromCache ? " (cached)" : "", uploadMs);
+            std::fprintf(stderr,
+                         "  frame      %8.2f ms (GPU)\n  scene %.0f ms, device %.0f ms, environment %.0f ms%s, upload "
+                         "%.0f ms, write %.0f ms\n",
+                         last.gpuMs, sceneMs, contextMs, envMs, env->fromCache ? " (cached)" : "", uploadMs, writeMs);
             std::fprintf(stderr, "  wall       %8.0f ms, peak RSS %.0f MB\n", wallMs, peakRssMb());
         }
     }

@@ -27,22 +27,6 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 constexpr VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
 
-// Staging memory is written once, right after allocation, so its cost is page faults, not copying: on lavapipe
-// (host memory) touching 84 MB of fresh 4 KiB pages measured 440 ms against 14 ms with transparent huge pages on
-// this machine class, where THP is "madvise". Only a hint: the call fails harmlessly on mappings that are not
-// ordinary anonymous memory (a discrete GPU's BAR or GTT), and is skipped for small buffers.
-void adviseHugePages(void* p, size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    constexpr uintptr_t kHuge = 2u << 20;
-    if (bytes < 4 * kHuge) return;
-    const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-    const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
-    if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-    (void)p;
-    (void)bytes;
-#endif
-}
 
 // Indices into GpuScene::images_ of the neutral textures.
 constexpr int32_t kNeutralWhite = 0, kNeutralNormal = 1;
@@ -461,7 +445,6 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
         vk::Buffer staging(ctx_, {std::max<VkDeviceSize>(size, 16), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                   vk::MemoryUsage::Upload, "scene staging"});
         auto* dst = static_cast<uint8_t*>(staging.mapped());
-        adviseHugePages(dst, size);
         if (first) {
             if (vertexBytes) std::memcpy(dst + vertexAt, vertices.data(), vertexBytes);
             if (indexBytes) std::memcpy(dst + indexAt, indices.data(), indexBytes);
