@@ -1,0 +1,223 @@
+// Lights, shadows and alpha modes against what they must produce: a blocker's shadow is dark where the
+// geometry says and lit (to the analytic value) outside it, for a directional and a spot light; the spot cone
+// and the KHR range window follow their formulas; BLEND layers composite in depth order whatever the model
+// order; MASK cuts at the cutoff.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render_fixture.h"
+#include "scene/camera.h"
+#include "scene/procedural.h"
+
+namespace prism {
+namespace {
+
+constexpr float kPi = 3.14159265358979323846f;
+
+scene::Scene blackScene(uint32_t w, uint32_t h) {
+    scene::Scene s;
+    s.render.width = w;
+    s.render.height = h;
+    s.render.msaa = 1;
+    s.render.tonemap = scene::ToneMapper::None;
+    s.environment.source = scene::EnvironmentSource::Uniform;
+    s.environment.uniform = glm::vec3(0);
+    s.environment.background = scene::BackgroundKind::Transparent;
+    return s;
+}
+
+scene::Material lambert(float albedo) {
+    scene::Material m;
+    m.baseColorFactor = glm::vec4(albedo, albedo, albedo, 1);
+    m.metallicFactor = 0;
+    m.specularFactor = 0;  // no specular lobe: the radiance is albedo / pi * E * n.l exactly
+    return m;
+}
+
+// Top-down orthographic view of the y = 0 floor: pixel (x, y) sees world (x, -z) linearly.
+scene::Camera topDown(float halfSize) {
+    scene::Camera c = scene::lookAtCamera({0, 10, 0}, {0, 0, 0}, {0, 0, -1});
+    c.projection = scene::Projection::Orthographic;
+    c.ymag = halfSize;
+    c.znear = 0.1f;
+    c.zfar = 50.0f;
+    return c;
+}
+
+glm::vec2 floorPixel(const scene::Camera& cam, glm::vec3 p, uint32_t size) {
+    return scene::projectToPixel(cam, p, size, size).pixel;
+}
+
+float redAt(const image::Image& img, glm::vec2 px) { return img.at(uint32_t(px.x), uint32_t(px.y), 0); }
+
+TEST(Shadows, DirectionalBlockerCastsItsShadowWhereTheLightSays) {
+    scene::Scene s = blackScene(256, 256);
+    scene::appendModel(s.model, scene::makePlane(8.0f, lambert(0.5f)), glm::mat4(1));
+    // A sphere of radius 0.5 centred 1.5 above the floor; the light comes straight down at 45 degrees in x.
+    const glm::vec3 centre(0, 1.5f, 0);
+    scene::appendModel(s.model, scene::makeSphere(0.5f, 48, lambert(0.5f)), glm::translate(glm::mat4(1), centre));
+    scene::Light light;
+    light.type = scene::LightType::Directional;
+    light.direction = glm::normalize(glm::vec3(1, -1, 0));
+    light.intensity = 2.0f;
+    light.castShadows = true;
+    s.model.lights.push_back(light);
+    s.camera = topDown(4.0f);
+    test::Rendered r = test::renderScene(s);
+    ASSERT_FALSE(r.hdr.empty());
+    const float lit = 0.5f / kPi * light.intensity * std::sqrt(0.5f);  // n.l = cos 45
+    // The shadow of the centre lands 1.5 along +x; far points are lit (outside the sphere's silhouette seen
+    // from above, which covers |x|, |z| < 0.5).
+    const glm::vec2 inShadow = floorPixel(s.camera, {1.5f, 0, 0}, 256);
+    const glm::vec2 litA = floorPixel(s.camera, {-2.5f, 0, 0}, 256);
+    const glm::vec2 litB = floorPixel(s.camera, {1.5f, 0, 2.0f}, 256);
+    const glm::vec2 edgeOut = floorPixel(s.camera, {1.5f, 0, 0.85f}, 256);  // beyond the penumbra (radius 0.5)
+    EXPECT_LT(redAt(r.hdr, inShadow), 0.02f * lit) << "no shadow under the blocker";
+    EXPECT_NEAR(redAt(r.hdr, litA), lit, 0.01f * lit) << "acne or a shadow where there is no blocker";
+    EXPECT_NEAR(redAt(r.hdr, litB), lit, 0.01f * lit);
+    EXPECT_NEAR(redAt(r.hdr, edgeOut), lit, 0.02f * lit) << "the shadow is wider than the blocker";
+    // No peter-panning: the floor right at the blocker's contact-free shadow centre line stays dark from the
+    // shadow's near edge (x = 1.5 - 0.5/cos45 ... ) inward; check a point 0.4 inside the near edge.
+    const glm::vec2 nearEdgeInside = floorPixel(s.camera, {1.5f - 0.5f * std::sqrt(2.0f) + 0.15f, 0, 0}, 256);
+    EXPECT_LT(redAt(r.hdr, nearEdgeInside), 0.1f * lit);
+}
+
+TEST(Shadows, SpotLightConeAndBlocker) {
+    scene::Scene s = blackScene(256, 256);
+    scene::appendModel(s.model, scene::makePlane(8.0f, lambert(0.8f)), glm::mat4(1));
+    scene::appendModel(s.model, scene::makeCube(0.4f, lambert(0.8f)),
+                       glm::translate(glm::mat4(1), glm::vec3(1.0f, 1.0f, 0)));
+    scene::Light spot;
+    spot.type = scene::LightType::Spot;
+    spot.position = glm::vec3(0, 2, 0);
+    spot.direction = glm::vec3(0, -1, 0);
+    spot.intensity = 20.0f;
+    spot.innerConeAngle = glm::radians(30.0f);
+    spot.outerConeAngle = glm::radians(50.0f);
+    spot.castShadows = true;
+    s.model.lights.push_back(spot);
+    s.camera = topDown(4.0f);
+    test::Rendered r = test::renderScene(s);
+    ASSERT_FALSE(r.hdr.empty());
+    // Irradiance on the floor at (x, 0, z) from the spot: I cos(theta) / d^2 times the KHR cone factor.
+    auto expected = [&](glm::vec3 p) {
+        const glm::vec3 toLight = spot.position - p;
+        const float d = glm::length(toLight);
+        const glm::vec3 l = toLight / d;
+        const float cd = glm::dot(spot.direction, -l);
+        const float scale = 1.0f / (std::cos(spot.innerConeAngle) - std::cos(spot.outerConeAngle));
+        const float a = std::clamp(cd * scale - std::cos(spot.outerConeAngle) * scale, 0.0f, 1.0f);
+        return 0.8f / kPi * spot.intensity * a * a * l.y / (d * d);
+    };
+    for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(0, 0, 0.8f), glm::vec3(-1.0f, 0, 0), glm::vec3(-1.5f, 0, -1.0f),
+                        glm::vec3(0, 0, -2.2f), glm::vec3(-3.0f, 0, 0)}) {
+        // Compare at the centre of the pixel that holds p (the cone's falloff is steep: half a pixel matters).
+        const glm::vec2 px = glm::floor(floorPixel(s.camera, p, 256)) + 0.5f;
+        const glm::vec3 q((px.x / 128.0f - 1.0f) * 4.0f, 0, (px.y / 128.0f - 1.0f) * 4.0f);
+        ASSERT_NEAR(glm::distance(floorPixel(s.camera, q, 256), px), 0.0f, 1e-3f);  // the inverse mapping is right
+        const float e = expected(q);
+        EXPECT_NEAR(redAt(r.hdr, px), e, 0.01f * e + 1e-4f) << p.x << "," << p.z;
+    }
+    // The cube (top at y = 1.2, x in 0.8..1.2) shadows the floor beyond it, along the ray from the light: the
+    // point under the cube's centre projects to x = 1.0 * 2 / (2 - 1.0) = 2.0 for the cube centre height 1.
+    const glm::vec3 shadowed(2.0f, 0, 0);
+    EXPECT_GT(expected(shadowed), 0.02f);
+    EXPECT_LT(redAt(r.hdr, floorPixel(s.camera, shadowed, 256)), 0.05f * expected(shadowed));
+}
+
+TEST(Lights, RangeWindowFollowsTheKhrFormula) {
+    for (float range : {0.0f, 3.0f}) {
+        scene::Scene s = blackScene(64, 64);
+        scene::Material m = lambert(0.7f);
+        scene::appendModel(s.model, scene::makePlane(40.0f, m),
+                           glm::rotate(glm::mat4(1), glm::radians(90.0f), glm::vec3(1, 0, 0)));
+        scene::Light light;
+        light.type = scene::LightType::Point;
+        light.position = glm::vec3(0, 0, 2.0f);
+        light.intensity = 8.0f;
+        light.range = range;
+        s.model.lights.push_back(light);
+        s.camera.projection = scene::Projection::Orthographic;
+        s.camera.ymag = 0.02f;
+        s.camera.znear = 0.01f;
+        s.camera.zfar = 100.0f;
+        s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 10));
+        test::Rendered r = test::renderScene(s);
+        ASSERT_FALSE(r.hdr.empty());
+        const float d = 2.0f;
+        float window = 1;
+        if (range > 0) {
+            const float q = std::clamp(1.0f - std::pow(d / range, 4.0f), 0.0f, 1.0f);
+            window = q * q;
+        }
+        const float expected = 0.7f / kPi * light.intensity * window / (d * d);
+        EXPECT_NEAR(r.hdr.at(32, 32, 0), expected, 0.005f * expected) << "range " << range;
+    }
+}
+
+// Two half-transparent quads, red in front of green: the result is red over green over black whichever comes
+// first in the model (the renderer sorts BLEND draws back to front).
+TEST(AlphaModes, BlendLayersCompositeInDepthOrder) {
+    for (int order = 0; order < 2; ++order) {
+        scene::Scene s = blackScene(32, 32);
+        s.environment.uniform = glm::vec3(1);  // lit by a white environment; unlit materials ignore it anyway
+        scene::Material red, green;
+        red.unlit = green.unlit = true;
+        red.alphaMode = green.alphaMode = scene::AlphaMode::Blend;
+        red.baseColorFactor = glm::vec4(1, 0, 0, 0.5f);
+        green.baseColorFactor = glm::vec4(0, 1, 0, 0.5f);
+        const glm::mat4 face = glm::rotate(glm::mat4(1), glm::radians(90.0f), glm::vec3(1, 0, 0));
+        scene::Model front = scene::makePlane(4.0f, red), back = scene::makePlane(4.0f, green);
+        const glm::mat4 frontAt = glm::translate(glm::mat4(1), glm::vec3(0, 0, 1)) * face;
+        const glm::mat4 backAt = face;
+        if (order == 0) {
+            scene::appendModel(s.model, std::move(front), frontAt);
+            scene::appendModel(s.model, std::move(back), backAt);
+        } else {
+            scene::appendModel(s.model, std::move(back), backAt);
+            scene::appendModel(s.model, std::move(front), frontAt);
+        }
+        s.camera.projection = scene::Projection::Orthographic;
+        s.camera.ymag = 1.0f;
+        s.camera.znear = 0.1f;
+        s.camera.zfar = 100.0f;
+        s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 5));
+        test::Rendered r = test::renderScene(s);
+        ASSERT_FALSE(r.hdr.empty());
+        // Premultiplied: red 0.5 over green 0.5 over nothing = (0.5, 0.25, 0, alpha 0.75).
+        EXPECT_NEAR(r.hdr.at(16, 16, 0), 0.5f, 2e-3f) << "order " << order;
+        EXPECT_NEAR(r.hdr.at(16, 16, 1), 0.25f, 2e-3f) << "order " << order;
+        EXPECT_NEAR(r.hdr.at(16, 16, 3), 0.75f, 2e-3f) << "order " << order;
+    }
+}
+
+TEST(AlphaModes, MaskCutsAtTheCutoff) {
+    for (float alpha : {0.4f, 0.6f}) {
+        scene::Scene s = blackScene(16, 16);
+        scene::Material m;
+        m.unlit = true;
+        m.alphaMode = scene::AlphaMode::Mask;
+        m.alphaCutoff = 0.5f;
+        m.baseColorFactor = glm::vec4(0.2f, 0.4f, 0.6f, alpha);
+        scene::appendModel(s.model, scene::makePlane(4.0f, m),
+                           glm::rotate(glm::mat4(1), glm::radians(90.0f), glm::vec3(1, 0, 0)));
+        s.camera.projection = scene::Projection::Orthographic;
+        s.camera.ymag = 1.0f;
+        s.camera.znear = 0.1f;
+        s.camera.zfar = 100.0f;
+        s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 5));
+        test::Rendered r = test::renderScene(s);
+        ASSERT_FALSE(r.hdr.empty());
+        if (alpha < 0.5f) {
+            EXPECT_EQ(r.hdr.at(8, 8, 3), 0.0f) << "below the cutoff must be cut";
+        } else {
+            EXPECT_EQ(r.hdr.at(8, 8, 3), 1.0f) << "MASK is opaque above the cutoff";
+            EXPECT_NEAR(r.hdr.at(8, 8, 2), 0.6f, 2e-3f);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace prism
