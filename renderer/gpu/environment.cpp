@@ -70,18 +70,6 @@ struct BakeDir {
     image::Ktx2Texture specular, irradiance, lut;
 };
 
-Result<image::Ktx2Texture> readChecked(const fs::path& file, VkFormat format, uint32_t faces, uint32_t size,
-                                       uint32_t levels) {
-    auto t = image::readKtx2(file);
-    if (!t) return std::move(t).takeError();
-    if (t->format != format)
-        return fail("%s: format %s, the manifest says %s", file.c_str(), image::formatName(t->format),
-                    image::formatName(format));
-    if (t->faces != faces || t->layers != 0 || t->width != size || t->height != size || t->levelCount() != levels)
-        return fail("%s: %ux%u, %u faces, %u layers, %u levels; the manifest says %ux%u, %u faces, %u levels",
-                    file.c_str(), t->width, t->height, t->faces, t->layers, t->levelCount(), size, size, faces, levels);
-    return t;
-}
 
 Result<BakeDir> readBakeDir(const fs::path& manifestPath, bool cubes) {
     auto manifest = ibl::readManifest(manifestPath);
@@ -92,17 +80,18 @@ Result<BakeDir> readBakeDir(const fs::path& manifestPath, bool cubes) {
     if (cubes) {
         if (m.lutOnly || !m.specular || !m.irradiance)
             return fail("%s: has no specular/irradiance (a --lut-only bake)", manifestPath.c_str());
-        auto spec = readChecked(m.specular->file, m.specular->format, 6, m.specular->size, m.specular->mipCount);
+        auto spec =
+            ibl::readManifestTexture(m.specular->file, m.specular->format, 6, m.specular->size, m.specular->mipCount);
         if (!spec) return std::move(spec).takeError();
         out.specular = std::move(*spec);
         if (m.specular->roughness.size() != m.specular->mipCount)
             return fail("%s: %zu roughness values for %u specular mips", manifestPath.c_str(),
                         m.specular->roughness.size(), m.specular->mipCount);
-        auto irr = readChecked(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1);
+        auto irr = ibl::readManifestTexture(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1);
         if (!irr) return std::move(irr).takeError();
         out.irradiance = std::move(*irr);
     }
-    auto lut = readChecked(m.brdfLut.file, m.brdfLut.format, 1, m.brdfLut.size, 1);
+    auto lut = ibl::readManifestTexture(m.brdfLut.file, m.brdfLut.format, 1, m.brdfLut.size, 1);
     if (!lut) return std::move(lut).takeError();
     out.lut = std::move(*lut);
     return out;

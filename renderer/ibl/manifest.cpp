@@ -644,23 +644,6 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
 
 #undef PRISM_GET
 
-// A texture read back and checked against what the manifest says about it.
-Result<image::Ktx2Texture> readChecked(const fs::path& file, VkFormat format, uint32_t faces, uint32_t size,
-                                       uint32_t levels) {
-    auto t = image::readKtx2(file);
-    if (!t) return std::move(t).takeError();
-    if (t->format != format)
-        return fail("%s: format %s, the manifest says %s", file.c_str(), image::formatName(t->format),
-                    image::formatName(format));
-    if (t->faces != faces || t->layers != 0)
-        return fail("%s: %u faces and %u layers, expected %u faces and no array", file.c_str(), t->faces, t->layers,
-                    faces);
-    if (t->width != size || t->height != size)
-        return fail("%s: %ux%u, the manifest says %ux%u", file.c_str(), t->width, t->height, size, size);
-    if (t->levelCount() != levels)
-        return fail("%s: %u mip levels, the manifest says %u", file.c_str(), t->levelCount(), levels);
-    return t;
-}
 
 CubeMips toCube(const image::Ktx2Texture& t) {
     CubeMips cube;
@@ -701,6 +684,23 @@ Result<Manifest> readManifest(const fs::path& path) {
     }
 }
 
+Result<image::Ktx2Texture> readManifestTexture(const fs::path& file, VkFormat format, uint32_t faces, uint32_t size,
+                                       uint32_t levels) {
+    auto t = image::readKtx2(file);
+    if (!t) return std::move(t).takeError();
+    if (t->format != format)
+        return fail("%s: format %s, the manifest says %s", file.c_str(), image::formatName(t->format),
+                    image::formatName(format));
+    if (t->faces != faces || t->layers != 0)
+        return fail("%s: %u faces and %u layers, expected %u faces and no array", file.c_str(), t->faces, t->layers,
+                    faces);
+    if (t->width != size || t->height != size)
+        return fail("%s: %ux%u, the manifest says %ux%u", file.c_str(), t->width, t->height, size, size);
+    if (t->levelCount() != levels)
+        return fail("%s: %u mip levels, the manifest says %u", file.c_str(), t->levelCount(), levels);
+    return t;
+}
+
 Result<LoadedIbl> loadBakeOutput(const fs::path& dir) {
     auto manifest = readManifest(dir / kManifestFile);
     if (!manifest) return std::move(manifest).takeError();
@@ -708,25 +708,25 @@ Result<LoadedIbl> loadBakeOutput(const fs::path& dir) {
     out.manifest = std::move(*manifest);
     const Manifest& m = out.manifest;
     if (!m.lutOnly) {
-        auto spec = readChecked(m.specular->file, m.specular->format, 6, m.specular->size, m.specular->mipCount);
+        auto spec = readManifestTexture(m.specular->file, m.specular->format, 6, m.specular->size, m.specular->mipCount);
         if (!spec) return std::move(spec).takeError();
         out.specular = toCube(*spec);
-        auto irr = readChecked(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1);
+        auto irr = readManifestTexture(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1);
         if (!irr) return std::move(irr).takeError();
         out.irradiance = toCube(*irr);
     }
-    auto lut = readChecked(m.brdfLut.file, m.brdfLut.format, 1, m.brdfLut.size, 1);
+    auto lut = readManifestTexture(m.brdfLut.file, m.brdfLut.format, 1, m.brdfLut.size, 1);
     if (!lut) return std::move(lut).takeError();
     const image::Image img = image::textureImage(*lut, 0);
     out.lutSize = m.brdfLut.size;
     out.lut = img.pixels;  // R16G16 decodes to 2 channels (A, B)
     if (m.sheen) {
-        auto sheen = readChecked(m.sheen->file, m.sheen->format, 6, m.sheen->size, m.sheen->mipCount);
+        auto sheen = readManifestTexture(m.sheen->file, m.sheen->format, 6, m.sheen->size, m.sheen->mipCount);
         if (!sheen) return std::move(sheen).takeError();
         out.sheen = toCube(*sheen);
     }
     if (m.sheenLut) {
-        auto sl = readChecked(m.sheenLut->file, m.sheenLut->format, 1, m.sheenLut->size, 1);
+        auto sl = readManifestTexture(m.sheenLut->file, m.sheenLut->format, 1, m.sheenLut->size, 1);
         if (!sl) return std::move(sl).takeError();
         out.sheenLutSize = m.sheenLut->size;
         out.sheenLut = image::textureImage(*sl, 0).pixels;  // (DFG, E)

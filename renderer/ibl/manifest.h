@@ -26,6 +26,7 @@
 #include "core/files.h"
 #include "core/result.h"
 #include "ibl/bake.h"
+#include "image/ktx2.h"
 
 namespace prism::ibl {
 
@@ -135,6 +136,11 @@ struct LoadedIbl {
     uint32_t sheenLutSize = 0;
     std::vector<float> sheenLut;  // sheenLutSize^2 (DFG, E) pairs; empty without manifest.sheenLut
 };
+
+// One texture of a bake directory, checked against what the manifest says about it (format, size, faces, levels):
+// errors name the file. For readers that want the stored texels (gpu/ uploads half floats without a round trip).
+Result<image::Ktx2Texture> readManifestTexture(const fs::path& file, VkFormat format, uint32_t faces, uint32_t size,
+                                               uint32_t levels);
 
 // Reads DIR/ibl.json and its KTX2 files; each texture must match the manifest (format, size, faces, mips).
 Result<LoadedIbl> loadBakeOutput(const fs::path& dir);

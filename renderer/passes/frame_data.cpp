@@ -14,19 +14,8 @@ namespace {
 
 constexpr float kPi = 3.14159265358979323846f;
 
-// An orthonormal camera-to-world matrix at `eye` looking along unit `dir`.
-glm::mat4 frameAlong(const glm::vec3& eye, const glm::vec3& dir) {
-    const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-    const glm::vec3 z = -dir;  // cameras look down -Z
-    const glm::vec3 x = glm::normalize(glm::cross(up, z));
-    const glm::vec3 y = glm::cross(z, x);
-    glm::mat4 m(1);
-    m[0] = glm::vec4(x, 0);
-    m[1] = glm::vec4(y, 0);
-    m[2] = glm::vec4(z, 0);
-    m[3] = glm::vec4(eye, 1);
-    return m;
-}
+// An orthonormal camera-to-world matrix at `eye` looking along unit `dir` (any roll).
+glm::mat4 frameAlong(const glm::vec3& eye, const glm::vec3& dir) { return scene::lookAtCamera(eye, eye + dir).world; }
 
 // The corners of the part of the view frustum that can hold scene geometry: from the near plane to the farthest
 // corner of the bounds (an infinite far plane is cut there).

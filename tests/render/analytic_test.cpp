@@ -15,18 +15,6 @@ namespace {
 
 constexpr float kPi = 3.14159265358979323846f;
 
-scene::Scene baseScene(uint32_t w, uint32_t h) {
-    scene::Scene s;
-    s.render.width = w;
-    s.render.height = h;
-    s.render.msaa = 1;
-    s.render.tonemap = scene::ToneMapper::None;
-    s.environment.source = scene::EnvironmentSource::Uniform;
-    s.environment.uniform = glm::vec3(0);
-    s.environment.background = scene::BackgroundKind::Transparent;  // alpha 0 off the geometry
-    return s;
-}
-
 // Pixels whose 3x3 neighbourhood is entirely covered (alpha 1): interior of the silhouettes.
 bool interior(const image::Image& img, uint32_t x, uint32_t y) {
     if (x == 0 || y == 0 || x + 1 >= img.width || y + 1 >= img.height) return false;
@@ -40,7 +28,7 @@ bool interior(const image::Image& img, uint32_t x, uint32_t y) {
 // of any roughness, metal or dielectric, reflects exactly what it receives, so every pixel is 1 (2% allowed).
 TEST(Analytic, WhiteFurnace) {
     const float roughness[] = {0.0f, 0.25f, 0.5f, 0.75f, 1.0f};
-    scene::Scene s = baseScene(640, 256);
+    scene::Scene s = test::blankScene(640, 256);
     s.environment.uniform = glm::vec3(1);
     for (int metal = 0; metal < 2; ++metal)
         for (int i = 0; i < 5; ++i) {
@@ -52,11 +40,7 @@ TEST(Analytic, WhiteFurnace) {
             scene::appendModel(s.model, std::move(sphere),
                                glm::translate(glm::mat4(1), glm::vec3(float(i) - 2.0f, metal ? -0.5f : 0.5f, 0)));
         }
-    s.camera.projection = scene::Projection::Orthographic;
-    s.camera.ymag = 1.0f;
-    s.camera.znear = 0.1f;
-    s.camera.zfar = 10.0f;
-    s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 5));
+    s.camera = test::frontOrtho(1.0f, 5);
     test::Rendered r = test::renderScene(s);
     ASSERT_FALSE(r.hdr.empty());
     size_t count = 0, bad = 0;
@@ -80,7 +64,7 @@ TEST(Analytic, WhiteFurnace) {
 // seen by an orthographic camera: at pixel (x, y) the normal is known in closed form, and the radiance must be
 // albedo / pi * E * max(0, n.l).
 TEST(Analytic, LambertianSphereUnderDirectionalLight) {
-    scene::Scene s = baseScene(256, 256);
+    scene::Scene s = test::blankScene(256, 256);
     scene::Material m;
     m.baseColorFactor = glm::vec4(0.6f, 0.5f, 0.4f, 1);
     m.metallicFactor = 0;
@@ -93,11 +77,7 @@ TEST(Analytic, LambertianSphereUnderDirectionalLight) {
     light.direction = glm::normalize(glm::vec3(-0.4f, -0.5f, -0.75f));
     light.intensity = 3.0f;
     s.model.lights.push_back(light);
-    s.camera.projection = scene::Projection::Orthographic;
-    s.camera.ymag = 1.0f;
-    s.camera.znear = 0.1f;
-    s.camera.zfar = 10.0f;
-    s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 5));
+    s.camera = test::frontOrtho(1.0f, 5);
     test::Rendered r = test::renderScene(s);
     ASSERT_FALSE(r.hdr.empty());
     const glm::vec3 l = -light.direction;
@@ -127,7 +107,7 @@ TEST(Analytic, LambertianSphereUnderDirectionalLight) {
 // A point light in front of a Lambertian wall: the irradiance at the foot of the perpendicular is I / d^2.
 TEST(Analytic, PointLightInverseSquare) {
     for (float d : {1.0f, 2.0f, 4.0f}) {
-        scene::Scene s = baseScene(64, 64);
+        scene::Scene s = test::blankScene(64, 64);
         scene::Material m;
         m.baseColorFactor = glm::vec4(0.8f, 0.8f, 0.8f, 1);
         m.metallicFactor = 0;
@@ -140,11 +120,7 @@ TEST(Analytic, PointLightInverseSquare) {
         light.position = glm::vec3(0, 0, d);
         light.intensity = 10.0f;
         s.model.lights.push_back(light);
-        s.camera.projection = scene::Projection::Orthographic;
-        s.camera.ymag = 0.05f;  // a tiny patch around the foot point
-        s.camera.znear = 0.01f;
-        s.camera.zfar = 100.0f;
-        s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 10));
+        s.camera = test::frontOrtho(0.05f, 10);
         test::Rendered r = test::renderScene(s);
         ASSERT_FALSE(r.hdr.empty());
         // Centre pixels: distance d (to within the patch's 0.05 / d relative offset, < 0.2%).
@@ -161,7 +137,7 @@ TEST(Analytic, MarkersLandWhereTheProjectionSays) {
     const scene::Camera cams[] = {scene::orbitCamera({0, 0, 0}, 30.0f, 70.0f, 6.0f),
                                   scene::lookAtCamera({2, 1, 5}, {0, 0, 0})};
     for (const scene::Camera& cam : cams) {
-        scene::Scene s = baseScene(320, 200);
+        scene::Scene s = test::blankScene(320, 200);
         s.camera = cam;
         scene::Material m;
         m.unlit = true;

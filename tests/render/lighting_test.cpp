@@ -16,18 +16,6 @@ namespace {
 
 constexpr float kPi = 3.14159265358979323846f;
 
-scene::Scene blackScene(uint32_t w, uint32_t h) {
-    scene::Scene s;
-    s.render.width = w;
-    s.render.height = h;
-    s.render.msaa = 1;
-    s.render.tonemap = scene::ToneMapper::None;
-    s.environment.source = scene::EnvironmentSource::Uniform;
-    s.environment.uniform = glm::vec3(0);
-    s.environment.background = scene::BackgroundKind::Transparent;
-    return s;
-}
-
 scene::Material lambert(float albedo) {
     scene::Material m;
     m.baseColorFactor = glm::vec4(albedo, albedo, albedo, 1);
@@ -53,7 +41,7 @@ glm::vec2 floorPixel(const scene::Camera& cam, glm::vec3 p, uint32_t size) {
 float redAt(const image::Image& img, glm::vec2 px) { return img.at(uint32_t(px.x), uint32_t(px.y), 0); }
 
 TEST(Shadows, DirectionalBlockerCastsItsShadowWhereTheLightSays) {
-    scene::Scene s = blackScene(256, 256);
+    scene::Scene s = test::blankScene(256, 256);
     scene::appendModel(s.model, scene::makePlane(8.0f, lambert(0.5f)), glm::mat4(1));
     // A sphere of radius 0.5 centred 1.5 above the floor; the light comes straight down at 45 degrees in x.
     const glm::vec3 centre(0, 1.5f, 0);
@@ -85,7 +73,7 @@ TEST(Shadows, DirectionalBlockerCastsItsShadowWhereTheLightSays) {
 }
 
 TEST(Shadows, SpotLightConeAndBlocker) {
-    scene::Scene s = blackScene(256, 256);
+    scene::Scene s = test::blankScene(256, 256);
     scene::appendModel(s.model, scene::makePlane(8.0f, lambert(0.8f)), glm::mat4(1));
     scene::appendModel(s.model, scene::makeCube(0.4f, lambert(0.8f)),
                        glm::translate(glm::mat4(1), glm::vec3(1.0f, 1.0f, 0)));
@@ -129,7 +117,7 @@ TEST(Shadows, SpotLightConeAndBlocker) {
 
 TEST(Lights, RangeWindowFollowsTheKhrFormula) {
     for (float range : {0.0f, 3.0f}) {
-        scene::Scene s = blackScene(64, 64);
+        scene::Scene s = test::blankScene(64, 64);
         scene::Material m = lambert(0.7f);
         scene::appendModel(s.model, scene::makePlane(40.0f, m),
                            glm::rotate(glm::mat4(1), glm::radians(90.0f), glm::vec3(1, 0, 0)));
@@ -139,11 +127,7 @@ TEST(Lights, RangeWindowFollowsTheKhrFormula) {
         light.intensity = 8.0f;
         light.range = range;
         s.model.lights.push_back(light);
-        s.camera.projection = scene::Projection::Orthographic;
-        s.camera.ymag = 0.02f;
-        s.camera.znear = 0.01f;
-        s.camera.zfar = 100.0f;
-        s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 10));
+        s.camera = test::frontOrtho(0.02f, 10);
         test::Rendered r = test::renderScene(s);
         ASSERT_FALSE(r.hdr.empty());
         const float d = 2.0f;
@@ -161,7 +145,7 @@ TEST(Lights, RangeWindowFollowsTheKhrFormula) {
 // first in the model (the renderer sorts BLEND draws back to front).
 TEST(AlphaModes, BlendLayersCompositeInDepthOrder) {
     for (int order = 0; order < 2; ++order) {
-        scene::Scene s = blackScene(32, 32);
+        scene::Scene s = test::blankScene(32, 32);
         s.environment.uniform = glm::vec3(1);  // lit by a white environment; unlit materials ignore it anyway
         scene::Material red, green;
         red.unlit = green.unlit = true;
@@ -179,11 +163,7 @@ TEST(AlphaModes, BlendLayersCompositeInDepthOrder) {
             scene::appendModel(s.model, std::move(back), backAt);
             scene::appendModel(s.model, std::move(front), frontAt);
         }
-        s.camera.projection = scene::Projection::Orthographic;
-        s.camera.ymag = 1.0f;
-        s.camera.znear = 0.1f;
-        s.camera.zfar = 100.0f;
-        s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 5));
+        s.camera = test::frontOrtho(1.0f, 5);
         test::Rendered r = test::renderScene(s);
         ASSERT_FALSE(r.hdr.empty());
         // Premultiplied: red 0.5 over green 0.5 over nothing = (0.5, 0.25, 0, alpha 0.75).
@@ -195,7 +175,7 @@ TEST(AlphaModes, BlendLayersCompositeInDepthOrder) {
 
 TEST(AlphaModes, MaskCutsAtTheCutoff) {
     for (float alpha : {0.4f, 0.6f}) {
-        scene::Scene s = blackScene(16, 16);
+        scene::Scene s = test::blankScene(16, 16);
         scene::Material m;
         m.unlit = true;
         m.alphaMode = scene::AlphaMode::Mask;
@@ -203,11 +183,7 @@ TEST(AlphaModes, MaskCutsAtTheCutoff) {
         m.baseColorFactor = glm::vec4(0.2f, 0.4f, 0.6f, alpha);
         scene::appendModel(s.model, scene::makePlane(4.0f, m),
                            glm::rotate(glm::mat4(1), glm::radians(90.0f), glm::vec3(1, 0, 0)));
-        s.camera.projection = scene::Projection::Orthographic;
-        s.camera.ymag = 1.0f;
-        s.camera.znear = 0.1f;
-        s.camera.zfar = 100.0f;
-        s.camera.world = glm::translate(glm::mat4(1), glm::vec3(0, 0, 5));
+        s.camera = test::frontOrtho(1.0f, 5);
         test::Rendered r = test::renderScene(s);
         ASSERT_FALSE(r.hdr.empty());
         if (alpha < 0.5f) {

@@ -19,6 +19,32 @@ struct Rendered {
     passes::RenderOutput output;
 };
 
+// A scene to build test cases in: w x h, one sample, no tone mapping, a black uniform environment and a
+// transparent background (alpha 0 off the geometry).
+inline scene::Scene blankScene(uint32_t w, uint32_t h) {
+    scene::Scene s;
+    s.render.width = w;
+    s.render.height = h;
+    s.render.msaa = 1;
+    s.render.tonemap = scene::ToneMapper::None;
+    s.environment.source = scene::EnvironmentSource::Uniform;
+    s.environment.uniform = glm::vec3(0);
+    s.environment.background = scene::BackgroundKind::Transparent;
+    return s;
+}
+
+// An orthographic camera at (0, 0, z) looking down -Z, half height ymag.
+inline scene::Camera frontOrtho(float ymag, float z = 5.0f) {
+    scene::Camera c;
+    c.projection = scene::Projection::Orthographic;
+    c.ymag = ymag;
+    c.znear = 0.01f;
+    c.zfar = 100.0f;
+    c.world = glm::mat4(1);
+    c.world[3] = glm::vec4(0, 0, z, 1);
+    return c;
+}
+
 // Renders `scene` at its render settings. The environment cache lives in a per-process scratch directory.
 inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false) {
     Rendered r;
