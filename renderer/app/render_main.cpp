@@ -43,7 +43,7 @@ struct Options {
     float exposure = 0;
     bool exposureSet = false;
     int64_t bench = 0;
-    bool stats = false, json = false, quiet = false, noCache = false;
+    bool stats = false, json = false, quiet = false, noCache = false, exrFloat = false;
     app::DeviceOptions device;
 };
 
@@ -201,6 +201,7 @@ int run(const Options& o, Clock::time_point start) {
     }
 
     image::ExrOptions exr;
+    exr.half = !o.exrFloat;
     for (const Layer& layer : layers) {
         scene::Scene ls = s;
         ls.environment.background = scene::BackgroundKind::Transparent;
@@ -315,6 +316,7 @@ int main(int argc, char** argv) {
     app.add_option("--exr-layers", o.layers,
                    "Extra EXR channels, comma-separated: depth (Z: distance along the view axis), normal (N.X N.Y "
                    "N.Z: world-space shading normal), base-color (albedo.R/G/B); premultiplied by coverage like RGB");
+    app.add_flag("--exr-float", o.exrFloat, "EXR samples as 32-bit float instead of half");
     app.add_flag("--stats", o.stats, "Print per-pass GPU ms, frame ms, triangles, draw calls, peak memory");
     app.add_flag("--json", o.json, "Print the statistics as one JSON object on stdout (no other stdout output)");
     app.add_flag("--no-cache", o.noCache, "Bake the environment even if a cached bake exists (and do not cache it)");

@@ -64,6 +64,8 @@ expect_ok "$scene" -o a.png --size 160x90 --msaa 4 -q
 [ ! -s err.txt ] || fail "-q printed: $(cat err.txt)"
 expect_ok "$scene" -o b.exr --size 96x64 --msaa 1 -q
 head -c 4 b.exr | od -An -tx1 | grep -q "76 2f 31 01" || fail "b.exr is not an OpenEXR file"
+expect_ok "$scene" -o f.exr --size 96x64 --msaa 1 --exr-float -q
+[ "$(stat -c %s f.exr)" -gt "$(stat -c %s b.exr)" ] || fail "--exr-float is not larger than half: $(stat -c %s f.exr) vs $(stat -c %s b.exr)"
 expect_ok "$scene" -o layers.exr --size 64x36 --msaa 1 --exr-layers depth,normal,base-color -q
 for ch in Z N.X N.Y N.Z albedo.R albedo.G albedo.B; do
   head -c 2000 layers.exr | grep -aq "$ch" || fail "layers.exr has no channel $ch"
