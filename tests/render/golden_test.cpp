@@ -90,7 +90,10 @@ INSTANTIATE_TEST_SUITE_P(
                       GoldenCase{"box_textured", kAssimp + "BoxTextured-glTF/BoxTextured.gltf", ""},
                       GoldenCase{"two_cylinder_engine", kAssimp + "2CylinderEngine-glTF-Binary/2CylinderEngine.glb", ""},
                       GoldenCase{"texture_transform", kAssimp + "textureTransform/TextureTransformTest.gltf", ""},
-                      GoldenCase{"cameras_camera1", kAssimp + "cameras/Cameras.gltf", "1"}),
+                      GoldenCase{"cameras_camera1", kAssimp + "cameras/Cameras.gltf", "1"},
+                      // Blurred environment background, a rotated environment, a BLEND cube, a shadowing spot
+                      // light, ACES with exposure.
+                      GoldenCase{"blur_background", PRISM_SOURCE_DIR "/tests/render/scenes/blur_background.json", ""}),
     [](const auto& p) { return p.param.name; });
 
 #ifdef PRISM_SHARED_DIR
