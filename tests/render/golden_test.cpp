@@ -66,7 +66,8 @@ void checkGolden(const GoldenCase& c) {
     ASSERT_EQ(expected->image.width, r.ldr.width);
     ASSERT_EQ(expected->image.height, r.ldr.height);
     const double p = psnr(expected->image, r.ldr);
-    std::printf("%s: PSNR %.1f dB\n", c.name.c_str(), p);
+    if (p >= 1e9) std::printf("%s: identical to the golden\n", c.name.c_str());
+    else std::printf("%s: PSNR %.1f dB\n", c.name.c_str(), p);
     if (p < kMinPsnr) {
         const fs::path out = fs::path(PRISM_BINARY_DIR) / "tests/render/golden-out";
         fs::create_directories(out);
