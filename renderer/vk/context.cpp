@@ -1,5 +1,7 @@
 #include "vk/context.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
@@ -241,7 +243,26 @@ ContextOptions optionsFromEnvironment() {
     return o;
 }
 
+// Under AddressSanitizer only: the Vulkan loader dlcloses the driver and the layers with the last instance, and
+// LeakSanitizer then finds their process-lifetime allocations (and those of libraries they pulled in, such as
+// ICU) unreachable, from an "<unknown module>" that tests/lsan.supp cannot name. Keeping them loaded
+// (RTLD_NODELETE) keeps those allocations reachable and the reports attributable. Every binary and test gets
+// it, since every Vulkan instance is made here.
+namespace {
+void keepVulkanLibrariesLoadedForLeakChecks() {
+#if defined(__SANITIZE_ADDRESS__)
+    static const bool once = [] {
+        for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"})
+            (void)dlopen(lib, RTLD_NOW | RTLD_NODELETE);
+        return true;
+    }();
+    (void)once;
+#endif
+}
+}  // namespace
+
 Result<std::vector<DeviceInfo>> listDevices() {
+    keepVulkanLibrariesLoadedForLeakChecks();
     auto inst = createInstance(false, false, {});
     if (!inst) return std::move(inst).takeError();
     std::vector<DeviceInfo> out;
@@ -258,6 +279,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextOptions& options) 
 }
 
 Status Context::init(const ContextOptions& options) {
+    keepVulkanLibrariesLoadedForLeakChecks();
     validation_ = options.validation;
     auto inst = createInstance(options.validation, options.syncValidation, options.instanceExtensions);
     if (!inst) return std::move(inst).takeError();

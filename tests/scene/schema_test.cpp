@@ -88,9 +88,13 @@ TEST(SceneSchema, EveryEnumMatchesTheReader) {
         tonemaps.push_back(toneMapperName(t));
     EXPECT_EQ(enumAt("/render", "tonemap").at("enum"), tonemaps);
     // Each of these values loads (and a value outside them does not: scene_errors_test).
-    for (const Json& shape : enumAt("/models/*", "shape").at("enum"))
+    // Keep the schema nodes alive: enumAt returns a copy, and a range-for over a member of a temporary would
+    // iterate freed memory (ASan caught it).
+    const Json shapes = enumAt("/models/*", "shape").at("enum");
+    const Json types = enumAt("/lights/*", "type").at("enum");
+    for (const Json& shape : shapes)
         EXPECT_TRUE(parseScene(R"({"models": [{"shape": )" + shape.dump() + "}]}", "s.json").ok()) << shape;
-    for (const Json& type : enumAt("/lights/*", "type").at("enum"))
+    for (const Json& type : types)
         EXPECT_TRUE(parseScene(R"({"lights": [{"type": )" + type.dump() + "}]}", "s.json").ok()) << type;
 }
 

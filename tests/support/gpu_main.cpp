@@ -2,7 +2,6 @@
 // starts and, when it ends, fails it if new messages arrived (those inside ExpectValidationMessages excepted).
 // gtest records failures added in OnTestEnd against the test that just ran; the net is installed before the
 // result printer so that the printed verdict already includes them.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include "gpu_test.h"
@@ -42,12 +41,6 @@ class ReleaseContext : public testing::Environment {
 }  // namespace
 
 int main(int argc, char** argv) {
-#if defined(__SANITIZE_ADDRESS__)
-    // The Vulkan loader dlcloses the driver and the layers with the last instance; LeakSanitizer then sees
-    // their process-lifetime allocations from an "<unknown module>" that tests/lsan.supp cannot name. Keep them
-    // loaded (RTLD_NODELETE) so that the suppressions match the libraries the leaks come from.
-    for (const char* lib : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"}) dlopen(lib, RTLD_NOW | RTLD_NODELETE);
-#endif
     testing::InitGoogleTest(&argc, argv);
     auto& listeners = testing::UnitTest::GetInstance()->listeners();
     auto* printer = listeners.Release(listeners.default_result_printer());
