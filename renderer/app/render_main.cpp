@@ -3,10 +3,10 @@
 // Exit status: 0 success; 1 runtime error (ONE stderr line "prism-render: <file>: <problem>", no output file
 // left behind); 2 usage error.
 #include <malloc.h>
-#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <future>
 #include <cstdio>
@@ -14,6 +14,7 @@
 
 #include "app/devices.h"
 #include "app/errors.h"
+#include "app/measure.h"
 #include "app/progress.h"
 #include "core/log.h"
 #include "gpu/environment.h"
@@ -28,14 +29,9 @@ namespace {
 
 using namespace prism;
 constexpr const char* kTool = "prism-render";
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-double peakRssMb() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) / 1024.0;  // KiB on Linux
-}
+using app::Clock;
+using app::msSince;
+using app::peakRssMb;
 
 struct Options {
     std::string scene, output, size, tonemap, camera, debug, layers;
@@ -75,7 +71,9 @@ Status applyOverrides(const Options& o, scene::Scene& s) {
         const scene::Camera* found = nullptr;
         for (const auto& c : cams)
             if (c.name == o.camera) found = &c;
-        if (!found && !o.camera.empty() && std::all_of(o.camera.begin(), o.camera.end(), ::isdigit)) {
+        // An index: digits only, and short enough not to overflow (stoul would throw on "99999999999999999999").
+        if (!found && o.camera.size() <= 9 &&
+            std::all_of(o.camera.begin(), o.camera.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; })) {
             const size_t i = std::stoul(o.camera);
             if (i < cams.size()) found = &cams[i];
         }

@@ -1,7 +1,6 @@
 #include "passes/renderer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstring>
 
 #include "config.h"
@@ -11,7 +10,6 @@
 #include "image/pack.h"
 #include "shader/embedded.h"
 #include "shared/material.h"
-#include "shared/tonemap.h"
 #include "vk/check.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -247,23 +245,25 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
         hdrOut_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                                    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "hdr out"});
 
-    // Descriptors of one draw: frame, material record and textures, environment, shadow maps.
-    auto pushDraw = [&](VkCommandBuffer cmd, const vk::Pipeline& p, const gpu::DrawItem& d, bool withEnv) {
-        vk::Descriptors ds(p);
+    // Descriptors of one draw: the frame, the material record and its textures (+ the environment and the shadow
+    // maps in the forward pass).
+    auto materialDescriptors = [&](vk::Descriptors& ds, const gpu::DrawItem& d) {
         ds.buffer(gpu::kBindingFrame, frameBuffer_);
         ds.buffer(gpu::kBindingMaterial, gs.materialBuffer(), VkDeviceSize(d.material) * gs.materialStride(),
                   sizeof(gpu::Material));
         ds.images(gpu::kBindingMaterialTextures, gs.materialTextures(d.material));
-        if (withEnv) {
-            ds.image(gpu::kBindingIrradiance, env.irradiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                     env.cubeSampler.handle());
-            ds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                     env.cubeSampler.handle());
-            ds.image(gpu::kBindingBrdfLut, env.brdfLut.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                     env.lutSampler.handle());
-            ds.image(gpu::kBindingShadowMap, shadowMap_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                     shadowSampler_.handle());
-        }
+    };
+    auto pushForwardDraw = [&](VkCommandBuffer cmd, const vk::Pipeline& p, const gpu::DrawItem& d) {
+        vk::Descriptors ds(p);
+        materialDescriptors(ds, d);
+        ds.image(gpu::kBindingIrradiance, env.irradiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                 env.cubeSampler.handle());
+        ds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                 env.cubeSampler.handle());
+        ds.image(gpu::kBindingBrdfLut, env.brdfLut.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                 env.lutSampler.handle());
+        ds.image(gpu::kBindingShadowMap, shadowMap_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                 shadowSampler_.handle());
         ds.push(cmd);
     };
     auto bindGeometry = [&](VkCommandBuffer cmd) {
@@ -272,7 +272,6 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
         vkCmdBindIndexBuffer(cmd, gs.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
     };
-    const auto& sceneDraws = gs.draws();
     auto hasTangents = [&](const gpu::DrawItem& d) {
         return scene.model.meshes[d.mesh].primitives[d.primitive].hasTangents;
     };
@@ -311,16 +310,12 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
                 for (scene::AlphaMode mode : {scene::AlphaMode::Opaque, scene::AlphaMode::Mask}) {
                     const vk::Pipeline& p = mode == scene::AlphaMode::Opaque ? shadowOpaque_ : shadowMask_;
                     bool bound = false;
-                    for (const gpu::DrawItem& d : sceneDraws) {
+                    for (const gpu::DrawItem& d : draws) {
                         if (d.alphaMode != mode) continue;  // BLEND casts no shadow
                         if (!bound) p.bind(cmd), bound = true;
                         vk::Descriptors ds(p);
-                        ds.buffer(gpu::kBindingFrame, frameBuffer_);
-                        if (mode == scene::AlphaMode::Mask) {
-                            ds.buffer(gpu::kBindingMaterial, gs.materialBuffer(),
-                                      VkDeviceSize(d.material) * gs.materialStride(), sizeof(gpu::Material));
-                            ds.images(gpu::kBindingMaterialTextures, gs.materialTextures(d.material));
-                        }
+                        if (mode == scene::AlphaMode::Mask) materialDescriptors(ds, d);
+                        else ds.buffer(gpu::kBindingFrame, frameBuffer_);
                         ds.push(cmd);
                         gpu::DrawPush push = drawPush(d, hasTangents(d));
                         push.shadowLayer = layer;
@@ -388,7 +383,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
             for (uint32_t i : list) {
                 const gpu::DrawItem& d = draws[i];
                 setCulling(cmd, d);
-                pushDraw(cmd, p, d, true);
+                pushForwardDraw(cmd, p, d);
                 p.pushConstants(cmd, drawPush(d, hasTangents(d)));
                 vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
                 ++out.drawCalls;

@@ -121,6 +121,7 @@ expect_error 2 "--size" out.png -- "$scene" -o out.png --size 99999x10
 expect_error 2 "--msaa" out.png -- "$scene" -o out.png --msaa 3
 expect_error 2 "--tonemap" out.png -- "$scene" -o out.png --tonemap filmic
 expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 7
+expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 99999999999999999999999
 expect_error 2 "out.jpg" out.jpg -- "$scene" -o out.jpg
 expect_error 1 "no/such/dir" - -- "$scene" -o no/such/dir/x.png
 

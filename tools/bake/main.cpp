@@ -2,7 +2,6 @@
 // ibl/manifest.h for the output directory). A thin main: options, input, device, bake, write, summary.
 // Exit status: 0 success; 1 runtime error (ONE stderr line "prism-bake: <file>: <problem>", no output directory
 // or temporary left behind); 2 usage error (CLI11, a missing --out or ENV).
-#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -11,6 +10,7 @@
 
 #include "app/devices.h"
 #include "app/errors.h"
+#include "app/measure.h"
 #include "app/progress.h"
 #include "config.h"
 #include "core/log.h"
@@ -39,14 +39,9 @@ struct Options {
     app::DeviceOptions device;
 };
 
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-double peakRssMb() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-}
+using app::Clock;
+using app::msSince;
+using app::peakRssMb;
 
 // Device errors say that they are about Vulkan (most already do).
 std::string vulkanError(const std::string& message) {
