@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "env_cases.h"
 #include "cube_lookup.h"
 #include "gpu_test.h"
 #include "ibl/bake.h"
@@ -146,7 +147,7 @@ TEST_P(BakeAccuracy, SpecularIrradianceAndShMatchTheReference) {
 std::vector<std::string> environments() {
     std::vector<std::string> out;
     for (const char* name : {"studio.exr", "sunset.exr", "forest.exr", "city.exr"})
-        out.push_back(std::string("/usr/share/blender/datafiles/studiolights/world/") + name);
+        out.push_back(std::string(test::kBlenderWorlds) + name);
 #ifdef PRISM_SHARED_DIR
     for (const char* name : {"studio_small_09_1k.hdr", "venice_sunset_1k.hdr", "spiaggia_di_mondello_1k.hdr"})
         out.push_back(std::string(PRISM_SHARED_DIR) + "/assets/env/" + name);
@@ -154,14 +155,7 @@ std::vector<std::string> environments() {
     return out;
 }
 
-std::string caseName(const ::testing::TestParamInfo<std::string>& info) {
-    std::string n = std::filesystem::path(info.param).stem().string();
-    for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return n;
-}
-
-INSTANTIATE_TEST_SUITE_P(Environments, BakeAccuracy, ::testing::ValuesIn(environments()), caseName);
+INSTANTIATE_TEST_SUITE_P(Environments, BakeAccuracy, ::testing::ValuesIn(environments()), test::envCaseName);
 
 // Seams: the jump between the two texels that face each other across a cube edge, against the jump between
 // neighbouring texels one step inside the faces, on the same mip. Mean absolute luminance differences over every

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "env_cases.h"
 #include "cube_lookup.h"
 #include "gpu_test.h"
 #include "ibl/bake.h"
@@ -101,18 +102,11 @@ TEST_P(SheenAccuracy, EverySheenMipMatchesTheBruteForceReference) {
 std::vector<std::string> environments() {
     std::vector<std::string> out;
     for (const char* name : {"studio.exr", "city.exr", "forest.exr"})
-        out.push_back(std::string("/usr/share/blender/datafiles/studiolights/world/") + name);
+        out.push_back(std::string(test::kBlenderWorlds) + name);
     return out;
 }
 
-std::string caseName(const ::testing::TestParamInfo<std::string>& info) {
-    std::string n = std::filesystem::path(info.param).stem().string();
-    for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return n;
-}
-
-INSTANTIATE_TEST_SUITE_P(Environments, SheenAccuracy, ::testing::ValuesIn(environments()), caseName);
+INSTANTIATE_TEST_SUITE_P(Environments, SheenAccuracy, ::testing::ValuesIn(environments()), test::envCaseName);
 
 TEST(SheenDeterminism, SameInputGivesIdenticalSheenProducts) {
     auto loaded = image::readImage("/usr/share/blender/datafiles/studiolights/world/night.exr");
