@@ -8,46 +8,11 @@ set -u
 mode=$1
 tool=$(realpath "$2")
 dir=$3
+lib=$(cd "$(dirname "$0")/../support" && pwd)/cli_lib.sh
 rm -rf "$dir" && mkdir -p "$dir" && cd "$dir" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+tool_name=prism-bake
+source "$lib"
 studio=/usr/share/blender/datafiles/studiolights/world/studio.exr
-
-# run ARGS...: the tool with stdout in out.txt, stderr in err.txt; sets rc.
-run() {
-  "$tool" "$@" >out.txt 2>err.txt
-  rc=$?
-}
-
-no_validation() {
-  if grep -qi validation err.txt; then fail "$*: validation messages: $(grep -i validation err.txt | head -3)"; fi
-}
-
-# expect_error CODE NEEDLE OUTDIR -- ARGS...: exit CODE, exactly one stderr line "prism-bake: ..." containing
-# NEEDLE, OUTDIR (unless "-") absent afterwards, and no OUTDIR.tmp-* / *.old-* siblings.
-expect_error() {
-  local code=$1 needle=$2 output=$3
-  shift 4
-  run "$@"
-  local lines
-  lines=$(wc -l <err.txt)
-  [ "$rc" -eq "$code" ] || fail "$*: exit $rc, expected $code: $(cat err.txt)"
-  [ "$lines" -eq 1 ] || fail "$*: $lines stderr lines, expected 1: $(cat err.txt)"
-  grep -q '^prism-bake: ' err.txt || fail "$*: stderr does not start with 'prism-bake: ': $(cat err.txt)"
-  grep -qF -- "$needle" err.txt || fail "$*: stderr does not name '$needle': $(cat err.txt)"
-  [ ! -s out.txt ] || fail "$*: wrote to stdout: $(head -c 200 out.txt)"
-  if [ "$output" != - ]; then
-    [ ! -e "$output" ] || fail "$*: $output was left behind"
-    ! ls -d "$output".tmp-* >/dev/null 2>&1 || fail "$*: temporaries left behind: $(ls -d "$output".tmp-*)"
-  fi
-  ! ls -d ./*.tmp-* ./*.old-* >/dev/null 2>&1 || fail "$*: temporaries left behind: $(ls -d ./*.tmp-* ./*.old-*)"
-}
-
-expect_ok() {
-  run "$@"
-  [ "$rc" -eq 0 ] || fail "$*: exit $rc: $(cat err.txt)"
-  no_validation "$@"
-}
 
 # py CODE ARGS...: python3 with the arguments; a non-zero exit is a failure reported by the caller.
 py() { python3 -c "$@"; }

@@ -5,32 +5,10 @@
 set -u
 tool=$1
 dir=$2
+lib=$(cd "$(dirname "$0")/../support" && pwd)/cli_lib.sh
 rm -rf "$dir" && mkdir -p "$dir" && cd "$dir" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# expect_error CODE NEEDLE OUTPUT -- ARGS...: exit status CODE, one stderr line starting "prism-image: " and
-# containing NEEDLE, and OUTPUT (if not "-") absent afterwards (no temporaries either).
-expect_error() {
-  local code=$1 needle=$2 output=$3
-  shift 4
-  "$tool" "$@" >out.txt 2>err.txt
-  local rc=$?
-  local lines
-  lines=$(wc -l <err.txt)
-  [ "$rc" -eq "$code" ] || fail "$*: exit $rc, expected $code"
-  [ "$lines" -eq 1 ] || fail "$*: $lines stderr lines, expected 1: $(cat err.txt)"
-  grep -q '^prism-image: ' err.txt || fail "$*: stderr does not start with 'prism-image: ': $(cat err.txt)"
-  grep -qF -- "$needle" err.txt || fail "$*: stderr does not name '$needle': $(cat err.txt)"
-  if [ "$output" != - ]; then
-    [ ! -e "$output" ] || fail "$*: $output was left behind"
-  fi
-  ! ls ./*.tmp.* >/dev/null 2>&1 || fail "$*: temporary files left behind: $(ls ./*.tmp.*)"
-}
-
-expect_ok() {
-  "$tool" "$@" >out.txt 2>err.txt || fail "$*: exit $?: $(cat err.txt)"
-}
+tool_name=prism-image
+source "$lib"
 
 # --- Inputs, made here (nothing binary is committed) ---
 : >empty.png

@@ -10,36 +10,9 @@ tool=$(realpath "$2")
 dir=$3
 src=$(cd "$(dirname "$0")/../.." && pwd)
 rm -rf "$dir" && mkdir -p "$dir" && cd "$dir" || exit 1
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+tool_name=prism-render
+source "$src/tests/support/cli_lib.sh"
 assimp=/usr/share/assimp/models/glTF2
-
-run() {
-  "$tool" "$@" >out.txt 2>err.txt
-  rc=$?
-}
-
-# expect_error CODE NEEDLE OUTPUT -- ARGS...
-expect_error() {
-  local code=$1 needle=$2 output=$3
-  shift 4
-  run "$@"
-  local lines
-  lines=$(wc -l <err.txt)
-  [ "$rc" -eq "$code" ] || fail "$*: exit $rc, expected $code: $(cat err.txt)"
-  [ "$lines" -eq 1 ] || fail "$*: $lines stderr lines, expected 1: $(cat err.txt)"
-  grep -q '^prism-render: ' err.txt || fail "$*: stderr does not start with 'prism-render: ': $(cat err.txt)"
-  grep -qF -- "$needle" err.txt || fail "$*: stderr does not name '$needle': $(cat err.txt)"
-  [ ! -s out.txt ] || fail "$*: wrote to stdout: $(head -c 200 out.txt)"
-  if [ "$output" != - ]; then [ ! -e "$output" ] || fail "$*: $output was left behind"; fi
-  ! ls ./*.tmp* >/dev/null 2>&1 || fail "$*: temporaries left behind: $(ls ./*.tmp*)"
-}
-
-expect_ok() {
-  run "$@"
-  [ "$rc" -eq 0 ] || fail "$*: exit $rc: $(cat err.txt)"
-  if grep -qi validation err.txt; then fail "$*: validation messages: $(grep -i validation err.txt | head -3)"; fi
-}
 
 png_size() { python3 -c "import struct,sys; d=open(sys.argv[1],'rb').read(24); assert d[:8]==b'\x89PNG\r\n\x1a\n'; print('%dx%d'%struct.unpack('>II',d[16:24]))" "$1"; }
 
