@@ -1,5 +1,5 @@
 # Prism's libraries, one per folder, linked strictly downwards (a module never reaches back up the chain):
-#   core  <- image, shader  <- vk  <- (ibl, scene, gpu, passes) <- app (prism-render)
+#   core  <- image, shader  <- vk  <- (ibl, scene, interact, gpu, passes) <- app (prism-render)
 # Each folder's CMakeLists.txt defines its library.
 add_subdirectory(core)
 add_subdirectory(image)
@@ -8,6 +8,7 @@ add_subdirectory(vk)
 
 add_subdirectory(ibl)
 add_subdirectory(scene)
+add_subdirectory(interact)
 add_subdirectory(gpu)
 add_subdirectory(passes)
 add_subdirectory(app)

@@ -1,6 +1,7 @@
 // Image I/O shared by the IBL baker and the renderer: a float image type, readers for Radiance .hdr, PNG (8/16
 // bit), JPEG, OpenEXR and KTX2 (dispatched by content, not by extension), and atomic writers for PNG, EXR and
-// .hdr. KTX2 textures (mips, cubes, arrays) are in image/ktx2.h, the GPU pixel packers in image/pack.h.
+// .hdr. KTX2 textures (mips, cubes, arrays) are in image/ktx2.h, the GPU pixel packers in image/pack.h, PSNR
+// and difference images in image/compare.h.
 //
 // Conventions, everywhere in this module:
 //   - row 0 is the TOP row; pixels are interleaved (R G B A R G B A ...), rows packed without padding;

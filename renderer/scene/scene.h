@@ -2,6 +2,7 @@
 // and the render settings. scene/scene_file.h reads it from a scene JSON file or straight from a .gltf/.glb.
 // No Vulkan here: gpu/ and passes/ consume it.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -52,6 +53,9 @@ struct Scene {
     Camera camera;  // world transform and projection, ready to use (aspectRatio 0 = from the image)
     Environment environment;
     RenderSettings render;
+    // For the writer (scene/scene_writer.h), which saves a scene back into the document it came from:
+    std::string sourceText;      // the scene file's JSON text; empty for a .gltf/.glb opened directly
+    size_t fileLightsBegin = 0;  // model.lights[fileLightsBegin..] are the scene file's (after the models' own)
 };
 
 }  // namespace prism::scene

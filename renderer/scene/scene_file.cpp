@@ -561,6 +561,7 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
         if (const Json* j = Reader::find(doc, "camera")) scene.camera = parseCamera(r, *j, "/camera", scene.model, aspect);
         else scene.camera = frameBounds(scene.model.bounds(), aspect);
         if (const Json* j = Reader::find(doc, "environment")) parseEnvironment(r, *j, "/environment", scene.environment);
+        scene.fileLightsBegin = scene.model.lights.size();
         if (const Json* j = Reader::find(doc, "lights")) parseLights(r, *j, "/lights", scene.model.lights);
     } catch (const FieldError& e) {
         warnUnknown();
@@ -603,7 +604,9 @@ Result<Scene> parseScene(const std::string& text, const fs::path& path, const Lo
         return fail("%s: %s", path.c_str(), syntaxError(e).c_str());
     }
     try {
-        return parseDocument(doc, path, options);
+        Result<Scene> scene = parseDocument(doc, path, options);
+        if (scene) scene->sourceText = text;
+        return scene;
     } catch (const Json::exception& e) {  // not expected: every access is type-checked first
         return fail("%s: %s", path.c_str(), e.what());
     }
@@ -616,6 +619,7 @@ Result<Scene> loadScene(const fs::path& path, const LoadOptions& options) {
         Scene scene;
         scene.file = path;
         scene.model = std::move(*model);
+        scene.fileLightsBegin = scene.model.lights.size();
         // The bounds, even when the file has cameras: the caller picks one of those by name (--camera).
         scene.camera = frameBounds(scene.model.bounds(), float(scene.render.width) / float(scene.render.height));
         return scene;

@@ -1,7 +1,7 @@
-# prism_image's tests: packers, readers/writers, KTX2, bad input (fuzzed a little), and the prism-image CLI.
+# prism_image's tests: packers, readers/writers, KTX2, bad input (fuzzed a little), comparison, and the prism-image CLI.
 # Every file they read is generated at run time; none is committed.
 prism_add_test(prism_image_tests
-  SOURCES pack_test.cpp image_io_test.cpp ktx2_test.cpp bad_input_test.cpp
+  SOURCES pack_test.cpp image_io_test.cpp ktx2_test.cpp bad_input_test.cpp compare_test.cpp
   LIBS prism_image OpenEXR::OpenEXR prism::stb ZLIB::ZLIB)
 
 # The CLI's contract: exit codes, one stderr line naming the file, no output left behind on error.

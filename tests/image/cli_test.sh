@@ -21,6 +21,8 @@ printf '\xabKTX 20\xbb\r\n\x1a\n\x61\0\0\0\x02\0\0\0\0\0\0\x40\x04\0\0\0' >huge.
 head -c 200 /dev/zero >>huge.ktx2
 # A good 2x2 flat RGBE image: (1, .5, .25) (2, 2, 2) / (0, 0, 0) (255, 0, 0).
 printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n\x80\x40\x20\x81\x80\x80\x80\x82\0\0\0\0\xff\0\0\x88' >good.hdr
+# Its first row alone (2x1), for size mismatches.
+printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n\x80\x40\x20\x81\x80\x80\x80\x82' >row.hdr
 
 # --- Errors ---
 expect_error 1 missing.exr out.png -- convert missing.exr out.png
@@ -46,6 +48,12 @@ expect_error 2 "prism-image" - -- convert only_one_arg
 expect_error 2 "prism-image" - -- convert good.hdr out.png --bits 12
 "$tool" --help >out.txt 2>err.txt || fail "--help: exit $?"
 grep -q convert out.txt || fail "--help does not mention convert"
+grep -q compare out.txt || fail "--help does not mention compare"
+"$tool" compare --help >out.txt 2>err.txt || fail "compare --help: exit $?"
+grep -q "default 40" out.txt || fail "compare --help does not document the default --min-psnr: $(cat out.txt)"
+expect_error 2 "prism-image" - -- compare good.hdr
+expect_error 2 "abc" - -- compare good.hdr good.hdr --min-psnr abc
+expect_error 2 "nan" - -- compare good.hdr good.hdr --min-psnr nan
 
 # --- Good runs ---
 expect_ok info good.hdr
@@ -65,6 +73,55 @@ expect_ok info back.hdr --json
 grep -q '"max": 255' out.txt || fail "hdr -> ktx2 -> hdr lost the 255: $(cat out.txt)"
 expect_ok convert good16.png good.png --srgb
 expect_ok info good.png
+
+# --- compare ---
+# a.png: good.hdr clamped to [0,1] as 8-bit codes, (255 128 64) (255 255 255) / (0 0 0) (255 0 0); b.png the same
+# sRGB-encoded, which changes only the first pixel's G and B: 128 -> 188, 64 -> 137. Over the 12 samples:
+# MSE = (60^2 + 73^2) / 12 = 744.08, PSNR = 10 log10(255^2 / 744.08) = 19.4 dB, max diff 73/255 = 0.2863.
+expect_ok convert good.hdr a.png
+expect_ok convert good.hdr b.png --srgb
+expect_ok compare a.png a.png
+[ "$(cat out.txt)" = "a.png vs a.png: identical" ] || fail "compare a.png a.png: $(cat out.txt)"
+[ ! -s err.txt ] || fail "compare a.png a.png: wrote to stderr: $(cat err.txt)"
+# RGB .hdr against RGBA .exr of the same pixels: compared as RGBA, identical.
+expect_ok compare good.hdr good.exr --min-psnr inf
+grep -q identical out.txt || fail "compare good.hdr good.exr: $(cat out.txt)"
+expect_error 1 "a.png vs b.png: PSNR 19.4 dB < 40.0 dB" - -- compare a.png b.png
+expect_error 1 "PSNR 19.4 dB < 30.0 dB" - -- compare a.png b.png --min-psnr 30
+expect_ok compare a.png b.png --min-psnr 19
+[ "$(cat out.txt)" = "a.png vs b.png: PSNR 19.4 dB, max diff 0.2863, 1 of 4 pixels differ" ] ||
+  fail "compare a.png b.png --min-psnr 19: $(cat out.txt)"
+expect_ok compare a.png b.png --json --min-psnr 19
+for field in '"psnr": 19.41' '"maxAbs": 0.286' '"meanAbs": 0.043' '"differingPixels": 1' '"pixels": 4' \
+  '"identical": false' '"pass": true'; do
+  grep -qF "$field" out.txt || fail "compare --json: no $field in: $(cat out.txt)"
+done
+expect_ok compare a.png a.png --json
+for field in '"psnr": null' '"maxAbs": 0.0' '"differingPixels": 0' '"identical": true'; do
+  grep -qF "$field" out.txt || fail "compare --json (identical): no $field in: $(cat out.txt)"
+done
+# A failed check with --json: the JSON on stdout, still one stderr line and exit 1.
+run compare a.png b.png --json
+[ "$rc" -eq 1 ] || fail "compare a.png b.png --json: exit $rc, expected 1"
+grep -qF '"pass": false' out.txt || fail "compare a.png b.png --json: no \"pass\": false in: $(cat out.txt)"
+[ "$(wc -l <err.txt)" -eq 1 ] || fail "compare a.png b.png --json: expected one stderr line: $(cat err.txt)"
+# --diff: written whether or not the check passes; |difference| x 8, so the first pixel's G and B saturate.
+expect_ok compare a.png b.png --min-psnr 19 --diff d.png
+expect_ok info d.png --json
+grep -q '"width": 2' out.txt || fail "compare --diff: d.png is not 2x2: $(cat out.txt)"
+grep -q '"channels": 4' out.txt || fail "compare --diff: d.png is not RGBA: $(cat out.txt)"
+grep -q '"mean": 0.25' out.txt || fail "compare --diff: d.png's G/B means should be 0.25: $(cat out.txt)"
+rm -f d.png
+run compare a.png b.png --diff d.png
+[ "$rc" -eq 1 ] && [ -s d.png ] || fail "a failed compare did not write its --diff (exit $rc)"
+expect_error 1 d.bmp d.bmp -- compare a.png b.png --diff d.bmp
+expect_error 1 no_such_dir/d.png no_such_dir/d.png -- compare a.png a.png --diff no_such_dir/d.png
+# Mismatched and unreadable inputs: nothing written.
+expect_error 1 "a.png vs row.hdr: size 2x2 vs 2x1" size.png -- compare a.png row.hdr --diff size.png
+expect_error 1 missing.png size.png -- compare missing.png a.png --diff size.png
+expect_error 1 missing.png - -- compare a.png missing.png
+expect_error 1 text.exr - -- compare a.png text.exr
+
 ! ls ./*.tmp.* >/dev/null 2>&1 || fail "temporary files left behind"
 
 if [ "$failures" -ne 0 ]; then

@@ -7,10 +7,10 @@
 //   then LOOK at every changed image before committing it (git diff --stat tests/render/golden).
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
+#include "image/compare.h"
 #include "render_fixture.h"
 #include "scene/scene_file.h"
 
@@ -22,16 +22,6 @@ namespace fs = std::filesystem;
 // 40 dB: lavapipe reproduces its own images exactly (infinite PSNR); a GPU's different texture filtering and
 // float rounding stay well above it, while a wrong material, light or camera falls far below.
 constexpr double kMinPsnr = 40.0;
-
-double psnr(const image::Image& a, const image::Image& b) {
-    double se = 0;
-    for (size_t i = 0; i < a.pixels.size(); ++i) {
-        const double d = (double(a.pixels[i]) - double(b.pixels[i])) * 255.0;
-        se += d * d;
-    }
-    const double mse = se / double(a.pixels.size());
-    return mse == 0 ? 1e9 : 10.0 * std::log10(255.0 * 255.0 / mse);
-}
 
 struct GoldenCase {
     std::string name;
@@ -65,17 +55,16 @@ void checkGolden(const GoldenCase& c) {
     ASSERT_TRUE(expected.ok()) << expected.error() << " (PRISM_UPDATE_GOLDENS=1 writes it)";
     ASSERT_EQ(expected->image.width, r.ldr.width);
     ASSERT_EQ(expected->image.height, r.ldr.height);
-    const double p = psnr(expected->image, r.ldr);
-    if (p >= 1e9) std::printf("%s: identical to the golden\n", c.name.c_str());
+    auto difference = image::compareImages(expected->image, r.ldr);
+    ASSERT_TRUE(difference.ok()) << c.name << ": " << difference.error();
+    const double p = difference->psnr;
+    if (difference->identical()) std::printf("%s: identical to the golden\n", c.name.c_str());
     else std::printf("%s: PSNR %.1f dB\n", c.name.c_str(), p);
     if (p < kMinPsnr) {
         const fs::path out = fs::path(PRISM_BINARY_DIR) / "tests/render/golden-out";
         fs::create_directories(out);
-        image::Image diff = r.ldr;
-        for (size_t i = 0; i < diff.pixels.size(); ++i)
-            diff.pixels[i] = (i % 4 == 3) ? 1.0f : std::min(1.0f, 8.0f * std::abs(r.ldr.pixels[i] - expected->image.pixels[i]));
         EXPECT_TRUE(image::writePng(out / (c.name + ".actual.png"), r.ldr).ok());
-        EXPECT_TRUE(image::writePng(out / (c.name + ".diff.png"), diff).ok());
+        EXPECT_TRUE(image::writePng(out / (c.name + ".diff.png"), image::diffImage(r.ldr, expected->image)).ok());
         ADD_FAILURE() << c.name << ": PSNR " << p << " dB < " << kMinPsnr << " dB; wrote "
                       << (out / (c.name + ".actual.png")) << " and " << (out / (c.name + ".diff.png"));
     }

@@ -1,14 +1,17 @@
-// prism-image: `info FILE [--json]` and `convert IN OUT [options]` over prism_image.
-// Exit status: 0 success, 1 error (one line "prism-image: <message>" on stderr, no output file left behind),
-// 2 usage error.
+// prism-image: `info FILE [--json]`, `convert IN OUT [options]` and `compare A B [options]` over prism_image.
+// Exit status: 0 success, 1 error (one line "prism-image: <message>" on stderr, no output file left behind) or
+// images that differ more than --min-psnr allows, 2 usage error.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 
 #include "app/errors.h"
+#include "image/compare.h"
 #include "image/image.h"
 #include "image/ktx2.h"
 
@@ -139,10 +142,64 @@ int convert(const std::string& in, const std::string& out, const ConvertOptions&
     return 0;
 }
 
+struct CompareOptions {
+    double minPsnr = 40.0;  // the golden-image tests' threshold
+    std::string diff;       // PNG to write the difference image to (empty: none)
+    bool json = false;
+};
+
+int compare(const std::string& pathA, const std::string& pathB, const CompareOptions& opt) {
+    if (!opt.diff.empty() && formatFromExtension(opt.diff) != FileFormat::Png)
+        return error(opt.diff + ": cannot write this file type (the difference image is a .png)");
+    auto loadedA = readImage(pathA);
+    if (!loadedA) return error(loadedA.error());
+    auto loadedB = readImage(pathB);
+    if (!loadedB) return error(loadedB.error());
+    Image a = std::move(loadedA->image), b = std::move(loadedB->image);
+    // Different layouts (RGB PNG vs RGBA EXR, grey vs colour) are compared as RGBA: every conversion to 4
+    // channels is lossless (grey replicated, missing alpha 1).
+    if (a.channels != b.channels) a = convertChannels(a, 4), b = convertChannels(b, 4);
+    const std::string names = pathA + " vs " + pathB;
+    auto diff = compareImages(a, b);
+    if (!diff) return error(names + ": " + diff.error());
+    if (!opt.diff.empty())
+        if (Status s = writePng(opt.diff, diffImage(a, b)); !s) return error(s.error());
+
+    const size_t pixels = size_t(a.width) * a.height;
+    const bool pass = diff->psnr >= opt.minPsnr;
+    if (opt.json) {
+        nlohmann::json j;
+        j["a"] = pathA;
+        j["b"] = pathB;
+        j["psnr"] = diff->identical() ? nlohmann::json(nullptr) : nlohmann::json(diff->psnr);
+        j["maxAbs"] = diff->maxAbs;
+        j["meanAbs"] = diff->meanAbs;
+        j["differingPixels"] = diff->differingPixels;
+        j["pixels"] = pixels;
+        j["identical"] = diff->identical();
+        j["minPsnr"] = std::isinf(opt.minPsnr) ? nlohmann::json(nullptr) : nlohmann::json(opt.minPsnr);
+        j["pass"] = pass;
+        std::printf("%s\n", j.dump(2).c_str());
+    }
+    char details[160];
+    std::snprintf(details, sizeof details, "max diff %.4f, %zu of %zu pixels differ", diff->maxAbs,
+                  diff->differingPixels, pixels);
+    if (!pass) {
+        std::fprintf(stderr, "prism-image: %s: PSNR %.1f dB < %.1f dB (%s)\n", names.c_str(), diff->psnr,
+                     opt.minPsnr, details);
+        return 1;
+    }
+    if (!opt.json) {
+        if (diff->identical()) std::printf("%s: identical\n", names.c_str());
+        else std::printf("%s: PSNR %.1f dB, %s\n", names.c_str(), diff->psnr, details);
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"prism-image: inspect and convert HDR, PNG, JPEG, EXR and KTX2 images"};
+    CLI::App app{"prism-image: inspect, convert and compare HDR, PNG, JPEG, EXR and KTX2 images"};
     app.require_subcommand(1);
 
     std::string infoFile;
@@ -164,7 +221,34 @@ int main(int argc, char** argv) {
     convertCmd->add_flag("--srgb", opt.srgb, "PNG: sRGB-encode linear input");
     convertCmd->add_flag("--float", opt.exrFloat, "EXR: 32-bit float samples instead of half");
 
+    std::string compareA, compareB;
+    CompareOptions cmp;
+    CLI::App* compareCmd = app.add_subcommand(
+        "compare", "Compare two images of the same size: PSNR in dB over 8-bit code values (all channels, alpha "
+                   "included; 1.0 is the peak), max and mean |difference|, differing pixels. Exit 0 when the "
+                   "PSNR is at least --min-psnr, else 1 with one stderr line");
+    compareCmd->add_option("A", compareA, "First image")->required();
+    compareCmd->add_option("B", compareB, "Second image")->required();
+    compareCmd
+        ->add_option("--min-psnr", cmp.minPsnr,
+                     "Least PSNR in dB that passes (default 40, the golden-image tests' threshold; inf: identical "
+                     "only)")
+        ->check(CLI::Validator(
+            [](const std::string& text) {
+                const std::string notANumber = "'" + text + "' is not a number of dB";
+                try {
+                    return std::isnan(std::stod(text)) ? notANumber : std::string();
+                } catch (const std::exception&) {
+                    return notANumber;
+                }
+            },
+            ""));
+    compareCmd->add_option("--diff", cmp.diff, "Write min(1, |A - B| x 8) per colour channel, alpha 1, as this PNG");
+    compareCmd->add_flag("--json", cmp.json, "Print JSON on stdout (also when the check fails); psnr is null "
+                                             "when the images are identical");
+
     if (auto exitCode = prism::app::parseCommandLine(app, argc, argv, "prism-image")) return *exitCode;
     if (infoCmd->parsed()) return info(infoFile, json);
+    if (compareCmd->parsed()) return compare(compareA, compareB, cmp);
     return convert(in, out, opt);
 }

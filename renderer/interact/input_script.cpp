@@ -1,0 +1,227 @@
+#include "interact/input_script.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "core/files.h"
+
+namespace prism::interact {
+
+namespace {
+
+using Json = nlohmann::ordered_json;  // document order: the first unknown key reported is the first in the file
+
+const std::vector<std::string_view> kActions = {"orbit", "arcball", "pan",      "zoom",     "resize",  "debug",
+                                                "key",   "screenshot", "save", "exposure", "tonemap", "quit",
+                                                "drop",  "waitReload"};
+constexpr int64_t kMaxWindowSide = 16384;  // a sanity bound: desktop GPUs' usual maxImageDimension2D
+
+// Thrown by the readers below and caught in parseInputScript only, as in scene/scene_file.cpp: one line per
+// check reads better than a Result per field. Nothing escapes.
+struct FieldError {
+    std::string pointer, what;
+};
+[[noreturn]] void bad(const std::string& pointer, std::string what) { throw FieldError{pointer, std::move(what)}; }
+
+std::string joined(const std::vector<std::string_view>& names) {
+    std::string s;
+    for (std::string_view n : names) s += (s.empty() ? "" : ", ") + std::string(n);
+    return s;
+}
+
+// RFC 6901: "~" is written "~0" and "/" "~1" inside a key.
+std::string escapeKey(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
+}
+
+float number(const Json& j, const std::string& pointer) {
+    if (!j.is_number()) bad(pointer, "expected number");
+    const double d = j.get<double>();
+    if (!std::isfinite(float(d))) bad(pointer, "number out of range");
+    return float(d);
+}
+
+int64_t integer(const Json& j, const std::string& pointer, int64_t lo, int64_t hi) {
+    if (!j.is_number_integer()) bad(pointer, "expected integer");
+    const int64_t v = j.is_number_unsigned() && j.get<uint64_t>() > uint64_t(INT64_MAX) ? INT64_MAX : j.get<int64_t>();
+    if (v < lo || v > hi)
+        bad(pointer, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
+    return v;
+}
+
+// Two numbers, e.g. [dx, dy]; `shape` names them in the error.
+glm::vec2 pair(const Json& j, const std::string& pointer, const char* shape) {
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
+        bad(pointer, std::string("expected ") + shape);
+    return {number(j[0], pointer + "/0"), number(j[1], pointer + "/1")};
+}
+
+std::string name(const Json& j, const std::string& pointer) {
+    if (!j.is_string() || j.get<std::string>().empty()) bad(pointer, "expected non-empty string");
+    return j.get<std::string>();
+}
+
+fs::path file(const Json& j, const std::string& pointer, const fs::path& dir) {
+    const fs::path p = name(j, pointer);
+    return p.is_relative() ? dir / p : p;
+}
+
+// The action `key` of the event at `event` (its JSON pointer `eventPointer`).
+Action parseAction(const std::string& key, const Json& event, const std::string& eventPointer, const fs::path& dir) {
+    const Json& j = event.at(key);
+    const std::string pointer = eventPointer + "/" + key;
+    if (key == "orbit") return action::Orbit{pair(j, pointer, "[dx, dy]")};
+    if (key == "pan") return action::Pan{pair(j, pointer, "[dx, dy]")};
+    if (key == "arcball") {
+        if (!j.is_array() || j.size() != 2) bad(pointer, "expected [[x0, y0], [x1, y1]]");
+        return action::Arcball{pair(j[0], pointer + "/0", "[x0, y0]"), pair(j[1], pointer + "/1", "[x1, y1]")};
+    }
+    if (key == "zoom") {
+        action::Zoom z{number(j, pointer), std::nullopt};
+        if (auto cursor = event.find("cursor"); cursor != event.end())
+            z.cursor = pair(*cursor, eventPointer + "/cursor", "[x, y]");
+        return z;
+    }
+    if (key == "resize") {
+        if (!j.is_array() || j.size() != 2) bad(pointer, "expected [width, height]");
+        return action::Resize{uint32_t(integer(j[0], pointer + "/0", 1, kMaxWindowSide)),
+                              uint32_t(integer(j[1], pointer + "/1", 1, kMaxWindowSide))};
+    }
+    if (key == "debug") return action::Debug{name(j, pointer)};
+    if (key == "key") return action::Key{name(j, pointer)};
+    if (key == "screenshot") return action::Screenshot{file(j, pointer, dir)};
+    if (key == "save") return action::Save{file(j, pointer, dir)};
+    if (key == "exposure") return action::Exposure{number(j, pointer)};
+    if (key == "tonemap") {
+        if (!j.is_string()) bad(pointer, "expected string");
+        action::Tonemap t;
+        if (!scene::parseToneMapper(j.get<std::string>(), t.tonemap)) {
+            std::vector<std::string_view> names;
+            for (uint32_t i = 0; i <= uint32_t(scene::ToneMapper::None); ++i)
+                names.push_back(scene::toneMapperName(scene::ToneMapper(i)));
+            bad(pointer, "unknown value '" + j.get<std::string>() + "' (allowed: " + joined(names) + ")");
+        }
+        return t;
+    }
+    if (key == "drop") {
+        if (!j.is_array() || j.empty()) bad(pointer, "expected [\"file\", ...]");
+        action::Drop d;
+        for (size_t i = 0; i < j.size(); ++i) d.files.push_back(file(j[i], pointer + "/" + std::to_string(i), dir));
+        return d;
+    }
+    if (key == "waitReload") {
+        const float seconds = number(j, pointer);
+        if (seconds <= 0 || seconds > 3600) bad(pointer, "expected seconds in (0, 3600]");
+        return action::WaitReload{seconds};
+    }
+    // "quit": false would be an event that does nothing, most likely a mistake.
+    if (!j.is_boolean() || !j.get<bool>()) bad(pointer, "expected true");
+    return action::Quit{};
+}
+
+InputEvent parseEvent(const Json& e, const std::string& pointer, const fs::path& dir) {
+    if (!e.is_object()) bad(pointer, "expected object");
+    std::vector<std::string> actions;
+    for (auto it = e.begin(); it != e.end(); ++it) {
+        const std::string& key = it.key();
+        if (key == "frame" || key == "cursor") continue;
+        if (std::find(kActions.begin(), kActions.end(), key) == kActions.end())
+            bad(pointer + "/" + escapeKey(key), "unknown key (an event has \"frame\" and one of: " + joined(kActions) + ")");
+        actions.push_back(key);
+    }
+    auto frame = e.find("frame");
+    if (frame == e.end()) bad(pointer + "/frame", "missing");
+    InputEvent out;
+    if (!frame->is_number_integer()) bad(pointer + "/frame", "expected integer");
+    if (!frame->is_number_unsigned()) bad(pointer + "/frame", "must be >= 0, got " + std::to_string(frame->get<int64_t>()));
+    out.frame = frame->get<uint64_t>();
+    if (actions.empty()) bad(pointer, "no action (one of: " + joined(kActions) + ")");
+    if (actions.size() > 1) {
+        std::string names;
+        for (const std::string& a : actions) names += (names.empty() ? "" : ", ") + a;
+        bad(pointer, "more than one action (" + names + "); give each its own event");
+    }
+    if (e.contains("cursor") && actions[0] != "zoom") bad(pointer + "/cursor", "only a zoom has a cursor");
+    out.action = parseAction(actions[0], e, pointer, dir);
+    return out;
+}
+
+InputScript parseDocument(const Json& doc, const fs::path& path) {
+    InputScript script;
+    script.file = path;
+    const Json* events = &doc;
+    std::string base;
+    if (doc.is_object()) {
+        for (auto it = doc.begin(); it != doc.end(); ++it)
+            if (it.key() != "events") bad("/" + escapeKey(it.key()), "unknown key (expected \"events\")");
+        auto it = doc.find("events");
+        if (it == doc.end()) bad("/events", "missing");
+        events = &*it;
+        base = "/events";
+        if (!events->is_array()) bad(base, "expected array");
+    } else if (!doc.is_array()) {
+        bad("", "expected an array of events or {\"events\": [...]}");
+    }
+    const fs::path dir = path.parent_path();
+    for (size_t i = 0; i < events->size(); ++i) {
+        const std::string pointer = base + "/" + std::to_string(i);
+        InputEvent e = parseEvent((*events)[i], pointer, dir);
+        if (!script.events.empty() && e.frame < script.events.back().frame)
+            bad(pointer + "/frame", "frame " + std::to_string(e.frame) + " comes after frame " +
+                                        std::to_string(script.events.back().frame) + " (frames must not decrease)");
+        script.events.push_back(std::move(e));
+    }
+    return script;
+}
+
+// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..." becomes
+// "line 3 column 1: syntax error ..." (scene/scene_file.cpp words syntax errors alike).
+std::string syntaxError(const Json::parse_error& e) {
+    std::string what = e.what();
+    unsigned long line = 0, column = 0;
+    int consumed = 0;
+    const size_t at = what.find("parse error at line ");
+    if (at != std::string::npos &&
+        std::sscanf(what.c_str() + at, "parse error at line %lu, column %lu: %n", &line, &column, &consumed) == 2 &&
+        consumed > 0)
+        what = "line " + std::to_string(line) + " column " + std::to_string(column) + ": " + what.substr(at + size_t(consumed));
+    else if (auto close = what.find("] "); close != std::string::npos)
+        what = what.substr(close + 2);
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    return what;
+}
+
+}  // namespace
+
+Result<InputScript> parseInputScript(const std::string& text, const fs::path& path) {
+    Json doc;
+    try {
+        doc = Json::parse(text);
+    } catch (const Json::parse_error& e) {
+        return fail("%s: %s", path.c_str(), syntaxError(e).c_str());
+    }
+    try {
+        return parseDocument(doc, path);
+    } catch (const FieldError& e) {
+        return fail("%s: %s: %s", path.c_str(), e.pointer.empty() ? "/" : e.pointer.c_str(), e.what.c_str());
+    } catch (const Json::exception& e) {  // not expected: every access is type-checked first
+        return fail("%s: %s", path.c_str(), e.what());
+    }
+}
+
+Result<InputScript> loadInputScript(const fs::path& path) {
+    auto bytes = readFile(path);
+    if (!bytes) return std::move(bytes).takeError();
+    return parseInputScript(std::string(bytes->begin(), bytes->end()), path);
+}
+
+}  // namespace prism::interact

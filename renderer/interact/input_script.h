@@ -1,0 +1,88 @@
+// Input scripts: the mouse and keyboard of an automated window run (prism-render SCENE --window --script FILE),
+// so that interactive features can be tested and demonstrated without a person at the window.
+//
+// A script is a JSON array of events, or an object {"events": [...]}. Each event is an object with "frame"
+// (an integer >= 0: the frame before whose rendering it applies; frames may repeat but never decrease) and
+// exactly one action:
+//   "orbit": [dx, dy]                 turntable drag, pixels (CameraController::orbit)
+//   "arcball": [[x0, y0], [x1, y1]]   arcball drag from one cursor position to another, pixels
+//   "pan": [dx, dy]                   pan drag, pixels
+//   "zoom": steps                     wheel steps (positive zooms in), with an optional "cursor": [x, y]
+//                                     beside it (default: the viewport centre)
+//   "resize": [width, height]         window size, integers in 1..16384
+//   "debug": "normal"                 a debug view by name (the window mode owns the list and checks it)
+//   "key": "F"                        a key press by name (likewise)
+//   "screenshot": "file.png"          writes the frame
+//   "save": "scene.json"              writes the scene as it stands (camera included)
+//   "exposure": ev                    exposure in EV
+//   "tonemap": "agx"                  one of scene::toneMapperName's names
+//   "quit": true                      ends the run after this frame (its screenshots are written)
+//   "drop": ["model.glb", ...]        files dropped on the window (.gltf/.glb replace the models, .hdr/.exr
+//                                     the environment), resolved like screenshot paths
+//   "waitReload": seconds             holds the script (the window keeps rendering) until the next hot reload
+//                                     of the shaders has been tried, successfully or not; the run fails after
+//                                     `seconds` without one (a test edits a shader while the window runs).
+//                                     The script's frame count stands still meanwhile: the events after it
+//                                     keep their distance in frames from it.
+// Relative screenshot / save paths resolve against the script file's directory.
+//
+// Unknown keys are errors, not warnings: a misspelt action silently skipped would leave an automated run
+// passing without doing what it was written to test. Every error is one line in the scene file's style,
+// "FILE: /json/pointer: problem" (or "FILE: line L column C: problem" for a syntax error).
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/result.h"
+#include "scene/scene.h"
+
+namespace prism::interact {
+
+namespace fs = std::filesystem;
+
+namespace action {
+struct Orbit { glm::vec2 delta{0}; };
+struct Arcball { glm::vec2 from{0}, to{0}; };
+struct Pan { glm::vec2 delta{0}; };
+struct Zoom {
+    float steps = 0;
+    std::optional<glm::vec2> cursor;  // none: the viewport centre
+};
+struct Resize { uint32_t width = 0, height = 0; };
+struct Debug { std::string view; };
+struct Key { std::string name; };
+struct Screenshot { fs::path file; };  // resolved
+struct Save { fs::path file; };        // resolved
+struct Exposure { float ev = 0; };
+struct Tonemap { scene::ToneMapper tonemap = scene::ToneMapper::KhronosNeutral; };
+struct Quit {};
+struct Drop { std::vector<fs::path> files; };  // resolved
+struct WaitReload { float seconds = 0; };
+}  // namespace action
+
+using Action = std::variant<action::Orbit, action::Arcball, action::Pan, action::Zoom, action::Resize, action::Debug,
+                            action::Key, action::Screenshot, action::Save, action::Exposure, action::Tonemap,
+                            action::Quit, action::Drop, action::WaitReload>;
+
+struct InputEvent {
+    uint64_t frame = 0;
+    Action action;
+};
+
+struct InputScript {
+    fs::path file;  // as given, for messages
+    std::vector<InputEvent> events;  // in file order, frames non-decreasing
+};
+
+Result<InputScript> loadInputScript(const fs::path& path);
+// The same from a document in memory; `path` names it in messages and gives the directory relative paths
+// resolve against.
+Result<InputScript> parseInputScript(const std::string& text, const fs::path& path);
+
+}  // namespace prism::interact
