@@ -27,6 +27,7 @@ set(PRISM_SHADER_SOURCES
   render/fullscreen.vert  # full-screen triangle
   render/composite.frag   # background behind the resolved image, exposure, tone map -> 8-bit sRGB
   render/composite_hdr.frag  # the same, also writing the scene-linear image (EXR)
+  render/wireframe.frag    # the window's wireframe overlay (polygon mode LINE)
   test/pattern.comp     # GPU round-trip test: patternValue() into an SSBO and an r32ui image
   test/triangle.vert    # raster smoke test
   test/triangle.frag

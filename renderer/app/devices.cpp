@@ -23,13 +23,22 @@ vk::ContextOptions contextOptions(const DeviceOptions& options) {
 }
 
 Result<std::unique_ptr<vk::Context>> createContext(const DeviceOptions& options) {
+    return createContext(options, {}, {});
+}
+
+Result<std::unique_ptr<vk::Context>> createContext(const DeviceOptions& options,
+                                                   const std::vector<const char*>& instanceExtensions,
+                                                   const std::vector<const char*>& deviceExtensions) {
+    vk::ContextOptions co = contextOptions(options);
+    co.instanceExtensions.insert(co.instanceExtensions.end(), instanceExtensions.begin(), instanceExtensions.end());
+    co.deviceExtensions.insert(co.deviceExtensions.end(), deviceExtensions.begin(), deviceExtensions.end());
     std::mutex mutex;
     std::vector<std::pair<log::Level, std::string>> held;
     log::Sink previous = log::setSink([&](log::Level level, std::string_view text) {
         std::lock_guard lock(mutex);
         held.emplace_back(level, std::string(text));
     });
-    auto ctx = vk::Context::create(contextOptions(options));
+    auto ctx = vk::Context::create(co);
     log::setSink(previous);
     if (ctx)
         for (auto& [level, text] : held)

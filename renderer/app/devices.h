@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/result.h"
 #include "vk/context.h"
@@ -28,6 +29,10 @@ vk::ContextOptions contextOptions(const DeviceOptions& options);
 // reported through the debug messenger when PRISM_VALIDATION is on) are held back and replayed only if the
 // context comes up: on failure the returned one-line error says everything ("no Vulkan driver found ...").
 Result<std::unique_ptr<vk::Context>> createContext(const DeviceOptions& options);
+// The same with extra instance and device extensions (a window's surface and swapchain).
+Result<std::unique_ptr<vk::Context>> createContext(const DeviceOptions& options,
+                                                   const std::vector<const char*>& instanceExtensions,
+                                                   const std::vector<const char*>& deviceExtensions);
 
 // Lines like "0: llvmpipe (LLVM 15.0.6, 256 bits) [cpu] driver llvmpipe (Mesa 22.3.6 ...), Vulkan 1.3.230",
 // with "  -- unsuitable: REASON" appended where it applies. Fails when no Vulkan driver is present.

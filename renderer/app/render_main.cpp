@@ -20,10 +20,12 @@
 #include "gpu/environment.h"
 #include "gpu/gpu_scene.h"
 #include "image/image.h"
+#include "passes/debug_views.h"
 #include "passes/renderer.h"
 #include "shared/frame.h"
 #include "scene/scene_file.h"
 #include "vk/context.h"
+#include "window/viewer.h"
 
 namespace {
 
@@ -40,10 +42,12 @@ struct Options {
     bool exposureSet = false;
     int64_t bench = 0;
     bool stats = false, json = false, quiet = false, noCache = false, exrFloat = false;
+    // --window
+    bool window = false, noVsync = false, wireframe = false;
+    uint64_t frames = 0;
+    std::string screenshot, script, shaderDir;
     app::DeviceOptions device;
 };
-
-const char* const kDebugViews[] = {"none", "base-color", "normal", "roughness", "metallic", "occlusion", "emissive"};
 
 Status applyOverrides(const Options& o, scene::Scene& s) {
     if (!o.size.empty()) {
@@ -89,8 +93,42 @@ nlohmann::ordered_json passesJson(const std::vector<vk::PassTime>& passes) {
     return j;
 }
 
+// --window: the interactive viewer over the same scene, overrides and renderer.
+int runWindow(const Options& o) {
+    auto loaded = scene::loadScene(o.scene);
+    if (!loaded) return app::printError(kTool, loaded.error());
+    scene::Scene s = std::move(*loaded);
+    if (Status st = applyOverrides(o, s); !st) return app::printError(kTool, st.error(), app::kExitUsage);
+    window::ViewerOptions vo;
+    vo.scenePath = o.scene;
+    if (!o.debug.empty() && !passes::parseDebugView(o.debug, vo.debugView))
+        return app::printError(kTool, "--debug " + o.debug + ": expected one of " + passes::debugViewList(),
+                               app::kExitUsage);
+    // Hot reload compiles the GLSL of --shader-dir, else $PRISM_SHADER_DIR, else this build's source tree.
+    vo.shaderDir = o.shaderDir;
+    if (vo.shaderDir.empty())
+        if (const char* env = std::getenv("PRISM_SHADER_DIR"); env && *env) vo.shaderDir = env;
+    if (vo.shaderDir.empty() && fs::is_directory(PRISM_SOURCE_SHADER_DIR)) vo.shaderDir = PRISM_SOURCE_SHADER_DIR;
+    if (!o.shaderDir.empty() && !fs::is_directory(o.shaderDir))
+        return app::printError(kTool, "--shader-dir " + o.shaderDir + ": no such directory", app::kExitUsage);
+    vo.vsync = !o.noVsync;
+    vo.wireframe = o.wireframe;
+    vo.frames = o.frames;
+    vo.screenshot = o.screenshot;
+    vo.script = o.script;
+    vo.quiet = o.quiet;
+    vo.json = o.json;
+    vo.useCache = !o.noCache;
+    vo.device = o.device;
+    return window::runViewer(vo, std::move(s));
+}
+
 int run(const Options& o, Clock::time_point start) {
     const std::string& tool = kTool;
+    if (o.window) return runWindow(o);
+    if (o.frames || !o.screenshot.empty() || !o.script.empty() || !o.shaderDir.empty() || o.noVsync)
+        return app::printError(tool, "--frames, --screenshot, --script, --shader-dir and --no-vsync need --window",
+                               app::kExitUsage);
     app::ProgressBar progress(!o.quiet && !o.json);
 
     // The Vulkan instance and device come up on another thread while the scene loads (the loader opening
@@ -109,13 +147,9 @@ int run(const Options& o, Clock::time_point start) {
     scene::Scene s = std::move(*loaded);
     if (Status st = applyOverrides(o, s); !st) return app::printError(tool, st.error(), app::kExitUsage);
     uint32_t debugView = 0;
-    if (!o.debug.empty()) {
-        bool ok = false;
-        for (uint32_t i = 0; i < std::size(kDebugViews); ++i)
-            if (o.debug == kDebugViews[i]) debugView = i, ok = true;
-        if (!ok) return app::printError(tool, "--debug " + o.debug + ": expected none, base-color, normal, roughness, "
-                                              "metallic, occlusion or emissive", app::kExitUsage);
-    }
+    if (!o.debug.empty() && !passes::parseDebugView(o.debug, debugView))
+        return app::printError(tool, "--debug " + o.debug + ": expected one of " + passes::debugViewList(),
+                               app::kExitUsage);
 
     // --exr-layers: each layer is one more frame in a debug view, without background or tone mapping.
     struct Layer {
@@ -173,6 +207,7 @@ int run(const Options& o, Clock::time_point start) {
 
     passes::RenderOptions ro;
     ro.debugView = debugView;
+    ro.wireframe = o.wireframe;
     ro.readLdr = format == image::FileFormat::Png;
     ro.readHdr = format == image::FileFormat::Exr;
     // --bench N: one warm-up frame (pipeline JIT, first-touch of memory), then N timed frames.
@@ -308,7 +343,7 @@ int main(int argc, char** argv) {
     app.add_option("--tonemap", o.tonemap, "aces | khronos-neutral | agx | reinhard | none (default: the scene's, "
                                            "else khronos-neutral)");
     app.add_option("--camera", o.camera, "Use a glTF camera of the scene, by name or index");
-    app.add_option("--debug", o.debug, "Debug view: base-color, normal, roughness, metallic, occlusion, emissive");
+    app.add_option("--debug", o.debug, "Debug view: " + passes::debugViewList());
     app.add_option("--bench", o.bench, "Render N timed frames after one warm-up; print frame statistics")
         ->check(CLI::Range(int64_t(1), int64_t(100000)));
     app.add_option("--exr-layers", o.layers,
@@ -319,6 +354,15 @@ int main(int argc, char** argv) {
     app.add_flag("--json", o.json, "Print the statistics as one JSON object on stdout (no other stdout output)");
     app.add_flag("--no-cache", o.noCache, "Bake the environment even if a cached bake exists (and do not cache it)");
     app.add_flag("-q,--quiet", o.quiet, "No progress bar and no summary line");
+    app.add_flag("--window", o.window, "Interactive viewer in a window (needs a display): camera controls, panel, "
+                                       "hot reload, screenshots (F12), Ctrl+S saves the scene; see README");
+    app.add_option("--frames", o.frames, "--window: render N frames, then exit")->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
+    app.add_option("--screenshot", o.screenshot, "--window: write the last frame to this PNG at exit");
+    app.add_option("--script", o.script, "--window: play an input script (JSON events per frame; see README)");
+    app.add_option("--shader-dir", o.shaderDir, "--window: GLSL folder to hot-reload from (default: "
+                                                "$PRISM_SHADER_DIR, else this build's shaders/)");
+    app.add_flag("--wireframe", o.wireframe, "Draw every triangle edge over the image (as the window's overlay)");
+    app.add_flag("--no-vsync", o.noVsync, "--window: present without waiting for vertical blank");
     app::addDeviceOptions(app, o.device);
     if (auto code = app::parseCommandLine(app, argc, argv, kTool)) return *code;
     if (o.device.listDevices) {

@@ -16,7 +16,7 @@ using Json = nlohmann::ordered_json;  // document order: the first unknown key r
 
 const std::vector<std::string_view> kActions = {"orbit", "arcball", "pan",      "zoom",     "resize",  "debug",
                                                 "key",   "screenshot", "save", "exposure", "tonemap", "quit",
-                                                "drop",  "waitReload"};
+                                                "drop",  "waitReload", "minimize"};
 constexpr int64_t kMaxWindowSide = 16384;  // a sanity bound: desktop GPUs' usual maxImageDimension2D
 
 // Thrown by the readers below and caught in parseInputScript only, as in scene/scene_file.cpp: one line per
@@ -117,6 +117,11 @@ Action parseAction(const std::string& key, const Json& event, const std::string&
         action::Drop d;
         for (size_t i = 0; i < j.size(); ++i) d.files.push_back(file(j[i], pointer + "/" + std::to_string(i), dir));
         return d;
+    }
+    if (key == "minimize") {
+        const float seconds = number(j, pointer);
+        if (seconds <= 0 || seconds > 60) bad(pointer, "expected seconds in (0, 60]");
+        return action::Minimize{seconds};
     }
     if (key == "waitReload") {
         const float seconds = number(j, pointer);

@@ -24,6 +24,8 @@
 //                                     `seconds` without one (a test edits a shader while the window runs).
 //                                     The script's frame count stands still meanwhile: the events after it
 //                                     keep their distance in frames from it.
+//   "minimize": seconds               iconifies the window for that long (nothing is drawn meanwhile), then
+//                                     restores it; the script's clock stands still too
 // Relative screenshot / save paths resolve against the script file's directory.
 //
 // Unknown keys are errors, not warnings: a misspelt action silently skipped would leave an automated run
@@ -64,11 +66,12 @@ struct Tonemap { scene::ToneMapper tonemap = scene::ToneMapper::KhronosNeutral; 
 struct Quit {};
 struct Drop { std::vector<fs::path> files; };  // resolved
 struct WaitReload { float seconds = 0; };
+struct Minimize { float seconds = 0; };
 }  // namespace action
 
 using Action = std::variant<action::Orbit, action::Arcball, action::Pan, action::Zoom, action::Resize, action::Debug,
                             action::Key, action::Screenshot, action::Save, action::Exposure, action::Tonemap,
-                            action::Quit, action::Drop, action::WaitReload>;
+                            action::Quit, action::Drop, action::WaitReload, action::Minimize>;
 
 struct InputEvent {
     uint64_t frame = 0;

@@ -21,11 +21,19 @@ constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 constexpr VkFormat kLdrFormat = VK_FORMAT_R8G8B8A8_SRGB;
 
-Result<std::vector<uint32_t>> spirv(const char* name) {
-    auto s = shader::loadShader(name);
+Result<std::vector<uint32_t>> spirv(const char* name, const std::filesystem::path& dir,
+                                    std::vector<std::filesystem::path>& files) {
+    auto s = shader::loadShader(name, dir);
     if (!s) return std::move(s).takeError();
+    for (const auto& f : s->files)
+        if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
     return std::move(s->spirv);
 }
+
+// The first barrier of a shared render target in a frame: everything the previous frame (possibly still in
+// flight) did with it happens before, its contents are discarded.
+constexpr VkPipelineStageFlags2 kPreviousFrame = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+constexpr VkAccessFlags2 kPreviousWrites = VK_ACCESS_2_MEMORY_WRITE_BIT;
 
 gpu::DrawPush drawPush(const gpu::DrawItem& d, bool hasTangents) {
     gpu::DrawPush p{};
@@ -52,9 +60,10 @@ void setCulling(VkCommandBuffer cmd, const gpu::DrawItem& d) {
 
 }  // namespace
 
-Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa) {
+Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa,
+                                                   const std::filesystem::path& shaderDir) {
     std::unique_ptr<Renderer> r(new Renderer(ctx));
-    PRISM_TRY(r->init(width, height, msaa));
+    PRISM_TRY(r->init(width, height, msaa, shaderDir));
     return r;
 }
 
@@ -62,7 +71,7 @@ Renderer::~Renderer() {
     for (VkImageView v : shadowLayerViews_) vkDestroyImageView(ctx_.device(), v, nullptr);
 }
 
-Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa) {
+Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa, const std::filesystem::path& shaderDir) {
     const auto& limits = ctx_.properties().limits;
     if (width == 0 || height == 0 || width > limits.maxFramebufferWidth || height > limits.maxFramebufferHeight)
         return fail("image size %ux%u is outside 1..%ux%u", width, height, limits.maxFramebufferWidth,
@@ -78,15 +87,45 @@ Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa) {
     height_ = height;
     samples_ = VkSampleCountFlagBits(msaa);
 
-    auto fwdVs = spirv("render/forward.vert");
-    auto fwdFs = spirv("render/forward.frag");
-    auto shVs = spirv("render/shadow.vert");
-    auto shFs = spirv("render/shadow.frag");
-    auto shOpaqueFs = spirv("render/shadow_opaque.frag");
-    auto fsVs = spirv("render/fullscreen.vert");
-    auto compFs = spirv("render/composite.frag");
-    auto compHdrFs = spirv("render/composite_hdr.frag");
-    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &fsVs, &compFs, &compHdrFs})
+    auto pipelines = createPipelines(shaderDir);
+    if (!pipelines) return std::move(pipelines).takeError();
+    p_ = std::move(*pipelines);
+    shaderFiles_ = p_.files;
+
+    createTargets();
+    vk::SamplerDesc shadowSampler;
+    shadowSampler.filter = VK_FILTER_LINEAR;
+    shadowSampler.mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    shadowSampler.compare = true;
+    shadowSampler.compareOp = VK_COMPARE_OP_GREATER_OR_EQUAL;
+    shadowSampler.name = "shadow compare";
+    shadowSampler_ = vk::Sampler(ctx_, shadowSampler);
+    vk::SamplerDesc point;
+    point.filter = VK_FILTER_NEAREST;
+    point.mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    point.name = "point";
+    pointSampler_ = vk::Sampler(ctx_, point);
+    for (uint32_t i = 0; i < kSlots; ++i) {
+        frameBuffers_[i] = vk::Buffer(ctx_, {sizeof(gpu::Frame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                             vk::MemoryUsage::Upload, "frame"});
+        timers_[i] = std::make_unique<vk::GpuTimer>(ctx_);
+    }
+    ensureShadowLayers(1);
+    return {};
+}
+
+Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::path& dir) const {
+    Pipelines out;
+    auto fwdVs = spirv("render/forward.vert", dir, out.files);
+    auto fwdFs = spirv("render/forward.frag", dir, out.files);
+    auto shVs = spirv("render/shadow.vert", dir, out.files);
+    auto shFs = spirv("render/shadow.frag", dir, out.files);
+    auto shOpaqueFs = spirv("render/shadow_opaque.frag", dir, out.files);
+    auto fsVs = spirv("render/fullscreen.vert", dir, out.files);
+    auto compFs = spirv("render/composite.frag", dir, out.files);
+    auto compHdrFs = spirv("render/composite_hdr.frag", dir, out.files);
+    auto wireFs = spirv("render/wireframe.frag", dir, out.files);
+    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &fsVs, &compFs, &compHdrFs, &wireFs})
         if (!*s) return Error{s->error()};
 
     vk::GraphicsPipelineDesc d;
@@ -102,14 +141,14 @@ Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa) {
     d.vertexAttributes = gpu::GpuScene::vertexAttributes();
     auto opaque = vk::createGraphicsPipeline(ctx_, d);
     if (!opaque) return std::move(opaque).takeError();
-    opaque_ = std::move(*opaque);
+    out.opaque = std::move(*opaque);
 
     d.name = "forward blend";
     d.depthWrite = false;
     d.blend = vk::BlendMode::PremultipliedAlpha;
     auto blend = vk::createGraphicsPipeline(ctx_, d);
     if (!blend) return std::move(blend).takeError();
-    blend_ = std::move(*blend);
+    out.blend = std::move(*blend);
 
     vk::GraphicsPipelineDesc sh;
     sh.vertex = *shVs;
@@ -123,12 +162,12 @@ Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa) {
     sh.vertexAttributes = gpu::GpuScene::vertexAttributes();
     auto shadowOpaque = vk::createGraphicsPipeline(ctx_, sh);
     if (!shadowOpaque) return std::move(shadowOpaque).takeError();
-    shadowOpaque_ = std::move(*shadowOpaque);
+    out.shadowOpaque = std::move(*shadowOpaque);
     sh.fragment = *shFs;
     sh.name = "shadow mask";
     auto shadowMask = vk::createGraphicsPipeline(ctx_, sh);
     if (!shadowMask) return std::move(shadowMask).takeError();
-    shadowMask_ = std::move(*shadowMask);
+    out.shadowMask = std::move(*shadowMask);
 
     vk::GraphicsPipelineDesc comp;
     comp.vertex = *fsVs;
@@ -137,45 +176,85 @@ Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa) {
     comp.colorFormats = {kLdrFormat};
     auto composite = vk::createGraphicsPipeline(ctx_, comp);
     if (!composite) return std::move(composite).takeError();
-    composite_ = std::move(*composite);
+    out.composite = std::move(*composite);
     comp.fragment = *compHdrFs;
     comp.name = "composite hdr";
     comp.colorFormats = {kLdrFormat, kHdrFormat};
     auto compositeHdr = vk::createGraphicsPipeline(ctx_, comp);
     if (!compositeHdr) return std::move(compositeHdr).takeError();
-    compositeHdr_ = std::move(*compositeHdr);
+    out.compositeHdr = std::move(*compositeHdr);
 
+    VkPhysicalDeviceFeatures features;
+    vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
+    if (features.fillModeNonSolid) {
+        vk::GraphicsPipelineDesc w;
+        w.vertex = *fwdVs;
+        w.fragment = *wireFs;
+        w.name = "wireframe";
+        w.colorFormats = {kLdrFormat};
+        w.polygonMode = VK_POLYGON_MODE_LINE;
+        w.blend = vk::BlendMode::Alpha;
+        w.vertexBindings = gpu::GpuScene::vertexBindings();
+        w.vertexAttributes = gpu::GpuScene::vertexAttributes();
+        auto wire = vk::createGraphicsPipeline(ctx_, w);
+        if (!wire) return std::move(wire).takeError();
+        out.wireframe = std::move(*wire);
+    }
+    return out;
+}
+
+void Renderer::createTargets() {
     const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    color_ = {};
     if (samples_ != VK_SAMPLE_COUNT_1_BIT)
-        color_ = vk::Image(ctx_, {kHdrFormat, width, height, 1, 1, false, samples_,
+        color_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, samples_,
                                   attach | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT, "msaa colour"});
-    depth_ = vk::Image(ctx_, {kDepthFormat, width, height, 1, 1, false, samples_,
+    depth_ = vk::Image(ctx_, {kDepthFormat, width_, height_, 1, 1, false, samples_,
                               VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "depth"});
-    resolved_ = vk::Image(ctx_, {kHdrFormat, width, height, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
+    resolved_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                                  attach | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "hdr"});
-    ldr_ = vk::Image(ctx_, {kLdrFormat, width, height, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
+    ldr_ = vk::Image(ctx_, {kLdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                             attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "ldr"});
-    vk::SamplerDesc shadowSampler;
-    shadowSampler.filter = VK_FILTER_LINEAR;
-    shadowSampler.mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    shadowSampler.compare = true;
-    shadowSampler.compareOp = VK_COMPARE_OP_GREATER_OR_EQUAL;
-    shadowSampler.name = "shadow compare";
-    shadowSampler_ = vk::Sampler(ctx_, shadowSampler);
-    vk::SamplerDesc point;
-    point.filter = VK_FILTER_NEAREST;
-    point.mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    point.name = "point";
-    pointSampler_ = vk::Sampler(ctx_, point);
-    frameBuffer_ = vk::Buffer(ctx_, {sizeof(gpu::Frame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUsage::Upload,
-                                     "frame"});
-    ensureShadowLayers(1);
+    hdrOut_ = {};
+}
+
+Status Renderer::resize(uint32_t width, uint32_t height) {
+    const auto& limits = ctx_.properties().limits;
+    if (width == 0 || height == 0 || width > limits.maxFramebufferWidth || height > limits.maxFramebufferHeight)
+        return fail("image size %ux%u is outside 1..%ux%u", width, height, limits.maxFramebufferWidth,
+                    limits.maxFramebufferHeight);
+    if (width == width_ && height == height_) return {};
+    width_ = width;
+    height_ = height;
+    createTargets();
     return {};
+}
+
+Status Renderer::reloadShaders(const std::filesystem::path& shaderDir) {
+    auto pipelines = createPipelines(shaderDir);
+    if (!pipelines) {
+        // Keep watching what the failed compile read too (a newly included file may be the broken one).
+        return std::move(pipelines).takeError();
+    }
+    p_ = std::move(*pipelines);
+    shaderFiles_ = p_.files;
+    return {};
+}
+
+std::vector<vk::PassTime> Renderer::passTimes(uint32_t slot) { return timers_[slot % kSlots]->results(); }
+
+image::Image Renderer::readLdr() {
+    std::vector<uint8_t> bytes = vk::readbackImage(ctx_, ldr_, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    image::Image out(width_, height_, 4);
+    for (size_t i = 0; i < bytes.size() && i < out.pixels.size(); ++i) out.pixels[i] = float(bytes[i]) / 255.0f;
+    return out;
 }
 
 void Renderer::ensureShadowLayers(uint32_t layers) {
     layers = std::max(layers, 1u);
     if (shadowMap_ && shadowMap_.desc().layers >= layers) return;
+    // A frame in flight may still sample the old array (window mode: more casters switched on).
+    if (shadowMap_) VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
     for (VkImageView v : shadowLayerViews_) vkDestroyImageView(ctx_.device(), v, nullptr);
     shadowLayerViews_.clear();
     const uint32_t size = config::kShadowMapSize;
@@ -213,6 +292,29 @@ void Renderer::ensureShadowLayers(uint32_t layers) {
 Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuScene& gs,
                                       const gpu::GpuEnvironment& env, const RenderOptions& options) {
     RenderOutput out;
+    FrameStats stats;
+    ctx_.submitAndWait([&](VkCommandBuffer cmd) { stats = record(cmd, 0, scene, gs, env, options); });
+    out.drawCalls = stats.drawCalls;
+    out.triangles = stats.triangles;
+    out.warnings = std::move(stats.warnings);
+    out.passes = passTimes(0);
+    for (const auto& p : out.passes) out.gpuMs += p.ms;
+    if (options.readLdr) out.ldr = readLdr();
+    if (options.readHdr) {
+        std::vector<uint8_t> bytes = vk::readbackImage(ctx_, hdrOut_, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        out.hdr = image::Image(width_, height_, 4);
+        const auto* half = reinterpret_cast<const uint16_t*>(bytes.data());
+        for (size_t i = 0; i < out.hdr.pixels.size(); ++i) out.hdr.pixels[i] = image::halfToFloat(half[i]);
+    }
+    return out;
+}
+
+FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Scene& scene, const gpu::GpuScene& gs,
+                            const gpu::GpuEnvironment& env, const RenderOptions& options) {
+    slot %= kSlots;
+    FrameStats out;
+    const vk::Buffer& frameUbo = frameBuffers_[slot];
+    vk::GpuTimer& timer = *timers_[slot];
     EnvironmentInfo envInfo;
     envInfo.present = true;
     envInfo.roughness = env.roughness;
@@ -225,7 +327,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
     FrameData fd = buildFrame(scene, envInfo, fo);
     out.warnings = fd.warnings;
     ensureShadowLayers(uint32_t(fd.shadows.size()));
-    std::memcpy(frameBuffer_.mapped(), &fd.frame, sizeof(gpu::Frame));
+    std::memcpy(frameUbo.mapped(), &fd.frame, sizeof(gpu::Frame));
 
     // Draw order: opaque, then mask (front to back would help early-z; the order inside a class is the
     // model's), then blend back to front by the distance of each draw's bounds centre from the eye.
@@ -248,12 +350,12 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
     // Descriptors of one draw: the frame, the material record and its textures (+ the environment and the shadow
     // maps in the forward pass).
     auto materialDescriptors = [&](vk::Descriptors& ds, const gpu::DrawItem& d) {
-        ds.buffer(gpu::kBindingFrame, frameBuffer_);
+        ds.buffer(gpu::kBindingFrame, frameUbo);
         ds.buffer(gpu::kBindingMaterial, gs.materialBuffer(), VkDeviceSize(d.material) * gs.materialStride(),
                   sizeof(gpu::Material));
         ds.images(gpu::kBindingMaterialTextures, gs.materialTextures(d.material));
     };
-    auto pushForwardDraw = [&](VkCommandBuffer cmd, const vk::Pipeline& p, const gpu::DrawItem& d) {
+    auto pushForwardDraw = [&](const vk::Pipeline& p, const gpu::DrawItem& d) {
         vk::Descriptors ds(p);
         materialDescriptors(ds, d);
         ds.image(gpu::kBindingIrradiance, env.irradiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
@@ -266,7 +368,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
                  shadowSampler_.handle());
         ds.push(cmd);
     };
-    auto bindGeometry = [&](VkCommandBuffer cmd) {
+    auto bindGeometry = [&] {
         VkBuffer vb = gs.vertexBuffer().handle();
         VkDeviceSize zero = 0;
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
@@ -276,17 +378,17 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
         return scene.model.meshes[d.mesh].primitives[d.primitive].hasTangents;
     };
 
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-        timer_.reset(cmd);
+    {
+        timer.reset(cmd);
         // --- shadow maps ---
         if (!fd.shadows.empty()) {
-            timer_.begin(cmd, "shadow");
+            timer.begin(cmd, "shadow");
             const uint32_t size = config::kShadowMapSize;
             vk::imageBarrier(cmd, shadowMap_,
                              {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                              VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                              kPreviousFrame,
                               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                              VK_ACCESS_2_NONE, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                              kPreviousWrites, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
                                                     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
             for (uint32_t layer = 0; layer < fd.shadows.size(); ++layer) {
                 VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
@@ -306,16 +408,16 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
                 // sides, and closed meshes shadow themselves.
                 vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
                 vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-                bindGeometry(cmd);
+                bindGeometry();
                 for (scene::AlphaMode mode : {scene::AlphaMode::Opaque, scene::AlphaMode::Mask}) {
-                    const vk::Pipeline& p = mode == scene::AlphaMode::Opaque ? shadowOpaque_ : shadowMask_;
+                    const vk::Pipeline& p = mode == scene::AlphaMode::Opaque ? p_.shadowOpaque : p_.shadowMask;
                     bool bound = false;
                     for (const gpu::DrawItem& d : draws) {
                         if (d.alphaMode != mode) continue;  // BLEND casts no shadow
                         if (!bound) p.bind(cmd), bound = true;
                         vk::Descriptors ds(p);
                         if (mode == scene::AlphaMode::Mask) materialDescriptors(ds, d);
-                        else ds.buffer(gpu::kBindingFrame, frameBuffer_);
+                        else ds.buffer(gpu::kBindingFrame, frameUbo);
                         ds.push(cmd);
                         gpu::DrawPush push = drawPush(d, hasTangents(d));
                         push.shadowLayer = layer;
@@ -329,7 +431,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
                              {VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-            timer_.end(cmd);
+            timer.end(cmd);
         }
 
         // --- main pass: opaque + mask, skybox, blend, resolve ---
@@ -337,17 +439,16 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
         const VkPipelineStageFlags2 attachStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
         if (msaa)
             vk::imageBarrier(cmd, color_,
-                             {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-                              attachStages, VK_ACCESS_2_NONE, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+                             {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kPreviousFrame,
+                              attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
         vk::imageBarrier(cmd, resolved_,
                          {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_TRANSFER_BIT, attachStages,
-                          VK_ACCESS_2_NONE, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+                          kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
         vk::imageBarrier(cmd, depth_,
                          {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                          VK_PIPELINE_STAGE_2_NONE,
+                          kPreviousFrame,
                           VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                          VK_ACCESS_2_NONE, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                          kPreviousWrites, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
                                                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
         VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
         ca.imageView = msaa ? color_.view() : resolved_.view();
@@ -373,30 +474,30 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
         ri.pColorAttachments = &ca;
         ri.pDepthAttachment = &da;
 
-        timer_.begin(cmd, "forward");
+        timer.begin(cmd, "forward");
         vkCmdBeginRendering(cmd, &ri);
         setViewport(cmd, width_, height_);
         auto drawList = [&](const vk::Pipeline& p, const std::vector<uint32_t>& list) {
             if (list.empty()) return;
             p.bind(cmd);
-            bindGeometry(cmd);
+            bindGeometry();
             for (uint32_t i : list) {
                 const gpu::DrawItem& d = draws[i];
                 setCulling(cmd, d);
-                pushForwardDraw(cmd, p, d);
+                pushForwardDraw(p, d);
                 p.pushConstants(cmd, drawPush(d, hasTangents(d)));
                 vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
                 ++out.drawCalls;
                 out.triangles += d.indexCount / 3;
             }
         };
-        drawList(opaque_, opaque);
-        drawList(blend_, blend);
+        drawList(p_.opaque, opaque);
+        drawList(p_.blend, blend);
         vkCmdEndRendering(cmd);
-        timer_.end(cmd);
+        timer.end(cmd);
 
         // --- composite + tone map ---
-        timer_.begin(cmd, "composite");
+        timer.begin(cmd, "composite");
         vk::imageBarrier(cmd, resolved_,
                          {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                           attachStages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
@@ -408,8 +509,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
         for (const vk::Image* t : targets) {
             vk::imageBarrier(cmd, *t,
                              {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                              VK_PIPELINE_STAGE_2_TRANSFER_BIT, attachStages, VK_ACCESS_2_NONE,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+                              kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
             VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
             a.imageView = t->view();
             a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
@@ -423,11 +523,11 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
         ci.colorAttachmentCount = uint32_t(outs.size());
         ci.pColorAttachments = outs.data();
         vkCmdBeginRendering(cmd, &ci);
-        const vk::Pipeline& cp = hdrOut ? compositeHdr_ : composite_;
+        const vk::Pipeline& cp = hdrOut ? p_.compositeHdr : p_.composite;
         cp.bind(cmd);
         setViewport(cmd, width_, height_);
         vk::Descriptors cds(cp);
-        cds.buffer(gpu::kBindingFrame, frameBuffer_);
+        cds.buffer(gpu::kBindingFrame, frameUbo);
         cds.image(1, resolved_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
         cds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                   env.cubeSampler.handle());
@@ -438,26 +538,35 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
         cp.pushConstants(cmd, tp);
         vkCmdDraw(cmd, 3, 1, 0, 0);
         vkCmdEndRendering(cmd);
+        if (options.wireframe && p_.wireframe) {
+            vk::imageBarrier(cmd, ldr_,
+                             {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                              attachStages, attachStages, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+            VkRenderingAttachmentInfo wa = outs[0];
+            wa.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+            VkRenderingInfo wi = ci;
+            wi.colorAttachmentCount = 1;
+            wi.pColorAttachments = &wa;
+            vkCmdBeginRendering(cmd, &wi);
+            p_.wireframe.bind(cmd);
+            setViewport(cmd, width_, height_);
+            bindGeometry();
+            for (const gpu::DrawItem& d : draws) {
+                vk::Descriptors ds(p_.wireframe);
+                ds.buffer(gpu::kBindingFrame, frameUbo);
+                ds.push(cmd);
+                p_.wireframe.pushConstants(cmd, drawPush(d, hasTangents(d)));
+                vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+            }
+            vkCmdEndRendering(cmd);
+        }
         for (const vk::Image* t : targets)
             vk::imageBarrier(cmd, *t,
                              {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                               attachStages, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
-        timer_.end(cmd);
-    });
-    out.passes = timer_.results();
-    for (const auto& p : out.passes) out.gpuMs += p.ms;
-
-    if (options.readLdr) {
-        std::vector<uint8_t> bytes = vk::readbackImage(ctx_, ldr_, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-        out.ldr = image::Image(width_, height_, 4);
-        for (size_t i = 0; i < bytes.size() && i < out.ldr.pixels.size(); ++i) out.ldr.pixels[i] = float(bytes[i]) / 255.0f;
-    }
-    if (options.readHdr) {
-        std::vector<uint8_t> bytes = vk::readbackImage(ctx_, hdrOut_, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-        out.hdr = image::Image(width_, height_, 4);
-        const auto* half = reinterpret_cast<const uint16_t*>(bytes.data());
-        for (size_t i = 0; i < out.hdr.pixels.size(); ++i) out.hdr.pixels[i] = image::halfToFloat(half[i]);
+        timer.end(cmd);
     }
     return out;
 }

@@ -8,7 +8,9 @@
 //              tone mapper, sRGB encode into RGBA8 (and the scene-linear image for EXR): one fragment per pixel
 // The render targets are made once per size and reused across frames (benchmarks render many).
 #pragma once
+#include <filesystem>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/result.h"
@@ -29,6 +31,7 @@ struct RenderOptions {
     uint32_t debugView = gpu::kDebugNone;
     bool readLdr = true;   // tone-mapped sRGB RGBA8 (PNG)
     bool readHdr = false;  // scene-linear radiance x exposure, premultiplied alpha (EXR)
+    bool wireframe = false;  // every triangle edge over the tone-mapped image (needs fillModeNonSolid)
 };
 
 struct RenderOutput {
@@ -41,31 +44,72 @@ struct RenderOutput {
     std::vector<std::string> warnings;
 };
 
+// What record() reports about the frame it recorded (timings come later, from passTimes()).
+struct FrameStats {
+    uint32_t drawCalls = 0;
+    uint64_t triangles = 0;
+    std::vector<std::string> warnings;
+};
+
 class Renderer {
 public:
+    // Frames that may be in flight at once (record() slots: each has its own frame data and timestamp pool; the
+    // render targets are shared, and each frame's first barriers wait for the previous frame's use of them).
+    static constexpr uint32_t kSlots = 2;
+
     // Sizes and sample count are validated (msaa 1, 2, 4 or 8); a count the device does not support falls back
-    // to the largest supported one below it, with a warning (samples() says what is used).
-    static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa);
+    // to the largest supported one below it, with a warning (samples() says what is used). `shaderDir` empty:
+    // the embedded SPIR-V; else every shader is compiled from that folder (hot reload, PRISM_SHADER_DIR).
+    static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa,
+                                                    const std::filesystem::path& shaderDir = {});
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
+    // One frame, submitted and waited for, read back as RenderOptions asks (slot 0).
     Result<RenderOutput> render(const scene::Scene& scene, const gpu::GpuScene& gpuScene,
                                 const gpu::GpuEnvironment& env, const RenderOptions& options = {});
+
+    // Records one frame into `cmd` for a caller that submits it itself (the window's frame loop). The tone-mapped
+    // image is ldrImage(), left in TRANSFER_SRC_OPTIMAL (and the EXR image when options.readHdr). The caller
+    // must not record `slot` again before that submission completed; passTimes(slot) then gives its timings.
+    FrameStats record(VkCommandBuffer cmd, uint32_t slot, const scene::Scene& scene, const gpu::GpuScene& gpuScene,
+                      const gpu::GpuEnvironment& env, const RenderOptions& options = {});
+    std::vector<vk::PassTime> passTimes(uint32_t slot);
+    const vk::Image& ldrImage() const { return ldr_; }
+    // Reads the last frame's tone-mapped image (RGBA, the sRGB codes / 255), after its submission completed.
+    image::Image readLdr();
+
+    // New render-target size; the device must be idle (no frame in flight uses the old targets).
+    Status resize(uint32_t width, uint32_t height);
+    // Recompiles every shader from `shaderDir` and swaps the pipelines in; on a compile error the old pipelines
+    // stay and the error ("FILE:LINE: error: ...") is returned. The device must be idle.
+    Status reloadShaders(const std::filesystem::path& shaderDir);
+    // Every source file the last compile from a folder read (empty for embedded SPIR-V): what to watch.
+    const std::vector<std::filesystem::path>& shaderFiles() const { return shaderFiles_; }
 
     uint32_t width() const { return width_; }
     uint32_t height() const { return height_; }
     uint32_t samples() const { return uint32_t(samples_); }
+    bool supportsWireframe() const { return bool(p_.wireframe); }
 
 private:
-    Renderer(vk::Context& ctx) : ctx_(ctx), timer_(ctx) {}
-    Status init(uint32_t width, uint32_t height, uint32_t msaa);
+    struct Pipelines {
+        vk::Pipeline opaque, blend, shadowOpaque, shadowMask, composite, compositeHdr;
+        vk::Pipeline wireframe;  // empty without fillModeNonSolid
+        std::vector<std::filesystem::path> files;
+    };
+    Renderer(vk::Context& ctx) : ctx_(ctx) {}
+    Status init(uint32_t width, uint32_t height, uint32_t msaa, const std::filesystem::path& shaderDir);
+    Result<Pipelines> createPipelines(const std::filesystem::path& shaderDir) const;
+    void createTargets();
     void ensureShadowLayers(uint32_t layers);
 
     vk::Context& ctx_;
     uint32_t width_ = 0, height_ = 0;
     VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
-    vk::Pipeline opaque_, blend_, shadowOpaque_, shadowMask_, composite_, compositeHdr_;
+    Pipelines p_;
+    std::vector<std::filesystem::path> shaderFiles_;
     vk::Image color_;     // MSAA RGBA16F (unused when msaa == 1)
     vk::Image depth_;     // D32, MSAA
     vk::Image resolved_;  // RGBA16F, single sample: the HDR result
@@ -74,8 +118,8 @@ private:
     vk::Image shadowMap_; // D32 array, one layer per caster
     std::vector<VkImageView> shadowLayerViews_;
     vk::Sampler shadowSampler_, pointSampler_;
-    vk::Buffer frameBuffer_;  // gpu::Frame, host-visible
-    vk::GpuTimer timer_;
+    vk::Buffer frameBuffers_[kSlots];  // gpu::Frame per slot, host-visible
+    std::unique_ptr<vk::GpuTimer> timers_[kSlots];
 };
 
 }  // namespace prism::passes

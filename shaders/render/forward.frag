@@ -98,6 +98,7 @@ void main() {
     vec3 ng = normalize(inNormal);
     if (!gl_FrontFacing) ng = -ng;  // back faces are only drawn for double-sided materials
     vec3 n = ng;
+    vec3 tangentNormal = vec3(0.5, 0.5, 1.0);
     if (hasTexture(kMaterialTextureNormal)) {
         vec3 t, b;
         if ((draw.flags & kDrawHasTangents) != 0u) {
@@ -117,7 +118,8 @@ void main() {
             t = tt * invmax;
             b = bb * invmax;
         }
-        vec3 tn = sampleSlot(kMaterialTextureNormal).xyz * 2.0 - 1.0;
+        tangentNormal = sampleSlot(kMaterialTextureNormal).xyz;
+        vec3 tn = tangentNormal * 2.0 - 1.0;
         tn.xy *= material.params.z;
         const vec3 mapped = mat3(t, b, ng) * tn;
         if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
@@ -138,7 +140,18 @@ void main() {
     if (hasTexture(kMaterialTextureEmissive)) emissive *= sampleSlot(kMaterialTextureEmissive).rgb;
 
     const uint debugView = frame.counts.y;
-    if (debugView != kDebugNone) {
+    if (debugView == kDebugShadow) {
+        float visibility = 1.0;
+        for (uint i = 0u; i < frame.counts.x; ++i) {
+            const Light light = frame.lights[i];
+            const vec3 l = uint(light.direction.w) == kLightDirectional ? -light.direction.xyz
+                                                                         : normalize(light.position.xyz - inWorldPos);
+            if (light.color.w >= 0.0) visibility *= dot(ng, l) > 0.0 ? shadowFactor(uint(light.color.w), inWorldPos, ng, l) : 0.0;
+        }
+        outColor = vec4(vec3(visibility) * baseColor.a, baseColor.a);
+        return;
+    }
+    if (debugView != kDebugNone && debugView != kDebugIblOnly && debugView != kDebugDirectOnly) {
         vec3 c = vec3(0.0);
         if (debugView == kDebugBaseColor) c = baseColor.rgb;
         else if (debugView == kDebugNormal) c = n * 0.5 + 0.5;
@@ -148,6 +161,7 @@ void main() {
         else if (debugView == kDebugEmissive) c = emissive;
         else if (debugView == kDebugDepth) c = vec3(-(frame.view * vec4(inWorldPos, 1.0)).z);
         else if (debugView == kDebugWorldNormal) c = n;
+        else if (debugView == kDebugTangentNormal) c = tangentNormal;
         outColor = vec4(c * baseColor.a, baseColor.a);
         return;
     }
@@ -182,7 +196,8 @@ void main() {
 
     vec3 color = vec3(0.0);
     // --- punctual lights ---
-    for (uint i = 0u; i < frame.counts.x; ++i) {
+    const uint lightCount = debugView == kDebugIblOnly ? 0u : frame.counts.x;
+    for (uint i = 0u; i < lightCount; ++i) {
         const Light light = frame.lights[i];
         const uint type = uint(light.direction.w);
         vec3 l;
@@ -205,7 +220,7 @@ void main() {
     }
 
     // --- image-based lighting: split sum with multiple scattering (Fdez-Aguera 2019) ---
-    if ((frame.counts.z & kFrameIbl) != 0u) {
+    if ((frame.counts.z & kFrameIbl) != 0u && debugView != kDebugDirectOnly) {
         const vec3 r = reflect(-v, n);
         const vec3 ld = textureLod(specularMap, envDirection(r), specularLod(roughness)).rgb;
         const vec3 irr = (frame.counts.z & kFrameShIrradiance) != 0u ? max(shIrradiance(envDirection(n)), vec3(0.0))
@@ -222,6 +237,6 @@ void main() {
         color += frame.env.x * ((fssEss * ld) * specAo + (fmsEms + kD) * irr * ao);
     }
 
-    color += emissive;
+    if (debugView == kDebugNone) color += emissive;
     outColor = vec4(color * baseColor.a, baseColor.a);
 }

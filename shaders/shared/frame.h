@@ -51,6 +51,12 @@ PRISM_CONST uint kDebugOcclusion = 5u;
 PRISM_CONST uint kDebugEmissive = 6u;
 PRISM_CONST uint kDebugDepth = 7u;        // distance from the eye plane (view-space -z), world units
 PRISM_CONST uint kDebugWorldNormal = 8u;  // the shading normal, world space, unencoded (-1..1)
+PRISM_CONST uint kDebugTangentNormal = 9u;  // the normal-map texel as stored (tangent space, 0..1); flat: (0.5, 0.5, 1)
+PRISM_CONST uint kDebugIblOnly = 10u;       // shaded with the environment only (no punctual lights, no emission)
+PRISM_CONST uint kDebugDirectOnly = 11u;    // shaded with the punctual lights only (no environment, no emission)
+PRISM_CONST uint kDebugShadow = 12u;        // the shadow-map lookups: the product of every shadowed light's
+                                            // visibility (1 lit, 0 in shadow), white without shadowed lights
+PRISM_CONST uint kDebugViewCount = 13u;
 
 struct Frame {
     mat4 view;

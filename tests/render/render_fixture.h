@@ -45,8 +45,9 @@ inline scene::Camera frontOrtho(float ymag, float z = 5.0f) {
     return c;
 }
 
-// Renders `scene` at its render settings. The environment cache lives in a per-process scratch directory.
-inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false) {
+// Renders `scene` at its render settings (with `options`' debug view / wireframe; HDR always read back). The environment cache lives in a per-process scratch directory.
+inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false,
+                            const passes::RenderOptions& options = {}) {
     Rendered r;
     vk::Context& ctx = gpu();
     gpu::EnvironmentOptions eo;
@@ -61,7 +62,7 @@ inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false) {
     auto renderer = passes::Renderer::create(ctx, scene.render.width, scene.render.height, scene.render.msaa);
     EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error());
     if (!renderer) return r;
-    passes::RenderOptions ro;
+    passes::RenderOptions ro = options;
     ro.readHdr = true;
     ro.readLdr = readLdr;
     auto out = (*renderer)->render(scene, **gs, *env, ro);

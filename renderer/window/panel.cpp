@@ -1,0 +1,147 @@
+#include "window/panel.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "passes/debug_views.h"
+#include "window/viewer_state.h"
+
+namespace prism::window {
+namespace {
+
+// A light's travel direction as azimuth / elevation in degrees, for dragging.
+void directionEditor(const char* label, glm::vec3& d) {
+    const glm::vec3 n = glm::length(d) > 0 ? glm::normalize(d) : glm::vec3(0, -1, 0);
+    float angles[2] = {glm::degrees(std::atan2(n.x, n.z)), glm::degrees(std::asin(std::clamp(n.y, -1.0f, 1.0f)))};
+    if (ImGui::DragFloat2(label, angles, 0.5f, -180.0f, 180.0f, "%.1f deg")) {
+        angles[1] = std::clamp(angles[1], -90.0f, 90.0f);
+        const float az = glm::radians(angles[0]), el = glm::radians(angles[1]);
+        d = glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+    }
+}
+
+void statsSection(ViewerState& s) {
+    const ViewerStats& st = s.stats;
+    std::vector<float> history(st.frameMs.begin(), st.frameMs.end());
+    float mean = 0;
+    for (float v : history) mean += v;
+    mean = history.empty() ? 0 : mean / float(history.size());
+    ImGui::Text("%.1f ms/frame (%.0f fps), GPU %.1f ms", mean, mean > 0 ? 1000.0f / mean : 0.0f, st.gpuMs);
+    if (!history.empty())
+        ImGui::PlotLines("##frametimes", history.data(), int(history.size()), 0, "frame ms", 0.0f,
+                         std::max(33.0f, *std::max_element(history.begin(), history.end())), ImVec2(0, 60));
+    for (const auto& p : st.passes) ImGui::Text("  %-10s %7.2f ms", p.name.c_str(), p.ms);
+    ImGui::Text("%ux%u, MSAA %u, %s", st.width, st.height, st.samples, st.presentMode.c_str());
+    ImGui::Text("%llu triangles, %u draws", (unsigned long long)st.triangles, st.drawCalls);
+    ImGui::Text("%zu meshes, %zu materials, %zu textures, %zu lights", s.scene.model.meshes.size(),
+                s.scene.model.materials.size(), s.scene.model.textures.size(), s.scene.model.lights.size());
+    ImGui::TextDisabled("%s", st.device.c_str());
+}
+
+void environmentSection(ViewerState& s) {
+    scene::Environment& e = s.scene.environment;
+    const char* source = e.source == scene::EnvironmentSource::Procedural ? "procedural studio"
+                         : e.source == scene::EnvironmentSource::Uniform  ? "uniform"
+                                                                          : nullptr;
+    ImGui::Text("%s", source ? source : e.file.filename().string().c_str());
+    static char path[512] = "";
+    ImGui::InputText("HDR file", path, sizeof path);
+    ImGui::SameLine();
+    if (ImGui::Button("Load") && path[0]) s.requests.environmentFile = path;
+    ImGui::SliderFloat("intensity", &e.intensity, 0.0f, 8.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    ImGui::SliderFloat("rotation", &e.rotationDegrees, -180.0f, 180.0f, "%.0f deg");
+    int bg = int(e.background);
+    const char* kinds[] = {"skybox", "blurred skybox", "colour", "transparent"};
+    if (ImGui::Combo("background", &bg, kinds, 4)) e.background = scene::BackgroundKind(bg);
+    if (e.background == scene::BackgroundKind::Blur) ImGui::SliderFloat("blur roughness", &e.blurRoughness, 0.0f, 1.0f);
+    if (e.background == scene::BackgroundKind::Color) ImGui::ColorEdit3("colour", &e.backgroundColor.x, ImGuiColorEditFlags_Float);
+}
+
+void imageSection(ViewerState& s) {
+    scene::RenderSettings& r = s.scene.render;
+    ImGui::SliderFloat("exposure", &r.exposure, -8.0f, 8.0f, "%.2f EV");
+    int tm = int(r.tonemap);
+    const char* mappers[] = {"aces", "khronos-neutral", "agx", "reinhard", "none"};
+    if (ImGui::Combo("tone mapper", &tm, mappers, 5)) r.tonemap = scene::ToneMapper(tm);
+    int msaa = r.msaa == 8 ? 3 : r.msaa == 4 ? 2 : r.msaa == 2 ? 1 : 0;
+    const char* counts[] = {"1", "2", "4", "8"};
+    if (ImGui::Combo("MSAA", &msaa, counts, 4)) s.requests.msaa = 1u << msaa;
+    int view = int(s.debugView);
+    std::vector<const char*> names;
+    for (uint32_t i = 0; i < passes::debugViewCount(); ++i) names.push_back(passes::debugViewName(i));
+    if (ImGui::Combo("debug view", &view, names.data(), int(names.size()))) s.debugView = uint32_t(view);
+    ImGui::Checkbox("wireframe overlay (L)", &s.wireframe);
+    bool vsync = s.vsync;
+    if (ImGui::Checkbox("vsync", &vsync)) s.requests.vsync = vsync ? 1 : 0;
+}
+
+void lightsSection(ViewerState& s) {
+    auto& lights = s.scene.model.lights;
+    if (lights.empty()) ImGui::TextDisabled("no punctual lights");
+    for (size_t i = 0; i < lights.size(); ++i) {
+        scene::Light& l = lights[i];
+        ImGui::PushID(int(i));
+        const char* type = l.type == scene::LightType::Directional ? "directional"
+                           : l.type == scene::LightType::Point     ? "point"
+                                                                   : "spot";
+        ImGui::Text("%zu: %s %s", i, type, l.name.c_str());
+        if (l.type != scene::LightType::Point) directionEditor("azimuth, elevation", l.direction);
+        ImGui::ColorEdit3("colour", &l.color.x);
+        ImGui::DragFloat("intensity", &l.intensity, 0.05f, 0.0f, 1e6f, "%.2f", ImGuiSliderFlags_Logarithmic);
+        ImGui::Checkbox("shadows", &l.castShadows);
+        ImGui::PopID();
+    }
+}
+
+void cameraSection(ViewerState& s) {
+    int mode = int(s.orbitMode);
+    const char* modes[] = {"turntable", "arcball"};
+    if (ImGui::Combo("orbit (T)", &mode, modes, 2)) s.orbitMode = OrbitMode(mode);
+    bool ortho = s.camera.projection() == scene::Projection::Orthographic;
+    if (ImGui::Checkbox("orthographic (P)", &ortho))
+        s.camera.setProjection(ortho ? scene::Projection::Orthographic : scene::Projection::Perspective);
+    if (ImGui::Button("frame all (F)")) s.requests.frameAll = true;
+    ImGui::SameLine();
+    if (ImGui::Button("reset (R)")) s.requests.resetCamera = true;
+    ImGui::SameLine();
+    if (ImGui::Button("next glTF camera (C)")) s.requests.nextCamera = true;
+    ImGui::TextDisabled("LMB orbit, Shift+LMB / MMB pan, wheel zoom to cursor, RMB + WASDQE fly");
+}
+
+}  // namespace
+
+void drawPanel(ViewerState& s) {
+    if (!s.progress.empty()) {
+        ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x * 0.5f, ImGui::GetIO().DisplaySize.y * 0.5f),
+                                ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+        ImGui::Begin("##progress", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize);
+        ImGui::TextUnformatted(s.progress.c_str());
+        ImGui::End();
+    }
+    if (!s.showPanel) return;
+    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
+    ImGui::Begin("Prism (H hides)");
+    if (ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen)) statsSection(s);
+    if (ImGui::CollapsingHeader("Image", ImGuiTreeNodeFlags_DefaultOpen)) imageSection(s);
+    if (ImGui::CollapsingHeader("Environment")) environmentSection(s);
+    if (ImGui::CollapsingHeader("Lights")) lightsSection(s);
+    if (ImGui::CollapsingHeader("Camera")) cameraSection(s);
+    if (ImGui::Button("screenshot (F12)")) s.requests.screenshot = true;
+    ImGui::SameLine();
+    if (ImGui::Button("save scene (Ctrl+S)")) s.requests.save = true;
+    ImGui::SameLine();
+    if (ImGui::Button("reload shaders (F5)")) s.requests.reloadShaders = true;
+    if (!s.shaderStatus.empty()) {
+        if (s.shaderError) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.4f, 1.0f));
+        ImGui::TextWrapped("shaders: %s", s.shaderStatus.c_str());
+        if (s.shaderError) ImGui::PopStyleColor();
+    }
+    if (!s.sceneStatus.empty()) ImGui::TextWrapped("%s", s.sceneStatus.c_str());
+    ImGui::End();
+}
+
+}  // namespace prism::window

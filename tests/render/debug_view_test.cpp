@@ -1,0 +1,161 @@
+// The debug views and the wireframe overlay against what they must show: environment-only plus lights-only
+// is the full shading; the tangent-space normal view of a surface without a normal map is the flat normal;
+// the shadow view is the shadow test's visibility (0 under the blocker, 1 in the open); the wireframe changes
+// only pixels on projected triangle edges.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render_fixture.h"
+#include "scene/camera.h"
+#include "scene/procedural.h"
+#include "shared/frame.h"
+
+namespace prism {
+namespace {
+
+scene::Scene litSpheres() {
+    scene::Scene s = test::blankScene(192, 108);
+    s.environment.uniform = glm::vec3(0.6f, 0.5f, 0.4f);
+    scene::appendModel(s.model, scene::makeSphereGrid(2, 3, 1.2f, 0.5f, glm::vec4(0.9f, 0.7f, 0.4f, 1), 32),
+                       glm::mat4(1));
+    scene::Light sun;
+    sun.direction = glm::normalize(glm::vec3(-1, -1, -1));
+    sun.intensity = 3.0f;
+    sun.castShadows = true;
+    s.model.lights.push_back(sun);
+    s.camera = scene::frameBounds(s.model.bounds(), 192.0f / 108.0f);
+    return s;
+}
+
+test::Rendered renderView(const scene::Scene& s, uint32_t view) {
+    passes::RenderOptions ro;
+    ro.debugView = view;
+    return test::renderScene(s, false, ro);
+}
+
+TEST(DebugViews, EnvironmentOnlyPlusLightsOnlyIsTheFullShading) {
+    const scene::Scene s = litSpheres();
+    const test::Rendered full = renderView(s, gpu::kDebugNone);
+    const test::Rendered ibl = renderView(s, gpu::kDebugIblOnly);
+    const test::Rendered direct = renderView(s, gpu::kDebugDirectOnly);
+    ASSERT_FALSE(full.hdr.empty() || ibl.hdr.empty() || direct.hdr.empty());
+    double worst = 0, iblShare = 0, directShare = 0;
+    size_t covered = 0;
+    for (uint32_t y = 0; y < full.hdr.height; ++y)
+        for (uint32_t x = 0; x < full.hdr.width; ++x) {
+            if (full.hdr.at(x, y, 3) < 1.0f) continue;  // geometry only (the background is transparent)
+            ++covered;
+            for (uint32_t c = 0; c < 3; ++c) {
+                const float f = full.hdr.at(x, y, c), a = ibl.hdr.at(x, y, c), b = direct.hdr.at(x, y, c);
+                // The images are half floats: ~1e-3 relative each.
+                worst = std::max(worst, double(std::abs(f - (a + b))) / std::max(1.0, double(f)));
+                iblShare += a;
+                directShare += b;
+            }
+        }
+    ASSERT_GT(covered, 2000u);
+    EXPECT_LT(worst, 4e-3) << "ibl-only + direct-only differs from the full shading";
+    EXPECT_GT(iblShare, 0.1 * directShare) << "the environment contributes nothing in ibl-only";
+    EXPECT_GT(directShare, 0.1 * iblShare) << "the light contributes nothing in direct-only";
+}
+
+TEST(DebugViews, TangentNormalWithoutANormalMapIsFlat) {
+    const test::Rendered r = renderView(litSpheres(), gpu::kDebugTangentNormal);
+    ASSERT_FALSE(r.hdr.empty());
+    size_t covered = 0;
+    for (uint32_t y = 0; y < r.hdr.height; ++y)
+        for (uint32_t x = 0; x < r.hdr.width; ++x) {
+            if (r.hdr.at(x, y, 3) < 1.0f) continue;
+            ++covered;
+            ASSERT_NEAR(r.hdr.at(x, y, 0), 0.5f, 1e-3f) << x << "," << y;
+            ASSERT_NEAR(r.hdr.at(x, y, 1), 0.5f, 1e-3f) << x << "," << y;
+            ASSERT_NEAR(r.hdr.at(x, y, 2), 1.0f, 1e-3f) << x << "," << y;
+        }
+    EXPECT_GT(covered, 2000u);
+}
+
+TEST(DebugViews, ShadowViewIsTheVisibility) {
+    // The directional blocker of lighting_test: a sphere 1.5 above a floor, light at 45 degrees in x.
+    scene::Scene s = test::blankScene(256, 256);
+    scene::Material grey;
+    scene::appendModel(s.model, scene::makePlane(8.0f, grey), glm::mat4(1));
+    scene::appendModel(s.model, scene::makeSphere(0.5f, 48, grey), glm::translate(glm::mat4(1), glm::vec3(0, 1.5f, 0)));
+    scene::Light light;
+    light.direction = glm::normalize(glm::vec3(1, -1, 0));
+    light.castShadows = true;
+    s.model.lights.push_back(light);
+    s.camera = scene::lookAtCamera({0, 10, 0}, {0, 0, 0}, {0, 0, -1});
+    s.camera.projection = scene::Projection::Orthographic;
+    s.camera.ymag = 4.0f;
+    s.camera.znear = 0.1f;
+    s.camera.zfar = 50.0f;
+    const test::Rendered r = renderView(s, gpu::kDebugShadow);
+    ASSERT_FALSE(r.hdr.empty());
+    auto at = [&](glm::vec3 p) {
+        const glm::vec2 px = scene::projectToPixel(s.camera, p, 256, 256).pixel;
+        return r.hdr.at(uint32_t(px.x), uint32_t(px.y), 0);
+    };
+    EXPECT_LT(at({1.5f, 0, 0}), 0.02f) << "the blocker's shadow is not black";
+    EXPECT_NEAR(at({-2.5f, 0, 0}), 1.0f, 1e-3f) << "open floor is not white";
+    EXPECT_NEAR(at({1.5f, 0, 2.0f}), 1.0f, 1e-3f);
+
+    // Without shadowed lights the view is white everywhere there is geometry.
+    s.model.lights[0].castShadows = false;
+    const test::Rendered none = renderView(s, gpu::kDebugShadow);
+    EXPECT_NEAR(none.hdr.at(128, 200, 0), 1.0f, 1e-3f);
+}
+
+// Distance from p to the segment a-b.
+float segmentDistance(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
+    const glm::vec2 ab = b - a;
+    const float t = std::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-12f), 0.0f, 1.0f);
+    return glm::length(p - (a + t * ab));
+}
+
+TEST(Wireframe, ChangesOnlyPixelsOnTriangleEdges) {
+    scene::Scene s = test::blankScene(160, 120);
+    s.environment.uniform = glm::vec3(0.3f);
+    s.environment.background = scene::BackgroundKind::Color;
+    const glm::mat4 tilt = glm::rotate(glm::mat4(1), glm::radians(70.0f), glm::vec3(1, 0, 0));
+    scene::appendModel(s.model, scene::makePlane(2.0f), tilt);
+    s.camera = test::frontOrtho(1.2f);
+    const test::Rendered plain = test::renderScene(s, true);
+    passes::RenderOptions ro;
+    ro.wireframe = true;
+    const test::Rendered wire = test::renderScene(s, true, ro);
+    ASSERT_FALSE(plain.ldr.empty() || wire.ldr.empty());
+
+    // Every edge of every triangle, projected.
+    std::vector<std::pair<glm::vec2, glm::vec2>> edges;
+    for (const scene::Instance& inst : s.model.instances)
+        for (const scene::Primitive& p : s.model.meshes[inst.mesh].primitives)
+            for (size_t i = 0; i + 2 < p.indices.size(); i += 3)
+                for (int e = 0; e < 3; ++e) {
+                    auto px = [&](uint32_t k) {
+                        const glm::vec3 w = glm::vec3(inst.world * glm::vec4(p.vertices[p.indices[k]].position, 1));
+                        return scene::projectToPixel(s.camera, w, 160, 120).pixel;
+                    };
+                    edges.emplace_back(px(uint32_t(i) + e), px(uint32_t(i) + (e + 1) % 3));
+                }
+    ASSERT_FALSE(edges.empty());
+    size_t changed = 0;
+    for (uint32_t y = 0; y < 120; ++y)
+        for (uint32_t x = 0; x < 160; ++x) {
+            bool differs = false;
+            for (uint32_t c = 0; c < 3; ++c) differs |= plain.ldr.at(x, y, c) != wire.ldr.at(x, y, c);
+            if (!differs) continue;
+            ++changed;
+            const glm::vec2 centre(x + 0.5f, y + 0.5f);
+            float nearest = 1e9f;
+            for (const auto& [a, b] : edges) nearest = std::min(nearest, segmentDistance(centre, a, b));
+            ASSERT_LT(nearest, 1.5f) << "pixel " << x << "," << y << " changed away from every edge";
+        }
+    // The outline of the plane alone is some 2 x (160 + 50) pixels long.
+    EXPECT_GT(changed, 300u) << "the wireframe drew (almost) nothing";
+}
+
+}  // namespace
+}  // namespace prism

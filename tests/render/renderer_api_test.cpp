@@ -1,0 +1,111 @@
+// The Renderer's interface for the window: resize() gives the same image as a renderer made at that size,
+// reloadShaders() swaps in recompiled pipelines and keeps the old ones on a compile error.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "render_fixture.h"
+#include "scene/camera.h"
+#include "scene/procedural.h"
+
+namespace prism {
+namespace {
+
+namespace fs = std::filesystem;
+
+scene::Scene sphereScene(uint32_t w, uint32_t h) {
+    scene::Scene s = test::blankScene(w, h);
+    s.environment.uniform = glm::vec3(0.5f);
+    s.environment.background = scene::BackgroundKind::Color;
+    s.environment.backgroundColor = glm::vec3(0.1f, 0.2f, 0.3f);
+    scene::appendModel(s.model, scene::makeSphere(0.5f, 32), glm::mat4(1));
+    s.camera = scene::frameBounds(s.model.bounds(), float(w) / float(h));
+    return s;
+}
+
+struct Gpu {
+    std::optional<gpu::GpuEnvironment> env;
+    std::unique_ptr<gpu::GpuScene> scene;
+};
+
+Gpu upload(const scene::Scene& s) {
+    Gpu g;
+    gpu::EnvironmentOptions eo;
+    eo.useCache = false;
+    auto env = gpu::loadEnvironment(test::gpu(), s.environment, eo);
+    EXPECT_TRUE(env.ok()) << (env.ok() ? "" : env.error());
+    if (env) g.env = std::move(*env);
+    auto gs = gpu::GpuScene::create(test::gpu(), s.model);
+    EXPECT_TRUE(gs.ok()) << (gs.ok() ? "" : gs.error());
+    if (gs) g.scene = std::move(*gs);
+    return g;
+}
+
+image::Image renderLdr(passes::Renderer& r, const scene::Scene& s, const Gpu& g) {
+    passes::RenderOptions ro;
+    auto out = r.render(s, *g.scene, *g.env, ro);
+    EXPECT_TRUE(out.ok()) << (out.ok() ? "" : out.error());
+    return out ? out->ldr : image::Image();
+}
+
+TEST(RendererApi, ResizeGivesTheImageOfARendererMadeAtThatSize) {
+    scene::Scene big = sphereScene(96, 64);
+    const Gpu g = upload(big);
+    ASSERT_TRUE(g.scene && g.env);
+    auto r = passes::Renderer::create(test::gpu(), 96, 64, 4);
+    ASSERT_TRUE(r.ok()) << r.error();
+    ASSERT_EQ(renderLdr(**r, big, g).width, 96u);
+    ASSERT_TRUE((*r)->resize(40, 30).ok());
+    scene::Scene small = sphereScene(40, 30);
+    const image::Image resized = renderLdr(**r, small, g);
+    auto fresh = passes::Renderer::create(test::gpu(), 40, 30, 4);
+    ASSERT_TRUE(fresh.ok()) << fresh.error();
+    const image::Image expected = renderLdr(**fresh, small, g);
+    ASSERT_EQ(resized.width, 40u);
+    ASSERT_EQ(resized.height, 30u);
+    EXPECT_EQ(resized.pixels, expected.pixels);
+    EXPECT_FALSE((*r)->resize(0, 30).ok());
+}
+
+TEST(RendererApi, ReloadShadersSwapsPipelinesAndKeepsTheOldOnesOnError) {
+    const fs::path dir = test::scratchDir("renderer-reload") / "shaders";
+    fs::remove_all(dir);
+    fs::copy(fs::path(PRISM_SOURCE_DIR) / "shaders", dir, fs::copy_options::recursive);
+    const scene::Scene s = sphereScene(48, 32);
+    const Gpu g = upload(s);
+    ASSERT_TRUE(g.scene && g.env);
+    auto r = passes::Renderer::create(test::gpu(), 48, 32, 1);
+    ASSERT_TRUE(r.ok()) << r.error();
+    const image::Image before = renderLdr(**r, s, g);
+    EXPECT_TRUE((*r)->shaderFiles().empty()) << "embedded SPIR-V reads no files";
+
+    const fs::path composite = dir / "render/composite.glsl";
+    std::stringstream text;
+    text << std::ifstream(composite).rdbuf();
+    std::ofstream(composite) << text.str() << "\nthis is not GLSL\n";
+    const Status broken = (*r)->reloadShaders(dir);
+    ASSERT_FALSE(broken.ok());
+    EXPECT_NE(broken.error().find("composite.glsl:"), std::string::npos) << broken.error();
+    EXPECT_EQ(renderLdr(**r, s, g).pixels, before.pixels) << "a failed reload changed the pipelines";
+
+    // A working edit: the composite writes red 0.
+    std::string fixed = text.str();
+    const std::string from = "outLdr = vec4(toneMap(straight * p.exposure, p.mapper), a);";
+    const size_t at = fixed.find(from);
+    ASSERT_NE(at, std::string::npos) << "composite.glsl changed; update this test's edit";
+    fixed.replace(at, from.size(), "outLdr = vec4(0.0, toneMap(straight * p.exposure, p.mapper).gb, a);");
+    std::ofstream(composite) << fixed;
+    const Status ok = (*r)->reloadShaders(dir);
+    ASSERT_TRUE(ok.ok()) << ok.error();
+    EXPECT_FALSE((*r)->shaderFiles().empty());
+    const image::Image after = renderLdr(**r, s, g);
+    float maxRed = 0;
+    for (size_t i = 0; i < after.pixels.size(); i += 4) maxRed = std::max(maxRed, after.pixels[i]);
+    EXPECT_EQ(maxRed, 0.0f);
+    EXPECT_NE(after.pixels, before.pixels);
+}
+
+}  // namespace
+}  // namespace prism

@@ -1,0 +1,22 @@
+# prism-render --window under Xvfb (xvfb-run from Debian's xvfb) with lavapipe and the validation layer on: scripted
+# input against headless renders, hot reload, drag and drop, and the no-display error. Not registered without
+# xvfb-run (tools/setup.sh installs it).
+find_program(XVFB_RUN xvfb-run)
+if(NOT XVFB_RUN)
+  message(STATUS "Window tests: skipped (no xvfb-run)")
+  return()
+endif()
+set(cases scripted hot-reload drop no-display)
+find_program(TWM twm)  # a window manager for the minimise case (tools/packages.txt)
+if(TWM)
+  list(APPEND cases minimize)
+else()
+  message(STATUS "Window tests: minimise case skipped (no twm)")
+endif()
+foreach(case ${cases})
+  add_test(NAME prism_window_${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/window_test.sh ${case} $<TARGET_FILE:prism-render>
+                   $<TARGET_FILE:prism-image> ${CMAKE_CURRENT_BINARY_DIR}/${case})
+  set_tests_properties(prism_window_${case} PROPERTIES LABELS "window;gpu" TIMEOUT 300
+                       ENVIRONMENT "PRISM_VALIDATION=1;PRISM_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+endforeach()

@@ -1,0 +1,157 @@
+#!/usr/bin/env bash
+# prism-render --window under Xvfb with lavapipe and the validation layer on (PRISM_VALIDATION=1: stderr must
+# never mention validation; the layer also reports objects left alive at exit, e.g. leaked swapchains).
+#   window_test.sh CASE PRISM_RENDER PRISM_IMAGE WORKDIR
+# Cases:
+#   scripted    orbit, zoom, pan, arcball, resize (also to 1x1 and back), a debug view, the projection toggle;
+#               each screenshot must match the headless render of the scene file saved at the same frame
+#   hot-reload  a copy of shaders/ is broken, then fixed with a visible change while the window runs: the broken
+#               shader's error is reported (file:line), the last good pipelines keep rendering, the fix shows
+#   drop        a glTF model and an EXR environment dropped on the window replace the scene's; the screenshot
+#               matches the headless render of the saved scene
+#   minimize    under a window manager (twm) the window is iconified and restored: nothing is drawn meanwhile,
+#               and the frames after it are the frames before it
+#   no-display  without DISPLAY/WAYLAND_DISPLAY --window fails with one clear line; headless still works
+set -u
+case_name=$1
+tool=$2
+image_tool=$3
+work=$4
+tool_name=prism-render
+source "$(dirname "$0")/../support/cli_lib.sh"
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+src=$(cd "$(dirname "$0")/../.." && pwd)
+scene=$src/renderer/scene/default/default.json
+xvfb() { xvfb-run -a -s "-screen 0 1280x1024x24" "$@"; }
+
+# same A B [ARGS...]: A matches B within the golden tolerance (40 dB PSNR).
+same() {
+  "$image_tool" compare "$1" "$2" --min-psnr 40 >cmp.txt 2>&1 || fail "$1 vs $2: $(cat cmp.txt)"
+}
+# headless SCENE OUT [ARGS...]: the headless render of a saved scene.
+headless() {
+  local s=$1 out=$2
+  shift 2
+  "$tool" "$s" -o "$out" -q "$@" 2>head-err.txt || fail "headless $s: $(cat head-err.txt)"
+}
+# The image's size as WxH, and its info as one line (prism-image info --json is indented).
+info_line() { "$image_tool" info --json "$1" | tr -d ' \n'; }
+size_of() { info_line "$1" | sed -E 's/.*"height":([0-9]+).*"width":([0-9]+).*/\2x\1/'; }
+
+case $case_name in
+scripted)
+  cat >script.json <<'JSON'
+[{"frame": 2, "orbit": [60, 15]},
+ {"frame": 3, "zoom": 2, "cursor": [200, 80]},
+ {"frame": 4, "pan": [10, -5]},
+ {"frame": 6, "screenshot": "a.png"}, {"frame": 6, "save": "a.json"},
+ {"frame": 7, "resize": [256, 144]},
+ {"frame": 8, "arcball": [[100, 70], [140, 60]]},
+ {"frame": 9, "debug": "normal"},
+ {"frame": 11, "screenshot": "b.png"}, {"frame": 11, "save": "b.json"},
+ {"frame": 12, "debug": "none"},
+ {"frame": 12, "resize": [1, 1]},
+ {"frame": 14, "resize": [320, 180]},
+ {"frame": 15, "key": "P"},
+ {"frame": 17, "screenshot": "c.png"}, {"frame": 17, "save": "c.json"},
+ {"frame": 18, "key": "Escape"}]
+JSON
+  xvfb "$tool" "$scene" --window --size 320x180 --script script.json --json >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "scripted run: exit $rc: $(tail -5 err.txt)"
+  no_validation scripted run
+  for f in a b c; do [ -s $f.png ] && [ -s $f.json ] || fail "scripted run: $f.png / $f.json not written"; done
+  grep -q '"frames":18' out.txt || fail "scripted run: --json does not report 18 frames (Escape closes before the 19th): $(cat out.txt)"
+  [ "$(size_of a.png)" = 320x180 ] || fail "a.png is $(size_of a.png), expected 320x180"
+  [ "$(size_of b.png)" = 256x144 ] || fail "b.png is $(size_of b.png), expected 256x144 (after the resize)"
+  [ "$(size_of c.png)" = 320x180 ] || fail "c.png is $(size_of c.png), expected 320x180 (after 1x1 and back)"
+  grep -q '"orthographic"' c.json || fail "c.json: the P key did not switch to an orthographic camera"
+  headless a.json ha.png && same a.png ha.png
+  headless b.json hb.png --debug normal && same b.png hb.png
+  headless c.json hc.png && same c.png hc.png
+  # The input moved the camera: the first screenshot is not the scene file's own view.
+  headless "$scene" h0.png --size 320x180
+  if "$image_tool" compare a.png h0.png --min-psnr 40 >/dev/null 2>&1; then fail "orbit/zoom/pan left the view unchanged"; fi
+  ;;
+hot-reload)
+  cp -r "$src/shaders" sh
+  cat >script.json <<'JSON'
+[{"frame": 3, "screenshot": "s0.png"},
+ {"frame": 4, "waitReload": 120}, {"frame": 5, "screenshot": "s1.png"},
+ {"frame": 6, "waitReload": 120}, {"frame": 7, "screenshot": "s2.png"},
+ {"frame": 8, "quit": true}]
+JSON
+  xvfb "$tool" "$scene" --window --size 320x180 --script script.json --shader-dir sh --json >out.txt 2>err.txt &
+  pid=$!
+  wait_for() { for _ in $(seq 600); do [ -s "$1" ] && return 0; kill -0 $pid 2>/dev/null || return 1; sleep 0.2; done; return 1; }
+  wait_for s0.png || fail "hot reload: s0.png never written: $(tail -3 err.txt)"
+  comp=sh/render/composite.glsl
+  cp $comp orig.glsl
+  # Edits replace the file in one rename, as editors do, so the watcher never sees half a file.
+  { cat orig.glsl; echo "this is not GLSL"; } >edit.tmp && mv edit.tmp $comp
+  wait_for s1.png || fail "hot reload: s1.png never written after the broken edit: $(tail -3 err.txt)"
+  # The fix: the same shader with the red channel zeroed, a change the screenshot must show.
+  sed 's/outLdr = vec4(toneMap(straight \* p.exposure, p.mapper), a);/outLdr = vec4(0.0, toneMap(straight * p.exposure, p.mapper).gb, a);/' \
+    orig.glsl >edit.tmp
+  grep -q 'vec4(0.0, toneMap' edit.tmp || fail "hot reload: the test's edit no longer matches composite.glsl"
+  mv edit.tmp $comp
+  wait $pid
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "hot reload run: exit $rc: $(tail -5 err.txt)"
+  no_validation hot reload run
+  grep -q "composite.glsl:[0-9]*: error" err.txt || fail "hot reload: no file:line compile error reported: $(cat err.txt)"
+  grep -q "shaders reloaded in" err.txt || fail "hot reload: no successful reload reported: $(cat err.txt)"
+  grep -q '"hotReloadMs":\[[0-9.]*\]' out.txt || fail "hot reload: --json hotReloadMs: $(cat out.txt)"
+  # The broken shader changed nothing on screen; the fixed one zeroes red everywhere.
+  "$image_tool" compare s0.png s1.png --min-psnr 1000 >/dev/null 2>&1 || fail "hot reload: the broken shader changed the image"
+  info_line s2.png >info.txt
+  grep -qE '"stats":\[\{"max":0(\.0)?,' info.txt || fail "hot reload: red is not zero after the fix: $(cat info.txt)"
+  if "$image_tool" compare s0.png s2.png --min-psnr 40 >/dev/null 2>&1; then fail "hot reload: the fix is not visible"; fi
+  ;;
+drop)
+  model=/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf
+  env=/usr/share/blender/datafiles/studiolights/world/studio.exr
+  cat >script.json <<JSON
+[{"frame": 2, "drop": ["$model", "$env"]},
+ {"frame": 4, "orbit": [30, 10]},
+ {"frame": 6, "screenshot": "d.png"}, {"frame": 6, "save": "d.json"},
+ {"frame": 7, "quit": true}]
+JSON
+  xvfb "$tool" "$scene" --window --size 320x180 --script script.json >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "drop run: exit $rc: $(tail -5 err.txt)"
+  no_validation drop run
+  grep -q "BoxTextured.gltf" d.json || fail "d.json does not name the dropped model: $(head -c 300 d.json)"
+  grep -q "studio.exr" d.json || fail "d.json does not name the dropped environment"
+  headless d.json hd.png && same d.png hd.png
+  ;;
+minimize)
+  cat >script.json <<'JSON'
+[{"frame": 3, "screenshot": "m0.png"},
+ {"frame": 4, "minimize": 1.0},
+ {"frame": 6, "screenshot": "m1.png"},
+ {"frame": 7, "quit": true}]
+JSON
+  # twm iconifies for real (plain Xvfb has no window manager to ask); its config places windows unasked.
+  xvfb sh -c 'twm -f "$1" >/dev/null 2>&1 & sleep 1; shift; exec "$@"' sh "$src/tests/window/twmrc" \
+    "$tool" "$scene" --window --size 320x180 --script script.json >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "minimize run: exit $rc: $(tail -5 err.txt)"
+  no_validation minimize run
+  grep -q "window minimised: not drawing" err.txt || fail "the window was never iconified: $(cat err.txt)"
+  [ -s m1.png ] || fail "no frame after the restore"
+  same m0.png m1.png
+  ;;
+no-display)
+  unset DISPLAY WAYLAND_DISPLAY
+  expect_error 1 "cannot open a display" - -- "$scene" --window --frames 1
+  expect_ok "$scene" -o h.png --size 64x36 -q
+  [ -s h.png ] || fail "headless without a display wrote no image"
+  ;;
+*)
+  echo "unknown case $case_name"
+  exit 2
+  ;;
+esac
+[ "$failures" -eq 0 ] || exit 1
+echo "window $case_name: ok"
