@@ -21,6 +21,7 @@ set(PRISM_SHADER_SOURCES
   ibl/sheen_lut.comp         # IBL bake (--sheen): sheen LUT (DFG with Ashikhmin V, E with Charlie V)
   render/forward.vert   # forward pass: glTF metallic-roughness + lights + shadows + IBL
   render/forward.frag
+  render/forward_debug.frag  # the same with the debug views (own pipelines: no cost to the image)
   render/shadow.vert    # shadow maps (depth only; MASK materials cut holes)
   render/shadow.frag
   render/shadow_opaque.frag

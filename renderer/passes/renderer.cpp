@@ -91,6 +91,7 @@ Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa, const std:
     if (!pipelines) return std::move(pipelines).takeError();
     p_ = std::move(*pipelines);
     shaderFiles_ = p_.files;
+    shaderDir_ = shaderDir;
 
     createTargets();
     vk::SamplerDesc shadowSampler;
@@ -124,8 +125,7 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     auto fsVs = spirv("render/fullscreen.vert", dir, out.files);
     auto compFs = spirv("render/composite.frag", dir, out.files);
     auto compHdrFs = spirv("render/composite_hdr.frag", dir, out.files);
-    auto wireFs = spirv("render/wireframe.frag", dir, out.files);
-    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &fsVs, &compFs, &compHdrFs, &wireFs})
+    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &fsVs, &compFs, &compHdrFs})
         if (!*s) return Error{s->error()};
 
     vk::GraphicsPipelineDesc d;
@@ -184,6 +184,37 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     if (!compositeHdr) return std::move(compositeHdr).takeError();
     out.compositeHdr = std::move(*compositeHdr);
 
+    return out;
+}
+
+Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::filesystem::path& dir) const {
+    ExtraPipelines out;
+    auto fwdVs = spirv("render/forward.vert", dir, out.files);
+    auto fwdDebugFs = spirv("render/forward_debug.frag", dir, out.files);
+    auto wireFs = spirv("render/wireframe.frag", dir, out.files);
+    for (auto* s : {&fwdVs, &fwdDebugFs, &wireFs})
+        if (!*s) return Error{s->error()};
+    vk::GraphicsPipelineDesc d;
+    d.vertex = *fwdVs;
+    d.fragment = *fwdDebugFs;
+    d.name = "forward opaque (debug views)";
+    d.colorFormats = {kHdrFormat};
+    d.depthFormat = kDepthFormat;
+    d.samples = samples_;
+    d.depthTest = d.depthWrite = true;
+    d.dynamicCulling = true;
+    d.vertexBindings = gpu::GpuScene::vertexBindings();
+    d.vertexAttributes = gpu::GpuScene::vertexAttributes();
+    auto opaque = vk::createGraphicsPipeline(ctx_, d);
+    if (!opaque) return std::move(opaque).takeError();
+    out.opaqueDebug = std::move(*opaque);
+    d.name = "forward blend (debug views)";
+    d.depthWrite = false;
+    d.blend = vk::BlendMode::PremultipliedAlpha;
+    auto blend = vk::createGraphicsPipeline(ctx_, d);
+    if (!blend) return std::move(blend).takeError();
+    out.blendDebug = std::move(*blend);
+
     VkPhysicalDeviceFeatures features;
     vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
     if (features.fillModeNonSolid) {
@@ -201,6 +232,16 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
         out.wireframe = std::move(*wire);
     }
     return out;
+}
+
+std::string Renderer::ensureExtraPipelines() {
+    if (extras_) return {};
+    auto extras = createExtraPipelines(shaderDir_);
+    if (!extras) return extras.error();
+    extras_ = std::make_unique<ExtraPipelines>(std::move(*extras));
+    for (const auto& f : extras_->files)
+        if (std::find(shaderFiles_.begin(), shaderFiles_.end(), f) == shaderFiles_.end()) shaderFiles_.push_back(f);
+    return {};
 }
 
 void Renderer::createTargets() {
@@ -232,12 +273,21 @@ Status Renderer::resize(uint32_t width, uint32_t height) {
 
 Status Renderer::reloadShaders(const std::filesystem::path& shaderDir) {
     auto pipelines = createPipelines(shaderDir);
-    if (!pipelines) {
-        // Keep watching what the failed compile read too (a newly included file may be the broken one).
-        return std::move(pipelines).takeError();
+    if (!pipelines) return std::move(pipelines).takeError();
+    // The debug-view and wireframe pipelines are remade only when they were in use (made on first use).
+    std::unique_ptr<ExtraPipelines> extras;
+    if (extras_) {
+        auto e = createExtraPipelines(shaderDir);
+        if (!e) return std::move(e).takeError();
+        extras = std::make_unique<ExtraPipelines>(std::move(*e));
     }
     p_ = std::move(*pipelines);
+    extras_ = std::move(extras);
+    shaderDir_ = shaderDir;
     shaderFiles_ = p_.files;
+    if (extras_)
+        for (const auto& f : extras_->files)
+            if (std::find(shaderFiles_.begin(), shaderFiles_.end(), f) == shaderFiles_.end()) shaderFiles_.push_back(f);
     return {};
 }
 
@@ -326,6 +376,17 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     fo.debugView = options.debugView;
     FrameData fd = buildFrame(scene, envInfo, fo);
     out.warnings = fd.warnings;
+    // Debug views and the wireframe use pipelines made on their first frame; if those fail to compile (a
+    // hot-reload folder with a broken shader), the frame is the plain image, with a warning.
+    bool debug = options.debugView != gpu::kDebugNone;
+    bool wireframe = options.wireframe;
+    if (debug || wireframe)
+        if (std::string e = ensureExtraPipelines(); !e.empty()) {
+            out.warnings.push_back("debug views and wireframe unavailable: " + e);
+            debug = wireframe = false;
+        }
+    if (wireframe && !extras_->wireframe) wireframe = false;  // no fillModeNonSolid
+    fd.frame.counts.y = debug ? options.debugView : gpu::kDebugNone;
     ensureShadowLayers(uint32_t(fd.shadows.size()));
     std::memcpy(frameUbo.mapped(), &fd.frame, sizeof(gpu::Frame));
 
@@ -491,8 +552,8 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
                 out.triangles += d.indexCount / 3;
             }
         };
-        drawList(p_.opaque, opaque);
-        drawList(p_.blend, blend);
+        drawList(debug ? extras_->opaqueDebug : p_.opaque, opaque);
+        drawList(debug ? extras_->blendDebug : p_.blend, blend);
         vkCmdEndRendering(cmd);
         timer.end(cmd);
 
@@ -538,7 +599,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         cp.pushConstants(cmd, tp);
         vkCmdDraw(cmd, 3, 1, 0, 0);
         vkCmdEndRendering(cmd);
-        if (options.wireframe && p_.wireframe) {
+        if (wireframe) {
             vk::imageBarrier(cmd, ldr_,
                              {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                               attachStages, attachStages, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
@@ -549,14 +610,14 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
             wi.colorAttachmentCount = 1;
             wi.pColorAttachments = &wa;
             vkCmdBeginRendering(cmd, &wi);
-            p_.wireframe.bind(cmd);
+            extras_->wireframe.bind(cmd);
             setViewport(cmd, width_, height_);
             bindGeometry();
             for (const gpu::DrawItem& d : draws) {
-                vk::Descriptors ds(p_.wireframe);
+                vk::Descriptors ds(extras_->wireframe);
                 ds.buffer(gpu::kBindingFrame, frameUbo);
                 ds.push(cmd);
-                p_.wireframe.pushConstants(cmd, drawPush(d, hasTangents(d)));
+                extras_->wireframe.pushConstants(cmd, drawPush(d, hasTangents(d)));
                 vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
             }
             vkCmdEndRendering(cmd);

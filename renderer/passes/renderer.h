@@ -91,17 +91,23 @@ public:
     uint32_t width() const { return width_; }
     uint32_t height() const { return height_; }
     uint32_t samples() const { return uint32_t(samples_); }
-    bool supportsWireframe() const { return bool(p_.wireframe); }
 
 private:
     struct Pipelines {
         vk::Pipeline opaque, blend, shadowOpaque, shadowMask, composite, compositeHdr;
-        vk::Pipeline wireframe;  // empty without fillModeNonSolid
         std::vector<std::filesystem::path> files;
     };
     Renderer(vk::Context& ctx) : ctx_(ctx) {}
     Status init(uint32_t width, uint32_t height, uint32_t msaa, const std::filesystem::path& shaderDir);
+    // Made on first use (most frames need neither): forward_debug.frag's variants and the wireframe.
+    struct ExtraPipelines {
+        vk::Pipeline opaqueDebug, blendDebug;
+        vk::Pipeline wireframe;  // empty without fillModeNonSolid
+        std::vector<std::filesystem::path> files;
+    };
     Result<Pipelines> createPipelines(const std::filesystem::path& shaderDir) const;
+    Result<ExtraPipelines> createExtraPipelines(const std::filesystem::path& shaderDir) const;
+    std::string ensureExtraPipelines();  // empty on success, else the error
     void createTargets();
     void ensureShadowLayers(uint32_t layers);
 
@@ -109,6 +115,8 @@ private:
     uint32_t width_ = 0, height_ = 0;
     VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
     Pipelines p_;
+    std::unique_ptr<ExtraPipelines> extras_;
+    std::filesystem::path shaderDir_;  // what the pipelines were compiled from (empty: embedded)
     std::vector<std::filesystem::path> shaderFiles_;
     vk::Image color_;     // MSAA RGBA16F (unused when msaa == 1)
     vk::Image depth_;     // D32, MSAA
