@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "core/files.h"
+#include "scene/scene_file.h"
 
 namespace prism::interact {
 
@@ -32,16 +33,6 @@ std::string joined(const std::vector<std::string_view>& names) {
     return s;
 }
 
-// RFC 6901: "~" is written "~0" and "/" "~1" inside a key.
-std::string escapeKey(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
 
 float number(const Json& j, const std::string& pointer) {
     if (!j.is_number()) bad(pointer, "expected number");
@@ -140,7 +131,7 @@ InputEvent parseEvent(const Json& e, const std::string& pointer, const fs::path&
         const std::string& key = it.key();
         if (key == "frame" || key == "cursor") continue;
         if (std::find(kActions.begin(), kActions.end(), key) == kActions.end())
-            bad(pointer + "/" + escapeKey(key), "unknown key (an event has \"frame\" and one of: " + joined(kActions) + ")");
+            bad(pointer + "/" + scene::jsonPointerKey(key), "unknown key (an event has \"frame\" and one of: " + joined(kActions) + ")");
         actions.push_back(key);
     }
     auto frame = e.find("frame");
@@ -167,7 +158,7 @@ InputScript parseDocument(const Json& doc, const fs::path& path) {
     std::string base;
     if (doc.is_object()) {
         for (auto it = doc.begin(); it != doc.end(); ++it)
-            if (it.key() != "events") bad("/" + escapeKey(it.key()), "unknown key (expected \"events\")");
+            if (it.key() != "events") bad("/" + scene::jsonPointerKey(it.key()), "unknown key (expected \"events\")");
         auto it = doc.find("events");
         if (it == doc.end()) bad("/events", "missing");
         events = &*it;
@@ -188,22 +179,6 @@ InputScript parseDocument(const Json& doc, const fs::path& path) {
     return script;
 }
 
-// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..." becomes
-// "line 3 column 1: syntax error ..." (scene/scene_file.cpp words syntax errors alike).
-std::string syntaxError(const Json::parse_error& e) {
-    std::string what = e.what();
-    unsigned long line = 0, column = 0;
-    int consumed = 0;
-    const size_t at = what.find("parse error at line ");
-    if (at != std::string::npos &&
-        std::sscanf(what.c_str() + at, "parse error at line %lu, column %lu: %n", &line, &column, &consumed) == 2 &&
-        consumed > 0)
-        what = "line " + std::to_string(line) + " column " + std::to_string(column) + ": " + what.substr(at + size_t(consumed));
-    else if (auto close = what.find("] "); close != std::string::npos)
-        what = what.substr(close + 2);
-    std::replace(what.begin(), what.end(), '\n', ' ');
-    return what;
-}
 
 }  // namespace
 
@@ -212,7 +187,7 @@ Result<InputScript> parseInputScript(const std::string& text, const fs::path& pa
     try {
         doc = Json::parse(text);
     } catch (const Json::parse_error& e) {
-        return fail("%s: %s", path.c_str(), syntaxError(e).c_str());
+        return fail("%s: %s", path.c_str(), scene::jsonSyntaxError(e.what()).c_str());
     }
     try {
         return parseDocument(doc, path);

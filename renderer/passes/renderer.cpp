@@ -45,6 +45,23 @@ gpu::DrawPush drawPush(const gpu::DrawItem& d, bool hasTangents) {
     return p;
 }
 
+// The forward pass's pipeline state for opaque draws (blend draws turn depth writes off and blending on).
+vk::GraphicsPipelineDesc forwardDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs, const char* name,
+                                     VkSampleCountFlagBits samples) {
+    vk::GraphicsPipelineDesc d;
+    d.vertex = vs;
+    d.fragment = fs;
+    d.name = name;
+    d.colorFormats = {kHdrFormat};
+    d.depthFormat = kDepthFormat;
+    d.samples = samples;
+    d.depthTest = d.depthWrite = true;
+    d.dynamicCulling = true;
+    d.vertexBindings = gpu::GpuScene::vertexBindings();
+    d.vertexAttributes = gpu::GpuScene::vertexAttributes();
+    return d;
+}
+
 void setViewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
     VkViewport vp{0, 0, float(w), float(h), 0, 1};
     VkRect2D sc{{0, 0}, {w, h}};
@@ -128,17 +145,7 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &fsVs, &compFs, &compHdrFs})
         if (!*s) return Error{s->error()};
 
-    vk::GraphicsPipelineDesc d;
-    d.vertex = *fwdVs;
-    d.fragment = *fwdFs;
-    d.name = "forward opaque";
-    d.colorFormats = {kHdrFormat};
-    d.depthFormat = kDepthFormat;
-    d.samples = samples_;
-    d.depthTest = d.depthWrite = true;
-    d.dynamicCulling = true;
-    d.vertexBindings = gpu::GpuScene::vertexBindings();
-    d.vertexAttributes = gpu::GpuScene::vertexAttributes();
+    vk::GraphicsPipelineDesc d = forwardDesc(*fwdVs, *fwdFs, "forward opaque", samples_);
     auto opaque = vk::createGraphicsPipeline(ctx_, d);
     if (!opaque) return std::move(opaque).takeError();
     out.opaque = std::move(*opaque);
@@ -194,17 +201,7 @@ Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::files
     auto wireFs = spirv("render/wireframe.frag", dir, out.files);
     for (auto* s : {&fwdVs, &fwdDebugFs, &wireFs})
         if (!*s) return Error{s->error()};
-    vk::GraphicsPipelineDesc d;
-    d.vertex = *fwdVs;
-    d.fragment = *fwdDebugFs;
-    d.name = "forward opaque (debug views)";
-    d.colorFormats = {kHdrFormat};
-    d.depthFormat = kDepthFormat;
-    d.samples = samples_;
-    d.depthTest = d.depthWrite = true;
-    d.dynamicCulling = true;
-    d.vertexBindings = gpu::GpuScene::vertexBindings();
-    d.vertexAttributes = gpu::GpuScene::vertexAttributes();
+    vk::GraphicsPipelineDesc d = forwardDesc(*fwdVs, *fwdDebugFs, "forward opaque (debug views)", samples_);
     auto opaque = vk::createGraphicsPipeline(ctx_, d);
     if (!opaque) return std::move(opaque).takeError();
     out.opaqueDebug = std::move(*opaque);

@@ -76,16 +76,6 @@ std::string list(const Keys& names, const char* sep = ", ") {
     return s;
 }
 
-// RFC 6901: "~" is written "~0" and "/" "~1" inside a key.
-std::string escapeKey(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
 
 struct Range {
     double lo = -INFINITY, hi = INFINITY;
@@ -117,7 +107,7 @@ public:
     void checkKeys(const Json& object, const std::string& pointer, const Keys& allowed) {
         for (auto it = object.begin(); it != object.end(); ++it)
             if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end())
-                unknown_.push_back(pointer + "/" + escapeKey(it.key()));
+                unknown_.push_back(pointer + "/" + jsonPointerKey(it.key()));
     }
 
     static const Json* find(const Json& object, const char* key) {
@@ -571,22 +561,6 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
     return scene;
 }
 
-// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..." becomes
-// "line 3 column 1: syntax error ...".
-std::string syntaxError(const Json::parse_error& e) {
-    std::string what = e.what();
-    unsigned long line = 0, column = 0;
-    int consumed = 0;
-    const size_t at = what.find("parse error at line ");
-    if (at != std::string::npos &&
-        std::sscanf(what.c_str() + at, "parse error at line %lu, column %lu: %n", &line, &column, &consumed) == 2 &&
-        consumed > 0)
-        what = "line " + std::to_string(line) + " column " + std::to_string(column) + ": " + what.substr(at + size_t(consumed));
-    else if (auto close = what.find("] "); close != std::string::npos)
-        what = what.substr(close + 2);
-    std::replace(what.begin(), what.end(), '\n', ' ');
-    return what;
-}
 
 bool hasExtension(const fs::path& path, std::string_view ext) {
     std::string e = path.extension().string();
@@ -601,7 +575,7 @@ Result<Scene> parseScene(const std::string& text, const fs::path& path, const Lo
     try {
         doc = Json::parse(text);
     } catch (const Json::parse_error& e) {
-        return fail("%s: %s", path.c_str(), syntaxError(e).c_str());
+        return fail("%s: %s", path.c_str(), jsonSyntaxError(e.what()).c_str());
     }
     try {
         Result<Scene> scene = parseDocument(doc, path, options);
@@ -648,6 +622,33 @@ const std::vector<KnownKeys>& knownKeys() {
         };
     }();
     return keys;
+}
+
+// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..." becomes
+// "line 3 column 1: syntax error ...".
+std::string jsonSyntaxError(const std::string& exceptionWhat) {
+    std::string what = exceptionWhat;
+    unsigned long line = 0, column = 0;
+    int consumed = 0;
+    const size_t at = what.find("parse error at line ");
+    if (at != std::string::npos &&
+        std::sscanf(what.c_str() + at, "parse error at line %lu, column %lu: %n", &line, &column, &consumed) == 2 &&
+        consumed > 0)
+        what = "line " + std::to_string(line) + " column " + std::to_string(column) + ": " + what.substr(at + size_t(consumed));
+    else if (auto close = what.find("] "); close != std::string::npos)
+        what = what.substr(close + 2);
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    return what;
+}
+
+std::string jsonPointerKey(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
 }
 
 }  // namespace prism::scene

@@ -8,6 +8,10 @@
 namespace prism::vk {
 
 void imageBarrier(VkCommandBuffer cmd, const Image& image, const VkImageSubresourceRange& range, const ImageBarrier& b) {
+    imageBarrier(cmd, image.handle(), range, b);
+}
+
+void imageBarrier(VkCommandBuffer cmd, VkImage image, const VkImageSubresourceRange& range, const ImageBarrier& b) {
     VkImageMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
     barrier.srcStageMask = b.srcStage;
     barrier.srcAccessMask = b.srcAccess;
@@ -16,7 +20,7 @@ void imageBarrier(VkCommandBuffer cmd, const Image& image, const VkImageSubresou
     barrier.oldLayout = b.oldLayout;
     barrier.newLayout = b.newLayout;
     barrier.srcQueueFamilyIndex = barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.image = image.handle();
+    barrier.image = image;
     barrier.subresourceRange = range;
     VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     dep.imageMemoryBarrierCount = 1;

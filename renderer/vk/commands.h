@@ -20,6 +20,8 @@ struct ImageBarrier {
 };
 void imageBarrier(VkCommandBuffer cmd, const Image& image, const ImageBarrier& b);
 void imageBarrier(VkCommandBuffer cmd, const Image& image, const VkImageSubresourceRange& range, const ImageBarrier& b);
+// An image Prism does not own (a swapchain's).
+void imageBarrier(VkCommandBuffer cmd, VkImage image, const VkImageSubresourceRange& range, const ImageBarrier& b);
 // Global memory barrier (buffer writes → reads, compute → compute, ...).
 void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                    VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
