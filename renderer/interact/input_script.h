@@ -20,8 +20,9 @@
 //   "drop": ["model.glb", ...]        files dropped on the window (.gltf/.glb replace the models, .hdr/.exr
 //                                     the environment), resolved like screenshot paths
 //   "waitReload": seconds             holds the script (the window keeps rendering) until the next hot reload
-//                                     of the shaders has been tried, successfully or not; the run fails after
-//                                     `seconds` without one (a test edits a shader while the window runs).
+//                                     (shaders, scene file or environment) has been tried, successfully or
+//                                     not; the run fails after `seconds` without one (a test edits a file
+//                                     while the window runs).
 //                                     The script's frame count stands still meanwhile: the events after it
 //                                     keep their distance in frames from it.
 //   "minimize": seconds               iconifies the window for that long (nothing is drawn meanwhile), then

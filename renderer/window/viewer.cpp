@@ -132,7 +132,8 @@ private:
     std::vector<double> frameTimes_, hotReloadMs_;
     Clock::time_point lastFrame_{};
     std::optional<Clock::time_point> reloadPending_;  // a reload's detection time until its frame is presented
-    uint64_t reloadAttempts_ = 0;                      // shader reloads tried (the script's waitReload counts them)
+    uint64_t reloadAttempts_ = 0;  // hot reloads tried: shaders, scene file, environment (a script's waitReload)
+    bool shadersFromDir_ = false;  // the pipelines were last compiled from o_.shaderDir (not the embedded SPIR-V)
     std::optional<std::pair<uint64_t, Clock::time_point>> waiting_;  // waitReload: attempts then, deadline
     std::string fatal_;                                // ends the run with this error (a script timed out)
     std::optional<Clock::time_point> minimizedUntil_;  // a script's minimize: restore the window then
@@ -490,7 +491,7 @@ void Viewer::applyScript() {
             waiting_.reset();
         } else {
             if (Clock::now() > waiting_->second)
-                fatal_ = o_.script.string() + ": waitReload: no shader reload within the time given";
+                fatal_ = o_.script.string() + ": waitReload: no reload within the time given";
             return;
         }
     }
@@ -562,7 +563,7 @@ void Viewer::handleRequests() {
     if (rq.msaa) {
         VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
         auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), rq.msaa,
-                                          o_.shaderDir.empty() || !st_.shaderStatus.empty() ? fs::path{} : o_.shaderDir);
+                                          shadersFromDir_ ? o_.shaderDir : fs::path{});
         if (r) {
             renderer_ = std::move(*r);
             st_.scene.render.msaa = renderer_->samples();
@@ -605,10 +606,12 @@ void Viewer::reloadShaders(Clock::time_point detected) {
         return;
     }
     st_.shaderError = false;
+    shadersFromDir_ = true;
     reloadPending_ = detected;
 }
 
 void Viewer::reloadScene() {
+    ++reloadAttempts_;
     auto loaded = scene::loadScene(o_.scenePath);
     if (!loaded) {
         st_.sceneStatus = loaded.error();
@@ -649,6 +652,7 @@ void Viewer::checkReloads() {
     if (sceneFile) {
         reloadScene();
     } else {  // the environment file alone
+        ++reloadAttempts_;
         if (Status s = loadEnvironment(); !s) message("environment reload failed: " + s.error());
         else message("reloaded " + st_.scene.environment.file.string());
     }

@@ -7,6 +7,8 @@
 #               each screenshot must match the headless render of the scene file saved at the same frame
 #   hot-reload  a copy of shaders/ is broken, then fixed with a visible change while the window runs: the broken
 #               shader's error is reported (file:line), the last good pipelines keep rendering, the fix shows
+#   scene-reload  editing the scene file (exposure, background) and then replacing its HDR while the window runs:
+#               each reload shows in the next screenshot, which matches the headless render of the file as edited
 #   drop        a glTF model and an EXR environment dropped on the window replace the scene's; the screenshot
 #               matches the headless render of the saved scene
 #   minimize    under a window manager (twm) the window is iconified and restored: nothing is drawn meanwhile,
@@ -107,6 +109,46 @@ JSON
   info_line s2.png >info.txt
   grep -qE '"stats":\[\{"max":0(\.0)?,' info.txt || fail "hot reload: red is not zero after the fix: $(cat info.txt)"
   if "$image_tool" compare s0.png s2.png --min-psnr 40 >/dev/null 2>&1; then fail "hot reload: the fix is not visible"; fi
+  ;;
+scene-reload)
+  world=/usr/share/blender/datafiles/studiolights/world
+  cp $world/studio.exr env.exr
+  write_scene() {  # EV BACKGROUND: the scene file, replaced in one rename
+    cat >scene.tmp <<JSON
+{"models": [{"shape": "sphereGrid", "rows": 2, "columns": 3}],
+ "environment": {"hdr": "env.exr", "background": $2},
+ "render": {"width": 320, "height": 180, "exposure": $1}}
+JSON
+    mv scene.tmp scene.json
+  }
+  write_scene 0 '"skybox"'
+  cat >script.json <<'JSON'
+[{"frame": 3, "screenshot": "r0.png"},
+ {"frame": 4, "waitReload": 120}, {"frame": 6, "screenshot": "r1.png"},
+ {"frame": 7, "waitReload": 120}, {"frame": 9, "screenshot": "r2.png"},
+ {"frame": 10, "quit": true}]
+JSON
+  xvfb "$tool" scene.json --window --script script.json >out.txt 2>err.txt &
+  pid=$!
+  wait_for() { for _ in $(seq 600); do [ -s "$1" ] && return 0; kill -0 $pid 2>/dev/null || return 1; sleep 0.2; done; return 1; }
+  wait_for r0.png || fail "scene reload: r0.png never written: $(tail -3 err.txt)"
+  headless scene.json h0.png
+  write_scene 1.5 '[0.2, 0.3, 0.5]'
+  wait_for r1.png || fail "scene reload: r1.png never written after the scene edit: $(tail -3 err.txt)"
+  headless scene.json h1.png
+  cp $world/forest.exr env.tmp && mv env.tmp env.exr
+  wait $pid
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "scene reload run: exit $rc: $(tail -5 err.txt)"
+  no_validation scene reload run
+  headless scene.json h2.png
+  same r0.png h0.png
+  same r1.png h1.png
+  same r2.png h2.png
+  if "$image_tool" compare r0.png r1.png --min-psnr 40 >/dev/null 2>&1; then fail "the scene edit did not show"; fi
+  if "$image_tool" compare r1.png r2.png --min-psnr 40 >/dev/null 2>&1; then fail "the new HDR did not show"; fi
+  grep -q "reloaded .*scene.json" err.txt || fail "scene reload: not reported: $(cat err.txt)"
+  grep -q "reloaded .*env.exr" err.txt || fail "environment reload: not reported: $(cat err.txt)"
   ;;
 drop)
   model=/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf
