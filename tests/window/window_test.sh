@@ -9,6 +9,8 @@
 #               shader's error is reported (file:line), the last good pipelines keep rendering, the fix shows
 #   scene-reload  editing the scene file (exposure, background) and then replacing its HDR while the window runs:
 #               each reload shows in the next screenshot, which matches the headless render of the file as edited
+#   cameras     C cycles through a model's glTF cameras (each screenshot equals the headless --camera N render),
+#               R after an orbit returns to the starting view
 #   drop        a glTF model and an EXR environment dropped on the window replace the scene's; the screenshot
 #               matches the headless render of the saved scene
 #   minimize    under a window manager (twm) the window is iconified and restored: nothing is drawn meanwhile,
@@ -149,6 +151,22 @@ JSON
   if "$image_tool" compare r1.png r2.png --min-psnr 40 >/dev/null 2>&1; then fail "the new HDR did not show"; fi
   grep -q "reloaded .*scene.json" err.txt || fail "scene reload: not reported: $(cat err.txt)"
   grep -q "reloaded .*env.exr" err.txt || fail "environment reload: not reported: $(cat err.txt)"
+  ;;
+cameras)
+  model=/usr/share/assimp/models/glTF2/cameras/Cameras.gltf
+  cat >script.json <<'JSON'
+[{"frame": 2, "orbit": [80, 20]}, {"frame": 3, "key": "R"}, {"frame": 4, "screenshot": "start.png"},
+ {"frame": 5, "key": "C"}, {"frame": 6, "screenshot": "c0.png"},
+ {"frame": 7, "key": "C"}, {"frame": 8, "screenshot": "c1.png"},
+ {"frame": 9, "quit": true}]
+JSON
+  xvfb "$tool" "$model" --window --size 320x180 --script script.json >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "cameras run: exit $rc: $(tail -5 err.txt)"
+  no_validation cameras run
+  headless "$model" h.png --size 320x180 && same start.png h.png
+  headless "$model" h0.png --size 320x180 --camera 0 && same c0.png h0.png
+  headless "$model" h1.png --size 320x180 --camera 1 && same c1.png h1.png
   ;;
 drop)
   model=/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf
