@@ -19,7 +19,8 @@ png_size() { python3 -c "import struct,sys; d=open(sys.argv[1],'rb').read(24); a
 if [ "$mode" = usage ]; then
   run --help
   [ "$rc" -eq 0 ] || fail "--help: exit $rc"
-  for opt in --size --msaa --exposure --tonemap --camera --bench --json --stats -o; do
+  for opt in --size --msaa --exposure --tonemap --camera --bench --json --stats -o --window --frames --screenshot \
+             --script --shader-dir --no-vsync --wireframe --debug; do
     grep -qF -- "$opt" out.txt || fail "--help does not document $opt"
   done
   expect_error 2 "scene" - -- 
@@ -97,6 +98,13 @@ expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 7
 expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 99999999999999999999999
 expect_error 2 "out.jpg" out.jpg -- "$scene" -o out.jpg
 expect_error 1 "no/such/dir" - -- "$scene" -o no/such/dir/x.png
+expect_error 2 "need --window" out.png -- "$scene" -o out.png --frames 3
+expect_error 2 "need --window" out.png -- "$scene" -o out.png --screenshot s.png
+expect_error 2 "--debug" out.png -- "$scene" -o out.png --debug sepia
+# The window's own input errors come before any window opens (no display needed).
+printf '[{"frame": 1, "orbt": [1, 2]}]' > bad-script.json
+expect_error 1 "bad-script.json: /0/orbt" - -- "$scene" --window --script bad-script.json
+expect_error 2 "--shader-dir" - -- "$scene" --window --shader-dir no/such/dir
 
 # --- no Vulkan driver ---
 VK_ICD_FILENAMES=$dir/none.json VK_DRIVER_FILES=$dir/none.json expect_error 1 "Vulkan" out.png -- "$scene" -o out.png
