@@ -1,0 +1,134 @@
+// The swapchain and one frame: acquire, record, blit, UI, submit, present; screenshots.
+#include "window/viewer_impl.h"
+
+namespace prism::window::detail {
+
+Status Viewer::recreateSwapchain() {
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    PRISM_TRY(swapchain_->recreate(uint32_t(std::max(w, 0)), uint32_t(std::max(h, 0)), st_.vsync));
+    ui_->onSwapchainRecreated(*swapchain_);
+    if (swapchain_->valid()) {
+        PRISM_TRY(renderer_->resize(swapchain_->extent().width, swapchain_->extent().height));
+        haveImage_ = false;
+    }
+    framebufferResized_ = false;
+    return {};
+}
+
+bool Viewer::drawFrame(bool renderScene) {
+    if (!swapchain_->valid()) return false;
+    const uint32_t slot = uint32_t(frame_ % kSlots);
+    VkDevice dev = ctx_->device();
+    VK_CHECK(vkWaitForFences(dev, 1, &fences_[slot], VK_TRUE, UINT64_MAX));
+    if (slotUsed_[slot]) {
+        auto passes = renderer_->passTimes(slot);
+        if (!passes.empty()) {
+            st_.stats.passes = passes;
+            st_.stats.gpuMs = 0;
+            for (const auto& p : passes) st_.stats.gpuMs += p.ms;
+        }
+        slotUsed_[slot] = false;
+    }
+    uint32_t image = 0;
+    VkResult r = vkAcquireNextImageKHR(dev, swapchain_->handle(), UINT64_MAX, acquired_[slot], VK_NULL_HANDLE, &image);
+    if (r == VK_ERROR_OUT_OF_DATE_KHR) {
+        framebufferResized_ = true;
+        return false;
+    }
+    if (r != VK_SUBOPTIMAL_KHR) VK_CHECK(r);
+    VK_CHECK(vkResetFences(dev, 1, &fences_[slot]));
+
+    ui_->newFrame();
+    drawPanel(st_);
+
+    VkCommandBuffer cmd = cmds_[slot];
+    VK_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+    if (renderScene) {
+        scene::Scene& s = st_.scene;
+        s.camera = st_.camera.camera();
+        passes::RenderOptions ro;
+        ro.debugView = st_.debugView;
+        ro.wireframe = st_.wireframe;
+        ro.readLdr = false;
+        const passes::FrameStats fs = renderer_->record(cmd, slot, s, *gpuScene_, *env_, ro);
+        if (frame_ == 0)
+            for (const auto& w : fs.warnings) PRISM_WARN("%s: %s", o_.scenePath.string().c_str(), w.c_str());
+        st_.stats.drawCalls = fs.drawCalls;
+        st_.stats.triangles = fs.triangles;
+        slotUsed_[slot] = true;
+        haveImage_ = true;
+    }
+    const VkImage target = swapchain_->image(image);
+    const VkExtent2D e = swapchain_->extent();
+    const VkImageSubresourceRange colour{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    auto barrier = [&](VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                       VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+        vk::imageBarrier(cmd, target, colour, {from, to, srcStage, dstStage, srcAccess, dstAccess});
+    };
+    // The acquire semaphore is waited at the transfer stage: the blit is the image's first use.
+    barrier(VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+            VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    if (haveImage_) {
+        VkImageBlit region{};
+        region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.srcOffsets[1] = {int32_t(renderer_->width()), int32_t(renderer_->height()), 1};
+        region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.dstOffsets[1] = {int32_t(e.width), int32_t(e.height), 1};
+        const bool same = renderer_->width() == e.width && renderer_->height() == e.height;
+        vkCmdBlitImage(cmd, renderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region, same ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
+    } else {
+        VkClearColorValue grey{{0.05f, 0.05f, 0.05f, 1.0f}};
+        VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vkCmdClearColorImage(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &grey, 1, &range);
+    }
+    barrier(VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+            VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+            VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    ui_->render(cmd, image);  // ends in PRESENT_SRC_KHR
+    VK_CHECK(vkEndCommandBuffer(cmd));
+
+    VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    wait.semaphore = acquired_[slot];
+    wait.stageMask = VK_PIPELINE_STAGE_2_TRANSFER_BIT;
+    VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    signal.semaphore = swapchain_->renderDone(image);
+    signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+    cbi.commandBuffer = cmd;
+    VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    si.waitSemaphoreInfoCount = 1;
+    si.pWaitSemaphoreInfos = &wait;
+    si.commandBufferInfoCount = 1;
+    si.pCommandBufferInfos = &cbi;
+    si.signalSemaphoreInfoCount = 1;
+    si.pSignalSemaphoreInfos = &signal;
+    VK_CHECK(vkQueueSubmit2(ctx_->queue(), 1, &si, fences_[slot]));
+
+    VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+    pi.waitSemaphoreCount = 1;
+    VkSemaphore done = swapchain_->renderDone(image);
+    pi.pWaitSemaphores = &done;
+    pi.swapchainCount = 1;
+    VkSwapchainKHR sc = swapchain_->handle();
+    pi.pSwapchains = &sc;
+    pi.pImageIndices = &image;
+    r = vkQueuePresentKHR(ctx_->queue(), &pi);
+    if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) framebufferResized_ = true;
+    else VK_CHECK(r);
+    return renderScene;
+}
+
+Status Viewer::screenshot(const fs::path& path) {
+    if (!haveImage_) return fail("%s: no frame rendered yet", path.string().c_str());
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+    return image::writePng(path, renderer_->readLdr());
+}
+
+}  // namespace prism::window::detail

@@ -1,0 +1,146 @@
+// The viewer's implementation, shared by its source files (viewer.cpp: set-up, teardown and the loop;
+// viewer_frame.cpp: swapchain and one frame; viewer_input.cpp: mouse, keys, scripts and panel requests;
+// viewer_reload.cpp: hot reload, loading, drops, screenshots and saving). Not a public header.
+#pragma once
+#include "window/viewer.h"
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "app/errors.h"
+#include "app/measure.h"
+#include "core/log.h"
+#include "gpu/environment.h"
+#include "gpu/gpu_scene.h"
+#include "image/image.h"
+#include "interact/input_script.h"
+#include "passes/debug_views.h"
+#include "passes/renderer.h"
+#include "scene/scene_file.h"
+#include "scene/scene_writer.h"
+#include "vk/check.h"
+#include "vk/commands.h"
+#include "vk/context.h"
+#include "window/file_watcher.h"
+#include "window/panel.h"
+#include "window/swapchain.h"
+#include "window/ui.h"
+#include "window/viewer_state.h"
+
+namespace prism::window::detail {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+inline constexpr const char* kTool = "prism-render";
+inline constexpr uint32_t kSlots = passes::Renderer::kSlots;
+
+inline std::string glfwError() {
+    const char* d = nullptr;
+    glfwGetError(&d);
+    return d ? d : "unknown error";
+}
+
+inline bool isModelFile(const fs::path& p) {
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return e == ".gltf" || e == ".glb";
+}
+inline bool isEnvironmentFile(const fs::path& p) {
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return e == ".hdr" || e == ".exr";
+}
+
+inline bool sameEnvironmentSource(const scene::Environment& a, const scene::Environment& b) {
+    return a.source == b.source && a.file == b.file && a.uniform == b.uniform;
+}
+inline bool sameCamera(const scene::Camera& a, const scene::Camera& b) {
+    return a.world == b.world && a.projection == b.projection && a.yfov == b.yfov && a.ymag == b.ymag &&
+           a.znear == b.znear && a.zfar == b.zfar;
+}
+
+class Viewer {
+public:
+    Viewer(const ViewerOptions& o, scene::Scene s) : o_(o) { st_.scene = std::move(s); }
+    ~Viewer();
+    int run();
+
+private:
+    Status init();
+    Status loadEnvironment();
+    Status loadModels();
+    void resetCameraFromScene();
+    Status recreateSwapchain();
+    // One frame: acquire, record (scene unless renderScene is false: the last image is shown again, for
+    // progress frames during a bake), blit, UI, submit, present. False when the window cannot present now.
+    bool drawFrame(bool renderScene);
+    void handleInput(float dt);
+    void pressKey(const std::string& name);
+    void applyScript();
+    void handleRequests();
+    void checkReloads();
+    void reloadShaders(Clock::time_point detected);
+    void reloadScene();
+    void dropFiles();
+    Status screenshot(const fs::path& path);
+    Status saveScene(const fs::path& path);
+    void message(const std::string& text) const {
+        if (!o_.quiet) std::fprintf(stderr, "%s: %s\n", kTool, text.c_str());
+    }
+    glm::vec2 viewport() const { return {float(renderer_->width()), float(renderer_->height())}; }
+
+    ViewerOptions o_;
+    ViewerState st_;
+    GLFWwindow* window_ = nullptr;
+    std::unique_ptr<vk::Context> ctx_;
+    VkSurfaceKHR surface_ = VK_NULL_HANDLE;
+    std::unique_ptr<Swapchain> swapchain_;
+    std::unique_ptr<Ui> ui_;
+    std::unique_ptr<gpu::GpuScene> gpuScene_;
+    std::unique_ptr<gpu::GpuEnvironment> env_;
+    std::unique_ptr<passes::Renderer> renderer_;
+    VkCommandPool pool_ = VK_NULL_HANDLE;
+    VkCommandBuffer cmds_[kSlots]{};
+    VkFence fences_[kSlots]{};
+    VkSemaphore acquired_[kSlots]{};
+    bool slotUsed_[kSlots]{};
+    bool haveImage_ = false;  // the renderer's image holds a frame (progress frames can show it again)
+
+    // Input.
+    std::vector<std::pair<int, int>> keys_;  // (key, mods) presses since the last frame
+    double scroll_ = 0;
+    std::vector<fs::path> dropped_;
+    glm::dvec2 lastCursor_{0};
+    bool dragging_ = false;
+    bool framebufferResized_ = false;
+
+    // Script, files, session.
+    std::optional<interact::InputScript> script_;
+    size_t nextEvent_ = 0;
+    uint64_t frame_ = 0;
+    uint64_t scriptFrame_ = 0;  // the script's clock: frames rendered while no waitReload holds it
+    bool quit_ = false;         // stop before the next frame
+    bool quitAfterFrame_ = false;  // a script's quit: finish this frame (its screenshots) first
+    std::vector<fs::path> pendingScreenshots_;
+    FileWatcher shaderWatcher_, sceneWatcher_;
+    std::vector<fs::path> droppedModels_;  // the models now shown when they came from a drop (for saving)
+    fs::path savePath_;
+    size_t nextCamera_ = 0;  // C cycles through the glTF cameras
+    std::vector<double> frameTimes_, hotReloadMs_;
+    Clock::time_point lastFrame_{};
+    std::optional<Clock::time_point> reloadPending_;  // a reload's detection time until its frame is presented
+    uint64_t reloadAttempts_ = 0;  // hot reloads tried: shaders, scene file, environment (a script's waitReload)
+    bool shadersFromDir_ = false;  // the pipelines were last compiled from o_.shaderDir (not the embedded SPIR-V)
+    std::optional<std::pair<uint64_t, Clock::time_point>> waiting_;  // waitReload: attempts then, deadline
+    std::string fatal_;                                // ends the run with this error (a script timed out)
+    std::optional<Clock::time_point> minimizedUntil_;  // a script's minimize: restore the window then
+    bool reportedMinimized_ = false;
+};
+
+}  // namespace prism::window::detail

@@ -1,0 +1,179 @@
+// Mouse and keys, input scripts, and the requests the panel files.
+#include "window/viewer_impl.h"
+
+namespace prism::window::detail {
+
+void Viewer::pressKey(const std::string& name) {
+    interact::CameraController& cam = st_.camera;
+    if (name == "F") st_.requests.frameAll = true;
+    else if (name == "R") st_.requests.resetCamera = true;
+    else if (name == "C") st_.requests.nextCamera = true;
+    else if (name == "P") cam.toggleProjection();
+    else if (name == "T")
+        st_.orbitMode = st_.orbitMode == OrbitMode::Turntable ? OrbitMode::Arcball : OrbitMode::Turntable;
+    else if (name == "H") st_.showPanel = !st_.showPanel;
+    else if (name == "L") st_.wireframe = !st_.wireframe;
+    else if (name == "F5") st_.requests.reloadShaders = true;
+    else if (name == "F12") st_.requests.screenshot = true;
+    else if (name == "Ctrl+S") st_.requests.save = true;
+    else if (name == "Escape") quit_ = true;
+}
+
+void Viewer::handleInput(float dt) {
+    for (auto [key, mods] : keys_) {
+        if (ui_->wantsKeyboard()) break;
+        const bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
+        if (ctrl && key == GLFW_KEY_S) pressKey("Ctrl+S");
+        else if (key == GLFW_KEY_F12 || key == GLFW_KEY_PRINT_SCREEN) pressKey("F12");
+        else if (key == GLFW_KEY_F5) pressKey("F5");
+        else if (key == GLFW_KEY_ESCAPE) pressKey("Escape");
+        else if (!ctrl && key >= GLFW_KEY_A && key <= GLFW_KEY_Z &&
+                 glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) != GLFW_PRESS)
+            pressKey(std::string(1, char('A' + (key - GLFW_KEY_A))));
+    }
+    keys_.clear();
+
+    glm::dvec2 cursor;
+    glfwGetCursorPos(window_, &cursor.x, &cursor.y);
+    // Window coordinates to framebuffer pixels (HiDPI: the framebuffer may have more pixels than the window).
+    int ww = 1, wh = 1, fw = 1, fh = 1;
+    glfwGetWindowSize(window_, &ww, &wh);
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    const glm::dvec2 scale(double(fw) / std::max(ww, 1), double(fh) / std::max(wh, 1));
+    const glm::vec2 px = glm::vec2(cursor * scale);
+    const glm::vec2 delta = glm::vec2((cursor - lastCursor_) * scale);
+    lastCursor_ = cursor;
+    if (ui_->wantsMouse()) {
+        scroll_ = 0;
+        dragging_ = false;
+        return;
+    }
+    interact::CameraController& cam = st_.camera;
+    const bool left = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    const bool middle = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+    const bool right = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+    const bool shift = glfwGetKey(window_, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
+                       glfwGetKey(window_, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+    if (dragging_ && delta != glm::vec2(0)) {
+        if ((left && shift) || middle) cam.pan(delta.x, delta.y, viewport());
+        else if (left && st_.orbitMode == OrbitMode::Turntable) cam.orbit(delta.x, delta.y, viewport());
+        else if (left) cam.arcball(px - delta, px, viewport());
+    }
+    if (right) {  // fly: hold the right button, WASD + QE to move, the mouse to look
+        auto k = [&](int key) { return glfwGetKey(window_, key) == GLFW_PRESS ? 1.0f : 0.0f; };
+        const glm::vec3 move(k(GLFW_KEY_D) - k(GLFW_KEY_A), k(GLFW_KEY_E) - k(GLFW_KEY_Q), k(GLFW_KEY_W) - k(GLFW_KEY_S));
+        cam.fly(dt, move, dragging_ ? delta : glm::vec2(0), st_.flySpeed * (shift ? 4.0f : 1.0f));
+    }
+    dragging_ = left || middle || right;
+    if (scroll_ != 0) cam.dollyToCursor(float(scroll_), px, viewport());
+    scroll_ = 0;
+}
+
+void Viewer::applyScript() {
+    if (!script_) return;
+    if (waiting_) {
+        if (reloadAttempts_ > waiting_->first) {
+            waiting_.reset();
+        } else {
+            if (Clock::now() > waiting_->second)
+                fatal_ = o_.script.string() + ": waitReload: no reload within the time given";
+            return;
+        }
+    }
+    interact::CameraController& cam = st_.camera;
+    const glm::vec2 vp = viewport();
+    for (; nextEvent_ < script_->events.size() && script_->events[nextEvent_].frame <= scriptFrame_; ++nextEvent_) {
+        const interact::Action& a = script_->events[nextEvent_].action;
+        namespace ac = interact::action;
+        if (const auto* orbit = std::get_if<ac::Orbit>(&a)) cam.orbit(orbit->delta.x, orbit->delta.y, vp);
+        else if (const auto* ball = std::get_if<ac::Arcball>(&a)) cam.arcball(ball->from, ball->to, vp);
+        else if (const auto* pan = std::get_if<ac::Pan>(&a)) cam.pan(pan->delta.x, pan->delta.y, vp);
+        else if (const auto* zoom = std::get_if<ac::Zoom>(&a)) cam.dollyToCursor(zoom->steps, zoom->cursor.value_or(vp * 0.5f), vp);
+        else if (const auto* resize = std::get_if<ac::Resize>(&a)) {
+            glfwSetWindowSize(window_, int(resize->width), int(resize->height));
+            // Wait (briefly) for the window system to apply it, so that the next frame has the new size.
+            const auto until = Clock::now() + std::chrono::seconds(2);
+            int w = 0, h = 0;
+            do {
+                glfwPollEvents();
+                glfwGetWindowSize(window_, &w, &h);
+            } while ((uint32_t(w) != resize->width || uint32_t(h) != resize->height) && Clock::now() < until);
+            framebufferResized_ = true;
+        } else if (const auto* debug = std::get_if<ac::Debug>(&a)) passes::parseDebugView(debug->view, st_.debugView);
+        else if (const auto* key = std::get_if<ac::Key>(&a)) pressKey(key->name);
+        else if (const auto* shot = std::get_if<ac::Screenshot>(&a)) pendingScreenshots_.push_back(shot->file);
+        else if (const auto* save = std::get_if<ac::Save>(&a)) {
+            if (Status s = saveScene(save->file); !s) message(s.error());
+        } else if (const auto* ev = std::get_if<ac::Exposure>(&a)) st_.scene.render.exposure = ev->ev;
+        else if (const auto* tm = std::get_if<ac::Tonemap>(&a)) st_.scene.render.tonemap = tm->tonemap;
+        else if (std::get_if<ac::Quit>(&a)) quitAfterFrame_ = true;
+        else if (const auto* drop = std::get_if<ac::Drop>(&a)) {
+            dropped_ = drop->files;
+            dropFiles();
+        } else if (const auto* mini = std::get_if<ac::Minimize>(&a)) {
+            glfwIconifyWindow(window_);
+            minimizedUntil_ = Clock::now() + std::chrono::milliseconds(int64_t(mini->seconds * 1000.0f));
+            ++nextEvent_;
+            return;  // the events after it come after the restore
+        } else if (const auto* wait = std::get_if<ac::WaitReload>(&a)) {
+            const auto ms = std::chrono::milliseconds(int64_t(wait->seconds * 1000.0f));
+            waiting_ = std::make_pair(reloadAttempts_, Clock::now() + ms);
+            ++nextEvent_;
+            return;  // the events after it wait for the reload
+        }
+    }
+}
+
+void Viewer::handleRequests() {
+    ViewerRequests& rq = st_.requests;
+    interact::CameraController& cam = st_.camera;
+    if (rq.frameAll) cam.frameAll(st_.scene.model.bounds(), viewport().x / std::max(viewport().y, 1.0f));
+    if (rq.resetCamera) cam.reset();
+    if (rq.nextCamera) {
+        const auto& cams = st_.scene.model.cameras;
+        if (!cams.empty()) cam.setFromCamera(cams[nextCamera_++ % cams.size()], st_.scene.model.bounds());
+        else st_.sceneStatus = "the scene has no glTF cameras";
+    }
+    if (rq.screenshot) {
+        fs::path p = fs::path(o_.scenePath.stem().string() + "-" + std::to_string(frame_) + ".png");
+        if (Status s = screenshot(p); !s) st_.sceneStatus = s.error();
+        else st_.sceneStatus = "wrote " + p.string();
+        message(st_.sceneStatus);
+    }
+    if (rq.save) {
+        if (Status s = saveScene(savePath_); !s) st_.sceneStatus = s.error();
+        else st_.sceneStatus = "saved " + savePath_.string();
+        message(st_.sceneStatus);
+    }
+    if (rq.msaa) {
+        VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+        auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), rq.msaa,
+                                          shadersFromDir_ ? o_.shaderDir : fs::path{});
+        if (r) {
+            renderer_ = std::move(*r);
+            st_.scene.render.msaa = renderer_->samples();
+            haveImage_ = false;
+            for (bool& u : slotUsed_) u = false;
+        } else {
+            st_.sceneStatus = r.error();
+        }
+    }
+    if (rq.vsync >= 0) {
+        st_.vsync = rq.vsync != 0;
+        if (Status s = recreateSwapchain(); !s) st_.sceneStatus = s.error();
+    }
+    if (!rq.environmentFile.empty()) {
+        scene::Environment old = st_.scene.environment;
+        st_.scene.environment.source = scene::EnvironmentSource::Hdr;
+        st_.scene.environment.file = rq.environmentFile;
+        if (Status s = loadEnvironment(); !s) {
+            st_.sceneStatus = s.error();
+            st_.scene.environment = old;
+            message(s.error());
+        }
+    }
+    if (rq.reloadShaders) reloadShaders(Clock::now());
+    rq = {};
+}
+
+}  // namespace prism::window::detail

@@ -1,0 +1,146 @@
+// Loading and hot reload (shaders, scene file, environment), dropped files, saving the scene.
+#include "window/viewer_impl.h"
+
+namespace prism::window::detail {
+
+Status Viewer::loadModels() {
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+    gpuScene_.reset();
+    auto gs = gpu::GpuScene::create(*ctx_, st_.scene.model);
+    if (!gs) return fail("%s: %s", o_.scenePath.string().c_str(), gs.error().c_str());
+    gpuScene_ = std::move(*gs);
+    const float r = std::max(st_.scene.model.bounds().radius(), 1e-3f);
+    st_.flySpeed = r;  // cross the model in about two seconds
+    return {};
+}
+
+Status Viewer::loadEnvironment() {
+    gpu::EnvironmentOptions eo;
+    eo.useCache = o_.useCache;
+    // The bake reports at its stage boundaries (between queue submissions): show a frame with the progress
+    // each time, so the window stays responsive instead of frozen.
+    eo.progress = [&](const char* stage, float done) {
+        char text[128];
+        std::snprintf(text, sizeof text, "baking the environment: %s (%.0f%%)", stage, done * 100.0f);
+        st_.progress = text;
+        glfwPollEvents();
+        if (env_ && gpuScene_) drawFrame(false);
+    };
+    auto env = gpu::loadEnvironment(*ctx_, st_.scene.environment, eo);
+    st_.progress.clear();
+    if (!env) return std::move(env).takeError();
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+    env_ = std::make_unique<gpu::GpuEnvironment>(std::move(*env));
+    return {};
+}
+
+void Viewer::resetCameraFromScene() {
+    st_.camera = interact::CameraController::fromCamera(st_.scene.camera, st_.scene.model.bounds());
+}
+
+void Viewer::reloadShaders(Clock::time_point detected) {
+    if (o_.shaderDir.empty()) {
+        st_.shaderStatus = "no shader folder to reload from (--shader-dir)";
+        return;
+    }
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+    ++reloadAttempts_;
+    if (Status s = renderer_->reloadShaders(o_.shaderDir); !s) {
+        st_.shaderStatus = s.error();
+        st_.shaderError = true;
+        // One line per error, like the compiler's; the last good pipelines keep running.
+        message("shader reload failed, keeping the last good pipelines: " + s.error());
+        return;
+    }
+    st_.shaderError = false;
+    shadersFromDir_ = true;
+    reloadPending_ = detected;
+}
+
+void Viewer::reloadScene() {
+    ++reloadAttempts_;
+    auto loaded = scene::loadScene(o_.scenePath);
+    if (!loaded) {
+        st_.sceneStatus = loaded.error();
+        message("scene reload failed, keeping the last good scene: " + loaded.error());
+        return;
+    }
+    scene::Scene next = std::move(*loaded);
+    const scene::Scene& cur = st_.scene;
+    const bool newCamera = !sameCamera(next.camera, cur.camera);
+    const bool newEnv = !sameEnvironmentSource(next.environment, cur.environment);
+    next.render.width = cur.render.width;  // the window owns the size
+    next.render.height = cur.render.height;
+    const uint32_t msaa = next.render.msaa;
+    const scene::Camera keep = cur.camera;
+    st_.scene = std::move(next);
+    droppedModels_.clear();
+    if (Status s = loadModels(); !s) message(s.error());
+    if (newEnv)
+        if (Status s = loadEnvironment(); !s) message(s.error());
+    if (newCamera) resetCameraFromScene();
+    else st_.scene.camera = keep;
+    if (msaa != renderer_->samples()) st_.requests.msaa = msaa;
+    std::vector<fs::path> files = {o_.scenePath};
+    if (st_.scene.environment.source == scene::EnvironmentSource::Hdr ||
+        st_.scene.environment.source == scene::EnvironmentSource::Ibl)
+        files.push_back(st_.scene.environment.file);
+    sceneWatcher_.watch(files);
+    st_.sceneStatus = "reloaded " + o_.scenePath.string();
+    message(st_.sceneStatus);
+}
+
+void Viewer::checkReloads() {
+    const auto shaderChanges = shaderWatcher_.poll();
+    if (!shaderChanges.empty()) reloadShaders(Clock::now());
+    const auto sceneChanges = sceneWatcher_.poll();
+    if (sceneChanges.empty()) return;
+    const bool sceneFile = std::find(sceneChanges.begin(), sceneChanges.end(), o_.scenePath) != sceneChanges.end();
+    if (sceneFile) {
+        reloadScene();
+    } else {  // the environment file alone
+        ++reloadAttempts_;
+        if (Status s = loadEnvironment(); !s) message("environment reload failed: " + s.error());
+        else message("reloaded " + st_.scene.environment.file.string());
+    }
+}
+
+void Viewer::dropFiles() {
+    std::vector<fs::path> files;
+    files.swap(dropped_);
+    for (const fs::path& f : files) {
+        if (isEnvironmentFile(f)) {
+            st_.requests.environmentFile = f;
+        } else if (isModelFile(f)) {
+            auto loaded = scene::loadScene(f);  // the model as a default scene: its models, lights, cameras
+            if (!loaded) {
+                st_.sceneStatus = loaded.error();
+                message(loaded.error());
+                continue;
+            }
+            st_.scene.model = std::move(loaded->model);
+            st_.scene.sourceText.clear();  // saving now writes the dropped model, not the old scene's models
+            st_.scene.fileLightsBegin = st_.scene.model.lights.size();
+            droppedModels_ = {fs::absolute(f)};
+            if (Status s = loadModels(); !s) message(s.error());
+            st_.camera.frameAll(st_.scene.model.bounds(), viewport().x / std::max(viewport().y, 1.0f));
+            st_.sceneStatus = "loaded " + f.string();
+        } else {
+            st_.sceneStatus = f.string() + ": not a .gltf, .glb, .hdr or .exr file";
+            message(st_.sceneStatus);
+        }
+    }
+}
+
+Status Viewer::saveScene(const fs::path& path) {
+    scene::Scene s = st_.scene;
+    s.camera = st_.camera.camera();
+    s.render.width = renderer_->width();
+    s.render.height = renderer_->height();
+    s.render.msaa = renderer_->samples();
+    PRISM_TRY(scene::saveScene(s, path, droppedModels_));
+    sceneWatcher_.rebase();  // our own write is no reason to reload
+    return {};
+}
+
+}  // namespace prism::window::detail
