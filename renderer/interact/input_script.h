@@ -13,6 +13,8 @@
 //   "debug": "normal"                 a debug view by name (the window mode owns the list and checks it)
 //   "key": "F"                        a key press by name (likewise)
 //   "screenshot": "file.png"          writes the frame
+//   "capture": "file.png"             writes the window as presented, the panel included (the screenshot is
+//                                     the renderer's image alone)
 //   "save": "scene.json"              writes the scene as it stands (camera included)
 //   "exposure": ev                    exposure in EV
 //   "tonemap": "agx"                  one of scene::toneMapperName's names
@@ -61,6 +63,7 @@ struct Resize { uint32_t width = 0, height = 0; };
 struct Debug { std::string view; };
 struct Key { std::string name; };
 struct Screenshot { fs::path file; };  // resolved
+struct Capture { fs::path file; };     // resolved
 struct Save { fs::path file; };        // resolved
 struct Exposure { float ev = 0; };
 struct Tonemap { scene::ToneMapper tonemap = scene::ToneMapper::KhronosNeutral; };
@@ -72,7 +75,7 @@ struct Minimize { float seconds = 0; };
 
 using Action = std::variant<action::Orbit, action::Arcball, action::Pan, action::Zoom, action::Resize, action::Debug,
                             action::Key, action::Screenshot, action::Save, action::Exposure, action::Tonemap,
-                            action::Quit, action::Drop, action::WaitReload, action::Minimize>;
+                            action::Quit, action::Drop, action::WaitReload, action::Minimize, action::Capture>;
 
 struct InputEvent {
     uint64_t frame = 0;

@@ -123,8 +123,8 @@ void drawPanel(ViewerState& s) {
     }
     if (!s.showPanel) return;
     ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
-    ImGui::Begin("Prism (H hides)");
+    // Fits its content: sections open and close, the window follows (no scroll bar in a 720p window).
+    ImGui::Begin("Prism (H hides)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     if (ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen)) statsSection(s);
     if (ImGui::CollapsingHeader("Image", ImGuiTreeNodeFlags_DefaultOpen)) imageSection(s);
     if (ImGui::CollapsingHeader("Environment")) environmentSection(s);

@@ -36,9 +36,12 @@ Status Swapchain::recreate(uint32_t width, uint32_t height, bool vsync) {
         extent_ = {0, 0};
         return {};
     }
-    const VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    VkImageUsageFlags usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     if ((caps.supportedUsageFlags & usage) != usage)
         return fail("the window's surface does not support colour-attachment + transfer-destination images");
+    // Reading back what is presented (input scripts' "capture") where the surface allows it.
+    capture_ = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) != 0;
+    if (capture_) usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
 
     // An sRGB format: the renderer's image holds sRGB codes and the blit keeps them; ImGui's colours (sRGB
     // authored) come out slightly lighter than on a UNORM swapchain, which viewers accept for exact pixels.

@@ -32,6 +32,7 @@ public:
     VkPresentModeKHR presentMode() const { return presentMode_; }
     uint32_t imageCount() const { return uint32_t(images_.size()); }
     uint32_t minImageCount() const { return minImageCount_; }
+    bool canCapture() const { return capture_; }  // images can be copied from (TRANSFER_SRC usage)
     VkImage image(uint32_t i) const { return images_[i]; }
     VkImageView view(uint32_t i) const { return views_[i]; }
     // Signalled by the submission that renders image i, waited on by its present: one per image, because a
@@ -48,6 +49,7 @@ private:
     VkExtent2D extent_{0, 0};
     VkPresentModeKHR presentMode_ = VK_PRESENT_MODE_FIFO_KHR;
     uint32_t minImageCount_ = 2;
+    bool capture_ = false;
     std::vector<VkImage> images_;
     std::vector<VkImageView> views_;
     std::vector<VkSemaphore> renderDone_;

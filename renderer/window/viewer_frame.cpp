@@ -92,6 +92,22 @@ bool Viewer::drawFrame(bool renderScene) {
             VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
             VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     ui_->render(cmd, image);  // ends in PRESENT_SRC_KHR
+    // A capture: the presented pixels (scene and panel) copied out before the present.
+    vk::Buffer captured;
+    const bool capture = !pendingCaptures_.empty() && swapchain_->canCapture();
+    if (capture) {
+        captured = vk::Buffer(*ctx_, {VkDeviceSize(e.width) * e.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                      vk::MemoryUsage::Readback, "window capture"});
+        barrier(VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {e.width, e.height, 1};
+        vkCmdCopyImageToBuffer(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, captured.handle(), 1, &region);
+        barrier(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
+    }
     VK_CHECK(vkEndCommandBuffer(cmd));
 
     VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
@@ -122,6 +138,25 @@ bool Viewer::drawFrame(bool renderScene) {
     r = vkQueuePresentKHR(ctx_->queue(), &pi);
     if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) framebufferResized_ = true;
     else VK_CHECK(r);
+    if (!pendingCaptures_.empty()) {
+        std::vector<fs::path> files;
+        files.swap(pendingCaptures_);
+        if (!capture) {
+            message("capture: this window's surface cannot be read back");
+        } else {
+            VK_CHECK(vkDeviceWaitIdle(dev));
+            const auto* bytes = static_cast<const uint8_t*>(captured.mapped());
+            const bool bgra = swapchain_->format() == VK_FORMAT_B8G8R8A8_SRGB ||
+                              swapchain_->format() == VK_FORMAT_B8G8R8A8_UNORM;
+            image::Image shot(e.width, e.height, 4);
+            for (size_t i = 0; i < size_t(e.width) * e.height; ++i)
+                for (int c = 0; c < 4; ++c)
+                    shot.pixels[i * 4 + c] = float(bytes[i * 4 + (bgra && c < 3 ? 2 - c : c)]) / 255.0f;
+            for (const fs::path& f : files)
+                if (Status s = image::writePng(f, shot); !s) message(s.error());
+                else message("captured " + f.string());
+        }
+    }
     return renderScene;
 }
 

@@ -102,6 +102,7 @@ void Viewer::applyScript() {
         } else if (const auto* debug = std::get_if<ac::Debug>(&a)) passes::parseDebugView(debug->view, st_.debugView);
         else if (const auto* key = std::get_if<ac::Key>(&a)) pressKey(key->name);
         else if (const auto* shot = std::get_if<ac::Screenshot>(&a)) pendingScreenshots_.push_back(shot->file);
+        else if (const auto* cap = std::get_if<ac::Capture>(&a)) pendingCaptures_.push_back(cap->file);
         else if (const auto* save = std::get_if<ac::Save>(&a)) {
             if (Status s = saveScene(save->file); !s) message(s.error());
         } else if (const auto* ev = std::get_if<ac::Exposure>(&a)) st_.scene.render.exposure = ev->ev;

@@ -4,7 +4,8 @@
 #   window_test.sh CASE PRISM_RENDER PRISM_IMAGE WORKDIR
 # Cases:
 #   scripted    orbit, zoom, pan, arcball, resize (also to 1x1 and back), a debug view, the projection toggle;
-#               each screenshot must match the headless render of the scene file saved at the same frame
+#               each screenshot must match the headless render of the scene file saved at the same frame, and
+#               the window's presented pixels equal the screenshot with the panel hidden (H)
 #   hot-reload  a copy of shaders/ is broken, then fixed with a visible change while the window runs: the broken
 #               shader's error is reported (file:line), the last good pipelines keep rendering, the fix shows
 #   scene-reload  editing the scene file (exposure, background) and then replacing its HDR while the window runs:
@@ -48,8 +49,10 @@ scripted)
 [{"frame": 2, "orbit": [60, 15]},
  {"frame": 3, "zoom": 2, "cursor": [200, 80]},
  {"frame": 4, "pan": [10, -5]},
- {"frame": 6, "screenshot": "a.png"}, {"frame": 6, "save": "a.json"},
- {"frame": 7, "resize": [256, 144]},
+ {"frame": 6, "screenshot": "a.png"}, {"frame": 6, "save": "a.json"}, {"frame": 6, "capture": "win-a.png"},
+ {"frame": 7, "key": "H"}, {"frame": 7, "screenshot": "a2.png"}, {"frame": 7, "capture": "win-a2.png"},
+ {"frame": 8, "key": "H"},
+ {"frame": 8, "resize": [256, 144]},
  {"frame": 8, "arcball": [[100, 70], [140, 60]]},
  {"frame": 9, "debug": "normal"},
  {"frame": 11, "screenshot": "b.png"}, {"frame": 11, "save": "b.json"},
@@ -71,6 +74,9 @@ JSON
   [ "$(size_of c.png)" = 320x180 ] || fail "c.png is $(size_of c.png), expected 320x180 (after 1x1 and back)"
   grep -q '"orthographic"' c.json || fail "c.json: the P key did not switch to an orthographic camera"
   headless a.json ha.png && same a.png ha.png
+  # What the window shows: the screenshot's pixels, exactly, once the panel is hidden (H); with the panel, more.
+  "$image_tool" compare win-a2.png a2.png --min-psnr inf >cmp.txt 2>&1 || fail "the window does not show the rendered image: $(cat cmp.txt)"
+  if "$image_tool" compare win-a.png a.png --min-psnr inf >/dev/null 2>&1; then fail "the panel is not drawn over the window"; fi
   headless b.json hb.png --debug normal && same b.png hb.png
   headless c.json hc.png && same c.png hc.png
   # The input moved the camera: the first screenshot is not the scene file's own view.
