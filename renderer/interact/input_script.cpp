@@ -17,7 +17,7 @@ using Json = nlohmann::ordered_json;  // document order: the first unknown key r
 
 const std::vector<std::string_view> kActions = {"orbit", "arcball", "pan",      "zoom",     "resize",  "debug",
                                                 "key",   "screenshot", "save", "exposure", "tonemap", "quit",
-                                                "drop",  "waitReload", "minimize", "capture"};
+                                                "drop",  "waitReload", "minimize", "capture", "click"};
 constexpr int64_t kMaxWindowSide = 16384;  // a sanity bound: desktop GPUs' usual maxImageDimension2D
 
 // Thrown by the readers below and caught in parseInputScript only, as in scene/scene_file.cpp: one line per
@@ -91,6 +91,7 @@ Action parseAction(const std::string& key, const Json& event, const std::string&
     if (key == "key") return action::Key{name(j, pointer)};
     if (key == "screenshot") return action::Screenshot{file(j, pointer, dir)};
     if (key == "capture") return action::Capture{file(j, pointer, dir)};
+    if (key == "click") return action::Click{name(j, pointer)};
     if (key == "save") return action::Save{file(j, pointer, dir)};
     if (key == "exposure") return action::Exposure{number(j, pointer)};
     if (key == "tonemap") {

@@ -15,6 +15,8 @@
 //   "screenshot": "file.png"          writes the frame
 //   "capture": "file.png"             writes the window as presented, the panel included (the screenshot is
 //                                     the renderer's image alone)
+//   "click": "wireframe overlay (L)"  a left click on the panel widget with that label (the window mode's
+//                                     panel names them; widgets of light N are "light N/colour", ...)
 //   "save": "scene.json"              writes the scene as it stands (camera included)
 //   "exposure": ev                    exposure in EV
 //   "tonemap": "agx"                  one of scene::toneMapperName's names
@@ -64,6 +66,7 @@ struct Debug { std::string view; };
 struct Key { std::string name; };
 struct Screenshot { fs::path file; };  // resolved
 struct Capture { fs::path file; };     // resolved
+struct Click { std::string widget; };  // a panel widget's label
 struct Save { fs::path file; };        // resolved
 struct Exposure { float ev = 0; };
 struct Tonemap { scene::ToneMapper tonemap = scene::ToneMapper::KhronosNeutral; };
@@ -75,7 +78,8 @@ struct Minimize { float seconds = 0; };
 
 using Action = std::variant<action::Orbit, action::Arcball, action::Pan, action::Zoom, action::Resize, action::Debug,
                             action::Key, action::Screenshot, action::Save, action::Exposure, action::Tonemap,
-                            action::Quit, action::Drop, action::WaitReload, action::Minimize, action::Capture>;
+                            action::Quit, action::Drop, action::WaitReload, action::Minimize, action::Capture,
+                            action::Click>;
 
 struct InputEvent {
     uint64_t frame = 0;

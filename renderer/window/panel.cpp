@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "passes/debug_views.h"
@@ -11,6 +12,14 @@
 
 namespace prism::window {
 namespace {
+
+// Records where the widget just drawn is (for scripted clicks) and passes its result on.
+std::string g_prefix;  // "light N/" while a light's widgets are drawn
+bool tracked(ViewerState& s, const char* label, bool result) {
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    s.widgets[g_prefix + label] = {glm::vec2(a.x, a.y), glm::vec2(b.x, b.y)};
+    return result;
+}
 
 // A light's travel direction as azimuth / elevation in degrees, for dragging.
 void directionEditor(const char* label, glm::vec3& d) {
@@ -48,34 +57,34 @@ void environmentSection(ViewerState& s) {
                                                                           : nullptr;
     ImGui::Text("%s", source ? source : e.file.filename().string().c_str());
     static char path[512] = "";
-    ImGui::InputText("HDR file", path, sizeof path);
+    tracked(s, "HDR file", ImGui::InputText("HDR file", path, sizeof path));
     ImGui::SameLine();
-    if (ImGui::Button("Load") && path[0]) s.requests.environmentFile = path;
-    ImGui::SliderFloat("intensity", &e.intensity, 0.0f, 8.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-    ImGui::SliderFloat("rotation", &e.rotationDegrees, -180.0f, 180.0f, "%.0f deg");
+    if (tracked(s, "Load", ImGui::Button("Load")) && path[0]) s.requests.environmentFile = path;
+    tracked(s, "intensity", ImGui::SliderFloat("intensity", &e.intensity, 0.0f, 8.0f, "%.2f", ImGuiSliderFlags_Logarithmic));
+    tracked(s, "rotation", ImGui::SliderFloat("rotation", &e.rotationDegrees, -180.0f, 180.0f, "%.0f deg"));
     int bg = int(e.background);
     const char* kinds[] = {"skybox", "blurred skybox", "colour", "transparent"};
-    if (ImGui::Combo("background", &bg, kinds, 4)) e.background = scene::BackgroundKind(bg);
-    if (e.background == scene::BackgroundKind::Blur) ImGui::SliderFloat("blur roughness", &e.blurRoughness, 0.0f, 1.0f);
-    if (e.background == scene::BackgroundKind::Color) ImGui::ColorEdit3("colour", &e.backgroundColor.x, ImGuiColorEditFlags_Float);
+    if (tracked(s, "background", ImGui::Combo("background", &bg, kinds, 4))) e.background = scene::BackgroundKind(bg);
+    if (e.background == scene::BackgroundKind::Blur) tracked(s, "blur roughness", ImGui::SliderFloat("blur roughness", &e.blurRoughness, 0.0f, 1.0f));
+    if (e.background == scene::BackgroundKind::Color) tracked(s, "colour", ImGui::ColorEdit3("colour", &e.backgroundColor.x, ImGuiColorEditFlags_Float));
 }
 
 void imageSection(ViewerState& s) {
     scene::RenderSettings& r = s.scene.render;
-    ImGui::SliderFloat("exposure", &r.exposure, -8.0f, 8.0f, "%.2f EV");
+    tracked(s, "exposure", ImGui::SliderFloat("exposure", &r.exposure, -8.0f, 8.0f, "%.2f EV"));
     int tm = int(r.tonemap);
     const char* mappers[] = {"aces", "khronos-neutral", "agx", "reinhard", "none"};
-    if (ImGui::Combo("tone mapper", &tm, mappers, 5)) r.tonemap = scene::ToneMapper(tm);
+    if (tracked(s, "tone mapper", ImGui::Combo("tone mapper", &tm, mappers, 5))) r.tonemap = scene::ToneMapper(tm);
     int msaa = r.msaa == 8 ? 3 : r.msaa == 4 ? 2 : r.msaa == 2 ? 1 : 0;
     const char* counts[] = {"1", "2", "4", "8"};
-    if (ImGui::Combo("MSAA", &msaa, counts, 4)) s.requests.msaa = 1u << msaa;
+    if (tracked(s, "MSAA", ImGui::Combo("MSAA", &msaa, counts, 4))) s.requests.msaa = 1u << msaa;
     int view = int(s.debugView);
     std::vector<const char*> names;
     for (uint32_t i = 0; i < passes::debugViewCount(); ++i) names.push_back(passes::debugViewName(i));
-    if (ImGui::Combo("debug view", &view, names.data(), int(names.size()))) s.debugView = uint32_t(view);
-    ImGui::Checkbox("wireframe overlay (L)", &s.wireframe);
+    if (tracked(s, "debug view", ImGui::Combo("debug view", &view, names.data(), int(names.size())))) s.debugView = uint32_t(view);
+    tracked(s, "wireframe overlay (L)", ImGui::Checkbox("wireframe overlay (L)", &s.wireframe));
     bool vsync = s.vsync;
-    if (ImGui::Checkbox("vsync", &vsync)) s.requests.vsync = vsync ? 1 : 0;
+    if (tracked(s, "vsync", ImGui::Checkbox("vsync", &vsync))) s.requests.vsync = vsync ? 1 : 0;
 }
 
 void lightsSection(ViewerState& s) {
@@ -84,36 +93,39 @@ void lightsSection(ViewerState& s) {
     for (size_t i = 0; i < lights.size(); ++i) {
         scene::Light& l = lights[i];
         ImGui::PushID(int(i));
+        g_prefix = "light " + std::to_string(i) + "/";
         const char* type = l.type == scene::LightType::Directional ? "directional"
                            : l.type == scene::LightType::Point     ? "point"
                                                                    : "spot";
         ImGui::Text("%zu: %s %s", i, type, l.name.c_str());
         if (l.type != scene::LightType::Point) directionEditor("azimuth, elevation", l.direction);
-        ImGui::ColorEdit3("colour", &l.color.x);
-        ImGui::DragFloat("intensity", &l.intensity, 0.05f, 0.0f, 1e6f, "%.2f", ImGuiSliderFlags_Logarithmic);
-        ImGui::Checkbox("shadows", &l.castShadows);
+        tracked(s, "colour", ImGui::ColorEdit3("colour", &l.color.x));
+        tracked(s, "intensity", ImGui::DragFloat("intensity", &l.intensity, 0.05f, 0.0f, 1e6f, "%.2f", ImGuiSliderFlags_Logarithmic));
+        tracked(s, "shadows", ImGui::Checkbox("shadows", &l.castShadows));
         ImGui::PopID();
+        g_prefix.clear();
     }
 }
 
 void cameraSection(ViewerState& s) {
     int mode = int(s.orbitMode);
     const char* modes[] = {"turntable", "arcball"};
-    if (ImGui::Combo("orbit (T)", &mode, modes, 2)) s.orbitMode = OrbitMode(mode);
+    if (tracked(s, "orbit (T)", ImGui::Combo("orbit (T)", &mode, modes, 2))) s.orbitMode = OrbitMode(mode);
     bool ortho = s.camera.projection() == scene::Projection::Orthographic;
-    if (ImGui::Checkbox("orthographic (P)", &ortho))
+    if (tracked(s, "orthographic (P)", ImGui::Checkbox("orthographic (P)", &ortho)))
         s.camera.setProjection(ortho ? scene::Projection::Orthographic : scene::Projection::Perspective);
-    if (ImGui::Button("frame all (F)")) s.requests.frameAll = true;
+    if (tracked(s, "frame all (F)", ImGui::Button("frame all (F)"))) s.requests.frameAll = true;
     ImGui::SameLine();
-    if (ImGui::Button("reset (R)")) s.requests.resetCamera = true;
+    if (tracked(s, "reset (R)", ImGui::Button("reset (R)"))) s.requests.resetCamera = true;
     ImGui::SameLine();
-    if (ImGui::Button("next glTF camera (C)")) s.requests.nextCamera = true;
+    if (tracked(s, "next glTF camera (C)", ImGui::Button("next glTF camera (C)"))) s.requests.nextCamera = true;
     ImGui::TextDisabled("LMB orbit, Shift+LMB / MMB pan, wheel zoom to cursor, RMB + WASDQE fly");
 }
 
 }  // namespace
 
 void drawPanel(ViewerState& s) {
+    s.widgets.clear();  // only what this frame draws can be clicked
     if (!s.progress.empty()) {
         ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x * 0.5f, ImGui::GetIO().DisplaySize.y * 0.5f),
                                 ImGuiCond_Always, ImVec2(0.5f, 0.5f));
@@ -125,16 +137,16 @@ void drawPanel(ViewerState& s) {
     ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
     // Fits its content: sections open and close, the window follows (no scroll bar in a 720p window).
     ImGui::Begin("Prism (H hides)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
-    if (ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen)) statsSection(s);
-    if (ImGui::CollapsingHeader("Image", ImGuiTreeNodeFlags_DefaultOpen)) imageSection(s);
-    if (ImGui::CollapsingHeader("Environment")) environmentSection(s);
-    if (ImGui::CollapsingHeader("Lights")) lightsSection(s);
-    if (ImGui::CollapsingHeader("Camera")) cameraSection(s);
-    if (ImGui::Button("screenshot (F12)")) s.requests.screenshot = true;
+    if (tracked(s, "Statistics", ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen))) statsSection(s);
+    if (tracked(s, "Image", ImGui::CollapsingHeader("Image", ImGuiTreeNodeFlags_DefaultOpen))) imageSection(s);
+    if (tracked(s, "Environment", ImGui::CollapsingHeader("Environment"))) environmentSection(s);
+    if (tracked(s, "Lights", ImGui::CollapsingHeader("Lights"))) lightsSection(s);
+    if (tracked(s, "Camera", ImGui::CollapsingHeader("Camera"))) cameraSection(s);
+    if (tracked(s, "screenshot (F12)", ImGui::Button("screenshot (F12)"))) s.requests.screenshot = true;
     ImGui::SameLine();
-    if (ImGui::Button("save scene (Ctrl+S)")) s.requests.save = true;
+    if (tracked(s, "save scene (Ctrl+S)", ImGui::Button("save scene (Ctrl+S)"))) s.requests.save = true;
     ImGui::SameLine();
-    if (ImGui::Button("reload shaders (F5)")) s.requests.reloadShaders = true;
+    if (tracked(s, "reload shaders (F5)", ImGui::Button("reload shaders (F5)"))) s.requests.reloadShaders = true;
     if (!s.shaderStatus.empty()) {
         if (s.shaderError) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.4f, 1.0f));
         ImGui::TextWrapped("shaders: %s", s.shaderStatus.c_str());

@@ -130,9 +130,14 @@ void Ui::onSwapchainRecreated(const Swapchain& swapchain) {
     }
 }
 
-void Ui::newFrame() {
+void Ui::newFrame(const ScriptedMouse* mouse) {
     ImGui_ImplVulkan_NewFrame();
-    ImGui_ImplGlfw_NewFrame();
+    ImGui_ImplGlfw_NewFrame();  // reads the real mouse into io
+    if (mouse) {
+        ImGuiIO& io = ImGui::GetIO();
+        io.MousePos = ImVec2(mouse->x, mouse->y);
+        io.MouseDown[0] = mouse->down;
+    }
     ImGui::NewFrame();
 }
 

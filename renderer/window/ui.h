@@ -26,7 +26,12 @@ public:
     // After every swapchain recreation (the device idle).
     void onSwapchainRecreated(const Swapchain& swapchain);
     // Starts an ImGui frame; the caller builds the panel, then calls render() (every frame, exactly once).
-    void newFrame();
+    // `mouse`: a scripted mouse (position in ImGui coordinates, left button down) instead of the real one.
+    struct ScriptedMouse {
+        float x = 0, y = 0;
+        bool down = false;
+    };
+    void newFrame(const ScriptedMouse* mouse = nullptr);
     // Draws the UI into swapchain image `image` (in COLOR_ATTACHMENT_OPTIMAL; left in PRESENT_SRC_KHR).
     void render(VkCommandBuffer cmd, uint32_t image);
     bool wantsMouse() const;

@@ -40,7 +40,7 @@ bool Viewer::drawFrame(bool renderScene) {
     if (r != VK_SUBOPTIMAL_KHR) VK_CHECK(r);
     VK_CHECK(vkResetFences(dev, 1, &fences_[slot]));
 
-    ui_->newFrame();
+    ui_->newFrame(scriptedMouse_ ? &*scriptedMouse_ : nullptr);
     drawPanel(st_);
 
     VkCommandBuffer cmd = cmds_[slot];

@@ -128,7 +128,10 @@ private:
     bool quit_ = false;         // stop before the next frame
     bool quitAfterFrame_ = false;  // a script's quit: finish this frame (its screenshots) first
     std::vector<fs::path> pendingScreenshots_;
-    std::vector<fs::path> pendingCaptures_;  // the window as presented, panel included (after the next frame)
+    std::vector<fs::path> pendingCaptures_;
+    // A scripted click: the widget's centre, pressed for one frame and released in the next; the script waits.
+    std::optional<Ui::ScriptedMouse> scriptedMouse_;
+    int clickFrames_ = 0;  // frames of the click still to draw  // the window as presented, panel included (after the next frame)
     FileWatcher shaderWatcher_, sceneWatcher_;
     std::vector<fs::path> droppedModels_;  // the models now shown when they came from a drop (for saving)
     fs::path savePath_;

@@ -3,6 +3,11 @@
 
 namespace prism::window::detail {
 
+// A scripted click, like a person's: the mouse rests on the widget for two frames (a press arriving with the
+// move was not taken by the panel in ImGui 1.86), holds the button for two and releases it for one (widgets
+// act on the release); then the script goes on.
+constexpr int kClickFrames = 5;
+
 void Viewer::pressKey(const std::string& name) {
     interact::CameraController& cam = st_.camera;
     if (name == "F") st_.requests.frameAll = true;
@@ -71,6 +76,12 @@ void Viewer::handleInput(float dt) {
 
 void Viewer::applyScript() {
     if (!script_) return;
+    if (clickFrames_ > 0) {  // frames left of a click: 4 hover, 3-2 pressed, 1 released
+        --clickFrames_;
+        scriptedMouse_->down = clickFrames_ == 3 || clickFrames_ == 2;
+        if (clickFrames_ > 0) return;
+        scriptedMouse_.reset();
+    }
     if (waiting_) {
         if (reloadAttempts_ > waiting_->first) {
             waiting_.reset();
@@ -103,6 +114,18 @@ void Viewer::applyScript() {
         else if (const auto* key = std::get_if<ac::Key>(&a)) pressKey(key->name);
         else if (const auto* shot = std::get_if<ac::Screenshot>(&a)) pendingScreenshots_.push_back(shot->file);
         else if (const auto* cap = std::get_if<ac::Capture>(&a)) pendingCaptures_.push_back(cap->file);
+        else if (const auto* click = std::get_if<ac::Click>(&a)) {
+            const auto it = st_.widgets.find(click->widget);
+            if (it == st_.widgets.end()) {
+                fatal_ = o_.script.string() + ": click: no widget '" + click->widget + "' in the panel";
+                return;
+            }
+            const glm::vec2 c = (it->second.first + it->second.second) * 0.5f;
+            scriptedMouse_ = Ui::ScriptedMouse{c.x, c.y, false};
+            clickFrames_ = kClickFrames;
+            ++nextEvent_;
+            return;
+        }
         else if (const auto* save = std::get_if<ac::Save>(&a)) {
             if (Status s = saveScene(save->file); !s) message(s.error());
         } else if (const auto* ev = std::get_if<ac::Exposure>(&a)) st_.scene.render.exposure = ev->ev;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,9 @@ struct ViewerState {
     bool shaderError = false;
     std::string sceneStatus;    // reload / load / save messages
     std::string progress;       // non-empty while an environment bakes
+    // The panel's widgets by label, as drawn in the last frame (ImGui coordinates, min and max corners): input
+    // scripts click them by name. Labels inside a light's section are prefixed "light N/".
+    std::map<std::string, std::pair<glm::vec2, glm::vec2>> widgets;
 };
 
 }  // namespace prism::window

@@ -35,6 +35,7 @@ constexpr const char* kEveryEvent = R"({"events": [
   {"frame": 8, "waitReload": 30},
   {"frame": 8, "minimize": 0.5},
   {"frame": 8, "capture": "cap.png"},
+  {"frame": 8, "click": "vsync"},
   {"frame": 8, "quit": true}
 ]})";
 
@@ -42,9 +43,9 @@ TEST(InputScript, ReadsEveryEventKind) {
     const Result<InputScript> r = parseInputScript(kEveryEvent, "/scripts/run.json");
     ASSERT_TRUE(r.ok()) << r.error();
     const std::vector<InputEvent>& e = r->events;
-    ASSERT_EQ(e.size(), 18u);
+    ASSERT_EQ(e.size(), 19u);
     EXPECT_EQ(r->file, "/scripts/run.json");
-    const uint64_t frames[] = {0, 1, 1, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 8, 8, 8, 8, 8};
+    const uint64_t frames[] = {0, 1, 1, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 8, 8, 8, 8, 8, 8};
     for (size_t i = 0; i < e.size(); ++i) EXPECT_EQ(e[i].frame, frames[i]) << i;
 
     EXPECT_EQ(as<action::Resize>(e[0]).width, 800u);
@@ -72,7 +73,8 @@ TEST(InputScript, ReadsEveryEventKind) {
     EXPECT_EQ(as<action::WaitReload>(e[14]).seconds, 30.0f);
     EXPECT_EQ(as<action::Minimize>(e[15]).seconds, 0.5f);
     EXPECT_EQ(as<action::Capture>(e[16]).file, fs::path("/scripts/cap.png"));
-    EXPECT_TRUE(std::holds_alternative<action::Quit>(e[17].action));
+    EXPECT_EQ(as<action::Click>(e[17]).widget, "vsync");
+    EXPECT_TRUE(std::holds_alternative<action::Quit>(e[18].action));
 }
 
 TEST(InputScript, ABareArrayAndAnEmptyScript) {
@@ -122,16 +124,16 @@ TEST(InputScript, MalformedEventsNameTheirPointer) {
         {R"({"frame": -1, "orbit": [1, 2]})", "/events/0/frame: must be >= 0, got -1"},
         {R"({"frame": 1.5, "orbit": [1, 2]})", "/events/0/frame: expected integer"},
         {R"({"frame": 0})", "/events/0: no action (one of: orbit, arcball, pan, zoom, resize, debug, key, "
-                            "screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture)"},
+                            "screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture, click)"},
         {R"({"frame": 0, "orbit": [1, 2], "pan": [1, 2]})",
          "/events/0: more than one action (orbit, pan); give each its own event"},
         {R"(3)", "/events/0: expected object"},
         {R"({"frame": 0, "orbt": [1, 2]})",
          "/events/0/orbt: unknown key (an event has \"frame\" and one of: orbit, arcball, pan, zoom, resize, "
-         "debug, key, screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture)"},
+         "debug, key, screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture, click)"},
         {R"({"frame": 0, "a/b": 1})", "/events/0/a~1b: unknown key (an event has \"frame\" and one of: orbit, "
                                       "arcball, pan, zoom, resize, debug, key, screenshot, save, exposure, "
-                                      "tonemap, quit, drop, waitReload, minimize, capture)"},
+                                      "tonemap, quit, drop, waitReload, minimize, capture, click)"},
         {R"({"frame": 0, "exposure": 1e300})", "/events/0/exposure: number out of range"},
         {R"({"frame": 0, "drop": []})", "/events/0/drop: expected [\"file\", ...]"},
         {R"({"frame": 0, "drop": ["a.glb", 3]})", "/events/0/drop/1: expected non-empty string"},

@@ -10,6 +10,9 @@
 #               shader's error is reported (file:line), the last good pipelines keep rendering, the fix shows
 #   scene-reload  editing the scene file (exposure, background) and then replacing its HDR while the window runs:
 #               each reload shows in the next screenshot, which matches the headless render of the file as edited
+#   panel       clicks on the panel's widgets by label: the wireframe checkbox, the Lights section, the light's
+#               shadows checkbox; each screenshot equals the headless render of the scene saved then (with
+#               --wireframe), and the saved light has no shadows; an unknown widget fails the run
 #   cameras     C cycles through a model's glTF cameras (each screenshot equals the headless --camera N render),
 #               R after an orbit returns to the starting view
 #   drop        a glTF model and an EXR environment dropped on the window replace the scene's; the screenshot
@@ -157,6 +160,30 @@ JSON
   if "$image_tool" compare r1.png r2.png --min-psnr 40 >/dev/null 2>&1; then fail "the new HDR did not show"; fi
   grep -q "reloaded .*scene.json" err.txt || fail "scene reload: not reported: $(cat err.txt)"
   grep -q "reloaded .*env.exr" err.txt || fail "environment reload: not reported: $(cat err.txt)"
+  ;;
+panel)
+  cat >script.json <<'JSON'
+[{"frame": 3, "click": "wireframe overlay (L)"}, {"frame": 4, "screenshot": "p1.png"}, {"frame": 4, "save": "p1.json"},
+ {"frame": 5, "click": "Lights"}, {"frame": 6, "click": "light 0/shadows"},
+ {"frame": 7, "screenshot": "p2.png"}, {"frame": 7, "save": "p2.json"},
+ {"frame": 8, "quit": true}]
+JSON
+  # The whole panel fits a 1280x720 window (the widgets clicked must be on screen).
+  xvfb "$tool" "$scene" --window --size 1280x720 --script script.json >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "panel run: exit $rc: $(tail -5 err.txt)"
+  no_validation panel run
+  headless p1.json hp1.png --wireframe && same p1.png hp1.png
+  headless p1.json hp1-plain.png
+  if "$image_tool" compare p1.png hp1-plain.png --min-psnr 40 >/dev/null 2>&1; then fail "the wireframe checkbox did nothing"; fi
+  grep -q '"shadows": true' p1.json || fail "p1.json: the light should still cast shadows"
+  grep -q '"shadows": false' p2.json || fail "p2.json: the shadows checkbox did not turn the light's shadows off"
+  headless p2.json hp2.png --wireframe && same p2.png hp2.png
+  printf '[{"frame": 2, "click": "no such widget"}]' >bad.json
+  xvfb "$tool" "$scene" --window --size 320x180 --script bad.json >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "an unknown widget: exit $rc, expected 1"
+  grep -q "no widget 'no such widget'" err.txt || fail "an unknown widget: not reported: $(cat err.txt)"
   ;;
 cameras)
   model=/usr/share/assimp/models/glTF2/cameras/Cameras.gltf
