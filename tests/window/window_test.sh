@@ -32,6 +32,16 @@ src=$(cd "$(dirname "$0")/../.." && pwd)
 scene=$src/renderer/scene/default/default.json
 xvfb() { xvfb-run -a -s "-screen 0 1280x1024x24" "$@"; }
 
+# window_run WHAT ARGS...: prism-render ARGS under Xvfb (stdout in out.txt, stderr in err.txt); it must exit 0
+# without validation messages.
+window_run() {
+  local what=$1
+  shift
+  xvfb "$tool" "$@" >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "$what: exit $rc: $(tail -5 err.txt)"
+  no_validation "$what"
+}
 # same A B [ARGS...]: A matches B within the golden tolerance (40 dB PSNR).
 same() {
   "$image_tool" compare "$1" "$2" --min-psnr 40 >cmp.txt 2>&1 || fail "$1 vs $2: $(cat cmp.txt)"
@@ -66,10 +76,7 @@ scripted)
  {"frame": 17, "screenshot": "c.png"}, {"frame": 17, "save": "c.json"},
  {"frame": 18, "key": "Escape"}]
 JSON
-  xvfb "$tool" "$scene" --window --size 320x180 --script script.json --json >out.txt 2>err.txt
-  rc=$?
-  [ "$rc" -eq 0 ] || fail "scripted run: exit $rc: $(tail -5 err.txt)"
-  no_validation scripted run
+  window_run "scripted run" "$scene" --window --size 320x180 --script script.json --json
   for f in a b c; do [ -s $f.png ] && [ -s $f.json ] || fail "scripted run: $f.png / $f.json not written"; done
   grep -q '"frames":18' out.txt || fail "scripted run: --json does not report 18 frames (Escape closes before the 19th): $(cat out.txt)"
   [ "$(size_of a.png)" = 320x180 ] || fail "a.png is $(size_of a.png), expected 320x180"
@@ -169,10 +176,7 @@ panel)
  {"frame": 8, "quit": true}]
 JSON
   # The whole panel fits a 1280x720 window (the widgets clicked must be on screen).
-  xvfb "$tool" "$scene" --window --size 1280x720 --script script.json >out.txt 2>err.txt
-  rc=$?
-  [ "$rc" -eq 0 ] || fail "panel run: exit $rc: $(tail -5 err.txt)"
-  no_validation panel run
+  window_run "panel run" "$scene" --window --size 1280x720 --script script.json
   headless p1.json hp1.png --wireframe && same p1.png hp1.png
   headless p1.json hp1-plain.png
   if "$image_tool" compare p1.png hp1-plain.png --min-psnr 40 >/dev/null 2>&1; then fail "the wireframe checkbox did nothing"; fi
@@ -193,10 +197,7 @@ cameras)
  {"frame": 7, "key": "C"}, {"frame": 8, "screenshot": "c1.png"},
  {"frame": 9, "quit": true}]
 JSON
-  xvfb "$tool" "$model" --window --size 320x180 --script script.json >out.txt 2>err.txt
-  rc=$?
-  [ "$rc" -eq 0 ] || fail "cameras run: exit $rc: $(tail -5 err.txt)"
-  no_validation cameras run
+  window_run "cameras run" "$model" --window --size 320x180 --script script.json
   headless "$model" h.png --size 320x180 && same start.png h.png
   headless "$model" h0.png --size 320x180 --camera 0 && same c0.png h0.png
   headless "$model" h1.png --size 320x180 --camera 1 && same c1.png h1.png
@@ -210,10 +211,7 @@ drop)
  {"frame": 6, "screenshot": "d.png"}, {"frame": 6, "save": "d.json"},
  {"frame": 7, "quit": true}]
 JSON
-  xvfb "$tool" "$scene" --window --size 320x180 --script script.json >out.txt 2>err.txt
-  rc=$?
-  [ "$rc" -eq 0 ] || fail "drop run: exit $rc: $(tail -5 err.txt)"
-  no_validation drop run
+  window_run "drop run" "$scene" --window --size 320x180 --script script.json
   grep -q "BoxTextured.gltf" d.json || fail "d.json does not name the dropped model: $(head -c 300 d.json)"
   grep -q "studio.exr" d.json || fail "d.json does not name the dropped environment"
   headless d.json hd.png && same d.png hd.png
