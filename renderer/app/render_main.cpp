@@ -87,6 +87,13 @@ Status applyOverrides(const Options& o, scene::Scene& s) {
     return {};
 }
 
+// --debug NAME: the view (none when not given), or a usage error.
+Status parseDebugOption(const std::string& name, uint32_t& view) {
+    view = gpu::kDebugNone;
+    if (name.empty() || passes::parseDebugView(name, view)) return {};
+    return fail("--debug %s: expected one of %s", name.c_str(), passes::debugViewList().c_str());
+}
+
 nlohmann::ordered_json passesJson(const std::vector<vk::PassTime>& passes) {
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
     for (const auto& p : passes) j[p.name] = p.ms;
@@ -101,9 +108,8 @@ int runWindow(const Options& o) {
     if (Status st = applyOverrides(o, s); !st) return app::printError(kTool, st.error(), app::kExitUsage);
     window::ViewerOptions vo;
     vo.scenePath = o.scene;
-    if (!o.debug.empty() && !passes::parseDebugView(o.debug, vo.debugView))
-        return app::printError(kTool, "--debug " + o.debug + ": expected one of " + passes::debugViewList(),
-                               app::kExitUsage);
+    if (Status st = parseDebugOption(o.debug, vo.debugView); !st)
+        return app::printError(kTool, st.error(), app::kExitUsage);
     // Hot reload compiles the GLSL of --shader-dir, else $PRISM_SHADER_DIR, else this build's source tree.
     vo.shaderDir = o.shaderDir;
     if (vo.shaderDir.empty())
@@ -147,9 +153,7 @@ int run(const Options& o, Clock::time_point start) {
     scene::Scene s = std::move(*loaded);
     if (Status st = applyOverrides(o, s); !st) return app::printError(tool, st.error(), app::kExitUsage);
     uint32_t debugView = 0;
-    if (!o.debug.empty() && !passes::parseDebugView(o.debug, debugView))
-        return app::printError(tool, "--debug " + o.debug + ": expected one of " + passes::debugViewList(),
-                               app::kExitUsage);
+    if (Status st = parseDebugOption(o.debug, debugView); !st) return app::printError(tool, st.error(), app::kExitUsage);
 
     // --exr-layers: each layer is one more frame in a debug view, without background or tone mapping.
     struct Layer {

@@ -21,12 +21,17 @@ constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 constexpr VkFormat kLdrFormat = VK_FORMAT_R8G8B8A8_SRGB;
 
+// Appends the files of `more` that `files` does not list yet.
+void addFiles(std::vector<std::filesystem::path>& files, const std::vector<std::filesystem::path>& more) {
+    for (const auto& f : more)
+        if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
+}
+
 Result<std::vector<uint32_t>> spirv(const char* name, const std::filesystem::path& dir,
                                     std::vector<std::filesystem::path>& files) {
     auto s = shader::loadShader(name, dir);
     if (!s) return std::move(s).takeError();
-    for (const auto& f : s->files)
-        if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
+    addFiles(files, s->files);
     return std::move(s->spirv);
 }
 
@@ -88,11 +93,17 @@ Renderer::~Renderer() {
     for (VkImageView v : shadowLayerViews_) vkDestroyImageView(ctx_.device(), v, nullptr);
 }
 
-Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa, const std::filesystem::path& shaderDir) {
+Status Renderer::checkSize(uint32_t width, uint32_t height) const {
     const auto& limits = ctx_.properties().limits;
     if (width == 0 || height == 0 || width > limits.maxFramebufferWidth || height > limits.maxFramebufferHeight)
         return fail("image size %ux%u is outside 1..%ux%u", width, height, limits.maxFramebufferWidth,
                     limits.maxFramebufferHeight);
+    return {};
+}
+
+Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa, const std::filesystem::path& shaderDir) {
+    PRISM_TRY(checkSize(width, height));
+    const auto& limits = ctx_.properties().limits;
     if (msaa != 1 && msaa != 2 && msaa != 4 && msaa != 8) return fail("msaa %u: expected 1, 2, 4 or 8", msaa);
     // A count the device lacks (lavapipe has 1 and 4 only) falls back to the largest supported one below it.
     const VkSampleCountFlags supported = limits.framebufferColorSampleCounts & limits.framebufferDepthSampleCounts;
@@ -236,8 +247,7 @@ std::string Renderer::ensureExtraPipelines() {
     auto extras = createExtraPipelines(shaderDir_);
     if (!extras) return extras.error();
     extras_ = std::make_unique<ExtraPipelines>(std::move(*extras));
-    for (const auto& f : extras_->files)
-        if (std::find(shaderFiles_.begin(), shaderFiles_.end(), f) == shaderFiles_.end()) shaderFiles_.push_back(f);
+    addFiles(shaderFiles_, extras_->files);
     return {};
 }
 
@@ -257,10 +267,7 @@ void Renderer::createTargets() {
 }
 
 Status Renderer::resize(uint32_t width, uint32_t height) {
-    const auto& limits = ctx_.properties().limits;
-    if (width == 0 || height == 0 || width > limits.maxFramebufferWidth || height > limits.maxFramebufferHeight)
-        return fail("image size %ux%u is outside 1..%ux%u", width, height, limits.maxFramebufferWidth,
-                    limits.maxFramebufferHeight);
+    PRISM_TRY(checkSize(width, height));
     if (width == width_ && height == height_) return {};
     width_ = width;
     height_ = height;
@@ -282,9 +289,7 @@ Status Renderer::reloadShaders(const std::filesystem::path& shaderDir) {
     extras_ = std::move(extras);
     shaderDir_ = shaderDir;
     shaderFiles_ = p_.files;
-    if (extras_)
-        for (const auto& f : extras_->files)
-            if (std::find(shaderFiles_.begin(), shaderFiles_.end(), f) == shaderFiles_.end()) shaderFiles_.push_back(f);
+    if (extras_) addFiles(shaderFiles_, extras_->files);
     return {};
 }
 
@@ -436,196 +441,194 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         return scene.model.meshes[d.mesh].primitives[d.primitive].hasTangents;
     };
 
-    {
-        timer.reset(cmd);
-        // --- shadow maps ---
-        if (!fd.shadows.empty()) {
-            timer.begin(cmd, "shadow");
-            const uint32_t size = config::kShadowMapSize;
-            vk::imageBarrier(cmd, shadowMap_,
-                             {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                              kPreviousFrame,
-                              VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                              kPreviousWrites, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                                                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
-            for (uint32_t layer = 0; layer < fd.shadows.size(); ++layer) {
-                VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-                da.imageView = shadowLayerViews_[layer];
-                da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-                da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-                da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-                da.clearValue.depthStencil = {0.0f, 0};
-                VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-                ri.renderArea = {{0, 0}, {size, size}};
-                ri.layerCount = 1;
-                ri.pDepthAttachment = &da;
-                vkCmdBeginRendering(cmd, &ri);
-                setViewport(cmd, size, size);
-                vkCmdSetDepthBias(cmd, config::kShadowBiasConstant, 0.0f, config::kShadowBiasSlope);
-                // No culling in the light's view: single-sided and double-sided casters alike shadow from both
-                // sides, and closed meshes shadow themselves.
-                vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
-                vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-                bindGeometry();
-                for (scene::AlphaMode mode : {scene::AlphaMode::Opaque, scene::AlphaMode::Mask}) {
-                    const vk::Pipeline& p = mode == scene::AlphaMode::Opaque ? p_.shadowOpaque : p_.shadowMask;
-                    bool bound = false;
-                    for (const gpu::DrawItem& d : draws) {
-                        if (d.alphaMode != mode) continue;  // BLEND casts no shadow
-                        if (!bound) p.bind(cmd), bound = true;
-                        vk::Descriptors ds(p);
-                        if (mode == scene::AlphaMode::Mask) materialDescriptors(ds, d);
-                        else ds.buffer(gpu::kBindingFrame, frameUbo);
-                        ds.push(cmd);
-                        gpu::DrawPush push = drawPush(d, hasTangents(d));
-                        push.shadowLayer = layer;
-                        p.pushConstants(cmd, push);
-                        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
-                    }
-                }
-                vkCmdEndRendering(cmd);
-            }
-            vk::imageBarrier(cmd, shadowMap_,
-                             {VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                              VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                              VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-            timer.end(cmd);
-        }
-
-        // --- main pass: opaque + mask, skybox, blend, resolve ---
-        const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
-        const VkPipelineStageFlags2 attachStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
-        if (msaa)
-            vk::imageBarrier(cmd, color_,
-                             {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kPreviousFrame,
-                              attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-        vk::imageBarrier(cmd, resolved_,
-                         {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                          kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-        vk::imageBarrier(cmd, depth_,
+    timer.reset(cmd);
+    // --- shadow maps ---
+    if (!fd.shadows.empty()) {
+        timer.begin(cmd, "shadow");
+        const uint32_t size = config::kShadowMapSize;
+        vk::imageBarrier(cmd, shadowMap_,
                          {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
                           kPreviousFrame,
                           VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                           kPreviousWrites, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
                                                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
-        VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        ca.imageView = msaa ? color_.view() : resolved_.view();
-        ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        ca.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-        ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // the background is composited later
-        if (msaa) {
-            ca.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-            ca.resolveImageView = resolved_.view();
-            ca.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        }
-        VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        da.imageView = depth_.view();
-        da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        da.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: far
-        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        ri.renderArea = {{0, 0}, {width_, height_}};
-        ri.layerCount = 1;
-        ri.colorAttachmentCount = 1;
-        ri.pColorAttachments = &ca;
-        ri.pDepthAttachment = &da;
-
-        timer.begin(cmd, "forward");
-        vkCmdBeginRendering(cmd, &ri);
-        setViewport(cmd, width_, height_);
-        auto drawList = [&](const vk::Pipeline& p, const std::vector<uint32_t>& list) {
-            if (list.empty()) return;
-            p.bind(cmd);
+        for (uint32_t layer = 0; layer < fd.shadows.size(); ++layer) {
+            VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+            da.imageView = shadowLayerViews_[layer];
+            da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+            da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+            da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+            da.clearValue.depthStencil = {0.0f, 0};
+            VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+            ri.renderArea = {{0, 0}, {size, size}};
+            ri.layerCount = 1;
+            ri.pDepthAttachment = &da;
+            vkCmdBeginRendering(cmd, &ri);
+            setViewport(cmd, size, size);
+            vkCmdSetDepthBias(cmd, config::kShadowBiasConstant, 0.0f, config::kShadowBiasSlope);
+            // No culling in the light's view: single-sided and double-sided casters alike shadow from both
+            // sides, and closed meshes shadow themselves.
+            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+            vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
             bindGeometry();
-            for (uint32_t i : list) {
-                const gpu::DrawItem& d = draws[i];
-                setCulling(cmd, d);
-                pushForwardDraw(p, d);
-                p.pushConstants(cmd, drawPush(d, hasTangents(d)));
-                vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
-                ++out.drawCalls;
-                out.triangles += d.indexCount / 3;
-            }
-        };
-        drawList(debug ? extras_->opaqueDebug : p_.opaque, opaque);
-        drawList(debug ? extras_->blendDebug : p_.blend, blend);
-        vkCmdEndRendering(cmd);
-        timer.end(cmd);
-
-        // --- composite + tone map ---
-        timer.begin(cmd, "composite");
-        vk::imageBarrier(cmd, resolved_,
-                         {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                          attachStages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-        const bool hdrOut = options.readHdr;
-        std::vector<const vk::Image*> targets = {&ldr_};
-        if (hdrOut) targets.push_back(&hdrOut_);
-        std::vector<VkRenderingAttachmentInfo> outs;
-        for (const vk::Image* t : targets) {
-            vk::imageBarrier(cmd, *t,
-                             {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                              kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-            VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-            a.imageView = t->view();
-            a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-            a.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // every pixel is written
-            a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-            outs.push_back(a);
-        }
-        VkRenderingInfo ci{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        ci.renderArea = {{0, 0}, {width_, height_}};
-        ci.layerCount = 1;
-        ci.colorAttachmentCount = uint32_t(outs.size());
-        ci.pColorAttachments = outs.data();
-        vkCmdBeginRendering(cmd, &ci);
-        const vk::Pipeline& cp = hdrOut ? p_.compositeHdr : p_.composite;
-        cp.bind(cmd);
-        setViewport(cmd, width_, height_);
-        vk::Descriptors cds(cp);
-        cds.buffer(gpu::kBindingFrame, frameUbo);
-        cds.image(1, resolved_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
-        cds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                  env.cubeSampler.handle());
-        cds.push(cmd);
-        gpu::TonemapPush tp{};
-        tp.exposure = std::exp2(scene.render.exposure);
-        tp.mapper = uint32_t(scene.render.tonemap);
-        cp.pushConstants(cmd, tp);
-        vkCmdDraw(cmd, 3, 1, 0, 0);
-        vkCmdEndRendering(cmd);
-        if (wireframe) {
-            vk::imageBarrier(cmd, ldr_,
-                             {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                              attachStages, attachStages, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-            VkRenderingAttachmentInfo wa = outs[0];
-            wa.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-            VkRenderingInfo wi = ci;
-            wi.colorAttachmentCount = 1;
-            wi.pColorAttachments = &wa;
-            vkCmdBeginRendering(cmd, &wi);
-            extras_->wireframe.bind(cmd);
-            setViewport(cmd, width_, height_);
-            bindGeometry();
-            for (const gpu::DrawItem& d : draws) {
-                vk::Descriptors ds(extras_->wireframe);
-                ds.buffer(gpu::kBindingFrame, frameUbo);
-                ds.push(cmd);
-                extras_->wireframe.pushConstants(cmd, drawPush(d, hasTangents(d)));
-                vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+            for (scene::AlphaMode mode : {scene::AlphaMode::Opaque, scene::AlphaMode::Mask}) {
+                const vk::Pipeline& p = mode == scene::AlphaMode::Opaque ? p_.shadowOpaque : p_.shadowMask;
+                bool bound = false;
+                for (const gpu::DrawItem& d : draws) {
+                    if (d.alphaMode != mode) continue;  // BLEND casts no shadow
+                    if (!bound) p.bind(cmd), bound = true;
+                    vk::Descriptors ds(p);
+                    if (mode == scene::AlphaMode::Mask) materialDescriptors(ds, d);
+                    else ds.buffer(gpu::kBindingFrame, frameUbo);
+                    ds.push(cmd);
+                    gpu::DrawPush push = drawPush(d, hasTangents(d));
+                    push.shadowLayer = layer;
+                    p.pushConstants(cmd, push);
+                    vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+                }
             }
             vkCmdEndRendering(cmd);
         }
-        for (const vk::Image* t : targets)
-            vk::imageBarrier(cmd, *t,
-                             {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                              attachStages, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+        vk::imageBarrier(cmd, shadowMap_,
+                         {VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                          VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
         timer.end(cmd);
     }
+
+    // --- main pass: opaque + mask, skybox, blend, resolve ---
+    const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
+    const VkPipelineStageFlags2 attachStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    if (msaa)
+        vk::imageBarrier(cmd, color_,
+                         {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kPreviousFrame,
+                          attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+    vk::imageBarrier(cmd, resolved_,
+                     {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                      kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+    vk::imageBarrier(cmd, depth_,
+                     {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+                      kPreviousFrame,
+                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                      kPreviousWrites, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
+    VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    ca.imageView = msaa ? color_.view() : resolved_.view();
+    ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    ca.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // the background is composited later
+    if (msaa) {
+        ca.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        ca.resolveImageView = resolved_.view();
+        ca.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    }
+    VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    da.imageView = depth_.view();
+    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    da.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: far
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {width_, height_}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = 1;
+    ri.pColorAttachments = &ca;
+    ri.pDepthAttachment = &da;
+
+    timer.begin(cmd, "forward");
+    vkCmdBeginRendering(cmd, &ri);
+    setViewport(cmd, width_, height_);
+    auto drawList = [&](const vk::Pipeline& p, const std::vector<uint32_t>& list) {
+        if (list.empty()) return;
+        p.bind(cmd);
+        bindGeometry();
+        for (uint32_t i : list) {
+            const gpu::DrawItem& d = draws[i];
+            setCulling(cmd, d);
+            pushForwardDraw(p, d);
+            p.pushConstants(cmd, drawPush(d, hasTangents(d)));
+            vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+            ++out.drawCalls;
+            out.triangles += d.indexCount / 3;
+        }
+    };
+    drawList(debug ? extras_->opaqueDebug : p_.opaque, opaque);
+    drawList(debug ? extras_->blendDebug : p_.blend, blend);
+    vkCmdEndRendering(cmd);
+    timer.end(cmd);
+
+    // --- composite + tone map ---
+    timer.begin(cmd, "composite");
+    vk::imageBarrier(cmd, resolved_,
+                     {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                      attachStages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+    const bool hdrOut = options.readHdr;
+    std::vector<const vk::Image*> targets = {&ldr_};
+    if (hdrOut) targets.push_back(&hdrOut_);
+    std::vector<VkRenderingAttachmentInfo> outs;
+    for (const vk::Image* t : targets) {
+        vk::imageBarrier(cmd, *t,
+                         {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                          kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+        VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        a.imageView = t->view();
+        a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        a.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // every pixel is written
+        a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        outs.push_back(a);
+    }
+    VkRenderingInfo ci{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ci.renderArea = {{0, 0}, {width_, height_}};
+    ci.layerCount = 1;
+    ci.colorAttachmentCount = uint32_t(outs.size());
+    ci.pColorAttachments = outs.data();
+    vkCmdBeginRendering(cmd, &ci);
+    const vk::Pipeline& cp = hdrOut ? p_.compositeHdr : p_.composite;
+    cp.bind(cmd);
+    setViewport(cmd, width_, height_);
+    vk::Descriptors cds(cp);
+    cds.buffer(gpu::kBindingFrame, frameUbo);
+    cds.image(1, resolved_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
+    cds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+              env.cubeSampler.handle());
+    cds.push(cmd);
+    gpu::TonemapPush tp{};
+    tp.exposure = std::exp2(scene.render.exposure);
+    tp.mapper = uint32_t(scene.render.tonemap);
+    cp.pushConstants(cmd, tp);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+    if (wireframe) {
+        vk::imageBarrier(cmd, ldr_,
+                         {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                          attachStages, attachStages, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                          VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+        VkRenderingAttachmentInfo wa = outs[0];
+        wa.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+        VkRenderingInfo wi = ci;
+        wi.colorAttachmentCount = 1;
+        wi.pColorAttachments = &wa;
+        vkCmdBeginRendering(cmd, &wi);
+        extras_->wireframe.bind(cmd);
+        setViewport(cmd, width_, height_);
+        bindGeometry();
+        for (const gpu::DrawItem& d : draws) {
+            vk::Descriptors ds(extras_->wireframe);
+            ds.buffer(gpu::kBindingFrame, frameUbo);
+            ds.push(cmd);
+            extras_->wireframe.pushConstants(cmd, drawPush(d, hasTangents(d)));
+            vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+        }
+        vkCmdEndRendering(cmd);
+    }
+    for (const vk::Image* t : targets)
+        vk::imageBarrier(cmd, *t,
+                         {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                          attachStages, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+    timer.end(cmd);
     return out;
 }
 

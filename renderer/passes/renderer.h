@@ -108,6 +108,7 @@ private:
     Result<Pipelines> createPipelines(const std::filesystem::path& shaderDir) const;
     Result<ExtraPipelines> createExtraPipelines(const std::filesystem::path& shaderDir) const;
     std::string ensureExtraPipelines();  // empty on success, else the error
+    Status checkSize(uint32_t width, uint32_t height) const;  // 1..the device's framebuffer limits
     void createTargets();
     void ensureShadowLayers(uint32_t layers);
 

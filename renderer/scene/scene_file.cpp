@@ -562,12 +562,6 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
 }
 
 
-bool hasExtension(const fs::path& path, std::string_view ext) {
-    std::string e = path.extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-    return e == ext;
-}
-
 }  // namespace
 
 Result<Scene> parseScene(const std::string& text, const fs::path& path, const LoadOptions& options) {
@@ -587,7 +581,7 @@ Result<Scene> parseScene(const std::string& text, const fs::path& path, const Lo
 }
 
 Result<Scene> loadScene(const fs::path& path, const LoadOptions& options) {
-    if (hasExtension(path, ".gltf") || hasExtension(path, ".glb")) {
+    if (isGltfPath(path)) {
         Result<Model> model = options.importModel ? options.importModel(path) : importGltf(path);
         if (!model) return std::move(model).takeError();
         Scene scene;
@@ -649,6 +643,12 @@ std::string jsonPointerKey(const std::string& key) {
         else out += c;
     }
     return out;
+}
+
+bool isGltfPath(const fs::path& path) {
+    std::string e = path.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+    return e == ".gltf" || e == ".glb";
 }
 
 }  // namespace prism::scene

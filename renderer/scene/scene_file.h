@@ -40,6 +40,9 @@ struct LoadOptions {
     std::function<Result<Model>(const fs::path&)> importModel;
 };
 
+// A .gltf or .glb path (case-insensitive): loadScene reads it as a model, not as a scene file.
+bool isGltfPath(const fs::path& path);
+
 // Loads a .json scene file, or a .gltf / .glb model as a default scene (case-insensitive extensions).
 Result<Scene> loadScene(const fs::path& path, const LoadOptions& options = {});
 

@@ -1,7 +1,6 @@
 #include "scene/scene_writer.h"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +9,7 @@
 #include "core/files.h"
 #include "core/log.h"
 #include "scene/camera.h"
+#include "scene/scene_file.h"
 
 namespace prism::scene {
 
@@ -42,12 +42,6 @@ Json degrees(float radians) {
         if (glm::radians(d) == radians) return num(d);
     }
     return num(deg);
-}
-
-bool isGltf(const fs::path& path) {
-    std::string e = path.extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-    return e == ".gltf" || e == ".glb";
 }
 
 // --- Paths ---
@@ -238,7 +232,7 @@ Result<Json> sceneToJson(const Scene& scene, const fs::path& outputPath, const s
         }
     } else {
         std::vector<fs::path> files = modelFiles;
-        if (files.empty() && isGltf(scene.file)) files.push_back(scene.file);
+        if (files.empty() && isGltfPath(scene.file)) files.push_back(scene.file);
         if (!files.empty()) {
             Json models = Json::array();
             for (const fs::path& f : files) models.push_back(Json::object({{"gltf", pathFrom(f, dir)}}));

@@ -108,16 +108,14 @@ Status Viewer::init() {
     auto renderer = passes::Renderer::create(*ctx_, e.width, e.height, st_.scene.render.msaa);
     if (!renderer) return std::move(renderer).takeError();
     renderer_ = std::move(*renderer);
-    PRISM_TRY(loadModels());
+    auto gs = uploadModel(st_.scene.model);
+    if (!gs) return std::move(gs).takeError();
+    useGpuScene(std::move(*gs));
     PRISM_TRY(loadEnvironment());
     resetCameraFromScene();
 
     if (!o_.shaderDir.empty()) shaderWatcher_.watchTree(o_.shaderDir, {".vert", ".frag", ".comp", ".glsl", ".h"});
-    std::vector<fs::path> sceneFiles = {o_.scenePath};
-    if (st_.scene.environment.source == scene::EnvironmentSource::Hdr ||
-        st_.scene.environment.source == scene::EnvironmentSource::Ibl)
-        sceneFiles.push_back(st_.scene.environment.file);
-    sceneWatcher_.watch(sceneFiles);
+    watchSceneFiles();
     savePath_ = o_.scenePath.extension() == ".json" ? o_.scenePath : fs::path(o_.scenePath).replace_extension(".json");
     st_.stats.device = ctx_->deviceInfo().name;
     return {};

@@ -46,15 +46,9 @@ inline std::string glfwError() {
     return d ? d : "unknown error";
 }
 
-inline bool isModelFile(const fs::path& p) {
-    std::string e = p.extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return e == ".gltf" || e == ".glb";
-}
 inline bool isEnvironmentFile(const fs::path& p) {
-    std::string e = p.extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return e == ".hdr" || e == ".exr";
+    const image::FileFormat f = image::formatFromExtension(p);
+    return f == image::FileFormat::Hdr || f == image::FileFormat::Exr;
 }
 
 inline bool sameEnvironmentSource(const scene::Environment& a, const scene::Environment& b) {
@@ -74,7 +68,11 @@ public:
 private:
     Status init();
     Status loadEnvironment();
-    Status loadModels();
+    // Uploads a model; the caller swaps it in with useGpuScene() together with the CPU model it came from, so
+    // that a failed upload leaves the scene as it was (the two sides always match).
+    Result<std::unique_ptr<gpu::GpuScene>> uploadModel(const scene::Model& model);
+    void useGpuScene(std::unique_ptr<gpu::GpuScene> gpuScene);
+    void watchSceneFiles();  // the scene file and its environment file
     void resetCameraFromScene();
     Status recreateSwapchain();
     // One frame: acquire, record (scene unless renderScene is false: the last image is shown again, for

@@ -3,15 +3,24 @@
 
 namespace prism::window::detail {
 
-Status Viewer::loadModels() {
-    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
-    gpuScene_.reset();
-    auto gs = gpu::GpuScene::create(*ctx_, st_.scene.model);
+Result<std::unique_ptr<gpu::GpuScene>> Viewer::uploadModel(const scene::Model& model) {
+    auto gs = gpu::GpuScene::create(*ctx_, model);
     if (!gs) return fail("%s: %s", o_.scenePath.string().c_str(), gs.error().c_str());
-    gpuScene_ = std::move(*gs);
-    const float r = std::max(st_.scene.model.bounds().radius(), 1e-3f);
-    st_.flySpeed = r;  // cross the model in about two seconds
-    return {};
+    return std::move(*gs);
+}
+
+void Viewer::useGpuScene(std::unique_ptr<gpu::GpuScene> gpuScene) {
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));  // frames in flight may still read the old buffers
+    gpuScene_ = std::move(gpuScene);
+    st_.flySpeed = std::max(st_.scene.model.bounds().radius(), 1e-3f);  // cross the model in about two seconds
+}
+
+void Viewer::watchSceneFiles() {
+    std::vector<fs::path> files = {o_.scenePath};
+    if (st_.scene.environment.source == scene::EnvironmentSource::Hdr ||
+        st_.scene.environment.source == scene::EnvironmentSource::Ibl)
+        files.push_back(st_.scene.environment.file);
+    sceneWatcher_.watch(files);
 }
 
 Status Viewer::loadEnvironment() {
@@ -66,26 +75,30 @@ void Viewer::reloadScene() {
         return;
     }
     scene::Scene next = std::move(*loaded);
+    auto gs = uploadModel(next.model);
+    if (!gs) {
+        st_.sceneStatus = gs.error();
+        message("scene reload failed, keeping the last good scene: " + gs.error());
+        return;
+    }
     const scene::Scene& cur = st_.scene;
     const bool newCamera = !sameCamera(next.camera, cur.camera);
     const bool newEnv = !sameEnvironmentSource(next.environment, cur.environment);
     next.render.width = cur.render.width;  // the window owns the size
     next.render.height = cur.render.height;
-    const uint32_t msaa = next.render.msaa;
-    const scene::Camera keep = cur.camera;
+    if (!newCamera) next.camera = cur.camera;
+    const scene::Environment oldEnv = cur.environment;
     st_.scene = std::move(next);
     droppedModels_.clear();
-    if (Status s = loadModels(); !s) message(s.error());
+    useGpuScene(std::move(*gs));
     if (newEnv)
-        if (Status s = loadEnvironment(); !s) message(s.error());
+        if (Status s = loadEnvironment(); !s) {
+            message("environment reload failed, keeping the last one: " + s.error());
+            st_.scene.environment = oldEnv;
+        }
     if (newCamera) resetCameraFromScene();
-    else st_.scene.camera = keep;
-    if (msaa != renderer_->samples()) st_.requests.msaa = msaa;
-    std::vector<fs::path> files = {o_.scenePath};
-    if (st_.scene.environment.source == scene::EnvironmentSource::Hdr ||
-        st_.scene.environment.source == scene::EnvironmentSource::Ibl)
-        files.push_back(st_.scene.environment.file);
-    sceneWatcher_.watch(files);
+    if (st_.scene.render.msaa != renderer_->samples()) st_.requests.msaa = st_.scene.render.msaa;
+    watchSceneFiles();
     st_.sceneStatus = "reloaded " + o_.scenePath.string();
     message(st_.sceneStatus);
 }
@@ -111,18 +124,19 @@ void Viewer::dropFiles() {
     for (const fs::path& f : files) {
         if (isEnvironmentFile(f)) {
             st_.requests.environmentFile = f;
-        } else if (isModelFile(f)) {
+        } else if (scene::isGltfPath(f)) {
             auto loaded = scene::loadScene(f);  // the model as a default scene: its models, lights, cameras
-            if (!loaded) {
-                st_.sceneStatus = loaded.error();
-                message(loaded.error());
+            auto gs = loaded ? uploadModel(loaded->model) : Result<std::unique_ptr<gpu::GpuScene>>(Error{loaded.error()});
+            if (!gs) {
+                st_.sceneStatus = gs.error();
+                message(gs.error());
                 continue;
             }
             st_.scene.model = std::move(loaded->model);
             st_.scene.sourceText.clear();  // saving now writes the dropped model, not the old scene's models
             st_.scene.fileLightsBegin = st_.scene.model.lights.size();
             droppedModels_ = {fs::absolute(f)};
-            if (Status s = loadModels(); !s) message(s.error());
+            useGpuScene(std::move(*gs));
             st_.camera.frameAll(st_.scene.model.bounds(), viewport().x / std::max(viewport().y, 1.0f));
             st_.sceneStatus = "loaded " + f.string();
         } else {

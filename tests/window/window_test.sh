@@ -8,8 +8,9 @@
 #               the window's presented pixels equal the screenshot with the panel hidden (H)
 #   hot-reload  a copy of shaders/ is broken, then fixed with a visible change while the window runs: the broken
 #               shader's error is reported (file:line), the last good pipelines keep rendering, the fix shows
-#   scene-reload  editing the scene file (exposure, background) and then replacing its HDR while the window runs:
-#               each reload shows in the next screenshot, which matches the headless render of the file as edited
+#   scene-reload  breaking the scene file (reported; the last good scene stays), editing it (exposure,
+#               background), then replacing its HDR while the window runs: each reload shows in the next
+#               screenshot, which matches the headless render of the file as edited
 #   panel       clicks on the panel's widgets by label: the wireframe checkbox, the Lights section, the light's
 #               shadows checkbox; each screenshot equals the headless render of the scene saved then (with
 #               --wireframe), and the saved light has no shadows; an unknown widget fails the run
@@ -41,6 +42,16 @@ window_run() {
   rc=$?
   [ "$rc" -eq 0 ] || fail "$what: exit $rc: $(tail -5 err.txt)"
   no_validation "$what"
+}
+# wait_for FILE: until the window run in the background ($pid) has written FILE (at most 2 minutes); fails when
+# the run ended without it.
+wait_for() {
+  for _ in $(seq 600); do
+    [ -s "$1" ] && return 0
+    kill -0 "$pid" 2>/dev/null || return 1
+    sleep 0.2
+  done
+  return 1
 }
 # same A B [ARGS...]: A matches B within the golden tolerance (40 dB PSNR).
 same() {
@@ -103,7 +114,6 @@ hot-reload)
 JSON
   xvfb "$tool" "$scene" --window --size 320x180 --script script.json --shader-dir sh --json >out.txt 2>err.txt &
   pid=$!
-  wait_for() { for _ in $(seq 600); do [ -s "$1" ] && return 0; kill -0 $pid 2>/dev/null || return 1; sleep 0.2; done; return 1; }
   wait_for s0.png || fail "hot reload: s0.png never written: $(tail -3 err.txt)"
   comp=sh/render/composite.glsl
   cp $comp orig.glsl
@@ -142,15 +152,18 @@ JSON
   write_scene 0 '"skybox"'
   cat >script.json <<'JSON'
 [{"frame": 3, "screenshot": "r0.png"},
- {"frame": 4, "waitReload": 120}, {"frame": 6, "screenshot": "r1.png"},
- {"frame": 7, "waitReload": 120}, {"frame": 9, "screenshot": "r2.png"},
- {"frame": 10, "quit": true}]
+ {"frame": 4, "waitReload": 120}, {"frame": 5, "screenshot": "rb.png"},
+ {"frame": 6, "waitReload": 120}, {"frame": 8, "screenshot": "r1.png"},
+ {"frame": 9, "waitReload": 120}, {"frame": 11, "screenshot": "r2.png"},
+ {"frame": 12, "quit": true}]
 JSON
   xvfb "$tool" scene.json --window --script script.json >out.txt 2>err.txt &
   pid=$!
-  wait_for() { for _ in $(seq 600); do [ -s "$1" ] && return 0; kill -0 $pid 2>/dev/null || return 1; sleep 0.2; done; return 1; }
   wait_for r0.png || fail "scene reload: r0.png never written: $(tail -3 err.txt)"
   headless scene.json h0.png
+  # A broken edit: reported, and the last good scene stays on screen.
+  printf '{"models": [' >scene.tmp && mv scene.tmp scene.json
+  wait_for rb.png || fail "scene reload: rb.png never written after the broken edit: $(tail -3 err.txt)"
   write_scene 1.5 '[0.2, 0.3, 0.5]'
   wait_for r1.png || fail "scene reload: r1.png never written after the scene edit: $(tail -3 err.txt)"
   headless scene.json h1.png
@@ -161,6 +174,9 @@ JSON
   no_validation scene reload run
   headless scene.json h2.png
   same r0.png h0.png
+  "$image_tool" compare rb.png r0.png --min-psnr inf >/dev/null 2>&1 || fail "a broken scene file changed the image"
+  grep -q "scene reload failed, keeping the last good scene: .*scene.json" err.txt ||
+    fail "scene reload: the broken edit was not reported: $(cat err.txt)"
   same r1.png h1.png
   same r2.png h2.png
   if "$image_tool" compare r0.png r1.png --min-psnr 40 >/dev/null 2>&1; then fail "the scene edit did not show"; fi
