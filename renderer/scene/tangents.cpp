@@ -43,7 +43,9 @@ void generateTangents(std::vector<Vertex>& vertices, std::vector<uint32_t>& indi
             const float len = glm::length(tp);
             if (!(len > 1e-20f)) continue;
             tp /= len;
-            const bool negative = glm::dot(glm::cross(N, T), B) < 0;
+            // glTF's bitangent cross(N, T) * w points up the image (the normal map's +Y), which is -dP/dv
+            // because v grows down the image: w = +1 where cross(N, T) and dP/dv disagree.
+            const bool negative = glm::dot(glm::cross(N, T), B) > 0;
             sum[2 * idx[k] + (negative ? 1 : 0)] += tp * angle;
             signs[idx[k]] |= negative ? 2 : 1;
             cornerSign[t + size_t(k)] = negative ? -1 : 1;

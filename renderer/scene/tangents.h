@@ -5,7 +5,10 @@
 //      triangles whose UVs are degenerate (zero UV area) contribute nothing;
 //   2. per corner, T is projected into the vertex normal's plane, normalised, and accumulated with the corner
 //      angle as its weight (so a vertex's result does not depend on how its fan is triangulated);
-//   3. the handedness sign w = sign(dot(cross(N, T), B)) is taken per corner; a vertex whose corners disagree
+//   3. the handedness sign w = sign(dot(cross(N, T), -B)) is taken per corner: glTF's bitangent cross(N, T) * w
+//      is the normal map's +Y, up the image, while v grows down it (checked against the MikkTSpace tangents
+//      that NormalTangentMirrorTest ships: cross(N, T) * w = -dP/dv on every triangle, mirrored ones included);
+//      a vertex whose corners disagree
 //      (a mirrored-UV seam that shares vertices) is split, one copy per sign, so each vertex has one
 //      consistent sign and its tangent averages only the corners of that sign;
 //   4. the sum is Gram-Schmidt orthogonalised against N; a vertex with no usable contribution gets a fallback

@@ -118,9 +118,13 @@ void main() {
             const vec3 dp2perp = cross(dp2, ng), dp1perp = cross(ng, dp1);
             const vec3 tt = dp2perp * duv1.x + dp1perp * duv2.x;
             const vec3 bb = dp2perp * duv1.y + dp1perp * duv2.y;
-            const float invmax = inversesqrt(max(max(dot(tt, tt), dot(bb, bb)), 1e-20));
-            t = tt * invmax;
-            b = bb * invmax;
+            // The formula gives dP/du and dP/dv when (dFdx, dFdy) turn counter-clockwise about the normal, as in
+            // GL's y-up window; Vulkan's framebuffer y grows down, which negates both. The normal map's +Y is up
+            // the image, and glTF's v grows down it: the bitangent is -dP/dv.
+            const float orient = dot(cross(dp1, dp2), ng) < 0.0 ? -1.0 : 1.0;
+            const float scale = orient * inversesqrt(max(max(dot(tt, tt), dot(bb, bb)), 1e-20));
+            t = tt * scale;
+            b = -bb * scale;
         }
         const vec3 texel = sampleSlot(kMaterialTextureNormal).xyz;
 #ifdef PRISM_DEBUG_VIEWS

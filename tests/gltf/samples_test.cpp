@@ -9,6 +9,7 @@
 
 #include "gltf_builder.h"
 #include "scene/gltf.h"
+#include "scene/tangents.h"
 
 namespace prism::test {
 namespace {
@@ -124,6 +125,33 @@ TEST(GltfSamples, NormalTangentMirrorTestHasBothSigns) {
             for (const scene::Vertex& v : p.vertices) (v.tangent.w > 0 ? positive : negative)++;
     EXPECT_GT(positive, 0u);
     EXPECT_GT(negative, 0u);
+}
+
+// An independent reference for scene/tangents.h: NormalTangentMirrorTest ships MikkTSpace tangents (TANGENT).
+// Regenerating them from its normals and UVs must give the same handedness at every corner and nearly the same
+// direction (MikkTSpace also splits and averages by angle, so directions may differ a little at seams).
+TEST(GltfSamples, GeneratedTangentsAgreeWithTheShippedMikkTSpaceOnes) {
+    const fs::path file = kModels / "NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb";
+    auto model = scene::importGltf(file);
+    ASSERT_TRUE(model.ok()) << model.error();
+    size_t corners = 0, signAgrees = 0, close = 0;
+    for (const scene::Mesh& mesh : model->meshes)
+        for (const scene::Primitive& p : mesh.primitives) {
+            ASSERT_TRUE(p.hasTangents);
+            std::vector<scene::Vertex> vertices = p.vertices;
+            std::vector<uint32_t> indices = p.indices;
+            scene::generateTangents(vertices, indices, 0);
+            for (size_t c = 0; c < p.indices.size(); ++c) {
+                const glm::vec4 shipped = p.vertices[p.indices[c]].tangent;
+                const glm::vec4 made = vertices[indices[c]].tangent;
+                ++corners;
+                signAgrees += (shipped.w > 0) == (made.w > 0);
+                close += glm::dot(glm::vec3(shipped), glm::vec3(made)) > 0.98f;  // within ~11 degrees
+            }
+        }
+    ASSERT_GT(corners, 1000u);
+    EXPECT_EQ(signAgrees, corners) << "handedness differs from MikkTSpace";
+    EXPECT_GT(double(close), 0.99 * double(corners)) << close << " of " << corners << " corners within 11 degrees";
 }
 
 }  // namespace

@@ -32,21 +32,24 @@ void expectFrame(const Vertex& v, glm::vec3 tangent, float sign) {
     EXPECT_EQ(v.tangent.w, sign);
 }
 
-TEST(GltfTangents, AlignedWithDPDuOnAPlane) {
+// glTF's convention: the bitangent cross(N, T) * w is the normal map's +Y, up the image, and v grows down the
+// image, so an unmirrored mapping has cross(N, T) = -dP/dv and w = +1 (as the MikkTSpace tangents shipped in
+// NormalTangentMirrorTest have: see samples_test.cpp).
+TEST(GltfTangents, GltfStyleVDownIsUnmirrored) {
     std::vector<Vertex> v;
     std::vector<uint32_t> idx;
-    // u along +X, v along +Y: T = +X, B = +Y = cross(N, T): sign +1.
-    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, p.y); });
+    // u along +X, v down the quad (image rows): T = +X, cross(N, T) = +Y = -dP/dv: sign +1.
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, 1 - p.y); });
     scene::generateTangents(v, idx, 0);
     ASSERT_EQ(v.size(), 4u);
     for (const Vertex& x : v) expectFrame(x, {1, 0, 0}, 1.0f);
 }
 
-TEST(GltfTangents, GltfStyleVDownGivesNegativeSign) {
+TEST(GltfTangents, VUpTheImageIsMirrored) {
     std::vector<Vertex> v;
     std::vector<uint32_t> idx;
-    // v grows downwards (image rows): B = -Y, opposite to cross(N, T) = +Y: sign -1.
-    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, 1 - p.y); });
+    // u along +X, v along +Y: dP/dv = +Y = cross(N, T), so the image is mirrored: sign -1.
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, p.y); });
     scene::generateTangents(v, idx, 0);
     for (const Vertex& x : v) expectFrame(x, {1, 0, 0}, -1.0f);
 }
@@ -54,7 +57,8 @@ TEST(GltfTangents, GltfStyleVDownGivesNegativeSign) {
 TEST(GltfTangents, RotatedUvsRotateTheTangent) {
     std::vector<Vertex> v;
     std::vector<uint32_t> idx;
-    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.y, -p.x) * 3.0f; });  // u along +Y
+    // u along +Y, v along +X: cross(N, T) = -X = -dP/dv, unmirrored (a rotation of the glTF-style mapping).
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.y, p.x) * 3.0f; });
     scene::generateTangents(v, idx, 0);
     for (const Vertex& x : v) expectFrame(x, {0, 1, 0}, 1.0f);
 }
@@ -63,7 +67,7 @@ TEST(GltfTangents, UsesTheRequestedUvSet) {
     std::vector<Vertex> v;
     std::vector<uint32_t> idx;
     addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, p.y); });
-    for (Vertex& x : v) x.uv1 = glm::vec2(-x.position.y, x.position.x);  // u along -Y
+    for (Vertex& x : v) x.uv1 = glm::vec2(-x.position.y, -x.position.x);  // u along -Y, v along -X: unmirrored
     scene::generateTangents(v, idx, 1);
     for (const Vertex& x : v) expectFrame(x, {0, -1, 0}, 1.0f);
 }
@@ -73,14 +77,14 @@ TEST(GltfTangents, MirroredUvsSplitSharedSeamVertices) {
     // do. The seam vertices are shared by the index buffer, so they must be split to keep one sign each.
     std::vector<Vertex> v;
     std::vector<uint32_t> idx;
-    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, p.y); });
-    addQuad(v, idx, 1, 2, [](glm::vec3 p) { return glm::vec2(2 - p.x, p.y); });
+    addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, 1 - p.y); });
+    addQuad(v, idx, 1, 2, [](glm::vec3 p) { return glm::vec2(2 - p.x, 1 - p.y); });
     // Weld: the right quad's x = 1 corners (4 and 7) become the left quad's 1 and 2.
     for (uint32_t& i : idx) i = i == 4 ? 1 : i == 7 ? 2 : i;
     const size_t before = v.size();
     scene::generateTangents(v, idx, 0);
     EXPECT_EQ(v.size(), before + 2);  // the two seam vertices got a mirrored copy
-    // Every triangle's corners agree on the sign; left triangles +1 with T = +X, right -1 with T = -X.
+    // Every triangle's corners agree on the sign; left triangles +1 with T = +X, right (mirrored) -1 with T = -X.
     for (size_t t = 0; t < idx.size(); t += 3) {
         const bool right = t >= 6;
         for (size_t k = 0; k < 3; ++k)
@@ -143,7 +147,7 @@ TEST(GltfTangents, GeneratedOnImportForNormalMappedPrimitives) {
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& mapped = model->meshes[0].primitives[0];
     EXPECT_TRUE(mapped.hasTangents);
-    for (const Vertex& x : mapped.vertices) expectFrame(x, {1, 0, 0}, -1.0f);
+    for (const Vertex& x : mapped.vertices) expectFrame(x, {1, 0, 0}, 1.0f);
     EXPECT_FALSE(model->meshes[1].primitives[0].hasTangents);
     auto off = scene::importGltf(file, {.generateTangents = false});
     ASSERT_TRUE(off.ok());

@@ -6,6 +6,9 @@ prism_add_test(prism_render_tests GPU SOURCES analytic_test.cpp lighting_test.cp
 prism_add_test(prism_render_golden_tests GPU SOURCES golden_test.cpp LIBS prism_passes)
 if(PRISM_HAVE_SHARED)  # extended goldens on ../shared/assets/models
   target_compile_definitions(prism_render_golden_tests PRIVATE PRISM_SHARED_DIR="${PRISM_SHARED_DIR}")
+  # Normal-mapped tiles against geometry tiles on NormalTangentTest / NormalTangentMirrorTest.
+  prism_add_test(prism_normal_map_tests GPU SOURCES normal_map_test.cpp LIBS prism_passes)
+  target_compile_definitions(prism_normal_map_tests PRIVATE PRISM_SHARED_DIR="${PRISM_SHARED_DIR}")
 endif()
 
 # The CLI on the device with the validation layer on: outputs, --json/--bench, overrides, bad input, no device.
