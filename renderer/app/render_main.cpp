@@ -43,7 +43,7 @@ struct Options {
     int64_t bench = 0;
     bool stats = false, json = false, quiet = false, noCache = false, exrFloat = false;
     // --window
-    bool window = false, noVsync = false, wireframe = false;
+    bool window = false, noVsync = false, wireframe = false, noShadowCache = false;
     uint64_t frames = 0;
     std::string screenshot, script, shaderDir;
     app::DeviceOptions device;
@@ -212,11 +212,13 @@ int run(const Options& o, Clock::time_point start) {
     passes::RenderOptions ro;
     ro.debugView = debugView;
     ro.wireframe = o.wireframe;
+    ro.cacheShadows = !o.noShadowCache;
     ro.readLdr = format == image::FileFormat::Png;
     ro.readHdr = format == image::FileFormat::Exr;
     // --bench N: one warm-up frame (pipeline JIT, first-touch of memory), then N timed frames.
     std::vector<double> frameMs;
-    std::vector<vk::PassTime> passSum;
+    std::vector<vk::PassTime> passSum;  // per pass name, in first-seen order; averaged over the timed frames
+    int64_t shadowFrames = 0;           // timed frames that rendered the shadow maps (others kept them)
     const int64_t frames = o.bench > 0 ? o.bench + 1 : 1;
     passes::RenderOutput last;
     for (int64_t f = 0; f < frames; ++f) {
@@ -230,9 +232,12 @@ int run(const Options& o, Clock::time_point start) {
             for (const auto& w : r->warnings) PRISM_WARN("%s: %s", o.scene.c_str(), w.c_str());
         if (o.bench > 0 && f > 0) {
             frameMs.push_back(r->gpuMs);
-            if (passSum.empty()) passSum = r->passes;
-            else
-                for (size_t i = 0; i < passSum.size() && i < r->passes.size(); ++i) passSum[i].ms += r->passes[i].ms;
+            shadowFrames += r->shadowsRendered;
+            for (const vk::PassTime& p : r->passes) {
+                auto it = std::find_if(passSum.begin(), passSum.end(), [&](const vk::PassTime& q) { return q.name == p.name; });
+                if (it == passSum.end()) passSum.push_back(p);
+                else it->ms += p.ms;
+            }
         }
         if (final) last = std::move(*r);
     }
@@ -272,6 +277,7 @@ int run(const Options& o, Clock::time_point start) {
             j["frames"] = o.bench;
             j["frameMs"] = {{"median", median}, {"min", sorted.front()}, {"max", sorted.back()}};
             j["passes"] = passesJson(passSum);
+            j["shadowFrames"] = shadowFrames;
             j["wallMs"] = wallMs;
             j["peakRssMb"] = peakRssMb();
             j["width"] = s.render.width;
@@ -367,6 +373,8 @@ int main(int argc, char** argv) {
                                                 "$PRISM_SHADER_DIR, else this build's shaders/)");
     app.add_flag("--wireframe", o.wireframe, "Draw every triangle edge over the image (as the window's overlay)");
     app.add_flag("--no-vsync", o.noVsync, "--window: present without waiting for vertical blank");
+    app.add_flag("--no-shadow-cache", o.noShadowCache,
+                 "Render the shadow maps every frame, even when the view, lights and scene are unchanged (benchmarks)");
     app::addDeviceOptions(app, o.device);
     if (auto code = app::parseCommandLine(app, argc, argv, kTool)) return *code;
     if (o.device.listDevices) {

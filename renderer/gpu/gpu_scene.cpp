@@ -1,5 +1,7 @@
 #include "gpu/gpu_scene.h"
 
+#include <atomic>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -178,6 +180,8 @@ Result<std::unique_ptr<GpuScene>> GpuScene::create(vk::Context& ctx, const scene
                                                    const GpuSceneOptions& options) {
     const auto start = Clock::now();
     std::unique_ptr<GpuScene> s(new GpuScene(ctx));
+    static std::atomic<uint64_t> serial{0};
+    s->id_ = ++serial;
     PRISM_TRY(s->build(model, options));
     s->stats_.totalMs = msSince(start);
     PRISM_DEBUG("gpu scene: %u draws, %llu triangles, %u textures (%.1f MB), %u materials, %u samplers, upload "

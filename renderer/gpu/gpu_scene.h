@@ -66,6 +66,9 @@ public:
 
     const std::vector<DrawItem>& draws() const { return draws_; }
     scene::Bounds bounds() const { return bounds_; }
+    // Unique in the process (never reused, unlike an address): lets the renderer know that what it cached from a
+    // scene (the shadow maps) still belongs to it.
+    uint64_t id() const { return id_; }
 
     // The uploaded image of scene image `image` in one colour space (R8G8B8A8_SRGB or _UNORM), or null when no
     // material slot reads it that way. For tests and debug views.
@@ -100,6 +103,7 @@ private:
     Status build(const scene::Model& model, const GpuSceneOptions& options);
 
     vk::Context& ctx_;
+    uint64_t id_ = 0;
     vk::Buffer vertices_, indices_, materials_;
     VkDeviceSize materialStride_ = 0;
     std::vector<Material> records_;

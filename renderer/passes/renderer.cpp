@@ -285,6 +285,7 @@ Status Renderer::reloadShaders(const std::filesystem::path& shaderDir) {
         if (!e) return std::move(e).takeError();
         extras = std::make_unique<ExtraPipelines>(std::move(*e));
     }
+    shadowKey_ = {};  // the shadow shaders may have changed
     p_ = std::move(*pipelines);
     extras_ = std::move(extras);
     shaderDir_ = shaderDir;
@@ -307,6 +308,7 @@ void Renderer::ensureShadowLayers(uint32_t layers) {
     if (shadowMap_ && shadowMap_.desc().layers >= layers) return;
     // A frame in flight may still sample the old array (window mode: more casters switched on).
     if (shadowMap_) VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
+    shadowKey_ = {};
     for (VkImageView v : shadowLayerViews_) vkDestroyImageView(ctx_.device(), v, nullptr);
     shadowLayerViews_.clear();
     const uint32_t size = config::kShadowMapSize;
@@ -347,6 +349,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
     FrameStats stats;
     ctx_.submitAndWait([&](VkCommandBuffer cmd) { stats = record(cmd, 0, scene, gs, env, options); });
     out.drawCalls = stats.drawCalls;
+    out.shadowsRendered = stats.shadowsRendered;
     out.triangles = stats.triangles;
     out.warnings = std::move(stats.warnings);
     out.passes = passTimes(0);
@@ -391,6 +394,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     fd.frame.counts.y = debug ? options.debugView : gpu::kDebugNone;
     ensureShadowLayers(uint32_t(fd.shadows.size()));
     std::memcpy(frameUbo.mapped(), &fd.frame, sizeof(gpu::Frame));
+    ShadowKey shadowKey{gs.id(), {}};
+    for (const ShadowCaster& c : fd.shadows) shadowKey.viewProj.push_back(c.viewProj);
+    const bool renderShadows = !fd.shadows.empty() && (!options.cacheShadows || shadowKey != shadowKey_);
+    out.shadowMaps = uint32_t(fd.shadows.size());
 
     // Draw order: opaque, then mask (front to back would help early-z; the order inside a class is the
     // model's), then blend back to front by the distance of each draw's bounds centre from the eye.
@@ -442,8 +449,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     };
 
     timer.reset(cmd);
-    // --- shadow maps ---
-    if (!fd.shadows.empty()) {
+    // --- shadow maps (kept from an earlier frame when their key is unchanged) ---
+    if (renderShadows) {
+        shadowKey_ = std::move(shadowKey);
+        out.shadowsRendered = true;
         timer.begin(cmd, "shadow");
         const uint32_t size = config::kShadowMapSize;
         vk::imageBarrier(cmd, shadowMap_,

@@ -32,6 +32,10 @@ struct RenderOptions {
     bool readLdr = true;   // tone-mapped sRGB RGBA8 (PNG)
     bool readHdr = false;  // scene-linear radiance x exposure, premultiplied alpha (EXR)
     bool wireframe = false;  // every triangle edge over the tone-mapped image (needs fillModeNonSolid)
+    // Keep the shadow maps of the last frame when nothing they depend on changed (the same GpuScene, casters and
+    // light matrices; the directional fit follows the camera, so a moving view re-renders them). false: render
+    // them every frame (benchmarks of the shadow pass).
+    bool cacheShadows = true;
 };
 
 struct RenderOutput {
@@ -39,6 +43,7 @@ struct RenderOutput {
     image::Image hdr;  // RGBA float, linear, premultiplied
     std::vector<vk::PassTime> passes;  // GPU ms per pass
     double gpuMs = 0;                  // first pass begin to last pass end (sum of passes)
+    bool shadowsRendered = false;      // false: no caster, or the cached shadow maps were still valid
     uint32_t drawCalls = 0;
     uint64_t triangles = 0;
     std::vector<std::string> warnings;
@@ -46,6 +51,8 @@ struct RenderOutput {
 
 // What record() reports about the frame it recorded (timings come later, from passTimes()).
 struct FrameStats {
+    uint32_t shadowMaps = 0;       // casters with a shadow map this frame
+    bool shadowsRendered = false;  // false with shadowMaps > 0: the maps were kept from an earlier frame
     uint32_t drawCalls = 0;
     uint64_t triangles = 0;
     std::vector<std::string> warnings;
@@ -126,6 +133,12 @@ private:
     vk::Image hdrOut_;    // RGBA16F: composited scene-linear x exposure (EXR), made on first use
     vk::Image shadowMap_; // D32 array, one layer per caster
     std::vector<VkImageView> shadowLayerViews_;
+    // What the shadow maps hold: the scene and the casters' matrices (empty: nothing valid).
+    struct ShadowKey {
+        uint64_t scene = 0;
+        std::vector<glm::mat4> viewProj;
+        bool operator==(const ShadowKey&) const = default;
+    } shadowKey_;
     vk::Sampler shadowSampler_, pointSampler_;
     vk::Buffer frameBuffers_[kSlots];  // gpu::Frame per slot, host-visible
     std::unique_ptr<vk::GpuTimer> timers_[kSlots];

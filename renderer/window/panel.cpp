@@ -42,6 +42,8 @@ void statsSection(ViewerState& s) {
     if (!history.empty())
         ImGui::PlotLines("##frametimes", history.data(), int(history.size()), 0, "frame ms", 0.0f,
                          std::max(33.0f, *std::max_element(history.begin(), history.end())), ImVec2(0, 60));
+    // A kept shadow map still gets its line, so the panel's layout does not jump between frames.
+    if (st.shadowsCached) ImGui::Text("  %-10s  cached", "shadow");
     for (const auto& p : st.passes) ImGui::Text("  %-10s %7.2f ms", p.name.c_str(), p.ms);
     ImGui::Text("%ux%u, MSAA %u, %s", st.width, st.height, st.samples, st.presentMode.c_str());
     ImGui::Text("%llu triangles, %u draws", (unsigned long long)st.triangles, st.drawCalls);

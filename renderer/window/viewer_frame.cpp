@@ -26,6 +26,7 @@ bool Viewer::drawFrame(bool renderScene) {
         auto passes = renderer_->passTimes(slot);
         if (!passes.empty()) {
             st_.stats.passes = passes;
+            st_.stats.shadowsCached = slotShadowsCached_[slot];
             st_.stats.gpuMs = 0;
             for (const auto& p : passes) st_.stats.gpuMs += p.ms;
         }
@@ -59,6 +60,7 @@ bool Viewer::drawFrame(bool renderScene) {
         if (frame_ == 0)
             for (const auto& w : fs.warnings) PRISM_WARN("%s: %s", o_.scenePath.string().c_str(), w.c_str());
         st_.stats.drawCalls = fs.drawCalls;
+        slotShadowsCached_[slot] = fs.shadowMaps > 0 && !fs.shadowsRendered;
         st_.stats.triangles = fs.triangles;
         slotUsed_[slot] = true;
         haveImage_ = true;

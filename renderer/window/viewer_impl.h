@@ -108,6 +108,7 @@ private:
     VkFence fences_[kSlots]{};
     VkSemaphore acquired_[kSlots]{};
     bool slotUsed_[kSlots]{};
+    bool slotShadowsCached_[kSlots]{};  // the frame recorded in the slot kept the shadow maps
     bool haveImage_ = false;  // the renderer's image holds a frame (progress frames can show it again)
 
     // Input.

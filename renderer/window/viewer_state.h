@@ -19,6 +19,7 @@ enum class OrbitMode : int { Turntable = 0, Arcball = 1 };
 struct ViewerStats {
     std::deque<float> frameMs;            // CPU frame-to-frame, the last kHistory frames
     std::vector<vk::PassTime> passes;     // GPU ms per pass, the last completed frame
+    bool shadowsCached = false;           // that frame kept the shadow maps of an earlier one (no shadow pass)
     double gpuMs = 0;
     uint32_t drawCalls = 0;
     uint64_t triangles = 0;

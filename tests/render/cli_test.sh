@@ -71,8 +71,17 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["frames"] == 3, j
 assert 0 < j["frameMs"]["min"] <= j["frameMs"]["median"], j
-assert set(j["passes"]) >= {"shadow", "forward", "composite"}, j
+# The view and lights do not change: the shadow maps of the warm-up frame are kept (no shadow pass timed).
+assert set(j["passes"]) >= {"forward", "composite"} and "shadow" not in j["passes"], j
+assert j["shadowFrames"] == 0, j
 assert j["wallMs"] > 0 and j["peakRssMb"] > 0, j
+PY
+expect_ok "$scene" -o k.png --size 64x36 --bench 3 --json --no-shadow-cache
+python3 - out.txt <<'PY' || fail "--bench --json --no-shadow-cache: $(cat out.txt)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert set(j["passes"]) >= {"shadow", "forward", "composite"}, j
+assert j["shadowFrames"] == 3, j
 PY
 expect_ok "$scene" -o s.png --size 64x36 --stats
 grep -q "forward" err.txt || fail "--stats does not list the forward pass: $(cat err.txt)"

@@ -1,10 +1,13 @@
 // The Renderer's interface for the window: resize() gives the same image as a renderer made at that size,
-// reloadShaders() swaps in recompiled pipelines and keeps the old ones on a compile error.
+// reloadShaders() swaps in recompiled pipelines and keeps the old ones on a compile error, and the shadow maps
+// are kept across frames exactly while nothing they depend on changed.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "render_fixture.h"
 #include "scene/camera.h"
@@ -67,6 +70,95 @@ TEST(RendererApi, ResizeGivesTheImageOfARendererMadeAtThatSize) {
     ASSERT_EQ(resized.height, 30u);
     EXPECT_EQ(resized.pixels, expected.pixels);
     EXPECT_FALSE((*r)->resize(0, 30).ok());
+}
+
+// A sphere over a floor with one shadow-casting sun: the shadow maps are cached across frames.
+scene::Scene shadowScene() {
+    scene::Scene s = sphereScene(96, 64);
+    scene::appendModel(s.model, scene::makePlane(4.0f), glm::translate(glm::mat4(1), glm::vec3(0, -0.5f, 0)));
+    scene::Light sun;
+    sun.direction = glm::normalize(glm::vec3(-0.3f, -1, -0.2f));
+    sun.intensity = 3.0f;
+    sun.castShadows = true;
+    s.model.lights.push_back(sun);
+    s.camera = scene::frameBounds(s.model.bounds(), 96.0f / 64.0f);
+    return s;
+}
+
+Result<passes::RenderOutput> renderFrame(passes::Renderer& r, const scene::Scene& s, const Gpu& g,
+                                         bool cacheShadows = true) {
+    passes::RenderOptions ro;
+    ro.cacheShadows = cacheShadows;
+    return r.render(s, *g.scene, *g.env, ro);
+}
+
+bool hasPass(const passes::RenderOutput& out, const std::string& name) {
+    for (const auto& p : out.passes)
+        if (p.name == name) return true;
+    return false;
+}
+
+TEST(RendererApi, ShadowMapsAreKeptWhileTheirInputsAreUnchanged) {
+    scene::Scene s = shadowScene();
+    const Gpu g = upload(s);
+    ASSERT_TRUE(g.scene && g.env);
+    auto r = passes::Renderer::create(test::gpu(), 96, 64, 4);
+    ASSERT_TRUE(r.ok()) << r.error();
+    auto first = renderFrame(**r, s, g);
+    ASSERT_TRUE(first.ok()) << first.error();
+    EXPECT_TRUE(first->shadowsRendered);
+    EXPECT_TRUE(hasPass(*first, "shadow"));
+
+    // Same scene, lights and view: the maps are reused, and the picture is the same.
+    auto second = renderFrame(**r, s, g);
+    ASSERT_TRUE(second.ok());
+    EXPECT_FALSE(second->shadowsRendered);
+    EXPECT_FALSE(hasPass(*second, "shadow"));
+    EXPECT_EQ(second->ldr.pixels, first->ldr.pixels);
+    // Light colour and exposure do not touch the maps either.
+    s.model.lights[0].color = glm::vec3(1, 0.5f, 0.5f);
+    s.render.exposure = 0.5f;
+    auto tinted = renderFrame(**r, s, g);
+    ASSERT_TRUE(tinted.ok());
+    EXPECT_FALSE(tinted->shadowsRendered);
+    EXPECT_NE(tinted->ldr.pixels, first->ldr.pixels);
+
+    // A new light direction re-renders them: the image equals a fresh renderer's, whose maps are new.
+    s.model.lights[0].direction = glm::normalize(glm::vec3(0.4f, -1, 0.3f));
+    auto moved = renderFrame(**r, s, g);
+    ASSERT_TRUE(moved.ok());
+    EXPECT_TRUE(moved->shadowsRendered);
+    auto fresh = passes::Renderer::create(test::gpu(), 96, 64, 4);
+    ASSERT_TRUE(fresh.ok());
+    auto reference = renderFrame(**fresh, s, g);
+    ASSERT_TRUE(reference.ok());
+    EXPECT_EQ(moved->ldr.pixels, reference->ldr.pixels) << "stale shadow maps after the light moved";
+    EXPECT_NE(moved->ldr.pixels, tinted->ldr.pixels);
+
+    // So does a view that changes the directional fit (it covers the part of the scene the camera sees: here a
+    // close-up of the sphere and its shadow), and another GpuScene of the same model.
+    scene::Bounds closeUp;
+    closeUp.min = glm::vec3(-0.6f, -0.5f, -0.6f);
+    closeUp.max = glm::vec3(0.6f, 0.5f, 0.6f);
+    s.camera = scene::frameBounds(closeUp, 96.0f / 64.0f);
+    auto turned = renderFrame(**r, s, g);
+    ASSERT_TRUE(turned.ok());
+    EXPECT_TRUE(turned->shadowsRendered);
+    auto freshCloseUp = renderFrame(**fresh, s, g);
+    ASSERT_TRUE(freshCloseUp.ok());
+    EXPECT_EQ(turned->ldr.pixels, freshCloseUp->ldr.pixels);
+    const Gpu other = upload(s);
+    ASSERT_TRUE(other.scene);
+    auto reuploaded = renderFrame(**r, s, other);
+    ASSERT_TRUE(reuploaded.ok());
+    EXPECT_TRUE(reuploaded->shadowsRendered);
+    EXPECT_EQ(reuploaded->ldr.pixels, turned->ldr.pixels);
+
+    // cacheShadows = false renders them every frame.
+    auto uncached = renderFrame(**r, s, other, false);
+    ASSERT_TRUE(uncached.ok());
+    EXPECT_TRUE(uncached->shadowsRendered);
+    EXPECT_EQ(uncached->ldr.pixels, turned->ldr.pixels);
 }
 
 TEST(RendererApi, ReloadShadersSwapsPipelinesAndKeepsTheOldOnesOnError) {
