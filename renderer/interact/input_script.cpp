@@ -17,7 +17,8 @@ using Json = nlohmann::ordered_json;  // document order: the first unknown key r
 
 const std::vector<std::string_view> kActions = {"orbit", "arcball", "pan",      "zoom",     "resize",  "debug",
                                                 "key",   "screenshot", "save", "exposure", "tonemap", "quit",
-                                                "drop",  "waitReload", "minimize", "capture", "click"};
+                                                "drop",  "waitReload", "minimize", "capture", "click",
+                                                "drag",  "fly"};
 constexpr int64_t kMaxWindowSide = 16384;  // a sanity bound: desktop GPUs' usual maxImageDimension2D
 
 // Thrown by the readers below and caught in parseInputScript only, as in scene/scene_file.cpp: one line per
@@ -92,6 +93,37 @@ Action parseAction(const std::string& key, const Json& event, const std::string&
     if (key == "screenshot") return action::Screenshot{file(j, pointer, dir)};
     if (key == "capture") return action::Capture{file(j, pointer, dir)};
     if (key == "click") return action::Click{name(j, pointer)};
+    if (key == "drag" || key == "fly") {
+        if (!j.is_object()) bad(pointer, key == "drag" ? "expected {\"widget\", \"delta\"[, \"at\"]}"
+                                                         : "expected {\"move\", \"look\", \"seconds\"}");
+        // Only the members named here: a misspelt one must not be silently skipped.
+        const std::vector<std::string_view> members = key == "drag" ? std::vector<std::string_view>{"widget", "delta", "at"}
+                                                                    : std::vector<std::string_view>{"move", "look", "seconds"};
+        for (const auto& [k, v] : j.items())
+            if (std::find(members.begin(), members.end(), k) == members.end())
+                bad(pointer + "/" + scene::jsonPointerKey(k), "unknown key (allowed: " + joined(members) + ")");
+        auto member = [&](const char* m) -> const Json& {
+            if (!j.contains(m)) bad(pointer, std::string("missing \"") + m + "\"");
+            return j.at(m);
+        };
+        if (key == "drag") {
+            action::Drag d{name(member("widget"), pointer + "/widget"), pair(member("delta"), pointer + "/delta", "[dx, dy]"),
+                           glm::vec2(0.5f)};
+            if (j.contains("at")) {
+                d.at = pair(j.at("at"), pointer + "/at", "[fx, fy]");
+                if (d.at.x < 0 || d.at.x > 1 || d.at.y < 0 || d.at.y > 1) bad(pointer + "/at", "fractions must be in 0..1");
+            }
+            return d;
+        }
+        const Json& move = member("move");
+        if (!move.is_array() || move.size() != 3) bad(pointer + "/move", "expected [right, up, forward]");
+        action::Fly f;
+        for (int i = 0; i < 3; ++i) f.move[i] = number(move[size_t(i)], pointer + "/move/" + std::to_string(i));
+        f.look = pair(member("look"), pointer + "/look", "[dx, dy]");
+        f.seconds = number(member("seconds"), pointer + "/seconds");
+        if (f.seconds <= 0 || f.seconds > 60) bad(pointer + "/seconds", "expected seconds in (0, 60]");
+        return f;
+    }
     if (key == "save") return action::Save{file(j, pointer, dir)};
     if (key == "exposure") return action::Exposure{number(j, pointer)};
     if (key == "tonemap") {

@@ -17,6 +17,12 @@
 //                                     the renderer's image alone)
 //   "click": "wireframe overlay (L)"  a left click on the panel widget with that label (the window mode's
 //                                     panel names them; widgets of light N are "light N/colour", ...)
+//   "drag": {"widget": "light 0/azimuth, elevation", "delta": [dx, dy], "at": [fx, fy]}
+//                                     a left-button drag by delta pixels starting on the widget, at fractions
+//                                     of its rectangle ("at", default the centre), over a few frames
+//   "fly": {"move": [right, up, forward], "look": [dx, dy], "seconds": s}
+//                                     fly mode (what holding the right button with WASD/QE and moving the
+//                                     mouse does): the camera moves for s seconds at the viewer's fly speed
 //   "save": "scene.json"              writes the scene as it stands (camera included)
 //   "exposure": ev                    exposure in EV
 //   "tonemap": "agx"                  one of scene::toneMapperName's names
@@ -67,6 +73,16 @@ struct Key { std::string name; };
 struct Screenshot { fs::path file; };  // resolved
 struct Capture { fs::path file; };     // resolved
 struct Click { std::string widget; };  // a panel widget's label
+struct Drag {                          // a left-button drag that starts on a panel widget
+    std::string widget;
+    glm::vec2 delta{0};                // pixels
+    glm::vec2 at{0.5f};                // where in the widget's rectangle it starts, fractions
+};
+struct Fly {                           // CameraController::fly for `seconds`, at the viewer's fly speed
+    glm::vec3 move{0};                 // (right, up, forward), each -1..1 like the keys
+    glm::vec2 look{0};                 // mouse-look pixels
+    float seconds = 0;
+};
 struct Save { fs::path file; };        // resolved
 struct Exposure { float ev = 0; };
 struct Tonemap { scene::ToneMapper tonemap = scene::ToneMapper::KhronosNeutral; };
@@ -79,7 +95,7 @@ struct Minimize { float seconds = 0; };
 using Action = std::variant<action::Orbit, action::Arcball, action::Pan, action::Zoom, action::Resize, action::Debug,
                             action::Key, action::Screenshot, action::Save, action::Exposure, action::Tonemap,
                             action::Quit, action::Drop, action::WaitReload, action::Minimize, action::Capture,
-                            action::Click>;
+                            action::Click, action::Drag, action::Fly>;
 
 struct InputEvent {
     uint64_t frame = 0;

@@ -22,10 +22,10 @@ bool tracked(ViewerState& s, const char* label, bool result) {
 }
 
 // A light's travel direction as azimuth / elevation in degrees, for dragging.
-void directionEditor(const char* label, glm::vec3& d) {
+void directionEditor(ViewerState& s, const char* label, glm::vec3& d) {
     const glm::vec3 n = glm::length(d) > 0 ? glm::normalize(d) : glm::vec3(0, -1, 0);
     float angles[2] = {glm::degrees(std::atan2(n.x, n.z)), glm::degrees(std::asin(std::clamp(n.y, -1.0f, 1.0f)))};
-    if (ImGui::DragFloat2(label, angles, 0.5f, -180.0f, 180.0f, "%.1f deg")) {
+    if (tracked(s, label, ImGui::DragFloat2(label, angles, 0.5f, -180.0f, 180.0f, "%.1f deg"))) {
         angles[1] = std::clamp(angles[1], -90.0f, 90.0f);
         const float az = glm::radians(angles[0]), el = glm::radians(angles[1]);
         d = glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
@@ -42,8 +42,11 @@ void statsSection(ViewerState& s) {
     if (!history.empty())
         ImGui::PlotLines("##frametimes", history.data(), int(history.size()), 0, "frame ms", 0.0f,
                          std::max(33.0f, *std::max_element(history.begin(), history.end())), ImVec2(0, 60));
-    // A kept shadow map still gets its line, so the panel's layout does not jump between frames.
-    if (st.shadowsCached) ImGui::Text("  %-10s  cached", "shadow");
+    // The shadow pass always has its line (timed, kept from an earlier frame, or none), so the widgets below do
+    // not move when shadows are switched or cached (a scripted click aims at last frame's layout).
+    const bool shadowTimed = std::any_of(st.passes.begin(), st.passes.end(),
+                                         [](const vk::PassTime& p) { return p.name == "shadow"; });
+    if (!shadowTimed) ImGui::Text("  %-10s  %s", "shadow", st.shadowsCached ? "cached" : "none");
     for (const auto& p : st.passes) ImGui::Text("  %-10s %7.2f ms", p.name.c_str(), p.ms);
     ImGui::Text("%ux%u, MSAA %u, %s", st.width, st.height, st.samples, st.presentMode.c_str());
     ImGui::Text("%llu triangles, %u draws", (unsigned long long)st.triangles, st.drawCalls);
@@ -100,7 +103,7 @@ void lightsSection(ViewerState& s) {
                            : l.type == scene::LightType::Point     ? "point"
                                                                    : "spot";
         ImGui::Text("%zu: %s %s", i, type, l.name.c_str());
-        if (l.type != scene::LightType::Point) directionEditor("azimuth, elevation", l.direction);
+        if (l.type != scene::LightType::Point) directionEditor(s, "azimuth, elevation", l.direction);
         tracked(s, "colour", ImGui::ColorEdit3("colour", &l.color.x));
         tracked(s, "intensity", ImGui::DragFloat("intensity", &l.intensity, 0.05f, 0.0f, 1e6f, "%.2f", ImGuiSliderFlags_Logarithmic));
         tracked(s, "shadows", ImGui::Checkbox("shadows", &l.castShadows));

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -130,7 +131,7 @@ private:
     std::vector<fs::path> pendingCaptures_;
     // A scripted click: the widget's centre, pressed for one frame and released in the next; the script waits.
     std::optional<Ui::ScriptedMouse> scriptedMouse_;
-    int clickFrames_ = 0;  // frames of the click still to draw  // the window as presented, panel included (after the next frame)
+    std::deque<Ui::ScriptedMouse> gesture_;  // the scripted mouse of the frames to come (a click or a drag)  // frames of the click still to draw  // the window as presented, panel included (after the next frame)
     FileWatcher shaderWatcher_, sceneWatcher_;
     std::vector<fs::path> droppedModels_;  // the models now shown when they came from a drop (for saving)
     fs::path savePath_;

@@ -6,7 +6,6 @@ namespace prism::window::detail {
 // A scripted click, like a person's: the mouse rests on the widget for two frames (a press arriving with the
 // move was not taken by the panel in ImGui 1.86), holds the button for two and releases it for one (widgets
 // act on the release); then the script goes on.
-constexpr int kClickFrames = 5;
 
 void Viewer::pressKey(const std::string& name) {
     interact::CameraController& cam = st_.camera;
@@ -76,12 +75,12 @@ void Viewer::handleInput(float dt) {
 
 void Viewer::applyScript() {
     if (!script_) return;
-    if (clickFrames_ > 0) {  // frames left of a click: 4 hover, 3-2 pressed, 1 released
-        --clickFrames_;
-        scriptedMouse_->down = clickFrames_ == 3 || clickFrames_ == 2;
-        if (clickFrames_ > 0) return;
-        scriptedMouse_.reset();
+    if (!gesture_.empty()) {  // a click or drag in progress: one mouse state per frame, the script waits
+        scriptedMouse_ = gesture_.front();
+        gesture_.pop_front();
+        return;
     }
+    scriptedMouse_.reset();
     if (waiting_) {
         if (reloadAttempts_ > waiting_->first) {
             waiting_.reset();
@@ -114,18 +113,29 @@ void Viewer::applyScript() {
         else if (const auto* key = std::get_if<ac::Key>(&a)) pressKey(key->name);
         else if (const auto* shot = std::get_if<ac::Screenshot>(&a)) pendingScreenshots_.push_back(shot->file);
         else if (const auto* cap = std::get_if<ac::Capture>(&a)) pendingCaptures_.push_back(cap->file);
-        else if (const auto* click = std::get_if<ac::Click>(&a)) {
-            const auto it = st_.widgets.find(click->widget);
+        else if (std::holds_alternative<ac::Click>(a) || std::holds_alternative<ac::Drag>(a)) {
+            const auto* drag = std::get_if<ac::Drag>(&a);
+            const std::string& widget = drag ? drag->widget : std::get<ac::Click>(a).widget;
+            const auto it = st_.widgets.find(widget);
             if (it == st_.widgets.end()) {
-                fatal_ = o_.script.string() + ": click: no widget '" + click->widget + "' in the panel";
+                fatal_ = o_.script.string() + ": " + (drag ? "drag" : "click") + ": no widget '" + widget + "' in the panel";
                 return;
             }
-            const glm::vec2 c = (it->second.first + it->second.second) * 0.5f;
-            scriptedMouse_ = Ui::ScriptedMouse{c.x, c.y, false};
-            clickFrames_ = kClickFrames;
+            const glm::vec2 at = drag ? drag->at : glm::vec2(0.5f);
+            const glm::vec2 p = glm::mix(it->second.first, it->second.second, at);
+            const glm::vec2 delta = drag ? drag->delta : glm::vec2(0);
+            // The mouse rests on the widget for two frames first: ImGui 1.86 does not take a press that arrives
+            // with the move. A drag then moves in four steps with the button held.
+            auto at_ = [&](glm::vec2 q, bool down) { return Ui::ScriptedMouse{q.x, q.y, down}; };
+            gesture_ = {at_(p, false), at_(p, false), at_(p, true), at_(p, true)};
+            if (drag)
+                for (int step = 1; step <= 4; ++step) gesture_.push_back(at_(p + delta * (float(step) / 4.0f), true));
+            gesture_.push_back(at_(p + delta, false));
+            scriptedMouse_ = gesture_.front();
+            gesture_.pop_front();
             ++nextEvent_;
             return;
-        }
+        } else if (const auto* fly = std::get_if<ac::Fly>(&a)) cam.fly(fly->seconds, fly->move, fly->look, st_.flySpeed);
         else if (const auto* save = std::get_if<ac::Save>(&a)) {
             if (Status s = saveScene(save->file); !s) message(s.error());
         } else if (const auto* ev = std::get_if<ac::Exposure>(&a)) st_.scene.render.exposure = ev->ev;

@@ -36,16 +36,19 @@ constexpr const char* kEveryEvent = R"({"events": [
   {"frame": 8, "minimize": 0.5},
   {"frame": 8, "capture": "cap.png"},
   {"frame": 8, "click": "vsync"},
-  {"frame": 8, "quit": true}
+  {"frame": 9, "drag": {"widget": "light 0/intensity", "delta": [40, -2]}},
+  {"frame": 9, "drag": {"widget": "exposure", "delta": [-5, 0], "at": [0.25, 1]}},
+  {"frame": 10, "fly": {"move": [0, 0.5, 1], "look": [30, -4], "seconds": 0.25}},
+  {"frame": 10, "quit": true}
 ]})";
 
 TEST(InputScript, ReadsEveryEventKind) {
     const Result<InputScript> r = parseInputScript(kEveryEvent, "/scripts/run.json");
     ASSERT_TRUE(r.ok()) << r.error();
     const std::vector<InputEvent>& e = r->events;
-    ASSERT_EQ(e.size(), 19u);
+    ASSERT_EQ(e.size(), 22u);
     EXPECT_EQ(r->file, "/scripts/run.json");
-    const uint64_t frames[] = {0, 1, 1, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 8, 8, 8, 8, 8, 8};
+    const uint64_t frames[] = {0, 1, 1, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 8, 8, 8, 8, 8, 9, 9, 10, 10};
     for (size_t i = 0; i < e.size(); ++i) EXPECT_EQ(e[i].frame, frames[i]) << i;
 
     EXPECT_EQ(as<action::Resize>(e[0]).width, 800u);
@@ -74,7 +77,14 @@ TEST(InputScript, ReadsEveryEventKind) {
     EXPECT_EQ(as<action::Minimize>(e[15]).seconds, 0.5f);
     EXPECT_EQ(as<action::Capture>(e[16]).file, fs::path("/scripts/cap.png"));
     EXPECT_EQ(as<action::Click>(e[17]).widget, "vsync");
-    EXPECT_TRUE(std::holds_alternative<action::Quit>(e[18].action));
+    EXPECT_EQ(as<action::Drag>(e[18]).widget, "light 0/intensity");
+    EXPECT_EQ(as<action::Drag>(e[18]).delta, glm::vec2(40, -2));
+    EXPECT_EQ(as<action::Drag>(e[18]).at, glm::vec2(0.5f));  // default: the widget's centre
+    EXPECT_EQ(as<action::Drag>(e[19]).at, glm::vec2(0.25f, 1));
+    EXPECT_EQ(as<action::Fly>(e[20]).move, glm::vec3(0, 0.5f, 1));
+    EXPECT_EQ(as<action::Fly>(e[20]).look, glm::vec2(30, -4));
+    EXPECT_EQ(as<action::Fly>(e[20]).seconds, 0.25f);
+    EXPECT_TRUE(std::holds_alternative<action::Quit>(e[21].action));
 }
 
 TEST(InputScript, ABareArrayAndAnEmptyScript) {
@@ -124,22 +134,37 @@ TEST(InputScript, MalformedEventsNameTheirPointer) {
         {R"({"frame": -1, "orbit": [1, 2]})", "/events/0/frame: must be >= 0, got -1"},
         {R"({"frame": 1.5, "orbit": [1, 2]})", "/events/0/frame: expected integer"},
         {R"({"frame": 0})", "/events/0: no action (one of: orbit, arcball, pan, zoom, resize, debug, key, "
-                            "screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture, click)"},
+                            "screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture, click, drag, fly)"},
         {R"({"frame": 0, "orbit": [1, 2], "pan": [1, 2]})",
          "/events/0: more than one action (orbit, pan); give each its own event"},
         {R"(3)", "/events/0: expected object"},
         {R"({"frame": 0, "orbt": [1, 2]})",
          "/events/0/orbt: unknown key (an event has \"frame\" and one of: orbit, arcball, pan, zoom, resize, "
-         "debug, key, screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture, click)"},
+         "debug, key, screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture, click, drag, fly)"},
         {R"({"frame": 0, "a/b": 1})", "/events/0/a~1b: unknown key (an event has \"frame\" and one of: orbit, "
                                       "arcball, pan, zoom, resize, debug, key, screenshot, save, exposure, "
-                                      "tonemap, quit, drop, waitReload, minimize, capture, click)"},
+                                      "tonemap, quit, drop, waitReload, minimize, capture, click, drag, fly)"},
         {R"({"frame": 0, "exposure": 1e300})", "/events/0/exposure: number out of range"},
         {R"({"frame": 0, "drop": []})", "/events/0/drop: expected [\"file\", ...]"},
         {R"({"frame": 0, "drop": ["a.glb", 3]})", "/events/0/drop/1: expected non-empty string"},
         {R"({"frame": 0, "waitReload": 0})", "/events/0/waitReload: expected seconds in (0, 3600]"},
         {R"({"frame": 0, "waitReload": "1"})", "/events/0/waitReload: expected number"},
         {R"({"frame": 0, "minimize": 61})", "/events/0/minimize: expected seconds in (0, 60]"},
+        {R"({"frame": 0, "drag": "exposure"})", "/events/0/drag: expected {\"widget\", \"delta\"[, \"at\"]}"},
+        {R"({"frame": 0, "drag": {"delta": [1, 2]}})", "/events/0/drag: missing \"widget\""},
+        {R"({"frame": 0, "drag": {"widget": "x"}})", "/events/0/drag: missing \"delta\""},
+        {R"({"frame": 0, "drag": {"widget": "x", "delta": [1]}})", "/events/0/drag/delta: expected [dx, dy]"},
+        {R"({"frame": 0, "drag": {"widget": "x", "delta": [1, 2], "at": [0.5, 2]}})",
+         "/events/0/drag/at: fractions must be in 0..1"},
+        {R"({"frame": 0, "drag": {"widget": "x", "delta": [1, 2], "from": [0, 0]}})",
+         "/events/0/drag/from: unknown key (allowed: widget, delta, at)"},
+        {R"({"frame": 0, "fly": {"move": [0, 0], "look": [0, 0], "seconds": 1}})",
+         "/events/0/fly/move: expected [right, up, forward]"},
+        {R"({"frame": 0, "fly": {"move": [0, 0, 1], "seconds": 1}})", "/events/0/fly: missing \"look\""},
+        {R"({"frame": 0, "fly": {"move": [0, 0, 1], "look": [0, 0], "seconds": 0}})",
+         "/events/0/fly/seconds: expected seconds in (0, 60]"},
+        {R"({"frame": 0, "fly": {"move": [0, 0, "1"], "look": [0, 0], "seconds": 1}})",
+         "/events/0/fly/move/2: expected number"},
     };
     for (const Malformed& m : cases) {
         const std::string text = std::string(R"({"events": [)") + m.events + "]}";

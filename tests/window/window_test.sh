@@ -12,10 +12,12 @@
 #               background), then replacing its HDR while the window runs: each reload shows in the next
 #               screenshot, which matches the headless render of the file as edited
 #   panel       clicks on the panel's widgets by label: the wireframe checkbox, the Lights section, the light's
-#               shadows checkbox; each screenshot equals the headless render of the scene saved then (with
-#               --wireframe), and the saved light has no shadows; an unknown widget fails the run
+#               shadows checkbox, then a drag on the light's azimuth field; each screenshot equals the headless
+#               render of the scene saved then (with --wireframe), the saved light has no shadows and has turned
+#               about +Y at its elevation; an unknown widget fails the run
 #   cameras     C cycles through a model's glTF cameras (each screenshot equals the headless --camera N render),
-#               R after an orbit returns to the starting view
+#               R after an orbit returns to the starting view; fly forward moves the eye along the view, mouse
+#               look turns it about the eye, and the result equals the headless render of the saved scene
 #   drop        a glTF model and an EXR environment dropped on the window replace the scene's; the screenshot
 #               matches the headless render of the saved scene
 #   minimize    under a window manager (twm) the window is iconified and restored: nothing is drawn meanwhile,
@@ -189,7 +191,9 @@ panel)
 [{"frame": 3, "click": "wireframe overlay (L)"}, {"frame": 4, "screenshot": "p1.png"}, {"frame": 4, "save": "p1.json"},
  {"frame": 5, "click": "Lights"}, {"frame": 6, "click": "light 0/shadows"},
  {"frame": 7, "screenshot": "p2.png"}, {"frame": 7, "save": "p2.json"},
- {"frame": 8, "quit": true}]
+ {"frame": 8, "drag": {"widget": "light 0/azimuth, elevation", "at": [0.15, 0.5], "delta": [40, 0]}},
+ {"frame": 9, "screenshot": "p3.png"}, {"frame": 9, "save": "p3.json"},
+ {"frame": 10, "quit": true}]
 JSON
   # The whole panel fits a 1280x720 window (the widgets clicked must be on screen).
   window_run "panel run" "$scene" --window --size 1280x720 --script script.json
@@ -199,6 +203,19 @@ JSON
   grep -q '"shadows": true' p1.json || fail "p1.json: the light should still cast shadows"
   grep -q '"shadows": false' p2.json || fail "p2.json: the shadows checkbox did not turn the light's shadows off"
   headless p2.json hp2.png --wireframe && same p2.png hp2.png
+  # Dragging the azimuth field to the right turns the light about +Y and keeps its elevation.
+  python3 - p2.json p3.json <<'PY' || fail "the light direction drag: $(cat p3.json)"
+import json, math, sys
+def angles(f):
+    d = json.load(open(f))["lights"][0]["direction"]
+    n = math.sqrt(sum(c * c for c in d))
+    return math.degrees(math.atan2(d[0], d[2])), math.degrees(math.asin(d[1] / n))
+(a0, e0), (a1, e1) = angles(sys.argv[1]), angles(sys.argv[2])
+turn = (a1 - a0 + 180) % 360 - 180
+assert 5 < turn < 25, (a0, a1)  # 40 px at 0.5 degree per pixel, less ImGui's drag threshold
+assert abs(e1 - e0) < 0.6, (e0, e1)
+PY
+  headless p3.json hp3.png --wireframe && same p3.png hp3.png
   printf '[{"frame": 2, "click": "no such widget"}]' >bad.json
   xvfb "$tool" "$scene" --window --size 320x180 --script bad.json >out.txt 2>err.txt
   rc=$?
@@ -211,12 +228,34 @@ cameras)
 [{"frame": 2, "orbit": [80, 20]}, {"frame": 3, "key": "R"}, {"frame": 4, "screenshot": "start.png"},
  {"frame": 5, "key": "C"}, {"frame": 6, "screenshot": "c0.png"},
  {"frame": 7, "key": "C"}, {"frame": 8, "screenshot": "c1.png"},
- {"frame": 9, "quit": true}]
+ {"frame": 9, "key": "R"}, {"frame": 10, "save": "f0.json"},
+ {"frame": 10, "fly": {"move": [0, 0, 1], "look": [0, 0], "seconds": 0.5}}, {"frame": 11, "save": "f1.json"},
+ {"frame": 11, "fly": {"move": [0, 0, 0], "look": [100, 0], "seconds": 0.1}},
+ {"frame": 12, "screenshot": "f2.png"}, {"frame": 12, "save": "f2.json"},
+ {"frame": 13, "quit": true}]
 JSON
   window_run "cameras run" "$model" --window --size 320x180 --script script.json
   headless "$model" h.png --size 320x180 && same start.png h.png
   headless "$model" h0.png --size 320x180 --camera 0 && same c0.png h0.png
   headless "$model" h1.png --size 320x180 --camera 1 && same c1.png h1.png
+  # Fly: forward moves the eye along the view; mouse look turns the view about the eye (yaw, 0.003 rad/px).
+  python3 - f0.json f1.json f2.json <<'PY' || fail "fly mode: $(cat f1.json f2.json)"
+import json, math, sys
+def cam(f):
+    c = json.load(open(f))["camera"]["lookAt"]
+    e, t = c["eye"], c["target"]
+    d = [t[i] - e[i] for i in range(3)]
+    n = math.sqrt(sum(x * x for x in d))
+    return e, [x / n for x in d]
+(e0, d0), (e1, d1), (e2, d2) = (cam(f) for f in sys.argv[1:])
+move = [e1[i] - e0[i] for i in range(3)]
+dist = math.sqrt(sum(x * x for x in move))
+assert dist > 1e-3 and sum(move[i] * d0[i] for i in range(3)) / dist > 0.999, (move, d0)
+assert max(abs(e2[i] - e1[i]) for i in range(3)) < 1e-3 * max(1.0, dist), (e1, e2)
+yaw = math.degrees(math.atan2(d1[0] * d2[2] - d1[2] * d2[0], d1[0] * d2[0] + d1[2] * d2[2]))
+assert abs(abs(yaw) - math.degrees(0.3)) < 1.0, yaw
+PY
+  headless f2.json hf2.png && same f2.png hf2.png
   ;;
 drop)
   model=/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf
