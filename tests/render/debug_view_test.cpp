@@ -21,11 +21,7 @@ scene::Scene litSpheres() {
     s.environment.uniform = glm::vec3(0.6f, 0.5f, 0.4f);
     scene::appendModel(s.model, scene::makeSphereGrid(2, 3, 1.2f, 0.5f, glm::vec4(0.9f, 0.7f, 0.4f, 1), 32),
                        glm::mat4(1));
-    scene::Light sun;
-    sun.direction = glm::normalize(glm::vec3(-1, -1, -1));
-    sun.intensity = 3.0f;
-    sun.castShadows = true;
-    s.model.lights.push_back(sun);
+    s.model.lights.push_back(test::shadowedSun(glm::vec3(-1, -1, -1)));
     s.camera = scene::frameBounds(s.model.bounds(), 192.0f / 108.0f);
     return s;
 }

@@ -33,6 +33,15 @@ inline scene::Scene blankScene(uint32_t w, uint32_t h) {
     return s;
 }
 
+// A directional light travelling along `direction` (normalised here) that casts a shadow.
+inline scene::Light shadowedSun(glm::vec3 direction, float intensity = 3.0f) {
+    scene::Light sun;
+    sun.direction = glm::normalize(direction);
+    sun.intensity = intensity;
+    sun.castShadows = true;
+    return sun;
+}
+
 // An orthographic camera at (0, 0, z) looking down -Z, half height ymag.
 inline scene::Camera frontOrtho(float ymag, float z = 5.0f) {
     scene::Camera c;

@@ -76,11 +76,7 @@ TEST(RendererApi, ResizeGivesTheImageOfARendererMadeAtThatSize) {
 scene::Scene shadowScene() {
     scene::Scene s = sphereScene(96, 64);
     scene::appendModel(s.model, scene::makePlane(4.0f), glm::translate(glm::mat4(1), glm::vec3(0, -0.5f, 0)));
-    scene::Light sun;
-    sun.direction = glm::normalize(glm::vec3(-0.3f, -1, -0.2f));
-    sun.intensity = 3.0f;
-    sun.castShadows = true;
-    s.model.lights.push_back(sun);
+    s.model.lights.push_back(test::shadowedSun(glm::vec3(-0.3f, -1, -0.2f)));
     s.camera = scene::frameBounds(s.model.bounds(), 96.0f / 64.0f);
     return s;
 }
