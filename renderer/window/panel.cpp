@@ -21,6 +21,26 @@ bool tracked(ViewerState& s, const char* label, bool result) {
     return result;
 }
 
+// ImGui::Combo that also records its entries while the list is open, as "LABEL/ENTRY" (a scripted click opens
+// the combo, a second one picks the entry). While open, the combo keeps the rectangle recorded while closed.
+bool trackedCombo(ViewerState& s, const char* label, int* current, const char* const items[], int count) {
+    bool changed = false;
+    if (!ImGui::BeginCombo(label, items[*current])) {
+        tracked(s, label, false);
+        return false;
+    }
+    for (int i = 0; i < count; ++i) {
+        const bool selected = i == *current;
+        if (tracked(s, (std::string(label) + "/" + items[i]).c_str(), ImGui::Selectable(items[i], selected))) {
+            *current = i;
+            changed = true;
+        }
+        if (selected) ImGui::SetItemDefaultFocus();
+    }
+    ImGui::EndCombo();
+    return changed;
+}
+
 // A light's travel direction as azimuth / elevation in degrees, for dragging.
 void directionEditor(ViewerState& s, const char* label, glm::vec3& d) {
     const glm::vec3 n = glm::length(d) > 0 ? glm::normalize(d) : glm::vec3(0, -1, 0);
@@ -69,7 +89,7 @@ void environmentSection(ViewerState& s) {
     tracked(s, "rotation", ImGui::SliderFloat("rotation", &e.rotationDegrees, -180.0f, 180.0f, "%.0f deg"));
     int bg = int(e.background);
     const char* kinds[] = {"skybox", "blurred skybox", "colour", "transparent"};
-    if (tracked(s, "background", ImGui::Combo("background", &bg, kinds, 4))) e.background = scene::BackgroundKind(bg);
+    if (trackedCombo(s, "background", &bg, kinds, 4)) e.background = scene::BackgroundKind(bg);
     if (e.background == scene::BackgroundKind::Blur) tracked(s, "blur roughness", ImGui::SliderFloat("blur roughness", &e.blurRoughness, 0.0f, 1.0f));
     if (e.background == scene::BackgroundKind::Color) tracked(s, "colour", ImGui::ColorEdit3("colour", &e.backgroundColor.x, ImGuiColorEditFlags_Float));
 }
@@ -79,14 +99,14 @@ void imageSection(ViewerState& s) {
     tracked(s, "exposure", ImGui::SliderFloat("exposure", &r.exposure, -8.0f, 8.0f, "%.2f EV"));
     int tm = int(r.tonemap);
     const char* mappers[] = {"aces", "khronos-neutral", "agx", "reinhard", "none"};
-    if (tracked(s, "tone mapper", ImGui::Combo("tone mapper", &tm, mappers, 5))) r.tonemap = scene::ToneMapper(tm);
+    if (trackedCombo(s, "tone mapper", &tm, mappers, 5)) r.tonemap = scene::ToneMapper(tm);
     int msaa = r.msaa == 8 ? 3 : r.msaa == 4 ? 2 : r.msaa == 2 ? 1 : 0;
     const char* counts[] = {"1", "2", "4", "8"};
-    if (tracked(s, "MSAA", ImGui::Combo("MSAA", &msaa, counts, 4))) s.requests.msaa = 1u << msaa;
+    if (trackedCombo(s, "MSAA", &msaa, counts, 4)) s.requests.msaa = 1u << msaa;
     int view = int(s.debugView);
     std::vector<const char*> names;
     for (uint32_t i = 0; i < passes::debugViewCount(); ++i) names.push_back(passes::debugViewName(i));
-    if (tracked(s, "debug view", ImGui::Combo("debug view", &view, names.data(), int(names.size())))) s.debugView = uint32_t(view);
+    if (trackedCombo(s, "debug view", &view, names.data(), int(names.size()))) s.debugView = uint32_t(view);
     tracked(s, "wireframe overlay (L)", ImGui::Checkbox("wireframe overlay (L)", &s.wireframe));
     bool vsync = s.vsync;
     if (tracked(s, "vsync", ImGui::Checkbox("vsync", &vsync))) s.requests.vsync = vsync ? 1 : 0;
@@ -115,7 +135,7 @@ void lightsSection(ViewerState& s) {
 void cameraSection(ViewerState& s) {
     int mode = int(s.orbitMode);
     const char* modes[] = {"turntable", "arcball"};
-    if (tracked(s, "orbit (T)", ImGui::Combo("orbit (T)", &mode, modes, 2))) s.orbitMode = OrbitMode(mode);
+    if (trackedCombo(s, "orbit (T)", &mode, modes, 2)) s.orbitMode = OrbitMode(mode);
     bool ortho = s.camera.projection() == scene::Projection::Orthographic;
     if (tracked(s, "orthographic (P)", ImGui::Checkbox("orthographic (P)", &ortho)))
         s.camera.setProjection(ortho ? scene::Projection::Orthographic : scene::Projection::Perspective);

@@ -131,7 +131,17 @@ private:
     std::vector<fs::path> pendingCaptures_;
     // A scripted click: the widget's centre, pressed for one frame and released in the next; the script waits.
     std::optional<Ui::ScriptedMouse> scriptedMouse_;
-    std::deque<Ui::ScriptedMouse> gesture_;  // the scripted mouse of the frames to come (a click or a drag)  // frames of the click still to draw  // the window as presented, panel included (after the next frame)
+    // A click or drag in progress: the scripted mouse of each frame to come, aimed at a widget by its label. The
+    // widget's rectangle is looked up each frame (the last panel's layout), as a list that has just opened is
+    // placed only after its first frame.
+    struct GestureStep {
+        std::string widget;
+        glm::vec2 at{0.5f};   // fractions of the widget's rectangle
+        glm::vec2 offset{0};  // pixels from there (a drag's progress)
+        bool down = false;
+    };
+    std::deque<GestureStep> gesture_;
+    bool nextGestureStep();  // sets scriptedMouse_ from the next step; false (and fatal_) if its widget is gone  // frames of the click still to draw  // the window as presented, panel included (after the next frame)
     FileWatcher shaderWatcher_, sceneWatcher_;
     std::vector<fs::path> droppedModels_;  // the models now shown when they came from a drop (for saving)
     fs::path savePath_;

@@ -73,11 +73,24 @@ void Viewer::handleInput(float dt) {
     scroll_ = 0;
 }
 
+bool Viewer::nextGestureStep() {
+    const GestureStep g = gesture_.front();
+    gesture_.pop_front();
+    const auto it = st_.widgets.find(g.widget);
+    if (it == st_.widgets.end()) {
+        fatal_ = o_.script.string() + ": the widget '" + g.widget + "' left the panel during a click or drag";
+        gesture_.clear();
+        return false;
+    }
+    const glm::vec2 p = glm::mix(it->second.first, it->second.second, g.at) + g.offset;
+    scriptedMouse_ = Ui::ScriptedMouse{p.x, p.y, g.down};
+    return true;
+}
+
 void Viewer::applyScript() {
     if (!script_) return;
     if (!gesture_.empty()) {  // a click or drag in progress: one mouse state per frame, the script waits
-        scriptedMouse_ = gesture_.front();
-        gesture_.pop_front();
+        nextGestureStep();
         return;
     }
     scriptedMouse_.reset();
@@ -122,18 +135,17 @@ void Viewer::applyScript() {
                 return;
             }
             const glm::vec2 at = drag ? drag->at : glm::vec2(0.5f);
-            const glm::vec2 p = glm::mix(it->second.first, it->second.second, at);
             const glm::vec2 delta = drag ? drag->delta : glm::vec2(0);
             // The mouse rests on the widget for two frames first: ImGui 1.86 does not take a press that arrives
-            // with the move. A drag then moves in four steps with the button held.
-            auto at_ = [&](glm::vec2 q, bool down) { return Ui::ScriptedMouse{q.x, q.y, down}; };
-            gesture_ = {at_(p, false), at_(p, false), at_(p, true), at_(p, true)};
+            // with the move (and a list that has just opened is placed only after its first frame). A drag then
+            // moves in four steps with the button held.
+            auto step = [&](glm::vec2 offset, bool down) { return GestureStep{widget, at, offset, down}; };
+            gesture_ = {step({0, 0}, false), step({0, 0}, false), step({0, 0}, true), step({0, 0}, true)};
             if (drag)
-                for (int step = 1; step <= 4; ++step) gesture_.push_back(at_(p + delta * (float(step) / 4.0f), true));
-            gesture_.push_back(at_(p + delta, false));
-            scriptedMouse_ = gesture_.front();
-            gesture_.pop_front();
+                for (int k = 1; k <= 4; ++k) gesture_.push_back(step(delta * (float(k) / 4.0f), true));
+            gesture_.push_back(step(delta, false));
             ++nextEvent_;
+            nextGestureStep();
             return;
         } else if (const auto* fly = std::get_if<ac::Fly>(&a)) cam.fly(fly->seconds, fly->move, fly->look, st_.flySpeed);
         else if (const auto* save = std::get_if<ac::Save>(&a)) {

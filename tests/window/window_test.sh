@@ -12,7 +12,8 @@
 #               background), then replacing its HDR while the window runs: each reload shows in the next
 #               screenshot, which matches the headless render of the file as edited
 #   panel       clicks on the panel's widgets by label: the wireframe checkbox, the Lights section, the light's
-#               shadows checkbox, then a drag on the light's azimuth field; each screenshot equals the headless
+#               shadows checkbox, a drag on the light's azimuth field, then the tone mapper combo and its
+#               "agx" entry; each screenshot equals the headless
 #               render of the scene saved then (with --wireframe), the saved light has no shadows and has turned
 #               about +Y at its elevation; an unknown widget fails the run
 #   cameras     C cycles through a model's glTF cameras (each screenshot equals the headless --camera N render),
@@ -193,7 +194,9 @@ panel)
  {"frame": 7, "screenshot": "p2.png"}, {"frame": 7, "save": "p2.json"},
  {"frame": 8, "drag": {"widget": "light 0/azimuth, elevation", "at": [0.15, 0.5], "delta": [40, 0]}},
  {"frame": 9, "screenshot": "p3.png"}, {"frame": 9, "save": "p3.json"},
- {"frame": 10, "quit": true}]
+ {"frame": 10, "click": "tone mapper"}, {"frame": 11, "click": "tone mapper/agx"},
+ {"frame": 12, "screenshot": "p4.png"}, {"frame": 12, "save": "p4.json"},
+ {"frame": 13, "quit": true}]
 JSON
   # The whole panel fits a 1280x720 window (the widgets clicked must be on screen).
   window_run "panel run" "$scene" --window --size 1280x720 --script script.json
@@ -216,6 +219,9 @@ assert 5 < turn < 25, (a0, a1)  # 40 px at 0.5 degree per pixel, less ImGui's dr
 assert abs(e1 - e0) < 0.6, (e0, e1)
 PY
   headless p3.json hp3.png --wireframe && same p3.png hp3.png
+  # The tone mapper combo: one click opens it, one picks the entry.
+  grep -q '"tonemap": "agx"' p4.json || fail "p4.json: the tone mapper combo did not select agx: $(grep tonemap p4.json)"
+  headless p4.json hp4.png --wireframe && same p4.png hp4.png
   printf '[{"frame": 2, "click": "no such widget"}]' >bad.json
   xvfb "$tool" "$scene" --window --size 320x180 --script bad.json >out.txt 2>err.txt
   rc=$?
