@@ -3,10 +3,6 @@
 
 namespace prism::window::detail {
 
-// A scripted click, like a person's: the mouse rests on the widget for two frames (a press arriving with the
-// move was not taken by the panel in ImGui 1.86), holds the button for two and releases it for one (widgets
-// act on the release); then the script goes on.
-
 void Viewer::pressKey(const std::string& name) {
     interact::CameraController& cam = st_.camera;
     if (name == "F") st_.requests.frameAll = true;
@@ -73,6 +69,9 @@ void Viewer::handleInput(float dt) {
     scroll_ = 0;
 }
 
+// A scripted click or drag, like a person's: the mouse rests on the widget for two frames (a press arriving
+// with the move was not taken by the panel in ImGui 1.86), holds the button for two (a drag then moves in four
+// steps) and releases it for one (widgets act on the release); then the script goes on.
 bool Viewer::nextGestureStep() {
     const GestureStep g = gesture_.front();
     gesture_.pop_front();
@@ -136,9 +135,8 @@ void Viewer::applyScript() {
             }
             const glm::vec2 at = drag ? drag->at : glm::vec2(0.5f);
             const glm::vec2 delta = drag ? drag->delta : glm::vec2(0);
-            // The mouse rests on the widget for two frames first: ImGui 1.86 does not take a press that arrives
-            // with the move (and a list that has just opened is placed only after its first frame). A drag then
-            // moves in four steps with the button held.
+            // The frames of the gesture (see nextGestureStep); resting first also lets a list that has just
+            // opened take its place, as it is placed only after its first frame.
             auto step = [&](glm::vec2 offset, bool down) { return GestureStep{widget, at, offset, down}; };
             gesture_ = {step({0, 0}, false), step({0, 0}, false), step({0, 0}, true), step({0, 0}, true)};
             if (drag)
