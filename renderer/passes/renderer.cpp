@@ -50,13 +50,15 @@ gpu::DrawPush drawPush(const gpu::DrawItem& d, bool hasTangents) {
     return p;
 }
 
-// The forward pass's pipeline state for opaque draws (blend draws turn depth writes off and blending on).
-vk::GraphicsPipelineDesc forwardDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs, const char* name,
-                                     VkSampleCountFlagBits samples) {
+// The forward pass's two pipelines from one fragment shader: opaque and mask draws write depth; blend draws do
+// not, and are composited with premultiplied "over".
+Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, std::span<const uint32_t> fs,
+                              VkSampleCountFlagBits samples, const char* opaqueName, const char* blendName,
+                              vk::Pipeline& opaque, vk::Pipeline& blend) {
     vk::GraphicsPipelineDesc d;
     d.vertex = vs;
     d.fragment = fs;
-    d.name = name;
+    d.name = opaqueName;
     d.colorFormats = {kHdrFormat};
     d.depthFormat = kDepthFormat;
     d.samples = samples;
@@ -64,7 +66,16 @@ vk::GraphicsPipelineDesc forwardDesc(std::span<const uint32_t> vs, std::span<con
     d.dynamicCulling = true;
     d.vertexBindings = gpu::GpuScene::vertexBindings();
     d.vertexAttributes = gpu::GpuScene::vertexAttributes();
-    return d;
+    auto o = vk::createGraphicsPipeline(ctx, d);
+    if (!o) return std::move(o).takeError();
+    d.name = blendName;
+    d.depthWrite = false;
+    d.blend = vk::BlendMode::PremultipliedAlpha;
+    auto b = vk::createGraphicsPipeline(ctx, d);
+    if (!b) return std::move(b).takeError();
+    opaque = std::move(*o);
+    blend = std::move(*b);
+    return {};
 }
 
 void setViewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
@@ -156,17 +167,8 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &fsVs, &compFs, &compHdrFs})
         if (!*s) return Error{s->error()};
 
-    vk::GraphicsPipelineDesc d = forwardDesc(*fwdVs, *fwdFs, "forward opaque", samples_);
-    auto opaque = vk::createGraphicsPipeline(ctx_, d);
-    if (!opaque) return std::move(opaque).takeError();
-    out.opaque = std::move(*opaque);
-
-    d.name = "forward blend";
-    d.depthWrite = false;
-    d.blend = vk::BlendMode::PremultipliedAlpha;
-    auto blend = vk::createGraphicsPipeline(ctx_, d);
-    if (!blend) return std::move(blend).takeError();
-    out.blend = std::move(*blend);
+    PRISM_TRY(createForwardPipelines(ctx_, *fwdVs, *fwdFs, samples_, "forward opaque", "forward blend", out.opaque,
+                                     out.blend));
 
     vk::GraphicsPipelineDesc sh;
     sh.vertex = *shVs;
@@ -212,16 +214,8 @@ Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::files
     auto wireFs = spirv("render/wireframe.frag", dir, out.files);
     for (auto* s : {&fwdVs, &fwdDebugFs, &wireFs})
         if (!*s) return Error{s->error()};
-    vk::GraphicsPipelineDesc d = forwardDesc(*fwdVs, *fwdDebugFs, "forward opaque (debug views)", samples_);
-    auto opaque = vk::createGraphicsPipeline(ctx_, d);
-    if (!opaque) return std::move(opaque).takeError();
-    out.opaqueDebug = std::move(*opaque);
-    d.name = "forward blend (debug views)";
-    d.depthWrite = false;
-    d.blend = vk::BlendMode::PremultipliedAlpha;
-    auto blend = vk::createGraphicsPipeline(ctx_, d);
-    if (!blend) return std::move(blend).takeError();
-    out.blendDebug = std::move(*blend);
+    PRISM_TRY(createForwardPipelines(ctx_, *fwdVs, *fwdDebugFs, samples_, "forward opaque (debug views)",
+                                     "forward blend (debug views)", out.opaqueDebug, out.blendDebug));
 
     VkPhysicalDeviceFeatures features;
     vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
