@@ -143,15 +143,14 @@ double ggxLobeIntegral(double alpha) {
     return 4.0 * sum / kSteps;
 }
 
-// Splits the environment into the brightest texels (at most config::kMaxBrightTexels, each above
-// config::kBrightFactor x the mean luminance) and the rest, with those texels set to 0.
-struct BrightSplit {
-    std::vector<gpu::BrightTexel> texels;
-    std::vector<float> rest;  // RGBA32F equirect
-};
-
-BrightSplit splitBright(const std::vector<float>& rgba, uint32_t w, uint32_t h, float rotationRad) {
-    auto lum = [&](size_t i) { return 0.2126f * rgba[4 * i] + 0.7152f * rgba[4 * i + 1] + 0.0722f * rgba[4 * i + 2]; };
+// Splits the environment into its brightest texels (at most config::kMaxBrightTexels, each above
+// config::kBrightFactor x the mean luminance), merged into clusters, and the rest: `rest` (the RGBA32F copy of
+// the environment that becomes the rest image) gets those texels set to 0. `rest` is only written, never read,
+// because it may be write-combined staging memory.
+std::vector<gpu::BrightTexel> splitBright(const image::Image& env, float* rest, float rotationRad) {
+    const uint32_t w = env.width, h = env.height, nc = env.channels;
+    const float* px = env.pixels.data();
+    auto lum = [&](size_t i) { return 0.2126f * px[nc * i] + 0.7152f * px[nc * i + 1] + 0.0722f * px[nc * i + 2]; };
     auto rowSolidAngle = [&](uint32_t j) {
         return (2.0 * kPi / w) * (std::cos(kPi * j / h) - std::cos(kPi * (j + 1) / h));
     };
@@ -171,8 +170,7 @@ BrightSplit splitBright(const std::vector<float>& rgba, uint32_t w, uint32_t h, 
         return lum(a) != lum(b) ? lum(a) > lum(b) : a < b;
     });
     if (candidates.size() > config::kMaxBrightTexels) candidates.resize(config::kMaxBrightTexels);
-    BrightSplit out;
-    out.rest = rgba;
+    std::vector<gpu::BrightTexel> out;
     const double c = std::cos(rotationRad), s = std::sin(rotationRad);
     // Texels are merged into clusters on a cube grid of config::kBrightClusterGrid cells per face edge: a
     // cluster keeps the total L dOmega per channel, the total solid angle and the luminance-weighted mean
@@ -203,9 +201,9 @@ BrightSplit splitBright(const std::vector<float>& rgba, uint32_t w, uint32_t h, 
         Cluster& cl = clusters[(face * grid + cj) * grid + ci];
         const double omega = rowSolidAngle(j), l = lum(k);
         for (int ch = 0; ch < 3; ++ch) {
-            cl.lo[ch] += rgba[4 * size_t(k) + size_t(ch)] * omega;
+            cl.lo[ch] += px[nc * size_t(k) + size_t(ch)] * omega;
             cl.dir[ch] += d[ch] * l * omega;
-            out.rest[4 * size_t(k) + size_t(ch)] = 0.0f;
+            rest[4 * size_t(k) + size_t(ch)] = 0.0f;
         }
         cl.omega += omega;
         cl.energy += l * omega;
@@ -217,7 +215,7 @@ BrightSplit splitBright(const std::vector<float>& rgba, uint32_t w, uint32_t h, 
     std::stable_sort(order.begin(), order.end(), [](const Cluster* a, const Cluster* b) { return a->energy > b->energy; });
     for (size_t i = config::kMaxBrightClusters; i < order.size(); ++i) {
         for (uint32_t k : order[i]->texels)
-            for (int ch = 0; ch < 3; ++ch) out.rest[4 * size_t(k) + size_t(ch)] = rgba[4 * size_t(k) + size_t(ch)];
+            for (int ch = 0; ch < 3; ++ch) rest[4 * size_t(k) + size_t(ch)] = px[nc * size_t(k) + size_t(ch)];
         order[i]->omega = 0;
     }
     for (auto& [key, cl] : clusters) {
@@ -226,18 +224,12 @@ BrightSplit splitBright(const std::vector<float>& rgba, uint32_t w, uint32_t h, 
         gpu::BrightTexel b;
         b.direction = {float(cl.dir[0] / len), float(cl.dir[1] / len), float(cl.dir[2] / len), float(cl.omega)};
         b.radiance = {float(cl.lo[0] / cl.omega), float(cl.lo[1] / cl.omega), float(cl.lo[2] / cl.omega), 0.0f};
-        out.texels.push_back(b);
+        out.push_back(b);
     }
     return out;
 }
 
 uint32_t groups(uint32_t n) { return (n + PRISM_IBL_GROUP - 1) / PRISM_IBL_GROUP; }
-
-std::vector<float> toFloats(const std::vector<uint8_t>& bytes) {
-    std::vector<float> f(bytes.size() / 4);
-    std::memcpy(f.data(), bytes.data(), f.size() * 4);
-    return f;
-}
 
 // Barrier helpers for the pass chain (all in one command buffer).
 void toGeneral(VkCommandBuffer cmd, const vk::Image& img) {
@@ -328,42 +320,41 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     const uint32_t shGroups = (shTexels + config::kMaxBrightClusters + PRISM_IBL_SH_GROUP - 1) / PRISM_IBL_SH_GROUP;
 
     vk::Image source, sourceRest, radiance, specular, irradiance;
-    vk::Buffer bright;
+    vk::Buffer sourceStaging, bright;  // the equirect and its rest, written in place, copied in the submission
     vk::Sampler equirectSampler, cubeSampler;
     vk::Buffer sampleBuffers, shPartials;
     std::vector<uint32_t> sampleOffsets;
     if (!s.lutOnly) {
-        // Upload the equirect as RGBA32F and find the scale that keeps the half-float pyramid finite.
-        std::vector<float> rgba(size_t(env.width) * env.height * 4);
+        // The equirect as RGBA32F, twice (whole, and without the bright texels), written straight into the
+        // staging buffer: on a CPU device every fresh page costs a fault, so no intermediate copies. Also find
+        // the scale that keeps the half-float pyramid finite.
+        const size_t texels = size_t(env.width) * env.height;
+        sourceStaging = vk::Buffer(ctx, {2 * texels * 4 * sizeof(float), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                         vk::MemoryUsage::Upload, "ibl equirect staging"});
+        float* const whole = static_cast<float*>(sourceStaging.mapped());
+        float* const rest = whole + 4 * texels;
         float maxValue = 0;
-        for (size_t i = 0, n = size_t(env.width) * env.height; i < n; ++i) {
+        for (size_t i = 0; i < texels; ++i) {
+            const float* p = &env.pixels[i * env.channels];
             for (uint32_t c = 0; c < 3; ++c) {
-                const float v = env.pixels[i * env.channels + c];
-                rgba[i * 4 + c] = v;
-                maxValue = std::max(maxValue, v);
+                whole[i * 4 + c] = rest[i * 4 + c] = p[c];
+                maxValue = std::max(maxValue, p[c]);
             }
-            rgba[i * 4 + 3] = 1.0f;
+            whole[i * 4 + 3] = rest[i * 4 + 3] = 1.0f;
         }
         while (maxValue / out.radianceScale > config::kHalfSafeMax) out.radianceScale *= 2.0f;
 
-        BrightSplit split = splitBright(rgba, env.width, env.height, float(s.rotationDegrees * kPi / 180.0));
-        out.brightTexels = uint32_t(split.texels.size());
-        auto upload = [&](const std::vector<float>& texels, const char* name) {
-            vk::Image img(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, env.width, env.height, 1, 1, false,
-                                VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, name});
-            std::vector<uint8_t> bytes(texels.size() * 4);
-            std::memcpy(bytes.data(), texels.data(), bytes.size());
-            const std::vector<uint8_t>* level0 = &bytes;
-            vk::uploadImage(ctx, img, std::span(level0, 1), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
-            return img;
-        };
-        source = upload(rgba, "ibl equirect");
-        sourceRest = upload(split.rest, "ibl equirect without bright texels");
-        bright = vk::Buffer(ctx, {std::max<size_t>(1, split.texels.size()) * sizeof(gpu::BrightTexel),
+        const auto brightTexels = splitBright(env, rest, float(s.rotationDegrees * kPi / 180.0));
+        out.brightTexels = uint32_t(brightTexels.size());
+        const VkImageUsageFlags sampledCopy = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        source = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, env.width, env.height, 1, 1, false,
+                                 VK_SAMPLE_COUNT_1_BIT, sampledCopy, "ibl equirect"});
+        sourceRest = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, env.width, env.height, 1, 1, false,
+                                     VK_SAMPLE_COUNT_1_BIT, sampledCopy, "ibl equirect without bright texels"});
+        bright = vk::Buffer(ctx, {std::max<size_t>(1, brightTexels.size()) * sizeof(gpu::BrightTexel),
                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::Upload, "ibl bright texels"});
-        if (!split.texels.empty())
-            std::memcpy(bright.mapped(), split.texels.data(), split.texels.size() * sizeof(gpu::BrightTexel));
+        if (!brightTexels.empty())
+            std::memcpy(bright.mapped(), brightTexels.data(), brightTexels.size() * sizeof(gpu::BrightTexel));
 
         radiance = vk::Image(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, size, size, radianceLevels, 6, true,
                                    VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
@@ -438,12 +429,47 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         }
     }
 
+    // Every result goes back in the same submission, into one buffer: (image, level) -> offset.
+    struct Readback {
+        const vk::Image* image;
+        uint32_t level;
+        VkDeviceSize offset;
+    };
+    std::vector<Readback> readbacks;
+    VkDeviceSize readbackBytes = 0;
+    auto addReadback = [&](const vk::Image& img, uint32_t level) {
+        readbacks.push_back({&img, level, readbackBytes});
+        readbackBytes += vk::imageLevelBytes(img, level);
+    };
+    addReadback(lut, 0);
+    if (s.sheen) {
+        addReadback(sheenLut, 0);
+        if (!s.lutOnly)
+            for (uint32_t m = 0; m < specMips; ++m) addReadback(sheenCube, m);
+    }
+    if (!s.lutOnly) {
+        for (uint32_t m = 0; m < specMips; ++m) addReadback(specular, m);
+        addReadback(irradiance, 0);
+    }
+    vk::Buffer results(ctx, {readbackBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback,
+                             "ibl results readback"});
+    auto texels = [&](const vk::Image& img, uint32_t level) {
+        const auto r = std::find_if(readbacks.begin(), readbacks.end(),
+                                    [&](const Readback& x) { return x.image == &img && x.level == level; });
+        const auto* f = reinterpret_cast<const float*>(static_cast<const uint8_t*>(results.mapped()) + r->offset);
+        return std::span<const float>(f, vk::imageLevelBytes(img, level) / sizeof(float));
+    };
+    auto copyOf = [](std::span<const float> t) { return std::vector<float>(t.begin(), t.end()); };
+
     // --- Passes, one submission ---
     report("baking", 0.1f);
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
         timer.reset(cmd);
         toGeneral(cmd, lut);
         if (!s.lutOnly) {
+            for (const vk::Image* img : {&source, &sourceRest})
+                vk::recordImageUpload(cmd, sourceStaging, img == &source ? 0 : vk::imageLevelBytes(source, 0), *img,
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
             toGeneral(cmd, radiance);
             toGeneral(cmd, specular);
             toGeneral(cmd, irradiance);
@@ -610,31 +636,41 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                           VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
                           VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
+        for (size_t i = 0; i < readbacks.size(); ++i)  // each image once (its levels are listed together)
+            if (i == 0 || readbacks[i].image != readbacks[i - 1].image)
+                vk::imageBarrier(cmd, *readbacks[i].image,
+                                 {VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+        for (const Readback& r : readbacks)
+            vk::recordImageReadback(cmd, *r.image, r.level, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, results, r.offset);
+        vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
     });
     out.gpuTimes = timer.results();
 
     // --- Read back ---
     report("reading back", 0.9f);
     {
-        auto texels = toFloats(vk::readbackImage(ctx, lut, 0, VK_IMAGE_LAYOUT_GENERAL));
+        const auto lutTexels = texels(lut, 0);
         out.lut.resize(size_t(out.lutSize) * out.lutSize * 2);
         for (size_t i = 0; i < out.lut.size() / 2; ++i) {
-            out.lut[2 * i] = texels[4 * i];
-            out.lut[2 * i + 1] = texels[4 * i + 1];
+            out.lut[2 * i] = lutTexels[4 * i];
+            out.lut[2 * i + 1] = lutTexels[4 * i + 1];
         }
     }
     if (s.sheen) {
-        auto texels = toFloats(vk::readbackImage(ctx, sheenLut, 0, VK_IMAGE_LAYOUT_GENERAL));
+        const auto sheenTexels = texels(sheenLut, 0);
         out.sheenLutSize = out.lutSize;
         out.sheenLut.resize(size_t(out.lutSize) * out.lutSize * 2);
         for (size_t i = 0; i < out.sheenLut.size() / 2; ++i) {
-            out.sheenLut[2 * i] = texels[4 * i];
-            out.sheenLut[2 * i + 1] = texels[4 * i + 1];
+            out.sheenLut[2 * i] = sheenTexels[4 * i];
+            out.sheenLut[2 * i + 1] = sheenTexels[4 * i + 1];
         }
         if (!s.lutOnly) {
             out.sheen.size = size;
             for (uint32_t m = 0; m < specMips; ++m) {
-                out.sheen.levels.push_back(toFloats(vk::readbackImage(ctx, sheenCube, m, VK_IMAGE_LAYOUT_GENERAL)));
+                out.sheen.levels.push_back(copyOf(texels(sheenCube, m)));
                 out.sheenRoughness.push_back(sheenPlans[m].roughness);
                 out.sheenAlphas.push_back(sheenPlans[m].alpha);
                 out.sheenComputeSize.push_back(sheenPlans[m].computeSize);
@@ -645,11 +681,11 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     if (!s.lutOnly) {
         out.specular.size = size;
         for (uint32_t m = 0; m < specMips; ++m) {
-            out.specular.levels.push_back(toFloats(vk::readbackImage(ctx, specular, m, VK_IMAGE_LAYOUT_GENERAL)));
+            out.specular.levels.push_back(copyOf(texels(specular, m)));
             out.roughness.push_back(mipRoughness(m, specMips));
         }
         out.irradiance.size = irrSize;
-        out.irradiance.levels.push_back(toFloats(vk::readbackImage(ctx, irradiance, 0, VK_IMAGE_LAYOUT_GENERAL)));
+        out.irradiance.levels.push_back(copyOf(texels(irradiance, 0)));
 
         // Sum the per-group partials in double, then apply the clamped-cosine convolution (Ramamoorthi &
         // Hanrahan 2001: A0 = pi, A1 = 2pi/3, A2 = pi/4) and the 1/pi of E/pi.

@@ -236,10 +236,7 @@ Status checkCube(const CubeMips& cube, const char* what) {
 }
 
 Status writeCube(const fs::path& path, const CubeMips& cube, VkFormat format, const std::string& writer) {
-    std::vector<std::vector<image::Image>> images(cube.levels.size());
-    for (uint32_t m = 0; m < cube.levels.size(); ++m)
-        for (uint32_t f = 0; f < 6; ++f) images[m].push_back(faceImage(cube, m, f));
-    auto texture = image::buildTexture(format, 0, 6, images, path.string());
+    auto texture = image::buildTexture(format, 0, 6, cube.size, cube.size, 4, cube.levels, path.string());
     if (!texture) return std::move(texture).takeError();
     texture->keyValues = {{"KTXwriter", writer}};
     return image::writeKtx2(path, *texture);

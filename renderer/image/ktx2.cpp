@@ -186,18 +186,18 @@ std::vector<VkFormat> supportedFormats() {
     return out;
 }
 
-std::vector<uint8_t> encodeTexels(const Image& image, VkFormat format) {
-    const FormatInfo* f = findFormat(format);
-    if (!f) return {};
-    const size_t pixels = size_t(image.width) * image.height;
-    std::vector<uint8_t> out(pixels * f->texelBytes);
+namespace {
+
+// `pixels` texels of `channels` floats each into `out` (pixels x the format's texel size bytes).
+void encodeTexelsInto(const float* src, size_t pixels, uint32_t channels, const FormatInfo* f, uint8_t* out) {
+    const VkFormat format = f->format;
     for (size_t p = 0; p < pixels; ++p) {
-        const float* s = &image.pixels[p * image.channels];
+        const float* s = &src[p * channels];
         float rgba[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-        if (image.channels == 1) {
+        if (channels == 1) {
             rgba[0] = rgba[1] = rgba[2] = s[0];
         } else {
-            for (uint32_t c = 0; c < std::min(image.channels, 4u); ++c) rgba[c] = s[c];
+            for (uint32_t c = 0; c < std::min(channels, 4u); ++c) rgba[c] = s[c];
         }
         uint8_t* d = &out[p * f->texelBytes];
         switch (format) {
@@ -229,6 +229,16 @@ std::vector<uint8_t> encodeTexels(const Image& image, VkFormat format) {
                 }
         }
     }
+}
+
+}  // namespace
+
+std::vector<uint8_t> encodeTexels(const Image& image, VkFormat format) {
+    const FormatInfo* f = findFormat(format);
+    if (!f) return {};
+    const size_t pixels = size_t(image.width) * image.height;
+    std::vector<uint8_t> out(pixels * f->texelBytes);
+    encodeTexelsInto(image.pixels.data(), pixels, image.channels, f, out.data());
     return out;
 }
 
@@ -288,6 +298,8 @@ Status validateTexture(const Ktx2Texture& t, const std::string& name) {
 Result<Ktx2Texture> buildTexture(VkFormat format, uint32_t layers, uint32_t faces,
                                  const std::vector<std::vector<Image>>& images, const std::string& name) {
     const char* file = name.c_str();
+    const FormatInfo* f = findFormat(format);
+    if (!f) return fail("%s: unsupported KTX2 format %s", file, formatName(format));
     if (images.empty() || images[0].empty()) return fail("%s: no images for the KTX2 texture", file);
     Ktx2Texture t;
     t.format = format;
@@ -299,14 +311,43 @@ Result<Ktx2Texture> buildTexture(VkFormat format, uint32_t layers, uint32_t face
     for (uint32_t l = 0; l < images.size(); ++l) {
         if (images[l].size() != perLevel)
             return fail("%s: level %u has %zu images, expected %zu (layers x faces)", file, l, images[l].size(), perLevel);
-        std::vector<uint8_t> level;
-        for (const Image& img : images[l]) {
+        std::vector<uint8_t> level(t.levelBytes(l));
+        for (size_t i = 0; i < perLevel; ++i) {
+            const Image& img = images[l][i];
             if (img.width != t.levelWidth(l) || img.height != t.levelHeight(l) || img.channels < 1 || img.channels > 4)
                 return fail("%s: level %u image is %ux%u, expected %ux%u", file, l, img.width, img.height,
                             t.levelWidth(l), t.levelHeight(l));
-            const std::vector<uint8_t> texels = encodeTexels(img, format);
-            level.insert(level.end(), texels.begin(), texels.end());
+            encodeTexelsInto(img.pixels.data(), size_t(img.width) * img.height, img.channels, f,
+                             level.data() + i * t.imageBytes(l));
         }
+        t.levels.push_back(std::move(level));
+    }
+    PRISM_TRY(validateTexture(t, name));
+    return t;
+}
+
+Result<Ktx2Texture> buildTexture(VkFormat format, uint32_t layers, uint32_t faces, uint32_t width, uint32_t height,
+                                 uint32_t channels, std::span<const std::vector<float>> levels,
+                                 const std::string& name) {
+    const char* file = name.c_str();
+    const FormatInfo* f = findFormat(format);
+    if (!f) return fail("%s: unsupported KTX2 format %s", file, formatName(format));
+    if (levels.empty() || width == 0 || height == 0) return fail("%s: no images for the KTX2 texture", file);
+    if (channels < 1 || channels > 4) return fail("%s: %u channels per texel (1 to 4)", file, channels);
+    Ktx2Texture t;
+    t.format = format;
+    t.width = width;
+    t.height = height;
+    t.layers = layers;
+    t.faces = faces;
+    const size_t perLevel = size_t(t.layerCount()) * faces;
+    for (uint32_t l = 0; l < levels.size(); ++l) {
+        const size_t pixels = size_t(t.levelWidth(l)) * t.levelHeight(l) * perLevel;
+        if (levels[l].size() != pixels * channels)
+            return fail("%s: level %u holds %zu floats, expected %zu (%zu texels x %u channels)", file, l,
+                        levels[l].size(), pixels * channels, pixels, channels);
+        std::vector<uint8_t> level(pixels * f->texelBytes);
+        encodeTexelsInto(levels[l].data(), pixels, channels, f, level.data());
         t.levels.push_back(std::move(level));
     }
     PRISM_TRY(validateTexture(t, name));

@@ -58,6 +58,11 @@ Image decodeTexels(std::span<const uint8_t> bytes, uint32_t width, uint32_t heig
 // (width >> level, at least 1). Checks sizes and counts; errors name `name`.
 Result<Ktx2Texture> buildTexture(VkFormat format, uint32_t layers, uint32_t faces,
                                  const std::vector<std::vector<Image>>& images, const std::string& name = "texture");
+// The same from packed float levels: levels[l] holds the level's layers x faces images in KTX2 order, each
+// (width >> l) x (height >> l) texels of `channels` floats (a baked cube's mips, without a copy per face).
+Result<Ktx2Texture> buildTexture(VkFormat format, uint32_t layers, uint32_t faces, uint32_t width, uint32_t height,
+                                 uint32_t channels, std::span<const std::vector<float>> levels,
+                                 const std::string& name = "texture");
 // One image of a texture, decoded (level, layer, face must be in range).
 Image textureImage(const Ktx2Texture& texture, uint32_t level, uint32_t layer = 0, uint32_t face = 0);
 

@@ -52,11 +52,6 @@ Buffer stagingBuffer(Context& ctx, VkDeviceSize size, bool upload) {
                         upload ? MemoryUsage::Upload : MemoryUsage::Readback, upload ? "staging upload" : "staging readback"});
 }
 
-VkDeviceSize levelBytes(const Image& image, uint32_t level) {
-    return VkDeviceSize(image.width(level)) * image.height(level) * image.desc().layers *
-           formatTexelSize(image.desc().format);
-}
-
 VkAccessFlags2 accessFor(VkImageLayout layout) {
     switch (layout) {
         case VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL: return VK_ACCESS_2_SHADER_SAMPLED_READ_BIT;
@@ -72,6 +67,35 @@ VkAccessFlags2 accessFor(VkImageLayout layout) {
 }
 
 }  // namespace
+
+VkDeviceSize imageLevelBytes(const Image& image, uint32_t level) {
+    return VkDeviceSize(image.width(level)) * image.height(level) * image.desc().layers *
+           formatTexelSize(image.desc().format);
+}
+
+void recordImageUpload(VkCommandBuffer cmd, const Buffer& src, VkDeviceSize srcOffset, const Image& image,
+                       VkImageLayout finalLayout, VkPipelineStageFlags2 dstStage) {
+    const VkImageSubresourceRange range{image.aspect(), 0, 1, 0, image.desc().layers};
+    imageBarrier(cmd, image, range, {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                     VK_PIPELINE_STAGE_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                                     VK_ACCESS_2_TRANSFER_WRITE_BIT});
+    VkBufferImageCopy r{};
+    r.bufferOffset = srcOffset;
+    r.imageSubresource = {image.aspect(), 0, 0, image.desc().layers};
+    r.imageExtent = {image.width(), image.height(), 1};
+    vkCmdCopyBufferToImage(cmd, src.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r);
+    imageBarrier(cmd, image, range, {VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, finalLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                     dstStage, VK_ACCESS_2_TRANSFER_WRITE_BIT, accessFor(finalLayout)});
+}
+
+void recordImageReadback(VkCommandBuffer cmd, const Image& image, uint32_t level, VkImageLayout layout,
+                         const Buffer& dst, VkDeviceSize dstOffset) {
+    VkBufferImageCopy r{};
+    r.bufferOffset = dstOffset;
+    r.imageSubresource = {image.aspect(), level, 0, image.desc().layers};
+    r.imageExtent = {image.width(level), image.height(level), 1};
+    vkCmdCopyImageToBuffer(cmd, image.handle(), layout, dst.handle(), 1, &r);
+}
 
 void uploadBuffer(Context& ctx, const Buffer& dst, std::span<const uint8_t> bytes, VkDeviceSize dstOffset) {
     if (bytes.empty()) return;
@@ -112,7 +136,7 @@ void uploadImage(Context& ctx, const Image& image, std::span<const std::vector<u
                  VkImageLayout finalLayout, VkPipelineStageFlags2 dstStage) {
     VkDeviceSize total = 0;
     for (uint32_t l = 0; l < levels.size(); ++l) {
-        if (levels[l].size() != levelBytes(image, l))
+        if (levels[l].size() != imageLevelBytes(image, l))
             vkFailed(VK_ERROR_UNKNOWN, "uploadImage: level data size does not match the image", __FILE__, __LINE__);
         total += levels[l].size();
     }
@@ -141,7 +165,7 @@ void uploadImage(Context& ctx, const Image& image, std::span<const std::vector<u
 }
 
 std::vector<uint8_t> readbackImage(Context& ctx, const Image& image, uint32_t level, VkImageLayout layout) {
-    const VkDeviceSize bytes = levelBytes(image, level);
+    const VkDeviceSize bytes = imageLevelBytes(image, level);
     Buffer staging = stagingBuffer(ctx, bytes, false);
     const VkImageSubresourceRange range{image.aspect(), level, 1, 0, image.desc().layers};
     ctx.submitAndWait([&](VkCommandBuffer cmd) {

@@ -13,9 +13,6 @@ layout(set = 0, binding = 2, std140) uniform Samples { vec4 samples[PRISM_IBL_MA
 layout(set = 0, binding = 3, std430) readonly buffer Bright { BrightTexel bright[]; };
 layout(push_constant, std430) uniform Push { PrefilterParams p; };
 
-shared vec4 tileDir[PRISM_IBL_BRIGHT_TILE];
-shared vec4 tileRadiance[PRISM_IBL_BRIGHT_TILE];
-
 void main() {
     const uvec3 id = gl_GlobalInvocationID;
     const bool inside = id.x < p.size && id.y < p.size;
@@ -35,20 +32,16 @@ void main() {
         weight += s.z;
     }
     vec3 value = sum * (p.scale / weight);
-    // The bright texels, exactly: sum L_b D(h_b) (n.l_b) dOmega_b over the lobe's integral.
+    // The bright texels, exactly: sum L_b D(h_b) (n.l_b) dOmega_b over the lobe's integral. Read straight from
+    // the buffer, at an index that is the same in every lane: on lavapipe that is ~35% cheaper than staging
+    // them through shared memory.
     const float a2 = p.alpha * p.alpha;
     vec3 extra = vec3(0.0);
-    for (uint base = 0u; base < p.brightCount; base += PRISM_IBL_BRIGHT_TILE) {
-        const uint k = base + gl_LocalInvocationIndex;
-        tileDir[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].direction : vec4(0.0);
-        tileRadiance[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].radiance : vec4(0.0);
-        barrier();
-        for (uint i = 0u; i < PRISM_IBL_BRIGHT_TILE; ++i) {
-            const float c = dot(n, tileDir[i].xyz);
-            const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
-            extra += tileRadiance[i].rgb * (max(0.0, c) * tileDir[i].w / (d * d));
-        }
-        barrier();
+    for (uint i = 0u; i < p.brightCount; ++i) {
+        const vec4 dir = bright[i].direction;
+        const float c = dot(n, dir.xyz);
+        const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
+        extra += bright[i].radiance.rgb * (max(0.0, c) * dir.w / (d * d));
     }
     value += extra * (a2 / (PI * p.lobeIntegral));
     if (inside) imageStore(outLevel, ivec3(id), vec4(value, 1.0));

@@ -11,7 +11,6 @@
 #define PRISM_IBL_MAX_SAMPLES 1024    // prefilter samples per mip (one UBO of vec4: 16 KiB, the guaranteed minimum)
 #define PRISM_IBL_CONVOLVE_TILE 64    // source texels staged in shared memory per step of the convolve pass
 #define PRISM_IBL_SH_GROUP 64         // threads (and source texels) per group of the SH projection
-#define PRISM_IBL_BRIGHT_TILE 64      // bright texels staged in shared memory per step
 
 PRISM_GPU_BEGIN
 

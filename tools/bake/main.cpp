@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <nlohmann/json.hpp>
 
 #include "app/devices.h"
@@ -155,6 +156,9 @@ int run(const Options& o, Clock::time_point start) {
         return app::printError(kTool, o.preview + ": the preview is a PNG (give a .png name)");
 
     app::ProgressBar progress(!o.quiet);
+    // The Vulkan instance and device come up on another thread while the environment is read (the loader
+    // opening every ICD is ~0.1 s, mostly waiting), as in prism-render.
+    auto contextFuture = std::async(std::launch::async, [&o] { return app::createContext(o.device); });
     std::optional<bake::Environment> env;
     if (!o.lutOnly) {
         progress.update("reading", 0);
@@ -181,7 +185,7 @@ int run(const Options& o, Clock::time_point start) {
     if (auto s = ibl::validateSettings(settings); !s) return app::printError(kTool, s.error());
 
     progress.update("device", 0);
-    auto ctx = app::createContext(o.device);
+    auto ctx = contextFuture.get();
     if (!ctx) {
         progress.clear();
         return app::printError(kTool, vulkanError(ctx.error()));
