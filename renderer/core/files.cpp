@@ -47,11 +47,17 @@ Status AtomicFile::commit() {
 }
 
 Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes) {
+    return writeFileAtomic(path, std::span(&bytes, 1));
+}
+
+Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces) {
     AtomicFile file(path);
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
     if (!f) return fail("%s: cannot write: %s", path.c_str(), osError().c_str());
-    const size_t written = bytes.empty() ? 0 : std::fwrite(bytes.data(), 1, bytes.size(), f);
-    const bool ok = written == bytes.size() && std::fflush(f) == 0;
+    bool ok = true;
+    for (std::span<const uint8_t> bytes : pieces)
+        ok = ok && (bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size());
+    ok = ok && std::fflush(f) == 0;
     const std::string why = ok ? "" : osError();
     std::fclose(f);
     if (!ok) return fail("%s: write failed: %s", path.c_str(), why.c_str());

@@ -34,8 +34,9 @@ private:
     bool committed_ = false;
 };
 
-// Writes bytes to path atomically.
+// Writes bytes to path atomically; or the pieces, one after another.
 Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes);
+Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces);
 
 // 64-bit content hash (FNV-1a over 8-byte words, then a finaliser); stable across runs and platforms, used to
 // key caches, not for security.

@@ -144,10 +144,10 @@ double ggxLobeIntegral(double alpha) {
 }
 
 // Splits the environment into its brightest texels (at most config::kMaxBrightTexels, each above
-// config::kBrightFactor x the mean luminance), merged into clusters, and the rest: `rest` (the RGBA32F copy of
-// the environment that becomes the rest image) gets those texels set to 0. `rest` is only written, never read,
-// because it may be write-combined staging memory.
-std::vector<gpu::BrightTexel> splitBright(const image::Image& env, float* rest, float rotationRad) {
+// config::kBrightFactor x the mean luminance), merged into clusters, and the rest: in `rgba` (the RGBA32F copy
+// of the environment that the GPU reads) those texels get alpha 0. `rgba` is only written, never read, because
+// it may be write-combined staging memory.
+std::vector<gpu::BrightTexel> splitBright(const image::Image& env, float* rgba, float rotationRad) {
     const uint32_t w = env.width, h = env.height, nc = env.channels;
     const float* px = env.pixels.data();
     auto lum = [&](size_t i) { return 0.2126f * px[nc * i] + 0.7152f * px[nc * i + 1] + 0.0722f * px[nc * i + 2]; };
@@ -203,8 +203,8 @@ std::vector<gpu::BrightTexel> splitBright(const image::Image& env, float* rest, 
         for (int ch = 0; ch < 3; ++ch) {
             cl.lo[ch] += px[nc * size_t(k) + size_t(ch)] * omega;
             cl.dir[ch] += d[ch] * l * omega;
-            rest[4 * size_t(k) + size_t(ch)] = 0.0f;
         }
+        rgba[4 * size_t(k) + 3] = 0.0f;
         cl.omega += omega;
         cl.energy += l * omega;
         cl.texels.push_back(k);
@@ -215,7 +215,7 @@ std::vector<gpu::BrightTexel> splitBright(const image::Image& env, float* rest, 
     std::stable_sort(order.begin(), order.end(), [](const Cluster* a, const Cluster* b) { return a->energy > b->energy; });
     for (size_t i = config::kMaxBrightClusters; i < order.size(); ++i) {
         for (uint32_t k : order[i]->texels)
-            for (int ch = 0; ch < 3; ++ch) rest[4 * size_t(k) + size_t(ch)] = px[nc * size_t(k) + size_t(ch)];
+            rgba[4 * size_t(k) + 3] = 1.0f;
         order[i]->omega = 0;
     }
     for (auto& [key, cl] : clusters) {
@@ -319,38 +319,35 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     const uint32_t shTexels = 6 * shSrc * shSrc;
     const uint32_t shGroups = (shTexels + config::kMaxBrightClusters + PRISM_IBL_SH_GROUP - 1) / PRISM_IBL_SH_GROUP;
 
-    vk::Image source, sourceRest, radiance, specular, irradiance;
-    vk::Buffer sourceStaging, bright;  // the equirect and its rest, written in place, copied in the submission
-    vk::Sampler equirectSampler, cubeSampler;
+    vk::Image source, radiance, specular, irradiance;
+    vk::Buffer sourceStaging, bright;  // the equirect, written in place, copied in the submission
+    vk::Sampler cubeSampler;
     vk::Buffer sampleBuffers, shPartials;
     std::vector<uint32_t> sampleOffsets;
     if (!s.lutOnly) {
-        // The equirect as RGBA32F, twice (whole, and without the bright texels), written straight into the
-        // staging buffer: on a CPU device every fresh page costs a fault, so no intermediate copies. Also find
-        // the scale that keeps the half-float pyramid finite.
+        // The equirect as RGBA32F, written straight into the staging buffer (on a CPU device every fresh page
+        // costs a fault, so no intermediate copies), alpha 0 marking the bright texels. Also find the scale that
+        // keeps the half-float pyramid finite.
         const size_t texels = size_t(env.width) * env.height;
-        sourceStaging = vk::Buffer(ctx, {2 * texels * 4 * sizeof(float), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+        sourceStaging = vk::Buffer(ctx, {texels * 4 * sizeof(float), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                          vk::MemoryUsage::Upload, "ibl equirect staging"});
-        float* const whole = static_cast<float*>(sourceStaging.mapped());
-        float* const rest = whole + 4 * texels;
+        float* const rgba = static_cast<float*>(sourceStaging.mapped());
         float maxValue = 0;
         for (size_t i = 0; i < texels; ++i) {
             const float* p = &env.pixels[i * env.channels];
             for (uint32_t c = 0; c < 3; ++c) {
-                whole[i * 4 + c] = rest[i * 4 + c] = p[c];
+                rgba[i * 4 + c] = p[c];
                 maxValue = std::max(maxValue, p[c]);
             }
-            whole[i * 4 + 3] = rest[i * 4 + 3] = 1.0f;
+            rgba[i * 4 + 3] = 1.0f;
         }
         while (maxValue / out.radianceScale > config::kHalfSafeMax) out.radianceScale *= 2.0f;
 
-        const auto brightTexels = splitBright(env, rest, float(s.rotationDegrees * kPi / 180.0));
+        const auto brightTexels = splitBright(env, rgba, float(s.rotationDegrees * kPi / 180.0));
         out.brightTexels = uint32_t(brightTexels.size());
-        const VkImageUsageFlags sampledCopy = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
         source = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, env.width, env.height, 1, 1, false,
-                                 VK_SAMPLE_COUNT_1_BIT, sampledCopy, "ibl equirect"});
-        sourceRest = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, env.width, env.height, 1, 1, false,
-                                     VK_SAMPLE_COUNT_1_BIT, sampledCopy, "ibl equirect without bright texels"});
+                                 VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                 "ibl equirect"});
         bright = vk::Buffer(ctx, {std::max<size_t>(1, brightTexels.size()) * sizeof(gpu::BrightTexel),
                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::Upload, "ibl bright texels"});
         if (!brightTexels.empty())
@@ -363,10 +360,6 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                                    VK_SAMPLE_COUNT_1_BIT, storageRead, "ibl specular"});
         irradiance = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, irrSize, irrSize, 1, 6, true,
                                      VK_SAMPLE_COUNT_1_BIT, storageRead, "ibl irradiance"});
-        // Equirect: repeat in u (the seam at u = 0/1 is continuous), clamp in v (the poles).
-        equirectSampler = vk::Sampler(ctx, {VK_FILTER_LINEAR, VK_SAMPLER_MIPMAP_MODE_NEAREST,
-                                            VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
-                                            VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, 1.0f, 0.0f, "ibl equirect"});
         cubeSampler = vk::Sampler(ctx, {VK_FILTER_LINEAR, VK_SAMPLER_MIPMAP_MODE_LINEAR,
                                         VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
                                         VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, 1.0f, VK_LOD_CLAMP_NONE, "ibl cube"});
@@ -467,9 +460,8 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         timer.reset(cmd);
         toGeneral(cmd, lut);
         if (!s.lutOnly) {
-            for (const vk::Image* img : {&source, &sourceRest})
-                vk::recordImageUpload(cmd, sourceStaging, img == &source ? 0 : vk::imageLevelBytes(source, 0), *img,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+            vk::recordImageUpload(cmd, sourceStaging, 0, source, VK_IMAGE_LAYOUT_GENERAL,
+                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
             toGeneral(cmd, radiance);
             toGeneral(cmd, specular);
             toGeneral(cmd, irradiance);
@@ -477,10 +469,9 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
             timer.begin(cmd, "equirect to cube");
             P.equirect.bind(cmd);
             vk::Descriptors(P.equirect)
-                .image(0, source.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, equirectSampler.handle())
+                .image(0, source.view(), VK_IMAGE_LAYOUT_GENERAL)
                 .image(1, radiance.levelView(0), VK_IMAGE_LAYOUT_GENERAL)
                 .image(2, specular.levelView(0), VK_IMAGE_LAYOUT_GENERAL)
-                .image(3, sourceRest.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, equirectSampler.handle())
                 .push(cmd);
             const uint32_t k = std::clamp(config::kRadianceSupersample * ((env.width + 4 * size - 1) / (4 * size)), 1u, 16u);
             P.equirect.pushConstants(cmd, gpu::EquirectToCubeParams{size, k, 1.0f / out.radianceScale,

@@ -361,7 +361,12 @@ Image textureImage(const Ktx2Texture& t, uint32_t level, uint32_t layer, uint32_
                         t.format);
 }
 
-Result<std::vector<uint8_t>> encodeKtx2(const Ktx2Texture& t, const std::string& name) {
+namespace {
+
+// Everything before the level data (header, level index, DFD, key/values, padding) and where each level goes:
+// the levels are placed smallest first, each on its alignment (mip padding is zeros), so level l starts at
+// offsets[l] and the head ends where the last level (the smallest) starts.
+Result<std::vector<uint8_t>> encodeHead(const Ktx2Texture& t, const std::string& name, std::vector<size_t>& offsets) {
     PRISM_TRY(validateTexture(t, name));
     const FormatInfo& f = *findFormat(t.format);
     const uint32_t levels = t.levelCount();
@@ -370,16 +375,14 @@ Result<std::vector<uint8_t>> encodeKtx2(const Ktx2Texture& t, const std::string&
     const size_t dfdOffset = kHeaderBytes + 24 * size_t(levels);
     const size_t kvdOffset = dfdOffset + dfd.size();
     const size_t alignment = std::lcm(size_t(f.texelBytes), size_t(4));
-
-    // Place the levels smallest first, each on its alignment (mip padding is zeros).
-    std::vector<size_t> offsets(levels);
+    offsets.assign(levels, 0);
     size_t end = kvdOffset + kvd.size();
     for (uint32_t l = levels; l-- > 0;) {
         end = (end + alignment - 1) / alignment * alignment;
         offsets[l] = end;
         end += t.levels[l].size();
     }
-    std::vector<uint8_t> out(end, 0);
+    std::vector<uint8_t> out(offsets[levels - 1], 0);
     std::memcpy(out.data(), kIdentifier, sizeof kIdentifier);
     put32(out, 12, uint32_t(t.format));
     put32(out, 16, f.typeSize);
@@ -401,17 +404,43 @@ Result<std::vector<uint8_t>> encodeKtx2(const Ktx2Texture& t, const std::string&
         put64(out, at, offsets[l]);
         put64(out, at + 8, t.levels[l].size());
         put64(out, at + 16, t.levels[l].size());  // uncompressedByteLength: no supercompression
-        std::memcpy(out.data() + offsets[l], t.levels[l].data(), t.levels[l].size());
     }
     std::memcpy(out.data() + dfdOffset, dfd.data(), dfd.size());
     if (!kvd.empty()) std::memcpy(out.data() + kvdOffset, kvd.data(), kvd.size());
     return out;
 }
 
+// The file as pieces in order: the head, then each level (smallest first) behind its padding.
+std::vector<std::span<const uint8_t>> filePieces(const Ktx2Texture& t, const std::vector<uint8_t>& head,
+                                                 const std::vector<size_t>& offsets) {
+    static const uint8_t kZeros[16] = {};  // padding is shorter than the alignment, at most 16 bytes
+    std::vector<std::span<const uint8_t>> pieces{head};
+    size_t at = head.size();
+    for (uint32_t l = t.levelCount(); l-- > 0;) {
+        if (offsets[l] > at) pieces.emplace_back(kZeros, offsets[l] - at);
+        pieces.emplace_back(t.levels[l]);
+        at = offsets[l] + t.levels[l].size();
+    }
+    return pieces;
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> encodeKtx2(const Ktx2Texture& t, const std::string& name) {
+    std::vector<size_t> offsets;
+    auto head = encodeHead(t, name, offsets);
+    if (!head) return std::move(head).takeError();
+    std::vector<uint8_t> out;
+    for (std::span<const uint8_t> piece : filePieces(t, *head, offsets)) out.insert(out.end(), piece.begin(), piece.end());
+    return out;
+}
+
 Status writeKtx2(const fs::path& path, const Ktx2Texture& texture) {
-    auto bytes = encodeKtx2(texture, path.string());
-    if (!bytes) return std::move(bytes).takeError();
-    return writeFileAtomic(path, *bytes);
+    // Written piece by piece: a copy of a large cube into one buffer would cost a page fault per 4 KiB.
+    std::vector<size_t> offsets;
+    auto head = encodeHead(texture, path.string(), offsets);
+    if (!head) return std::move(head).takeError();
+    return writeFileAtomic(path, filePieces(texture, *head, offsets));
 }
 
 Result<Ktx2Texture> decodeKtx2(std::span<const uint8_t> b, const std::string& name) {

@@ -23,10 +23,10 @@ struct BrightTexel {
     vec4 radiance;   // rgb = radiance (unscaled), w unused
 };
 
-// equirect_to_cube.comp: set 0 = {0: sampler2D equirect, 1: image2DArray radiance (rgba16f, scaled),
-// 2: image2DArray specular mip 0 (rgba32f), 3: sampler2D equirect without the bright texels}. Radiance texels are area averages of k x k bilinear samples (so
-// that the pyramid preserves the environment's integrals); specular mip 0 is the environment itself, one
-// bilinear lookup at the texel centre direction.
+// equirect_to_cube.comp: set 0 = {0: image2D equirect (rgba32f; alpha 0 marks a bright texel, left out of the
+// radiance), 1: image2DArray radiance (rgba16f, scaled), 2: image2DArray specular mip 0 (rgba32f)}. Radiance
+// texels are area averages of k x k bilinear samples (so that the pyramid preserves the environment's
+// integrals); specular mip 0 is the environment itself, one bilinear lookup at the texel centre direction.
 struct EquirectToCubeParams {
     uint size;            // cube face size in texels
     uint subsamples;      // k: k x k samples per texel (source texels per cube texel, rounded up)

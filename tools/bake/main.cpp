@@ -190,7 +190,8 @@ int run(const Options& o, Clock::time_point start) {
         progress.clear();
         return app::printError(kTool, vulkanError(ctx.error()));
     }
-    auto result = ibl::bake(**ctx, env ? env->equirect : image::Image{}, settings);
+    const image::Image none;  // --lut-only (an lvalue either way, so that the environment is not copied)
+    auto result = ibl::bake(**ctx, env ? env->equirect : none, settings);
     if (!result) {
         progress.clear();
         return app::printError(kTool, (env ? env->file + ": " : std::string()) + result.error());
