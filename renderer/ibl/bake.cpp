@@ -24,50 +24,46 @@ constexpr double kPi = 3.14159265358979323846;
 
 bool isPow2(uint32_t v) { return v && !(v & (v - 1)); }
 
-// The passes' pipelines, created concurrently: each one is an LLVM JIT on lavapipe (tens of ms).
+// The passes' pipelines, created concurrently (each one is an LLVM JIT on lavapipe, tens of ms) while the host
+// prepares the bake's inputs: start() launches them, finish() collects them.
 struct Pipelines {
     vk::Pipeline equirect, downsample, prefilter, convolve, sh, lut;
     vk::Pipeline sheenPrefilter, sheenUpsample, sheenLut;  // only with BakeSettings::sheen
-};
 
-Result<Pipelines> createPipelines(vk::Context& ctx, bool lutOnly, bool sheen) {
-    auto make = [&ctx](const char* name) {
-        return std::async(std::launch::async, [&ctx, name] {
-            return vk::createComputePipeline(ctx, shader::embedded(name), name);
-        });
-    };
-    auto lut = make("ibl/brdf_lut.comp");
-    Pipelines p;
-    using Future = decltype(lut);
-    std::vector<std::pair<vk::Pipeline*, Future>> sheenPipelines;
-    if (sheen) {
-        sheenPipelines.emplace_back(&p.sheenLut, make("ibl/sheen_lut.comp"));
+    using Future = std::future<Result<vk::Pipeline>>;
+    std::vector<std::pair<vk::Pipeline*, Future>> pending;
+
+    void start(vk::Context& ctx, bool lutOnly, bool sheen) {
+        auto make = [&](vk::Pipeline& dst, const char* name) {
+            pending.emplace_back(&dst, std::async(std::launch::async, [&ctx, name] {
+                return vk::createComputePipeline(ctx, shader::embedded(name), name);
+            }));
+        };
+        make(lut, "ibl/brdf_lut.comp");
+        if (sheen) make(sheenLut, "ibl/sheen_lut.comp");
+        if (sheen && !lutOnly) {
+            make(sheenPrefilter, "ibl/sheen_prefilter.comp");
+            make(sheenUpsample, "ibl/sheen_upsample.comp");
+        }
         if (!lutOnly) {
-            sheenPipelines.emplace_back(&p.sheenPrefilter, make("ibl/sheen_prefilter.comp"));
-            sheenPipelines.emplace_back(&p.sheenUpsample, make("ibl/sheen_upsample.comp"));
+            make(equirect, "ibl/equirect_to_cube.comp");
+            make(downsample, "ibl/downsample.comp");
+            make(prefilter, "ibl/prefilter.comp");
+            make(convolve, "ibl/convolve.comp");
+            make(sh, "ibl/sh_project.comp");
         }
     }
-    if (!lutOnly) {
-        auto equirect = make("ibl/equirect_to_cube.comp"), downsample = make("ibl/downsample.comp"),
-             prefilter = make("ibl/prefilter.comp"), convolve = make("ibl/convolve.comp"),
-             sh = make("ibl/sh_project.comp");
-        for (auto [dst, fut] : {std::pair{&p.equirect, &equirect}, {&p.downsample, &downsample},
-                                {&p.prefilter, &prefilter}, {&p.convolve, &convolve}, {&p.sh, &sh}}) {
-            auto r = fut->get();
-            if (!r) return std::move(r).takeError();
-            *dst = std::move(*r);
+    Status finish() {
+        Status status;
+        for (auto& [dst, future] : pending) {  // every future is waited for, also after an error
+            auto r = future.get();
+            if (!r && status) status = std::move(r).takeError();
+            if (r) *dst = std::move(*r);
         }
+        pending.clear();
+        return status;
     }
-    auto l = lut.get();
-    if (!l) return std::move(l).takeError();
-    p.lut = std::move(*l);
-    for (auto& [dst, fut] : sheenPipelines) {
-        auto r = fut.get();
-        if (!r) return std::move(r).takeError();
-        *dst = std::move(*r);
-    }
-    return p;
-}
+};
 
 // Hammersley point i of n (x offset by half a cell, as in shaders/lib/sampling.glsl).
 void hammersley(uint32_t i, uint32_t n, double& x, double& y) {
@@ -302,9 +298,12 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         if (env.channels < 3) return fail("environment must have RGB channels (has %u)", env.channels);
     }
     report("pipelines", 0);
-    auto pipelines = createPipelines(ctx, s.lutOnly, s.sheen);
-    if (!pipelines) return std::move(pipelines).takeError();
-    Pipelines& P = *pipelines;
+    Pipelines P;
+    P.start(ctx, s.lutOnly, s.sheen);
+    struct WaitForPipelines {  // an early return below still waits for the threads that use ctx
+        Pipelines& p;
+        ~WaitForPipelines() { (void)p.finish(); }
+    } waitForPipelines{P};
 
     vk::GpuTimer timer(ctx);
     const VkImageUsageFlags storageRead = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
@@ -453,6 +452,8 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         return std::span<const float>(f, vk::imageLevelBytes(img, level) / sizeof(float));
     };
     auto copyOf = [](std::span<const float> t) { return std::vector<float>(t.begin(), t.end()); };
+
+    PRISM_TRY(P.finish());
 
     // --- Passes, one submission ---
     report("baking", 0.1f);
