@@ -277,7 +277,10 @@ Image decodeTexels(std::span<const uint8_t> bytes, uint32_t width, uint32_t heig
     return image;
 }
 
-Status validateTexture(const Ktx2Texture& t, const std::string& name) {
+namespace {
+
+// Format, size, faces and layers: what validateTexture checks before the levels.
+Status validateShape(const Ktx2Texture& t, const std::string& name) {
     const char* file = name.c_str();
     if (!isSupportedFormat(t.format)) return fail("%s: unsupported KTX2 format %s", file, formatName(t.format));
     PRISM_TRY(detail::checkImageSize(name, t.width, t.height));
@@ -286,6 +289,14 @@ Status validateTexture(const Ktx2Texture& t, const std::string& name) {
         return fail("%s: cube map faces must be square, not %ux%u", file, t.width, t.height);
     if (t.layers > config::kMaxTextureLayers)
         return fail("%s: absurd KTX2 layer count %u (at most %u)", file, t.layers, config::kMaxTextureLayers);
+    return {};
+}
+
+}  // namespace
+
+Status validateTexture(const Ktx2Texture& t, const std::string& name) {
+    const char* file = name.c_str();
+    PRISM_TRY(validateShape(t, name));
     const uint32_t maxLevels = uint32_t(std::bit_width(std::max(t.width, t.height)));
     if (t.levels.empty() || t.levelCount() > maxLevels)
         return fail("%s: KTX2 level count %u (must be 1..%u for %ux%u)", file, t.levelCount(), maxLevels, t.width, t.height);
@@ -330,16 +341,16 @@ Result<Ktx2Texture> buildTexture(VkFormat format, uint32_t layers, uint32_t face
                                  uint32_t channels, std::span<const std::vector<float>> levels,
                                  const std::string& name) {
     const char* file = name.c_str();
-    const FormatInfo* f = findFormat(format);
-    if (!f) return fail("%s: unsupported KTX2 format %s", file, formatName(format));
-    if (levels.empty() || width == 0 || height == 0) return fail("%s: no images for the KTX2 texture", file);
-    if (channels < 1 || channels > 4) return fail("%s: %u channels per texel (1 to 4)", file, channels);
     Ktx2Texture t;
     t.format = format;
     t.width = width;
     t.height = height;
     t.layers = layers;
     t.faces = faces;
+    PRISM_TRY(validateShape(t, name));  // before the sizes below are multiplied out
+    if (levels.empty()) return fail("%s: no images for the KTX2 texture", file);
+    if (channels < 1 || channels > 4) return fail("%s: %u channels per texel (1 to 4)", file, channels);
+    const FormatInfo* f = findFormat(format);
     const size_t perLevel = size_t(t.layerCount()) * faces;
     for (uint32_t l = 0; l < levels.size(); ++l) {
         const size_t pixels = size_t(t.levelWidth(l)) * t.levelHeight(l) * perLevel;

@@ -207,6 +207,39 @@ TEST(Ktx2, KeyValuesAreSortedAndKept) {
     EXPECT_EQ(back->keyValues[2], (std::pair<std::string, std::string>{"prism.source", "sky.exr"}));
 }
 
+// The packed-levels builder (a baked cube's mips as they come back from the GPU) gives the same texture as the
+// per-image one; the file writeKtx2 writes piece by piece is the one encodeKtx2 makes in memory, and reads back.
+TEST(Ktx2, PackedLevelsBuildTheSameCubeAndFile) {
+    for (VkFormat format : {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_E5B9G9R9_UFLOAT_PACK32, VK_FORMAT_R32G32B32A32_SFLOAT}) {
+        const Ktx2Texture byImage = makeTexture(format, 8, 0, 6, true);
+        std::vector<std::vector<float>> packed(byImage.levelCount());
+        for (uint32_t l = 0; l < byImage.levelCount(); ++l)
+            for (uint32_t f = 0; f < 6; ++f) {
+                const Image img = textureImage(byImage, l, 0, f);
+                for (size_t p = 0; p < size_t(img.width) * img.height; ++p)
+                    for (uint32_t c = 0; c < 4; ++c) packed[l].push_back(c < img.channels ? img.pixels[p * img.channels + c] : 1.0f);
+            }
+        auto byLevel = buildTexture(format, 0, 6, 8, 8, 4, packed, "cube.ktx2");
+        ASSERT_TRUE(byLevel) << byLevel.error();
+        EXPECT_EQ(byLevel->levels, byImage.levels) << formatName(format);
+
+        const fs::path path = scratch("pieces.ktx2");
+        ASSERT_TRUE(writeKtx2(path, *byLevel));
+        auto file = readFile(path);
+        auto memory = encodeKtx2(*byLevel, "cube.ktx2");
+        ASSERT_TRUE(file && memory);
+        EXPECT_EQ(*file, *memory) << formatName(format);
+        auto back = readKtx2(path);  // the reader finds each level where the level index says
+        ASSERT_TRUE(back) << back.error();
+        EXPECT_EQ(back->levels, byImage.levels) << formatName(format);
+    }
+    std::vector<std::vector<float>> short1{std::vector<float>(6 * 4 * 4 * 4 - 1)};
+    EXPECT_EQ(buildTexture(VK_FORMAT_R16G16B16A16_SFLOAT, 0, 6, 4, 4, 4, short1, "s.ktx2").error(),
+              "s.ktx2: level 0 holds 383 floats, expected 384 (96 texels x 4 channels)");
+    EXPECT_EQ(buildTexture(VK_FORMAT_R16G16B16A16_SFLOAT, 0, 6, 8, 4, 4, short1, "r.ktx2").error(),
+              "r.ktx2: cube map faces must be square, not 8x4");
+}
+
 TEST(Ktx2, InvalidTexturesAreRefusedWithTheName) {
     Ktx2Texture t = makeTexture(VK_FORMAT_R16G16B16A16_SFLOAT, 8, 0, 1, false);
     t.faces = 6;  // 8x4 cannot be a cube, and the level size no longer matches
