@@ -25,7 +25,8 @@ constexpr double kPi = 3.14159265358979323846;
 bool isPow2(uint32_t v) { return v && !(v & (v - 1)); }
 
 // The passes' pipelines, created concurrently (each one is an LLVM JIT on lavapipe, tens of ms) while the host
-// prepares the bake's inputs: start() launches them, finish() collects them.
+// prepares the bake's inputs: start() launches them, finish() collects them. The destructor waits for any still
+// running, so that an early return never leaves a thread using the context.
 struct Pipelines {
     vk::Pipeline equirect, downsample, prefilter, convolve, sh, lut;
     vk::Pipeline sheenPrefilter, sheenUpsample, sheenLut;  // only with BakeSettings::sheen
@@ -63,6 +64,7 @@ struct Pipelines {
         pending.clear();
         return status;
     }
+    ~Pipelines() { (void)finish(); }
 };
 
 // Hammersley point i of n (x offset by half a cell, as in shaders/lib/sampling.glsl).
@@ -300,10 +302,6 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     report("pipelines", 0);
     Pipelines P;
     P.start(ctx, s.lutOnly, s.sheen);
-    struct WaitForPipelines {  // an early return below still waits for the threads that use ctx
-        Pipelines& p;
-        ~WaitForPipelines() { (void)p.finish(); }
-    } waitForPipelines{P};
 
     vk::GpuTimer timer(ctx);
     const VkImageUsageFlags storageRead = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
@@ -461,7 +459,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         timer.reset(cmd);
         toGeneral(cmd, lut);
         if (!s.lutOnly) {
-            vk::recordImageUpload(cmd, sourceStaging, 0, source, VK_IMAGE_LAYOUT_GENERAL,
+            vk::recordImageUpload(cmd, sourceStaging, 0, source, 1, VK_IMAGE_LAYOUT_GENERAL,
                                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
             toGeneral(cmd, radiance);
             toGeneral(cmd, specular);

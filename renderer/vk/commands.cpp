@@ -74,18 +74,24 @@ VkDeviceSize imageLevelBytes(const Image& image, uint32_t level) {
 }
 
 void recordImageUpload(VkCommandBuffer cmd, const Buffer& src, VkDeviceSize srcOffset, const Image& image,
-                       VkImageLayout finalLayout, VkPipelineStageFlags2 dstStage) {
-    const VkImageSubresourceRange range{image.aspect(), 0, 1, 0, image.desc().layers};
-    imageBarrier(cmd, image, range, {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                     VK_PIPELINE_STAGE_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                                     VK_ACCESS_2_TRANSFER_WRITE_BIT});
-    VkBufferImageCopy r{};
-    r.bufferOffset = srcOffset;
-    r.imageSubresource = {image.aspect(), 0, 0, image.desc().layers};
-    r.imageExtent = {image.width(), image.height(), 1};
-    vkCmdCopyBufferToImage(cmd, src.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r);
-    imageBarrier(cmd, image, range, {VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, finalLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                     dstStage, VK_ACCESS_2_TRANSFER_WRITE_BIT, accessFor(finalLayout)});
+                       uint32_t levels, VkImageLayout finalLayout, VkPipelineStageFlags2 dstStage) {
+    std::vector<VkBufferImageCopy> regions;
+    for (uint32_t l = 0; l < levels; ++l) {
+        VkBufferImageCopy r{};
+        r.bufferOffset = srcOffset;
+        r.imageSubresource = {image.aspect(), l, 0, image.desc().layers};
+        r.imageExtent = {image.width(l), image.height(l), 1};
+        regions.push_back(r);
+        srcOffset += imageLevelBytes(image, l);
+    }
+    imageBarrier(cmd, image, {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                              VK_PIPELINE_STAGE_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                              VK_ACCESS_2_TRANSFER_WRITE_BIT});
+    if (!regions.empty())
+        vkCmdCopyBufferToImage(cmd, src.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               uint32_t(regions.size()), regions.data());
+    imageBarrier(cmd, image, {VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, finalLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
+                              dstStage, VK_ACCESS_2_TRANSFER_WRITE_BIT, accessFor(finalLayout)});
 }
 
 void recordImageReadback(VkCommandBuffer cmd, const Image& image, uint32_t level, VkImageLayout layout,
@@ -141,26 +147,13 @@ void uploadImage(Context& ctx, const Image& image, std::span<const std::vector<u
         total += levels[l].size();
     }
     Buffer staging = stagingBuffer(ctx, std::max<VkDeviceSize>(total, 1), true);
-    std::vector<VkBufferImageCopy> regions;
     VkDeviceSize offset = 0;
-    for (uint32_t l = 0; l < levels.size(); ++l) {
-        std::memcpy(static_cast<uint8_t*>(staging.mapped()) + offset, levels[l].data(), levels[l].size());
-        VkBufferImageCopy r{};
-        r.bufferOffset = offset;
-        r.imageSubresource = {image.aspect(), l, 0, image.desc().layers};
-        r.imageExtent = {image.width(l), image.height(l), 1};
-        regions.push_back(r);
-        offset += levels[l].size();
+    for (const std::vector<uint8_t>& level : levels) {
+        std::memcpy(static_cast<uint8_t*>(staging.mapped()) + offset, level.data(), level.size());
+        offset += level.size();
     }
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        imageBarrier(cmd, image, {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                  VK_PIPELINE_STAGE_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                                  VK_ACCESS_2_TRANSFER_WRITE_BIT});
-        if (!regions.empty())
-            vkCmdCopyBufferToImage(cmd, staging.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                   uint32_t(regions.size()), regions.data());
-        imageBarrier(cmd, image, {VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, finalLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                  dstStage, VK_ACCESS_2_TRANSFER_WRITE_BIT, accessFor(finalLayout)});
+        recordImageUpload(cmd, staging, 0, image, uint32_t(levels.size()), finalLayout, dstStage);
     });
 }
 
@@ -172,10 +165,7 @@ std::vector<uint8_t> readbackImage(Context& ctx, const Image& image, uint32_t le
         imageBarrier(cmd, image, range, {layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                          VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
                                          VK_ACCESS_2_TRANSFER_READ_BIT});
-        VkBufferImageCopy r{};
-        r.imageSubresource = {image.aspect(), level, 0, image.desc().layers};
-        r.imageExtent = {image.width(level), image.height(level), 1};
-        vkCmdCopyImageToBuffer(cmd, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.handle(), 1, &r);
+        recordImageReadback(cmd, image, level, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 0);
         imageBarrier(cmd, image, range, {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, layout, VK_PIPELINE_STAGE_2_COPY_BIT,
                                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
                                          accessFor(layout)});

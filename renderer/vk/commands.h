@@ -41,10 +41,10 @@ void uploadImage(Context& ctx, const Image& image, std::span<const std::vector<u
 VkDeviceSize imageLevelBytes(const Image& image, uint32_t level);
 
 // Recorded into a caller's submission, so that uploads and readbacks join the work they feed or follow:
-// - level 0 (all layers, tightly packed at `srcOffset` in `src`) into an image in any layout, which ends in
-//   `finalLayout`, visible to `dstStage`;
+// - the first `levels` levels (each with all layers, tightly packed one after another from `srcOffset` in
+//   `src`) into an image in any layout; the whole image ends in `finalLayout`, visible to `dstStage`;
 void recordImageUpload(VkCommandBuffer cmd, const Buffer& src, VkDeviceSize srcOffset, const Image& image,
-                       VkImageLayout finalLayout, VkPipelineStageFlags2 dstStage);
+                       uint32_t levels, VkImageLayout finalLayout, VkPipelineStageFlags2 dstStage);
 // - one level (all layers) of an image in `layout` (GENERAL or TRANSFER_SRC_OPTIMAL) to `dst` at `dstOffset`.
 //   The caller orders it after the writes (a barrier to COPY) and before the host reads (COPY to HOST).
 void recordImageReadback(VkCommandBuffer cmd, const Image& image, uint32_t level, VkImageLayout layout,
