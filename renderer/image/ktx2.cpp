@@ -191,6 +191,11 @@ namespace {
 // `pixels` texels of `channels` floats each into `out` (pixels x the format's texel size bytes).
 void encodeTexelsInto(const float* src, size_t pixels, uint32_t channels, const FormatInfo* f, uint8_t* out) {
     const VkFormat format = f->format;
+    if ((format == VK_FORMAT_R16G16B16A16_SFLOAT || format == VK_FORMAT_R16G16_SFLOAT) && channels == f->channels) {
+        // Channel for channel: the bulk converter (the same bits as the loop below, several times faster).
+        floatsToHalvesSaturated(src, pixels * channels, out);
+        return;
+    }
     for (size_t p = 0; p < pixels; ++p) {
         const float* s = &src[p * channels];
         float rgba[4] = {0.0f, 0.0f, 0.0f, 1.0f};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace prism::image {
@@ -64,6 +65,34 @@ uint16_t floatToHalf(float value) {
     // 65520 is halfway between the largest half (65504) and 2^16; ties go to even, which is Inf.
     if (absBits >= 0x477ff000) return uint16_t(sign | 0x7c00);
     return uint16_t(sign | roundToMiniFloat(absBits, 10));
+}
+
+void floatsToHalvesSaturated(const float* src, size_t n, void* dst) {
+    auto* out = static_cast<unsigned char*>(dst);
+    constexpr uint32_t kHalfMax = 0x477fe000;      // 65504.0f
+    constexpr uint32_t kHalfMinNormal = 0x38800000;  // 2^-14
+    constexpr float kSubnormalShift = 0.5f;        // 2^-1: adding it leaves 2^-24 units in the low mantissa bits
+    for (size_t i = 0; i < n; ++i) {
+        const uint32_t bits = std::bit_cast<uint32_t>(src[i]);
+        uint32_t a = bits & 0x7fffffff;
+        if (a > 0x7f800000) {  // NaN: rare, keep floatToHalf's payload rule
+            const uint16_t h = floatToHalf(src[i]);
+            std::memcpy(out + 2 * i, &h, 2);
+            continue;
+        }
+        a = std::min(a, kHalfMax);
+        uint32_t h;
+        if (a < kHalfMinNormal) {
+            // Subnormal or zero: the float add rounds to nearest even at the half's last place (2^-24).
+            h = std::bit_cast<uint32_t>(std::bit_cast<float>(a) + kSubnormalShift) -
+                std::bit_cast<uint32_t>(kSubnormalShift);
+        } else {
+            // Normal: rebias the exponent and round the 13 dropped bits to nearest even.
+            h = (a + ((15u - 127u) << 23) + 0xfffu + ((a >> 13) & 1u)) >> 13;
+        }
+        const uint16_t half = uint16_t(((bits >> 16) & 0x8000u) | h);
+        std::memcpy(out + 2 * i, &half, 2);
+    }
 }
 
 float halfToFloat(uint16_t bits) {

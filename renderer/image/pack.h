@@ -7,12 +7,17 @@
 //               the largest finite value (an IBL sum must never turn into Inf on the GPU).
 #pragma once
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace prism::image {
 
 uint16_t floatToHalf(float value);
 float halfToFloat(uint16_t bits);
+// n floats to halves at dst (2 bytes each, host order, no alignment needed), saturating at the largest finite
+// half: the bits of floatToHalf(clamp(src[i], -65504, 65504)) (NaN keeps its payload as there), but rounded
+// with integer arithmetic and one float add instead of the general mini-float encoder: the bake writes millions.
+void floatsToHalvesSaturated(const float* src, size_t n, void* dst);
 
 inline constexpr float kRgb9e5Max = 65408.0f;  // (511/512) * 2^16, the largest RGB9E5 channel value
 uint32_t packRgb9e5(float r, float g, float b);

@@ -3,10 +3,13 @@
 #include <Imath/half.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "image/pack.h"
 
@@ -47,6 +50,44 @@ TEST(Half, MatchesImathRoundToNearestEven) {
         Imath::half reference(f);
         ASSERT_EQ(floatToHalf(f), reference.bits()) << f;
     }
+}
+
+// The bulk converter against floatToHalf after clamping, over every float whose top 24 bits are in the range
+// a half can tell apart (so every exponent, both signs, the subnormal boundary and the saturation edge), with
+// the low 8 mantissa bits taken exhaustively around ties (0x1000 is half a unit at 2^-1..) and sampled elsewhere.
+TEST(Half, BulkSaturatedConversionMatchesFloatToHalfBitForBit) {
+    std::vector<float> in;
+    auto add = [&](uint32_t bits) { in.push_back(std::bit_cast<float>(bits)); };
+    for (uint32_t sign : {0u, 0x80000000u})
+        for (uint32_t top = 0; top < 0x800000; top += 3) {   // bits 31..8 (every third), then low bits:
+            const uint32_t base = sign | (top << 8);
+            add(base);
+            add(base | 0xffu);
+            add(base | 0x80u);
+        }
+    for (uint32_t e = 0; e < 256; ++e)      // every exponent: ties, ties +- 1 ulp, and the ends of the mantissa
+        for (uint32_t m : {0x0u, 0x1u, 0xfffu, 0x1000u, 0x1001u, 0x2000u, 0x3000u, 0x7fe000u, 0x7ff000u, 0x7fffffu})
+            for (uint32_t sign : {0u, 0x80000000u}) add(sign | (e << 23) | m);
+    for (float f : {65504.0f, 65519.0f, 65520.0f, 1e9f, std::numeric_limits<float>::infinity(),
+                    std::numeric_limits<float>::denorm_min(), 5.9604645e-8f, 2.9802322e-8f, 2.9802326e-8f,
+                    6.1035156e-5f, 6.1035152e-5f})
+        in.push_back(f), in.push_back(-f);
+    std::vector<uint16_t> out(in.size());
+    floatsToHalvesSaturated(in.data(), in.size(), out.data());
+    for (size_t i = 0; i < in.size(); ++i) {
+        const float f = in[i];
+        const uint16_t expected = floatToHalf(std::isnan(f) ? f : std::clamp(f, -65504.0f, 65504.0f));
+        ASSERT_EQ(out[i], expected) << std::hex << std::bit_cast<uint32_t>(f);
+    }
+    // Unaligned destination.
+    std::vector<unsigned char> bytes(7);
+    const float three[3] = {1.0f, -2.0f, 1e6f};
+    floatsToHalvesSaturated(three, 3, bytes.data() + 1);
+    uint16_t h[3];
+    std::memcpy(h, bytes.data() + 1, 6);
+    EXPECT_EQ(h[0], 0x3c00);
+    EXPECT_EQ(h[1], 0xc000);
+    EXPECT_EQ(h[2], 0x7bff);
 }
 
 TEST(Half, NearestAndSpecialValues) {
