@@ -26,7 +26,8 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 // Bump when the cache entry's meaning changes in a way the key below does not capture (e.g. a bake algorithm
 // change without a config change): old entries are then simply never looked up again.
-constexpr uint32_t kCacheVersion = 2;  // 2: the equirect is filtered by hand (one source image)
+constexpr uint32_t kCacheVersion = 3;  // 2: the equirect is filtered by hand (one source image); 3: LUT from a
+                                       // host sample table (its last bits differ)
 constexpr VkFormat kCubeFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 // What a bake's output depends on besides the source pixels: the manifest version, the resolved settings and

@@ -105,6 +105,20 @@ std::vector<gpu::vec4> prefilterSamples(float roughness, uint32_t count, uint32_
     return out;
 }
 
+// The BRDF LUT's sample table (see BrdfLutParams in shared/ibl.h): the texel-independent part of visible-normal
+// sampling for each Hammersley point.
+std::vector<gpu::vec4> brdfLutSamples(uint32_t count) {
+    std::vector<gpu::vec4> out(count);
+    for (uint32_t i = 0; i < count; ++i) {
+        double u, w;
+        hammersley(i, count, u, w);
+        const double r = std::sqrt(u), phi = 2.0 * kPi * w;
+        const double p1 = r * std::cos(phi);
+        out[i] = {float(p1), float(r * std::sin(phi)), float(std::sqrt(std::max(0.0, 1.0 - p1 * p1))), 0.0f};
+    }
+    return out;
+}
+
 // How a specular mip is made. Brute-force convolution is exact up to its source level, so it is used wherever
 // a source level fine enough for the lobe (texels <= lobe width / kConvolveTexelsPerLobe) fits the budget;
 // the sharp mips use filtered importance sampling.
@@ -228,6 +242,14 @@ std::vector<gpu::BrightTexel> splitBright(const image::Image& env, float* rgba, 
 }
 
 uint32_t groups(uint32_t n) { return (n + PRISM_IBL_GROUP - 1) / PRISM_IBL_GROUP; }
+// Groups of the convolve pass over a cube of n x n faces: 1-D, each invocation computing
+// PRISM_IBL_CONVOLVE_BLOCK consecutive texels. (The sheen prefilter keeps 8x8 tiles of one texel each: its
+// lobe's pow is skipped by a branch only while a group's texels are close together, and blocked it took 2.3x
+// as long.)
+uint32_t blockGroups(uint32_t n) {
+    constexpr uint32_t perGroup = PRISM_IBL_GROUP * PRISM_IBL_GROUP * PRISM_IBL_CONVOLVE_BLOCK;
+    return (6 * n * n + perGroup - 1) / perGroup;
+}
 
 // Barrier helpers for the pass chain (all in one command buffer).
 void toGeneral(VkCommandBuffer cmd, const vk::Image& img) {
@@ -389,6 +411,14 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     }
     vk::Image lut(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, out.lutSize, out.lutSize, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                         storageRead, "ibl brdf lut"});
+    // The LUT's samples go in uniform buffer slices of PRISM_IBL_MAX_SAMPLES (a uniform index into a UBO is the
+    // cheapest load on lavapipe: a storage buffer made the pass 40% slower), one dispatch per slice.
+    auto lutTable = brdfLutSamples(lutSamples);
+    const uint32_t lutSlices = (lutSamples + PRISM_IBL_MAX_SAMPLES - 1) / PRISM_IBL_MAX_SAMPLES;
+    lutTable.resize(size_t(lutSlices) * PRISM_IBL_MAX_SAMPLES);
+    vk::Buffer lutSampleBuffer(ctx, {lutTable.size() * sizeof(gpu::vec4), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                     vk::MemoryUsage::Upload, "ibl brdf lut samples"});
+    std::memcpy(lutSampleBuffer.mapped(), lutTable.data(), lutTable.size() * sizeof(gpu::vec4));
 
     // Sheen: the cube (same size and mips as specular), its compute levels, the LUT and its quadrature nodes.
     vk::Image sheenCube, sheenLut;
@@ -454,13 +484,15 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     PRISM_TRY(P.finish());
 
     // --- Passes, one submission ---
-    report("baking", 0.1f);
+        report("baking", 0.1f);
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
         timer.reset(cmd);
         toGeneral(cmd, lut);
         if (!s.lutOnly) {
+            timer.begin(cmd, "upload");
             vk::recordImageUpload(cmd, sourceStaging, 0, source, 1, VK_IMAGE_LAYOUT_GENERAL,
                                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+            timer.end(cmd);
             toGeneral(cmd, radiance);
             toGeneral(cmd, specular);
             toGeneral(cmd, irradiance);
@@ -508,7 +540,8 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                 P.prefilter.pushConstants(cmd, gpu::PrefilterParams{n, out.samplesPerMip[m], out.radianceScale,
                                                                     out.brightTexels, r * r,
                                                                     float(ggxLobeIntegral(double(r) * r)), 0, 0});
-                vkCmdDispatch(cmd, groups(n), groups(n), 6);
+                const uint32_t rowBlocks = (n + PRISM_IBL_PREFILTER_BLOCK - 1) / PRISM_IBL_PREFILTER_BLOCK;
+                vkCmdDispatch(cmd, groups(rowBlocks), groups(n), 6);
             }
             timer.end(cmd);
 
@@ -520,7 +553,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                     .push(cmd);
                 P.convolve.pushConstants(cmd, gpu::ConvolveParams{outSize, srcSize, out.radianceScale, alpha,
                                                                   out.brightTexels, 0, 0, 0});
-                vkCmdDispatch(cmd, groups(outSize), groups(outSize), 6);
+                vkCmdDispatch(cmd, blockGroups(outSize), 1, 1);
             };
             timer.begin(cmd, "specular convolve");
             P.convolve.bind(cmd);
@@ -619,9 +652,21 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         }
         timer.begin(cmd, "brdf lut");
         P.lut.bind(cmd);
-        vk::Descriptors(P.lut).image(0, lut.view(), VK_IMAGE_LAYOUT_GENERAL).push(cmd);
-        P.lut.pushConstants(cmd, gpu::BrdfLutParams{out.lutSize, lutSamples, 0, 0});
-        vkCmdDispatch(cmd, groups(out.lutSize), groups(out.lutSize), 1);
+        for (uint32_t slice = 0; slice < lutSlices; ++slice) {
+            constexpr VkDeviceSize kSliceBytes = sizeof(gpu::vec4) * PRISM_IBL_MAX_SAMPLES;
+            if (slice > 0)  // each slice adds to the texels the last one wrote
+                vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            vk::Descriptors(P.lut)
+                .image(0, lut.view(), VK_IMAGE_LAYOUT_GENERAL)
+                .buffer(1, lutSampleBuffer, slice * kSliceBytes, kSliceBytes)
+                .push(cmd);
+            const uint32_t count = std::min<uint32_t>(lutSamples - slice * PRISM_IBL_MAX_SAMPLES, PRISM_IBL_MAX_SAMPLES);
+            P.lut.pushConstants(cmd, gpu::BrdfLutParams{out.lutSize, count, lutSamples, slice});
+            const uint32_t rowBlocks = (out.lutSize + PRISM_IBL_LUT_BLOCK - 1) / PRISM_IBL_LUT_BLOCK;
+            vkCmdDispatch(cmd, groups(rowBlocks), groups(out.lutSize), 1);
+        }
         timer.end(cmd);
         vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                           VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
@@ -632,15 +677,17 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                                  {VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
                                   VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+        timer.begin(cmd, "readback");
         for (const Readback& r : readbacks)
             vk::recordImageReadback(cmd, *r.image, r.level, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, results, r.offset);
+        timer.end(cmd);
         vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                           VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
     });
     out.gpuTimes = timer.results();
 
     // --- Read back ---
-    report("reading back", 0.9f);
+        report("reading back", 0.9f);
     {
         const auto lutTexels = texels(lut, 0);
         out.lut.resize(size_t(out.lutSize) * out.lutSize * 2);
@@ -688,7 +735,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
             for (int c = 0; c < 3; ++c) out.sh9[i][size_t(c)] = float(sum[c] * band[i]);
         }
     }
-    report("done", 1.0f);
+        report("done", 1.0f);
     return out;
 }
 

@@ -9,7 +9,7 @@
 #include "shared/ibl.h"
 #include "lib/cube.glsl"
 
-layout(local_size_x = PRISM_IBL_GROUP, local_size_y = PRISM_IBL_GROUP) in;
+layout(local_size_x = PRISM_IBL_GROUP * PRISM_IBL_GROUP) in;
 layout(set = 0, binding = 0, rgba16f) uniform readonly image2DArray src;
 layout(set = 0, binding = 1, rgba32f) uniform writeonly image2DArray outCube;
 layout(set = 0, binding = 2, std430) readonly buffer Bright { BrightTexel bright[]; };
@@ -18,15 +18,30 @@ layout(push_constant, std430) uniform Push { ConvolveParams p; };
 shared vec4 tileDir[PRISM_IBL_CONVOLVE_TILE];       // xyz = direction, w = solid angle
 shared vec4 tileRadiance[PRISM_IBL_CONVOLVE_TILE];  // rgb = L
 
+// Each invocation computes BLOCK consecutive output texels (in the order face, row, column), so that every source
+// texel read from shared memory serves BLOCK outputs: on lavapipe the loads and the loop, not the arithmetic,
+// bound the pass, and 16 outputs per load made it 4-6x faster than one. Consecutive indices, not a square block,
+// keep the small mips (8x8 faces) from computing texels that do not exist.
+#define BLOCK PRISM_IBL_CONVOLVE_BLOCK
+
 void main() {
-    const uvec3 id = gl_GlobalInvocationID;
-    const bool inside = id.x < p.size && id.y < p.size;
-    const vec3 n = cubeTexelDirection(id.z, min(id.xy, uvec2(p.size - 1u)), p.size);
+    const uint faceTexels = p.size * p.size;
+    vec3 n[BLOCK];
+    uvec3 at[BLOCK];  // (x, y, face) of each output
+    bool inside[BLOCK];
+    for (uint b = 0u; b < BLOCK; ++b) {
+        inside[b] = gl_GlobalInvocationID.x * BLOCK + b < 6u * faceTexels;
+        const uint k = min(gl_GlobalInvocationID.x * BLOCK + b, 6u * faceTexels - 1u);
+        const uint r = k % faceTexels;
+        at[b] = uvec3(r % p.size, r / p.size, k / faceTexels);
+        n[b] = cubeTexelDirection(at[b].z, at[b].xy, p.size);
+    }
     const uint total = 6u * p.srcSize * p.srcSize;
     const bool ggx = p.alpha >= 0.0;
     const float a2 = p.alpha * p.alpha;
-    vec3 sum = vec3(0.0);
-    float weight = 0.0;
+    vec3 sum[BLOCK];
+    float weight[BLOCK];
+    for (uint b = 0u; b < BLOCK; ++b) sum[b] = vec3(0.0), weight[b] = 0.0;
     for (uint base = 0u; base < total; base += PRISM_IBL_CONVOLVE_TILE) {
         const uint k = base + gl_LocalInvocationIndex;
         if (k < total) {
@@ -42,15 +57,22 @@ void main() {
         barrier();
         if (ggx) {
             for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
-                const float c = dot(n, tileDir[i].xyz);
-                const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;  // (n.h)^2 (alpha^2 - 1) + 1
-                const float w = c > 0.0 ? c * tileDir[i].w / (d * d) : 0.0;  // D up to the constant alpha^2/pi
-                sum += tileRadiance[i].rgb * w;
-                weight += w;
+                const vec4 dir = tileDir[i];
+                const vec3 radiance = tileRadiance[i].rgb;
+                for (uint b = 0u; b < BLOCK; ++b) {
+                    const float c = dot(n[b], dir.xyz);
+                    const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;  // (n.h)^2 (alpha^2 - 1) + 1
+                    const float w = c > 0.0 ? c * dir.w / (d * d) : 0.0;  // D up to the constant alpha^2/pi
+                    sum[b] += radiance * w;
+                    weight[b] += w;
+                }
             }
         } else {
-            for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i)
-                sum += tileRadiance[i].rgb * (max(0.0, dot(n, tileDir[i].xyz)) * tileDir[i].w);
+            for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
+                const vec4 dir = tileDir[i];
+                const vec3 radiance = tileRadiance[i].rgb;
+                for (uint b = 0u; b < BLOCK; ++b) sum[b] += radiance * (max(0.0, dot(n[b], dir.xyz)) * dir.w);
+            }
         }
         barrier();
     }
@@ -62,16 +84,22 @@ void main() {
         tileRadiance[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].radiance * invScale : vec4(0.0);
         barrier();
         for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
-            const float c = dot(n, tileDir[i].xyz);
-            float w = max(0.0, c) * tileDir[i].w;
-            if (ggx) {
-                const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
-                w /= d * d;
+            const vec4 dir = tileDir[i];
+            const vec3 radiance = tileRadiance[i].rgb;
+            for (uint b = 0u; b < BLOCK; ++b) {
+                const float c = dot(n[b], dir.xyz);
+                float w = max(0.0, c) * dir.w;
+                if (ggx) {
+                    const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
+                    w /= d * d;
+                }
+                sum[b] += radiance * w;  // no weight: the holes they left still count in the denominator
             }
-            sum += tileRadiance[i].rgb * w;  // no weight: the holes they left still count in the denominator
         }
         barrier();
     }
-    const vec3 value = ggx ? sum / max(weight, 1e-30) : sum * (1.0 / PI);
-    if (inside) imageStore(outCube, ivec3(id), vec4(value * p.scale, 1.0));
+    for (uint b = 0u; b < BLOCK; ++b) {
+        const vec3 value = ggx ? sum[b] / max(weight[b], 1e-30) : sum[b] * (1.0 / PI);
+        if (inside[b]) imageStore(outCube, ivec3(at[b]), vec4(value * p.scale, 1.0));
+    }
 }

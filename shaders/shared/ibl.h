@@ -10,6 +10,12 @@
 #define PRISM_IBL_GROUP 8             // 8x8 threads per group for per-texel passes
 #define PRISM_IBL_MAX_SAMPLES 1024    // prefilter samples per mip (one UBO of vec4: 16 KiB, the guaranteed minimum)
 #define PRISM_IBL_CONVOLVE_TILE 64    // source texels staged in shared memory per step of the convolve pass
+// Output texels per invocation. On lavapipe a loop's loads and bookkeeping, not its arithmetic, bound these
+// passes, so each invocation reuses every load for several texels (measured on the 1k bake: convolve + irradiance
+// 80 -> 17 ms, the FIS passes 160 -> 130 ms, the BRDF LUT 44 -> 23 ms). Larger blocks spill registers.
+#define PRISM_IBL_CONVOLVE_BLOCK 16   // convolve.comp: consecutive texels (order face, row, column)
+#define PRISM_IBL_PREFILTER_BLOCK 8   // prefilter.comp: texels along a row
+#define PRISM_IBL_LUT_BLOCK 4         // brdf_lut.comp: texels along a row (n.v)
 #define PRISM_IBL_SH_GROUP 64         // threads (and source texels) per group of the SH projection
 
 PRISM_GPU_BEGIN
@@ -76,11 +82,15 @@ struct ShParams {
     uint brightCount;
 };
 
-// brdf_lut.comp: set 0 = {0: image2D lut (rgba32f: r = A, g = B)}. x = n.v at texel centres, y = roughness at texel centres.
+// brdf_lut.comp: set 0 = {0: image2D lut (rgba32f: r = A, g = B), 1: uniform { vec4 samples[]; }}. x = n.v at
+// texel centres, y = roughness at texel centres. Sample i of the Hammersley set (u, w) = ((i + 0.5) / N,
+// radicalInverse2(i)) is stored as (r cos phi, r sin phi, sqrt(1 - (r cos phi)^2), 0) with r = sqrt(u),
+// phi = 2 pi w: the parts of visible-normal sampling that do not depend on the texel.
 struct BrdfLutParams {
     uint size;
-    uint sampleCount;
-    uint pad0, pad1;
+    uint sampleCount;     // samples in this dispatch's table (at most PRISM_IBL_MAX_SAMPLES)
+    uint totalCount;      // N: the whole set; more than one table is dispatched in turn, each adding its share
+    uint first;           // 0 for the first table (the LUT is then written, not added to)
 };
 
 PRISM_GPU_END

@@ -2,7 +2,9 @@
 // LUT, specular/irradiance/SH accuracy on real environments, seams and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "env_cases.h"
 #include "cube_lookup.h"
@@ -61,6 +63,25 @@ TEST(BakeLut, MatchesTheCpuReferenceAtEveryTexel) {
     RecordProperty("max_error_B", std::to_string(worstB));
     EXPECT_LE(worstA, 0.002);
     EXPECT_LE(worstB, 0.002);
+}
+
+// More samples than one uniform-buffer table holds are dispatched a table at a time, each adding its share.
+// 2600 = two full tables and a partial one; the sum must be the whole Hammersley set's estimate. On this 32x32
+// LUT that measured 5.5e-4 from the reference against 8.3e-4 for the default 1024 samples (one table), and a
+// lost or doubled table would be off by far more.
+TEST(BakeLut, SeveralSampleTablesAddUpToTheWholeSet) {
+    BakeSettings s;
+    s.lutOnly = true;
+    s.lutSize = 32;
+    s.lutSamples = 2600;
+    auto r = bake(gpu(), {}, s);
+    ASSERT_TRUE(r) << r.error();
+    const auto expected = reference::referenceBrdfLutVisibleTable(32, 65536);
+    double worst = 0;
+    for (size_t i = 0; i < expected.size(); ++i)
+        worst = std::max({worst, std::abs(r->lut[2 * i] - expected[i].x), std::abs(r->lut[2 * i + 1] - expected[i].y)});
+    std::printf("LUT with 2600 samples (3 tables): max |error| %.5f\n", worst);
+    EXPECT_LE(worst, 0.0008);
 }
 
 }  // namespace
