@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_control_flow_attributes : require
 // Brute-force convolution of a small radiance level, deterministic and exact up to that level's resolution:
 // every source texel l_j, with its exact solid angle, contributes L_j w(n.l_j) dOmega_j.
 //   irradiance (alpha < 0):  E(n)/pi = (1/pi) sum L_j max(0, n.l_j) dOmega_j
@@ -21,7 +22,9 @@ shared vec4 tileRadiance[PRISM_IBL_CONVOLVE_TILE];  // rgb = L
 // Each invocation computes BLOCK consecutive output texels (in the order face, row, column), so that every source
 // texel read from shared memory serves BLOCK outputs: on lavapipe the loads and the loop, not the arithmetic,
 // bound the pass, and 16 outputs per load made it 4-6x faster than one. Consecutive indices, not a square block,
-// keep the small mips (8x8 faces) from computing texels that do not exist.
+// keep the small mips (8x8 faces) from computing texels that do not exist. The loops over a tile stay loops
+// ([[dont_unroll]]): unrolled 64 x 16 times they made LLVM's first compile (empty Mesa shader cache) ~0.25 s
+// longer for no measurable gain.
 #define BLOCK PRISM_IBL_CONVOLVE_BLOCK
 
 void main() {
@@ -56,7 +59,7 @@ void main() {
         }
         barrier();
         if (ggx) {
-            for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
+            [[dont_unroll]] for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
                 const vec4 dir = tileDir[i];
                 const vec3 radiance = tileRadiance[i].rgb;
                 for (uint b = 0u; b < BLOCK; ++b) {
@@ -68,7 +71,7 @@ void main() {
                 }
             }
         } else {
-            for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
+            [[dont_unroll]] for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
                 const vec4 dir = tileDir[i];
                 const vec3 radiance = tileRadiance[i].rgb;
                 for (uint b = 0u; b < BLOCK; ++b) sum[b] += radiance * (max(0.0, dot(n[b], dir.xyz)) * dir.w);
@@ -83,7 +86,7 @@ void main() {
         tileDir[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].direction : vec4(0.0);
         tileRadiance[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].radiance * invScale : vec4(0.0);
         barrier();
-        for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
+        [[dont_unroll]] for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
             const vec4 dir = tileDir[i];
             const vec3 radiance = tileRadiance[i].rgb;
             for (uint b = 0u; b < BLOCK; ++b) {
