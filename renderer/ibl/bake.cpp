@@ -484,7 +484,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     PRISM_TRY(P.finish());
 
     // --- Passes, one submission ---
-        report("baking", 0.1f);
+    report("baking", 0.1f);
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
         timer.reset(cmd);
         toGeneral(cmd, lut);
@@ -687,7 +687,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     out.gpuTimes = timer.results();
 
     // --- Read back ---
-        report("reading back", 0.9f);
+    report("reading back", 0.9f);
     {
         const auto lutTexels = texels(lut, 0);
         out.lut.resize(size_t(out.lutSize) * out.lutSize * 2);
@@ -735,7 +735,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
             for (int c = 0; c < 3; ++c) out.sh9[i][size_t(c)] = float(sum[c] * band[i]);
         }
     }
-        report("done", 1.0f);
+    report("done", 1.0f);
     return out;
 }
 

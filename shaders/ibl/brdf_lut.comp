@@ -5,7 +5,8 @@
 // f (n.l) = D V F (n.l) with V = G2 / (4 n.l n.v), so a sample weighs F G2 / G1(v) = F 4 V (n.l) (n.v) / G1(v),
 // a bounded weight (<= 1): 1024 samples reach ~1e-3 even at grazing n.v, where sampling D alone needs ~16k.
 // The Hammersley points and their sines and cosines are the same for every texel: the host tabulates them
-// (BrdfLutSample), and with v in the xz plane the rest of Heitz's construction reduces to a few lines.
+// (see brdf_lut.comp in shared/ibl.h), and with v in the xz plane the rest of Heitz's construction reduces to
+// a few lines.
 #include "shared/ibl.h"
 #include "lib/brdf.glsl"
 

@@ -46,11 +46,11 @@ void main() {
     for (uint k = 0u; k < PF_BLOCK; ++k) extra[k] = vec3(0.0);
     for (uint i = 0u; i < p.brightCount; ++i) {
         const vec4 dir = bright[i].direction;
-        const vec3 radiance = bright[i].radiance.rgb;
+        const vec3 lb = bright[i].radiance.rgb;  // (not "radiance": that is the sampler)
         for (uint k = 0u; k < PF_BLOCK; ++k) {
             const float c = dot(n[k], dir.xyz);
             const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
-            extra[k] += radiance * (max(0.0, c) * dir.w / (d * d));
+            extra[k] += lb * (max(0.0, c) * dir.w / (d * d));
         }
     }
     for (uint k = 0u; k < PF_BLOCK; ++k) {

@@ -52,20 +52,21 @@ TEST(Half, MatchesImathRoundToNearestEven) {
     }
 }
 
-// The bulk converter against floatToHalf after clamping, over every float whose top 24 bits are in the range
-// a half can tell apart (so every exponent, both signs, the subnormal boundary and the saturation edge), with
-// the low 8 mantissa bits taken exhaustively around ties (0x1000 is half a unit at 2^-1..) and sampled elsewhere.
+// The bulk converter against floatToHalf after clamping: every third pattern of bits 30..8, both signs, each
+// with low bits 0x00, 0x80 and 0xff (every exponent, the subnormal boundary, the saturation edge), plus for
+// every exponent the ties (0x1000 is half a unit in the last place of a normal half), ties +- 1 ulp and the
+// ends of the mantissa, and a few named values.
 TEST(Half, BulkSaturatedConversionMatchesFloatToHalfBitForBit) {
     std::vector<float> in;
     auto add = [&](uint32_t bits) { in.push_back(std::bit_cast<float>(bits)); };
     for (uint32_t sign : {0u, 0x80000000u})
-        for (uint32_t top = 0; top < 0x800000; top += 3) {   // bits 31..8 (every third), then low bits:
+        for (uint32_t top = 0; top < 0x800000; top += 3) {  // bits 30..8
             const uint32_t base = sign | (top << 8);
             add(base);
             add(base | 0xffu);
             add(base | 0x80u);
         }
-    for (uint32_t e = 0; e < 256; ++e)      // every exponent: ties, ties +- 1 ulp, and the ends of the mantissa
+    for (uint32_t e = 0; e < 256; ++e)
         for (uint32_t m : {0x0u, 0x1u, 0xfffu, 0x1000u, 0x1001u, 0x2000u, 0x3000u, 0x7fe000u, 0x7ff000u, 0x7fffffu})
             for (uint32_t sign : {0u, 0x80000000u}) add(sign | (e << 23) | m);
     for (float f : {65504.0f, 65519.0f, 65520.0f, 1e9f, std::numeric_limits<float>::infinity(),
