@@ -8,6 +8,7 @@
 #include <map>
 
 #include "config.h"
+#include "core/huge_pages.h"
 #include "ibl/sheen.h"
 #include "shader/embedded.h"
 #include "shared/ibl.h"
@@ -479,7 +480,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         const auto* f = reinterpret_cast<const float*>(static_cast<const uint8_t*>(results.mapped()) + r->offset);
         return std::span<const float>(f, vk::imageLevelBytes(img, level) / sizeof(float));
     };
-    auto copyOf = [](std::span<const float> t) { return std::vector<float>(t.begin(), t.end()); };
+    auto copyOf = [](std::span<const float> t) { return core::hugePageCopy(t); };  // 8 MB at 1k: ~20 ms of faults else
 
     PRISM_TRY(P.finish());
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/files.h"
+#include "core/huge_pages.h"
 #include "core/result.h"
 
 namespace prism::image {
@@ -28,7 +29,7 @@ struct Image {
 
     Image() = default;
     Image(uint32_t w, uint32_t h, uint32_t c, float fill = 0.0f)
-        : width(w), height(h), channels(c), pixels(size_t(w) * h * c, fill) {}
+        : width(w), height(h), channels(c), pixels(core::hugePageVector(size_t(w) * h * c, fill)) {}
 
     bool empty() const { return pixels.empty(); }
     size_t index(uint32_t x, uint32_t y, uint32_t c = 0) const { return (size_t(y) * width + x) * channels + c; }

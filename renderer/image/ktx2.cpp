@@ -12,6 +12,7 @@
 #include <numeric>
 
 #include "config.h"
+#include "core/huge_pages.h"
 #include "image/codecs.h"
 #include "image/pack.h"
 
@@ -362,7 +363,7 @@ Result<Ktx2Texture> buildTexture(VkFormat format, uint32_t layers, uint32_t face
         if (levels[l].size() != pixels * channels)
             return fail("%s: level %u holds %zu floats, expected %zu (%zu texels x %u channels)", file, l,
                         levels[l].size(), pixels * channels, pixels, channels);
-        std::vector<uint8_t> level(pixels * f->texelBytes);
+        auto level = core::hugePageVector<uint8_t>(pixels * f->texelBytes);
         encodeTexelsInto(levels[l].data(), pixels, channels, f, level.data());
         t.levels.push_back(std::move(level));
     }

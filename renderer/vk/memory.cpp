@@ -1,28 +1,14 @@
 #include "vk/memory.h"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <bit>
 
 #include "config.h"
+#include "core/huge_pages.h"
 #include "vk/check.h"
 #include "vk/context.h"
 
 namespace prism::vk {
-
-void adviseHugePages(void* p, size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    constexpr uintptr_t kHuge = 2u << 20;
-    if (!p || bytes < 4 * kHuge) return;
-    const uintptr_t begin = (reinterpret_cast<uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-    const uintptr_t end = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHuge - 1);
-    if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-    (void)p;
-    (void)bytes;
-#endif
-}
 
 MemoryAllocator::MemoryAllocator(Context& ctx) : ctx_(ctx) {
     vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice(), &props_);
@@ -66,7 +52,7 @@ VkDeviceMemory MemoryAllocator::allocateMemory(uint32_t type, VkDeviceSize size,
     *mapped = nullptr;
     if (props_.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
         VK_CHECK(vkMapMemory(ctx_.device(), memory, 0, VK_WHOLE_SIZE, 0, mapped));
-        adviseHugePages(*mapped, size_t(size));
+        core::adviseHugePages(*mapped, size_t(size));  // lavapipe's device memory is host memory
     }
     return memory;
 }

@@ -25,12 +25,9 @@ enum class MemoryUsage {
 
 enum class ResourceKind { Linear, Optimal };
 
-// Asks Linux for transparent huge pages on a large mapping. Fresh host memory is paid for in page faults, not
-// copies: on lavapipe (whose device memory is host memory) touching 84 MB of new 4 KiB pages measured 440 ms
-// against 14 ms with huge pages on this machine class, where THP is "madvise". Only a hint: it fails harmlessly
-// on mappings that are not ordinary anonymous memory (a discrete GPU's BAR), and skips mappings under 8 MiB.
-// Every host-visible block the allocator maps gets it.
-void adviseHugePages(void* p, size_t bytes);
+// Every host-visible block the allocator maps is advised to use transparent huge pages (core/huge_pages.h): on
+// lavapipe, whose device memory is host memory, touching 84 MB of new 4 KiB pages measured 440 ms against 14 ms
+// with huge pages on this machine class.
 
 struct Allocation {
     VkDeviceMemory memory = VK_NULL_HANDLE;
