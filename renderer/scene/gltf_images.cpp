@@ -16,6 +16,7 @@
 #include <stb_image.h>
 
 #include "config.h"
+#include "core/huge_pages.h"
 #include "image/image.h"
 #include "scene/gltf_accessors.h"
 #include "scene/gltf_internal.h"
@@ -61,7 +62,8 @@ bool decodeRgba8(std::span<const uint8_t> bytes, image::FileFormat format, Textu
     }
     out.width = uint32_t(x);
     out.height = uint32_t(y);
-    out.rgba8.assign(data, data + size_t(x) * size_t(y) * 4);
+    // Advised for huge pages before the copy touches it: a 2048² texture is 4k fresh 4 KiB pages otherwise.
+    out.rgba8 = core::hugePageCopy(std::span<const uint8_t>(data, size_t(x) * size_t(y) * 4));
     stbi_image_free(data);
     return true;
 }
