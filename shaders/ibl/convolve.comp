@@ -22,9 +22,10 @@ shared vec4 tileRadiance[PRISM_IBL_CONVOLVE_TILE];  // rgb = L
 // Each invocation computes BLOCK consecutive output texels (in the order face, row, column), so that every source
 // texel read from shared memory serves BLOCK outputs: on lavapipe the loads and the loop, not the arithmetic,
 // bound the pass, and 16 outputs per load made it 4-6x faster than one. Consecutive indices, not a square block,
-// keep the small mips (8x8 faces) from computing texels that do not exist. The loops over a tile stay loops
-// ([[dont_unroll]]): unrolled 64 x 16 times they made LLVM's first compile (empty Mesa shader cache) ~0.25 s
-// longer for no measurable gain.
+// keep the small mips (8x8 faces) from computing texels that do not exist. One loop serves both kernels and the
+// bright texels (irradiance is the GGX form with alpha = 1, where D is constant), and it stays a loop
+// ([[dont_unroll]]): the body is already unrolled BLOCK times, and unrolling the tile too made LLVM's first
+// compile (empty Mesa shader cache) ~0.25 s longer for no measurable gain.
 #define BLOCK PRISM_IBL_CONVOLVE_BLOCK
 
 void main() {
@@ -32,71 +33,49 @@ void main() {
     vec3 n[BLOCK];
     uvec3 at[BLOCK];  // (x, y, face) of each output
     bool inside[BLOCK];
+    vec3 sum[BLOCK];
+    float weight[BLOCK];
     for (uint b = 0u; b < BLOCK; ++b) {
         inside[b] = gl_GlobalInvocationID.x * BLOCK + b < 6u * faceTexels;
         const uint k = min(gl_GlobalInvocationID.x * BLOCK + b, 6u * faceTexels - 1u);
         const uint r = k % faceTexels;
         at[b] = uvec3(r % p.size, r / p.size, k / faceTexels);
         n[b] = cubeTexelDirection(at[b].z, at[b].xy, p.size);
+        sum[b] = vec3(0.0);
+        weight[b] = 0.0;
     }
-    const uint total = 6u * p.srcSize * p.srcSize;
     const bool ggx = p.alpha >= 0.0;
-    const float a2 = p.alpha * p.alpha;
-    vec3 sum[BLOCK];
-    float weight[BLOCK];
-    for (uint b = 0u; b < BLOCK; ++b) sum[b] = vec3(0.0), weight[b] = 0.0;
-    for (uint base = 0u; base < total; base += PRISM_IBL_CONVOLVE_TILE) {
+    const float a2 = ggx ? p.alpha * p.alpha : 1.0;
+    // The source texels, then the bright texels (radiance unscaled: scaled back to the pyramid's). These have
+    // w = 0 in tileRadiance: they add to the sum but not to the weight, since the holes they left in the source
+    // still count in the denominator.
+    const uint total = 6u * p.srcSize * p.srcSize, all = total + p.brightCount;
+    const float invScale = 1.0 / p.scale;
+    for (uint base = 0u; base < all; base += PRISM_IBL_CONVOLVE_TILE) {
         const uint k = base + gl_LocalInvocationIndex;
         if (k < total) {
             const uint face = k / (p.srcSize * p.srcSize), r = k % (p.srcSize * p.srcSize);
             const uvec2 xy = uvec2(r % p.srcSize, r / p.srcSize);
             tileDir[gl_LocalInvocationIndex] = vec4(cubeTexelDirection(face, xy, p.srcSize),
                                                     cubeTexelSolidAngle(xy, p.srcSize));
-            tileRadiance[gl_LocalInvocationIndex] = imageLoad(src, ivec3(xy, face));
+            tileRadiance[gl_LocalInvocationIndex] = vec4(imageLoad(src, ivec3(xy, face)).rgb, 1.0);
+        } else if (k < all) {
+            tileDir[gl_LocalInvocationIndex] = bright[k - total].direction;
+            tileRadiance[gl_LocalInvocationIndex] = vec4(bright[k - total].radiance.rgb * invScale, 0.0);
         } else {
             tileDir[gl_LocalInvocationIndex] = vec4(0.0);
             tileRadiance[gl_LocalInvocationIndex] = vec4(0.0);
         }
         barrier();
-        if (ggx) {
-            [[dont_unroll]] for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
-                const vec4 dir = tileDir[i];
-                const vec3 radiance = tileRadiance[i].rgb;
-                for (uint b = 0u; b < BLOCK; ++b) {
-                    const float c = dot(n[b], dir.xyz);
-                    const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;  // (n.h)^2 (alpha^2 - 1) + 1
-                    const float w = c > 0.0 ? c * dir.w / (d * d) : 0.0;  // D up to the constant alpha^2/pi
-                    sum[b] += radiance * w;
-                    weight[b] += w;
-                }
-            }
-        } else {
-            [[dont_unroll]] for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
-                const vec4 dir = tileDir[i];
-                const vec3 radiance = tileRadiance[i].rgb;
-                for (uint b = 0u; b < BLOCK; ++b) sum[b] += radiance * (max(0.0, dot(n[b], dir.xyz)) * dir.w);
-            }
-        }
-        barrier();
-    }
-    // The bright texels: the same sum, in their own tiles (radiance unscaled: scale back to the pyramid's).
-    const float invScale = 1.0 / p.scale;
-    for (uint base = 0u; base < p.brightCount; base += PRISM_IBL_CONVOLVE_TILE) {
-        const uint k = base + gl_LocalInvocationIndex;
-        tileDir[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].direction : vec4(0.0);
-        tileRadiance[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].radiance * invScale : vec4(0.0);
-        barrier();
         [[dont_unroll]] for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i) {
             const vec4 dir = tileDir[i];
-            const vec3 radiance = tileRadiance[i].rgb;
+            const vec4 radiance = tileRadiance[i];
             for (uint b = 0u; b < BLOCK; ++b) {
                 const float c = dot(n[b], dir.xyz);
-                float w = max(0.0, c) * dir.w;
-                if (ggx) {
-                    const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;
-                    w /= d * d;
-                }
-                sum[b] += radiance * w;  // no weight: the holes they left still count in the denominator
+                const float d = 0.5 * (1.0 + c) * (a2 - 1.0) + 1.0;  // (n.h)^2 (alpha^2 - 1) + 1
+                const float w = c > 0.0 ? c * dir.w / (d * d) : 0.0;  // D up to the constant alpha^2/pi
+                sum[b] += radiance.rgb * w;
+                weight[b] += w * radiance.w;
             }
         }
         barrier();
