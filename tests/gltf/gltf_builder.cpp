@@ -1,5 +1,7 @@
 #include "gltf_builder.h"
 
+#include <unistd.h>
+
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -37,7 +39,10 @@ void writeText(const fs::path& path, const std::string& text) {
 
 fs::path testDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    fs::path dir = fs::current_path() / "gltf_tmp" / (std::string(info->test_suite_name()) + "." + info->name());
+    // Under the temporary directory, not the working directory: a test binary run from a checkout must not leave
+    // files in it.
+    fs::path dir = fs::temp_directory_path() / ("prism-gltf-test-" + std::to_string(::getpid())) /
+                   (std::string(info->test_suite_name()) + "." + info->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
