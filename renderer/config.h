@@ -64,8 +64,6 @@ inline constexpr float kBrightFactor = 64.0f;
 inline constexpr uint32_t kMaxBrightTexels = 8192;   // source texels taken out (the brightest first)
 inline constexpr uint32_t kBrightClusterGrid = 64;   // they are merged into clusters on a cube grid this fine
 inline constexpr uint32_t kMaxBrightClusters = 1024; // = the SH pass's spare groups x PRISM_IBL_SH_GROUP
-// Half floats overflow at 65504: radiance above this is divided by a power of two while it is filtered.
-inline constexpr float kHalfSafeMax = 32768.0f;
 }  // namespace prism::config
 
 // --- GPU scene (renderer/gpu) ---

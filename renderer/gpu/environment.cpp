@@ -26,8 +26,8 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 // Bump when the cache entry's meaning changes in a way the key below does not capture (e.g. a bake algorithm
 // change without a config change): old entries are then simply never looked up again.
-constexpr uint32_t kCacheVersion = 3;  // 2: the equirect is filtered by hand (one source image); 3: LUT from a
-                                       // host sample table (its last bits differ)
+constexpr uint32_t kCacheVersion = 4;  // 2: the equirect is filtered by hand (one source image); 3: LUT from a
+                                       // host sample table (its last bits differ); 4: float radiance pyramid
 constexpr VkFormat kCubeFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 // What a bake's output depends on besides the source pixels: the manifest version, the resolved settings and
@@ -36,14 +36,13 @@ std::string bakeSignature(uint32_t specularSize) {
     char s[512];
     std::snprintf(s, sizeof s,
                   "prism-ibl-cache %u manifest %d spec %u irr %u lut %u/%u min %u irrsrc %u sh %u fis %u-%u bias %g "
-                  "conv %g/%u/%g super %u bright %g/%u/%u/%u half %g",
+                  "conv %g/%u/%g super %u bright %g/%u/%u/%u",
                   kCacheVersion, ibl::kManifestVersion, specularSize, config::kIrradianceSize, config::kBrdfLutSize,
                   config::kBrdfLutSamples, config::kSpecularMinSize, config::kIrradianceSourceSize,
                   config::kShSourceSize, config::kPrefilterBaseSamples, config::kPrefilterMaxSamples,
                   double(config::kFisLodBias), config::kConvolveTexelsPerLobe, config::kConvolveMinSourceSize,
                   config::kConvolveBudget, config::kRadianceSupersample, double(config::kBrightFactor),
-                  config::kMaxBrightTexels, config::kBrightClusterGrid, config::kMaxBrightClusters,
-                  double(config::kHalfSafeMax));
+                  config::kMaxBrightTexels, config::kBrightClusterGrid, config::kMaxBrightClusters);
     return s;
 }
 

@@ -346,22 +346,16 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     std::vector<uint32_t> sampleOffsets;
     if (!s.lutOnly) {
         // The equirect as RGBA32F, written straight into the staging buffer (on a CPU device every fresh page
-        // costs a fault, so no intermediate copies), alpha 0 marking the bright texels. Also find the scale that
-        // keeps the half-float pyramid finite.
+        // costs a fault, so no intermediate copies), alpha 0 marking the bright texels.
         const size_t texels = size_t(env.width) * env.height;
         sourceStaging = vk::Buffer(ctx, {texels * 4 * sizeof(float), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                          vk::MemoryUsage::Upload, "ibl equirect staging"});
         float* const rgba = static_cast<float*>(sourceStaging.mapped());
-        float maxValue = 0;
         for (size_t i = 0; i < texels; ++i) {
             const float* p = &env.pixels[i * env.channels];
-            for (uint32_t c = 0; c < 3; ++c) {
-                rgba[i * 4 + c] = p[c];
-                maxValue = std::max(maxValue, p[c]);
-            }
+            for (uint32_t c = 0; c < 3; ++c) rgba[i * 4 + c] = p[c];
             rgba[i * 4 + 3] = 1.0f;
         }
-        while (maxValue / out.radianceScale > config::kHalfSafeMax) out.radianceScale *= 2.0f;
 
         const auto brightTexels = splitBright(env, rgba, float(s.rotationDegrees * kPi / 180.0));
         out.brightTexels = uint32_t(brightTexels.size());
@@ -373,7 +367,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         if (!brightTexels.empty())
             std::memcpy(bright.mapped(), brightTexels.data(), brightTexels.size() * sizeof(gpu::BrightTexel));
 
-        radiance = vk::Image(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, size, size, radianceLevels, 6, true,
+        radiance = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, size, size, radianceLevels, 6, true,
                                    VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
                                    "ibl radiance pyramid"});
         specular = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, size, size, specMips, 6, true,
@@ -506,8 +500,8 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                 .image(2, specular.levelView(0), VK_IMAGE_LAYOUT_GENERAL)
                 .push(cmd);
             const uint32_t k = std::clamp(config::kRadianceSupersample * ((env.width + 4 * size - 1) / (4 * size)), 1u, 16u);
-            P.equirect.pushConstants(cmd, gpu::EquirectToCubeParams{size, k, 1.0f / out.radianceScale,
-                                                                    float(s.rotationDegrees * kPi / 180.0)});
+            P.equirect.pushConstants(cmd, gpu::EquirectToCubeParams{size, k,
+                                                                    float(s.rotationDegrees * kPi / 180.0), 0});
             vkCmdDispatch(cmd, groups(size), groups(size), 6);
             timer.end(cmd);
 
@@ -538,9 +532,8 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                     .buffer(3, bright)
                     .push(cmd);
                 const float r = mipRoughness(m, specMips);
-                P.prefilter.pushConstants(cmd, gpu::PrefilterParams{n, out.samplesPerMip[m], out.radianceScale,
-                                                                    out.brightTexels, r * r,
-                                                                    float(ggxLobeIntegral(double(r) * r)), 0, 0});
+                P.prefilter.pushConstants(cmd, gpu::PrefilterParams{n, out.samplesPerMip[m], out.brightTexels, r * r,
+                                                                    float(ggxLobeIntegral(double(r) * r)), 0, 0, 0});
                 const uint32_t rowBlocks = (n + PRISM_IBL_PREFILTER_BLOCK - 1) / PRISM_IBL_PREFILTER_BLOCK;
                 vkCmdDispatch(cmd, groups(rowBlocks), groups(n), 6);
             }
@@ -552,8 +545,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                     .image(1, dst.levelView(level), VK_IMAGE_LAYOUT_GENERAL)
                     .buffer(2, bright)
                     .push(cmd);
-                P.convolve.pushConstants(cmd, gpu::ConvolveParams{outSize, srcSize, out.radianceScale, alpha,
-                                                                  out.brightTexels, 0, 0, 0});
+                P.convolve.pushConstants(cmd, gpu::ConvolveParams{outSize, srcSize, alpha, out.brightTexels, 0, 0, 0, 0});
                 vkCmdDispatch(cmd, blockGroups(outSize), 1, 1);
             };
             timer.begin(cmd, "specular convolve");
@@ -576,7 +568,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                 .buffer(1, shPartials)
                 .buffer(2, bright)
                 .push(cmd);
-            P.sh.pushConstants(cmd, gpu::ShParams{shSrc, shTexels, out.radianceScale, out.brightTexels});
+            P.sh.pushConstants(cmd, gpu::ShParams{shSrc, shTexels, out.brightTexels, 0});
             vkCmdDispatch(cmd, shGroups, 1, 1);
             timer.end(cmd);
         }
@@ -602,8 +594,8 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                 // An upsampled mip: a rest level without the bright texels, and a finer level of them alone.
                 const float k = 0.5f / plan.alpha, inv = float(1.0 / sheen::kernelIntegral(double(k)));
                 P.sheenPrefilter.pushConstants(
-                    cmd, gpu::SheenPrefilterParams{plan.computeSize, plan.sourceSize, out.radianceScale, k,
-                                                   upsampled ? 0u : out.brightTexels, out.radianceScale, inv, 0});
+                    cmd, gpu::SheenPrefilterParams{plan.computeSize, plan.sourceSize, k,
+                                                   upsampled ? 0u : out.brightTexels, inv, 0, 0, 0});
                 vkCmdDispatch(cmd, groups(plan.computeSize), groups(plan.computeSize), 6);
                 if (upsampled) {
                     const vk::Image& b = sheenBrightLevels[size_t(plan.computeLevel)];
@@ -614,8 +606,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                         .buffer(2, bright)
                         .push(cmd);
                     P.sheenPrefilter.pushConstants(
-                        cmd, gpu::SheenPrefilterParams{bn, 0, out.radianceScale, k, out.brightTexels,
-                                                       out.radianceScale, inv, 0});
+                        cmd, gpu::SheenPrefilterParams{bn, 0, k, out.brightTexels, inv, 0, 0, 0});
                     vkCmdDispatch(cmd, groups(bn), groups(bn), 6);
                 }
                 if (upsampled) done[size_t(plan.computeLevel)] = true;

@@ -69,7 +69,6 @@ struct BakeResult {
     std::vector<uint32_t> sheenSourceSize;     // face size of the radiance level it summed over
     uint32_t sheenLutSize = 0;
     std::vector<float> sheenLut;  // sheenLutSize^2 texels of (DFG, E), row 0 = roughness at the first texel centre
-    float radianceScale = 1;        // power of two the half-float radiance pyramid was divided by
     std::vector<vk::PassTime> gpuTimes;
 };
 

@@ -11,7 +11,7 @@
 #include "lib/cube.glsl"
 
 layout(local_size_x = PRISM_IBL_GROUP * PRISM_IBL_GROUP) in;
-layout(set = 0, binding = 0, rgba16f) uniform readonly image2DArray src;
+layout(set = 0, binding = 0, rgba32f) uniform readonly image2DArray src;
 layout(set = 0, binding = 1, rgba32f) uniform writeonly image2DArray outCube;
 layout(set = 0, binding = 2, std430) readonly buffer Bright { BrightTexel bright[]; };
 layout(push_constant, std430) uniform Push { ConvolveParams p; };
@@ -46,11 +46,9 @@ void main() {
     }
     const bool ggx = p.alpha >= 0.0;
     const float a2 = ggx ? p.alpha * p.alpha : 1.0;
-    // The source texels, then the bright texels (radiance unscaled: scaled back to the pyramid's). These have
-    // w = 0 in tileRadiance: they add to the sum but not to the weight, since the holes they left in the source
+    // The source texels, then the bright texels. These have w = 0 in tileRadiance: they add to the sum but not to the weight, since the holes they left in the source
     // still count in the denominator.
     const uint total = 6u * p.srcSize * p.srcSize, all = total + p.brightCount;
-    const float invScale = 1.0 / p.scale;
     for (uint base = 0u; base < all; base += PRISM_IBL_CONVOLVE_TILE) {
         const uint k = base + gl_LocalInvocationIndex;
         if (k < total) {
@@ -61,7 +59,7 @@ void main() {
             tileRadiance[gl_LocalInvocationIndex] = vec4(imageLoad(src, ivec3(xy, face)).rgb, 1.0);
         } else if (k < all) {
             tileDir[gl_LocalInvocationIndex] = bright[k - total].direction;
-            tileRadiance[gl_LocalInvocationIndex] = vec4(bright[k - total].radiance.rgb * invScale, 0.0);
+            tileRadiance[gl_LocalInvocationIndex] = vec4(bright[k - total].radiance.rgb, 0.0);
         } else {
             tileDir[gl_LocalInvocationIndex] = vec4(0.0);
             tileRadiance[gl_LocalInvocationIndex] = vec4(0.0);
@@ -82,6 +80,6 @@ void main() {
     }
     for (uint b = 0u; b < BLOCK; ++b) {
         const vec3 value = ggx ? sum[b] / max(weight[b], 1e-30) : sum[b] * (1.0 / PI);
-        if (inside[b]) imageStore(outCube, ivec3(at[b]), vec4(value * p.scale, 1.0));
+        if (inside[b]) imageStore(outCube, ivec3(at[b]), vec4(value, 1.0));
     }
 }

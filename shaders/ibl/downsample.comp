@@ -4,8 +4,8 @@
 #include "shared/ibl.h"
 
 layout(local_size_x = PRISM_IBL_GROUP, local_size_y = PRISM_IBL_GROUP) in;
-layout(set = 0, binding = 0, rgba16f) uniform readonly image2DArray src;
-layout(set = 0, binding = 1, rgba16f) uniform writeonly image2DArray dst;
+layout(set = 0, binding = 0, rgba32f) uniform readonly image2DArray src;
+layout(set = 0, binding = 1, rgba32f) uniform writeonly image2DArray dst;
 layout(push_constant, std430) uniform Push { DownsampleParams p; };
 
 void main() {

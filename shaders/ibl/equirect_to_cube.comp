@@ -1,6 +1,6 @@
 #version 460
-// Resamples the equirect environment into cube mip 0: the radiance cube (half float, scaled so that no value
-// overflows; the source of every later pass) and mip 0 of the specular output (float, unscaled). A radiance
+// Resamples the equirect environment into cube mip 0: the radiance cube (the source of every later pass) and
+// mip 0 of the specular output, both float. A radiance
 // texel averages k x k sub-samples over its area, so that small bright sources keep their energy at every
 // level of the pyramid; specular mip 0 is the environment looked up at the texel centre (roughness 0).
 // The radiance leaves out the bright texels (they are integrated exactly, see shared/ibl.h): the source marks
@@ -10,7 +10,7 @@
 
 layout(local_size_x = PRISM_IBL_GROUP, local_size_y = PRISM_IBL_GROUP) in;
 layout(set = 0, binding = 0, rgba32f) uniform readonly image2D equirect;  // alpha 0: a bright texel
-layout(set = 0, binding = 1, rgba16f) uniform writeonly image2DArray radiance;
+layout(set = 0, binding = 1, rgba32f) uniform writeonly image2DArray radiance;
 layout(set = 0, binding = 2, rgba32f) uniform writeonly image2DArray specular;
 layout(push_constant, std430) uniform Push { EquirectToCubeParams p; };
 
@@ -44,5 +44,5 @@ void main() {
         }
     }
     imageStore(specular, ivec3(id), vec4(lookup(cubeTexelDirection(id.z, id.xy, p.size), c, s, false), 1.0));
-    imageStore(radiance, ivec3(id), vec4(sum * (p.invScale / float(k * k)), 1.0));
+    imageStore(radiance, ivec3(id), vec4(sum * (1.0 / float(k * k)), 1.0));
 }

@@ -54,7 +54,7 @@ void main() {
         }
     }
     for (uint k = 0u; k < PF_BLOCK; ++k) {
-        const vec3 value = sum[k] * (p.scale / weight) + extra[k] * (a2 / (PI * p.lobeIntegral));
+        const vec3 value = sum[k] * (1.0 / weight) + extra[k] * (a2 / (PI * p.lobeIntegral));
         const uint x = id.x * PF_BLOCK + k;
         if (x < p.size && id.y < p.size) imageStore(outLevel, ivec3(x, id.y, id.z), vec4(value, 1.0));
     }

@@ -6,7 +6,7 @@
 #include "lib/cube.glsl"
 
 layout(local_size_x = PRISM_IBL_SH_GROUP) in;
-layout(set = 0, binding = 0, rgba16f) uniform readonly image2DArray src;
+layout(set = 0, binding = 0, rgba32f) uniform readonly image2DArray src;
 layout(set = 0, binding = 1, std430) writeonly buffer Partials { vec4 partials[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Bright { BrightTexel bright[]; };
 layout(push_constant, std430) uniform Push { ShParams p; };
@@ -23,7 +23,7 @@ void main() {
             const uint face = k / (p.srcSize * p.srcSize), r = k % (p.srcSize * p.srcSize);
             const uvec2 xy = uvec2(r % p.srcSize, r / p.srcSize);
             d = cubeTexelDirection(face, xy, p.srcSize);
-            value = imageLoad(src, ivec3(xy, face)).rgb * (cubeTexelSolidAngle(xy, p.srcSize) * p.scale);
+            value = imageLoad(src, ivec3(xy, face)).rgb * cubeTexelSolidAngle(xy, p.srcSize);
         } else {
             const BrightTexel b = bright[k - p.texelCount];
             d = b.direction.xyz;

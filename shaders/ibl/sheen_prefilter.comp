@@ -13,7 +13,7 @@
 #include "lib/cube.glsl"
 
 layout(local_size_x = PRISM_IBL_GROUP, local_size_y = PRISM_IBL_GROUP) in;
-layout(set = 0, binding = 0, rgba16f) uniform readonly image2DArray src;
+layout(set = 0, binding = 0, rgba32f) uniform readonly image2DArray src;
 layout(set = 0, binding = 1, rgba32f) uniform writeonly image2DArray outCube;
 layout(set = 0, binding = 2, std430) readonly buffer Bright { BrightTexel bright[]; };
 layout(push_constant, std430) uniform Push { SheenPrefilterParams p; };
@@ -55,17 +55,16 @@ void main() {
         }
         barrier();
     }
-    // The bright texels: the same sum in their own tiles (radiance unscaled: scale it to the pyramid's).
-    const float invScale = 1.0 / p.scale;
+    // The bright texels: the same sum in their own tiles.
     for (uint base = 0u; base < p.brightCount; base += PRISM_IBL_CONVOLVE_TILE) {
         const uint k = base + gl_LocalInvocationIndex;
         tileDir[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].direction : vec4(0.0);
-        tileRadiance[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].radiance * invScale : vec4(0.0);
+        tileRadiance[gl_LocalInvocationIndex] = k < p.brightCount ? bright[k].radiance : vec4(0.0);
         barrier();
         for (uint i = 0u; i < PRISM_IBL_CONVOLVE_TILE; ++i)
             sum += tileRadiance[i].rgb * (lobe(dot(n, tileDir[i].xyz)) * tileDir[i].w);  // holes stay in the weight
         barrier();
     }
     const vec3 value = p.srcSize > 0u ? sum / max(weight, 1e-30) : sum * p.invLobeIntegral;
-    if (inside) imageStore(outCube, ivec3(id), vec4(value * p.outScale, 1.0));
+    if (inside) imageStore(outCube, ivec3(id), vec4(value, 1.0));
 }

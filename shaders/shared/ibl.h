@@ -30,14 +30,16 @@ struct BrightTexel {
 };
 
 // equirect_to_cube.comp: set 0 = {0: image2D equirect (rgba32f; alpha 0 marks a bright texel, left out of the
-// radiance), 1: image2DArray radiance (rgba16f, scaled), 2: image2DArray specular mip 0 (rgba32f)}. Radiance
-// texels are area averages of k x k bilinear samples (so that the pyramid preserves the environment's
-// integrals); specular mip 0 is the environment itself, one bilinear lookup at the texel centre direction.
+// radiance), 1: image2DArray radiance (rgba32f), 2: image2DArray specular mip 0 (rgba32f)}. Radiance texels are
+// area averages of k x k bilinear samples (so that the pyramid preserves the environment's integrals); specular
+// mip 0 is the environment itself, one bilinear lookup at the texel centre direction. The radiance pyramid is
+// float, not half: llvmpipe converts half texels in software, and the FIS pass sampled a float pyramid 18%
+// faster (float also holds a sun of 1e5 without the power-of-two scaling a half pyramid needed).
 struct EquirectToCubeParams {
     uint size;            // cube face size in texels
     uint subsamples;      // k: k x k samples per texel (source texels per cube texel, rounded up)
-    float invScale;       // radiance is stored as value * invScale so that half floats never overflow
     float rotation;       // radians about +Y applied to the lookup direction
+    uint pad0;
 };
 
 // downsample.comp: set 0 = {0: image2DArray src (level m), 1: image2DArray dst (level m+1)}; 2x2 box filter.
@@ -53,23 +55,21 @@ struct DownsampleParams {
 struct PrefilterParams {
     uint size;            // output face size
     uint sampleCount;     // entries of PrefilterSamples used
-    float scale;          // multiplies the radiance read back (undoes EquirectToCubeParams.invScale)
     uint brightCount;
     float alpha;          // GGX alpha of this mip
     float lobeIntegral;   // integral of D(h) (n.l) dl over the hemisphere for this alpha (n = v)
-    uint pad0, pad1;
+    uint pad0, pad1, pad2;
 };
 
-// convolve.comp: set 0 = {0: image2DArray src (rgba16f, one radiance level), 1: image2DArray out (rgba32f, one
+// convolve.comp: set 0 = {0: image2DArray src (rgba32f, one radiance level), 1: image2DArray out (rgba32f, one
 // level)}. Brute force over every source texel: irradiance (alpha < 0) or the normalised GGX lobe.
 // Binding 2: bright texels, summed like source texels.
 struct ConvolveParams {
     uint size;            // output face size
     uint srcSize;         // source face size
-    float scale;          // undoes the radiance scaling
     float alpha;          // GGX alpha = roughness^2, or < 0 for irradiance (E/pi)
     uint brightCount;
-    uint pad0, pad1, pad2;
+    uint pad0, pad1, pad2, pad3;
 };
 
 // sh_project.comp: set 0 = {0: image2DArray src, 1: buffer of vec4 partial sums, 9 per group}. One group per
@@ -78,8 +78,8 @@ struct ConvolveParams {
 struct ShParams {
     uint srcSize;
     uint texelCount;      // 6 * srcSize^2
-    float scale;
     uint brightCount;
+    uint pad0;
 };
 
 // brdf_lut.comp: set 0 = {0: image2D lut (rgba32f: r = A, g = B), 1: uniform { vec4 samples[]; }}. x = n.v at

@@ -13,18 +13,16 @@
 
 PRISM_GPU_BEGIN
 
-// sheen_prefilter.comp: set 0 = {0: image2DArray src (rgba16f radiance level), 1: image2DArray out (rgba32f: a
+// sheen_prefilter.comp: set 0 = {0: image2DArray src (rgba32f radiance level), 1: image2DArray out (rgba32f: a
 // sheen mip, or the compute level of an upsampled mip), 2: bright texels}. Brute force over every source texel:
 // LD(n) = sum L_j D(h_j) (n.l_j) dOmega_j / sum D(h_j) (n.l_j) dOmega_j with the Charlie D, v = n.
 struct SheenPrefilterParams {
     uint size;          // output face size
     uint srcSize;       // source face size
-    float scale;        // undoes the radiance scaling of the source
     float exponent;     // 1 / (2 alpha): D is proportional to (sin^2 theta_h)^exponent
     uint brightCount;
-    float outScale;     // multiplies the (scaled) result on write: undoes the radiance scaling
     float invLobeIntegral;  // srcSize 0 (a bright level: the bright texels alone): divides by the kernel's integral
-    uint pad0;
+    uint pad0, pad1, pad2;
 };
 
 // sheen_upsample.comp: set 0 = {0: image2DArray rest level (rgba32f: LD of the environment WITHOUT its bright

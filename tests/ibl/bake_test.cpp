@@ -263,7 +263,6 @@ TEST(BakeExtremes, SunOfOneHundredThousandStaysFiniteAndKeepsItsEnergy) {
     s.specularSize = 64;
     auto r = bake(gpu(), env, s);
     ASSERT_TRUE(r) << r.error();
-    EXPECT_GT(r->radianceScale, 1.0f) << "the half-float pyramid must have been scaled";
     for (size_t m = 0; m < r->specular.levels.size(); ++m) {
         float peak = 0;
         for (float v : r->specular.levels[m]) {
