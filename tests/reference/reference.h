@@ -172,8 +172,11 @@ glm::dvec2 referenceBrdfLut(double NdotV, double roughness, uint32_t samples = 6
 // The cross-check: a deterministic product quadrature directly over l (no sampling, no h Jacobian): spherical
 // coordinates (ψ, φ) about the mirror direction, ψ = 2·atan(β·tan(πs/2)) with s on a midpoint grid so nodes crowd
 // into the lobe (β = clamp(2α, 1e-3, 1)), integrand D·V·(n·l) evaluated from the definitions. Converged to ~1e-5
-// at the default steps for r >= 0.02 (8× the steps moves it < 1e-5); about twice the sampler's time. Prefer it
-// where a test needs the most accurate LUT value.
+// at the default steps for r >= 0.02 and NdotV >= 0.05 (8× the steps moves it < 1e-5); about twice the
+// sampler's time. Not below NdotV 0.05 at low roughness: there the lobe in l stretches along the horizon, far
+// wider than β, and the grid misses it. Against referenceBrdfLutVisible with 2^18 samples, B came out 0.47 low
+// at NdotV 0.004, r 0.027; 0.011 at NdotV 0.02, r 0.027; 0.03 at NdotV 0.004, r 0.1; < 1e-4 everywhere at
+// r 0.3. Prefer it where a test needs the most accurate LUT value inside that range.
 glm::dvec2 brdfLutQuadrature(double NdotV, double roughness, int psiSteps = 1024, int phiSteps = 256);
 // size×size table at texel centres: element [j*size + i] is (A, B) for NdotV = (i+0.5)/size (x) and
 // r = (j+0.5)/size (row j; the first row is the smallest roughness). Rows spread over threads.
