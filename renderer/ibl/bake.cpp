@@ -25,8 +25,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 bool isPow2(uint32_t v) { return v && !(v & (v - 1)); }
 
-// The passes' pipelines, created concurrently (each one is an LLVM JIT on lavapipe, tens of ms) while the host
-// prepares the bake's inputs: start() launches them, finish() collects them. The destructor waits for any still
+// The passes' pipelines, created concurrently (on lavapipe each costs 20-50 ms of SPIR-V -> NIR translation;
+// LLVM compiles at the first dispatch, from Mesa's disk cache when warm) while the host prepares the bake's inputs: start() launches them, finish() collects them. The destructor waits for any still
 // running, so that an early return never leaves a thread using the context.
 struct Pipelines {
     vk::Pipeline equirect, downsample, prefilter, convolve, sh, lut;
@@ -242,14 +242,14 @@ std::vector<gpu::BrightTexel> splitBright(const image::Image& env, float* rgba, 
     return out;
 }
 
-uint32_t groups(uint32_t n) { return (n + PRISM_IBL_GROUP - 1) / PRISM_IBL_GROUP; }
+uint32_t ceilDiv(uint32_t n, uint32_t d) { return (n + d - 1) / d; }
+uint32_t groups(uint32_t n) { return ceilDiv(n, PRISM_IBL_GROUP); }
 // Groups of the convolve pass over a cube of n x n faces: 1-D, each invocation computing
 // PRISM_IBL_CONVOLVE_BLOCK consecutive texels. (The sheen prefilter keeps 8x8 tiles of one texel each: its
 // lobe's pow is skipped by a branch only while a group's texels are close together, and blocked it took 2.3x
 // as long.)
 uint32_t blockGroups(uint32_t n) {
-    constexpr uint32_t perGroup = PRISM_IBL_GROUP * PRISM_IBL_GROUP * PRISM_IBL_CONVOLVE_BLOCK;
-    return (6 * n * n + perGroup - 1) / perGroup;
+    return ceilDiv(6 * n * n, PRISM_IBL_GROUP * PRISM_IBL_GROUP * PRISM_IBL_CONVOLVE_BLOCK);
 }
 
 // Barrier helpers for the pass chain (all in one command buffer).
@@ -258,10 +258,12 @@ void toGeneral(VkCommandBuffer cmd, const vk::Image& img) {
                                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT});
 }
+// Compute writes before later compute reads, and before later writes to the same texels (the LUT's slices).
 void writesToReads(VkCommandBuffer cmd) {
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT |
+                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 }
 
 }  // namespace
@@ -337,7 +339,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     const uint32_t irrSrc = std::min(size, config::kIrradianceSourceSize);
     const uint32_t shSrc = std::min(size, config::kShSourceSize);
     const uint32_t shTexels = 6 * shSrc * shSrc;
-    const uint32_t shGroups = (shTexels + config::kMaxBrightClusters + PRISM_IBL_SH_GROUP - 1) / PRISM_IBL_SH_GROUP;
+    const uint32_t shGroups = ceilDiv(shTexels + config::kMaxBrightClusters, PRISM_IBL_SH_GROUP);
 
     vk::Image source, radiance, specular, irradiance;
     vk::Buffer sourceStaging, bright;  // the equirect, written in place, copied in the submission
@@ -409,8 +411,8 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
     // The LUT's samples go in uniform buffer slices of PRISM_IBL_MAX_SAMPLES (a uniform index into a UBO is the
     // cheapest load on lavapipe: a storage buffer made the pass 40% slower), one dispatch per slice.
     auto lutTable = brdfLutSamples(lutSamples);
-    const uint32_t lutSlices = (lutSamples + PRISM_IBL_MAX_SAMPLES - 1) / PRISM_IBL_MAX_SAMPLES;
-    lutTable.resize(size_t(lutSlices) * PRISM_IBL_MAX_SAMPLES);
+    const uint32_t lutSlices = ceilDiv(lutSamples, PRISM_IBL_MAX_SAMPLES);
+    lutTable.resize(size_t(lutSlices) * PRISM_IBL_MAX_SAMPLES);  // every slice binds a whole table
     vk::Buffer lutSampleBuffer(ctx, {lutTable.size() * sizeof(gpu::vec4), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                      vk::MemoryUsage::Upload, "ibl brdf lut samples"});
     std::memcpy(lutSampleBuffer.mapped(), lutTable.data(), lutTable.size() * sizeof(gpu::vec4));
@@ -534,8 +536,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                 const float r = mipRoughness(m, specMips);
                 P.prefilter.pushConstants(cmd, gpu::PrefilterParams{n, out.samplesPerMip[m], out.brightTexels, r * r,
                                                                     float(ggxLobeIntegral(double(r) * r)), 0, 0, 0});
-                const uint32_t rowBlocks = (n + PRISM_IBL_PREFILTER_BLOCK - 1) / PRISM_IBL_PREFILTER_BLOCK;
-                vkCmdDispatch(cmd, groups(rowBlocks), groups(n), 6);
+                vkCmdDispatch(cmd, groups(ceilDiv(n, PRISM_IBL_PREFILTER_BLOCK)), groups(n), 6);
             }
             timer.end(cmd);
 
@@ -646,18 +647,14 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         P.lut.bind(cmd);
         for (uint32_t slice = 0; slice < lutSlices; ++slice) {
             constexpr VkDeviceSize kSliceBytes = sizeof(gpu::vec4) * PRISM_IBL_MAX_SAMPLES;
-            if (slice > 0)  // each slice adds to the texels the last one wrote
-                vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            if (slice > 0) writesToReads(cmd);  // each slice adds to the texels the last one wrote
             vk::Descriptors(P.lut)
                 .image(0, lut.view(), VK_IMAGE_LAYOUT_GENERAL)
                 .buffer(1, lutSampleBuffer, slice * kSliceBytes, kSliceBytes)
                 .push(cmd);
             const uint32_t count = std::min<uint32_t>(lutSamples - slice * PRISM_IBL_MAX_SAMPLES, PRISM_IBL_MAX_SAMPLES);
             P.lut.pushConstants(cmd, gpu::BrdfLutParams{out.lutSize, count, lutSamples, slice});
-            const uint32_t rowBlocks = (out.lutSize + PRISM_IBL_LUT_BLOCK - 1) / PRISM_IBL_LUT_BLOCK;
-            vkCmdDispatch(cmd, groups(rowBlocks), groups(out.lutSize), 1);
+            vkCmdDispatch(cmd, groups(ceilDiv(out.lutSize, PRISM_IBL_LUT_BLOCK)), groups(out.lutSize), 1);
         }
         timer.end(cmd);
         vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
