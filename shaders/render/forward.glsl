@@ -3,9 +3,9 @@
 // Two entry files: forward.frag (the image) and forward_debug.frag, which defines PRISM_DEBUG_VIEWS for the
 // debug views (frame.counts.y). The views live in their own pipelines because their code in the main shader,
 // though never taken, cost lavapipe ~12% of the forward pass (a larger JIT-compiled shader).
+// The shading itself is lib/surface.glsl, which the visibility path's shade pass shares.
 #include "shared/frame.h"
 #include "shared/material.h"
-#include "lib/pbr.glsl"
 
 layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
 layout(set = 0, binding = 1, std140) uniform MaterialBlock { Material material; };
@@ -24,240 +24,22 @@ layout(location = 4) in vec4 inColor;
 
 layout(location = 0) out vec4 outColor;
 
-bool hasTexture(uint slot) { return (material.flags.z & (1u << slot)) != 0u; }
-
-// KHR_texture_transform of the slot applied to its texCoord set.
-vec2 slotUv(uint slot) {
-    const vec4 r0 = material.uv[2u * slot], r1 = material.uv[2u * slot + 1u];
-    const vec2 uv = r0.w > 0.5 ? inUv.zw : inUv.xy;
-    return vec2(dot(r0.xy, uv) + r0.z, dot(r1.xy, uv) + r1.z);
-}
-
-vec4 sampleSlot(uint slot) { return texture(materialTextures[slot], slotUv(slot)); }
-
-vec3 envDirection(vec3 d) {
-    const float c = frame.env.y, s = frame.env.z;
-    return vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z);
-}
-
-// Specular LOD of a roughness under the manifest's per-mip roughness table (piecewise linear).
-float specularLod(float roughness) {
-    const uint mips = uint(frame.env.w);
-    float prev = 0.0;
-    for (uint m = 1u; m < mips; ++m) {
-        const float r = frame.mipRoughness[m / 4u][m % 4u];
-        if (roughness <= r) return float(m - 1u) + (roughness - prev) / max(r - prev, 1e-6);
-        prev = r;
-    }
-    return float(mips - 1u);
-}
-
-vec3 shIrradiance(vec3 n) {
-    // Real SH basis, order Y00, Y1-1, Y10, Y11, Y2-2, Y2-1, Y20, Y21, Y22 (coefficients include the cosine lobe
-    // and 1/pi: the sum is E(n)/pi).
-    const float x = n.x, y = n.y, z = n.z;
-    return frame.sh9[0].rgb * 0.282095 + frame.sh9[1].rgb * (0.488603 * y) + frame.sh9[2].rgb * (0.488603 * z) +
-           frame.sh9[3].rgb * (0.488603 * x) + frame.sh9[4].rgb * (1.092548 * x * y) +
-           frame.sh9[5].rgb * (1.092548 * y * z) + frame.sh9[6].rgb * (0.315392 * (3.0 * z * z - 1.0)) +
-           frame.sh9[7].rgb * (1.092548 * x * z) + frame.sh9[8].rgb * (0.546274 * (x * x - y * y));
-}
-
-// 0 (shadowed) .. 1 (lit): percentage-closer filtering with hardware bilinear compare taps.
-float shadowFactor(uint layer, vec3 worldPos, vec3 n, vec3 l) {
-    const Shadow sh = frame.shadows[layer];
-    // Normal offset (Holbein; the seed notes' slope-scaled bias is applied by the shadow pass's depth bias):
-    // move the lookup point off the surface by about a texel, more where the light grazes the surface.
-    const float nl = clamp(dot(n, l), 0.0, 1.0);
-    const vec3 p = worldPos + n * (sh.params.y * (1.5 - nl));
-    vec4 clip = sh.viewProj * vec4(p, 1.0);
-    clip.xyz /= clip.w;
-    const vec2 uv = clip.xy * 0.5 + 0.5;
-    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || clip.z <= 0.0 || clip.z > 1.0) return 1.0;
-    // Four bilinear compare taps at (+-o, +-o) texels: a smooth (2o+2)^2-texel footprint for the cost of four.
-    const float o = sh.params.z * sh.params.x;
-    float sum = texture(shadowMaps, vec4(uv + vec2(-o, -o), float(layer), clip.z));
-    sum += texture(shadowMaps, vec4(uv + vec2(o, -o), float(layer), clip.z));
-    sum += texture(shadowMaps, vec4(uv + vec2(-o, o), float(layer), clip.z));
-    sum += texture(shadowMaps, vec4(uv + vec2(o, o), float(layer), clip.z));
-    return sum * 0.25;
-}
+#include "lib/surface.glsl"
 
 void main() {
-    // --- material inputs ---
-    vec4 baseColor = material.baseColorFactor * inColor;
-    if (hasTexture(kMaterialTextureBaseColor)) baseColor *= sampleSlot(kMaterialTextureBaseColor);
-    const uint alphaMode = material.flags.x;
-    if (alphaMode == kAlphaMask) {
-        if (baseColor.a < material.params2.x) discard;
-        baseColor.a = 1.0;
-    } else if (alphaMode == kAlphaOpaque) {
-        baseColor.a = 1.0;
-    }
-
-    // --- geometry: the shading frame, facing the viewer for double-sided materials ---
-    const vec3 toCamera = frame.cameraPos.w > 0.5 ? frame.cameraPos.xyz - inWorldPos : -frame.cameraDir.xyz;
-    const vec3 v = normalize(toCamera);
-    vec3 ng = normalize(inNormal);
-    if (!gl_FrontFacing) ng = -ng;  // back faces are only drawn for double-sided materials
-    vec3 n = ng;
-#ifdef PRISM_DEBUG_VIEWS
-    vec3 tangentNormal = vec3(0.5, 0.5, 1.0);
-#endif
-    if (hasTexture(kMaterialTextureNormal)) {
-        vec3 t, b;
-        if ((draw.flags & kDrawHasTangents) != 0u) {
-            t = inTangent.xyz - ng * dot(ng, inTangent.xyz);
-            t = length(t) > 1e-8 ? normalize(t) : vec3(1.0, 0.0, 0.0);
-            b = cross(ng, t) * (inTangent.w < 0.0 ? -1.0 : 1.0);
-            if (!gl_FrontFacing) b = -b;
-        } else {
-            // No tangents: the frame from screen-space derivatives of position and uv (Schueler 2006).
-            const vec2 uv = slotUv(kMaterialTextureNormal);
-            const vec3 dp1 = dFdx(inWorldPos), dp2 = dFdy(inWorldPos);
-            const vec2 duv1 = dFdx(uv), duv2 = dFdy(uv);
-            const vec3 dp2perp = cross(dp2, ng), dp1perp = cross(ng, dp1);
-            const vec3 tt = dp2perp * duv1.x + dp1perp * duv2.x;
-            const vec3 bb = dp2perp * duv1.y + dp1perp * duv2.y;
-            // The formula gives dP/du and dP/dv when (dFdx, dFdy) turn counter-clockwise about the normal, as in
-            // GL's y-up window; Vulkan's framebuffer y grows down, which negates both. The normal map's +Y is up
-            // the image, and glTF's v grows down it: the bitangent is -dP/dv.
-            const float orient = dot(cross(dp1, dp2), ng) < 0.0 ? -1.0 : 1.0;
-            const float scale = orient * inversesqrt(max(max(dot(tt, tt), dot(bb, bb)), 1e-20));
-            t = tt * scale;
-            b = -bb * scale;
-        }
-        const vec3 texel = sampleSlot(kMaterialTextureNormal).xyz;
-#ifdef PRISM_DEBUG_VIEWS
-        tangentNormal = texel;
-#endif
-        vec3 tn = texel * 2.0 - 1.0;
-        tn.xy *= material.params.z;
-        const vec3 mapped = mat3(t, b, ng) * tn;
-        if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
-    }
-
-    float metallic = material.params.x, roughness = material.params.y;
-    if (hasTexture(kMaterialTextureMetallicRoughness)) {
-        const vec4 mr = sampleSlot(kMaterialTextureMetallicRoughness);
-        roughness *= mr.g;
-        metallic *= mr.b;
-    }
-    metallic = clamp(metallic, 0.0, 1.0);
-    roughness = clamp(roughness, 0.0, 1.0);
-    float ao = 1.0;
-    if (hasTexture(kMaterialTextureOcclusion))
-        ao = 1.0 + material.params.w * (sampleSlot(kMaterialTextureOcclusion).r - 1.0);
-    vec3 emissive = material.emissive.rgb;
-    if (hasTexture(kMaterialTextureEmissive)) emissive *= sampleSlot(kMaterialTextureEmissive).rgb;
-
-#ifdef PRISM_DEBUG_VIEWS
-    const uint debugView = frame.counts.y;
-    if (debugView == kDebugShadow) {
-        float visibility = 1.0;
-        for (uint i = 0u; i < frame.counts.x; ++i) {
-            const Light light = frame.lights[i];
-            const vec3 l = uint(light.direction.w) == kLightDirectional ? -light.direction.xyz
-                                                                         : normalize(light.position.xyz - inWorldPos);
-            if (light.color.w >= 0.0) visibility *= dot(ng, l) > 0.0 ? shadowFactor(uint(light.color.w), inWorldPos, ng, l) : 0.0;
-        }
-        outColor = vec4(vec3(visibility) * baseColor.a, baseColor.a);
-        return;
-    }
-    if (debugView != kDebugNone && debugView != kDebugIblOnly && debugView != kDebugDirectOnly) {
-        vec3 c = vec3(0.0);
-        if (debugView == kDebugBaseColor) c = baseColor.rgb;
-        else if (debugView == kDebugNormal) c = n * 0.5 + 0.5;
-        else if (debugView == kDebugRoughness) c = vec3(roughness);
-        else if (debugView == kDebugMetallic) c = vec3(metallic);
-        else if (debugView == kDebugOcclusion) c = vec3(ao);
-        else if (debugView == kDebugEmissive) c = emissive;
-        else if (debugView == kDebugDepth) c = vec3(-(frame.view * vec4(inWorldPos, 1.0)).z);
-        else if (debugView == kDebugWorldNormal) c = n;
-        else if (debugView == kDebugTangentNormal) c = tangentNormal;
-        outColor = vec4(c * baseColor.a, baseColor.a);
-        return;
-    }
-#endif
-    if ((material.flags.y & kMaterialUnlit) != 0u) {
-        outColor = vec4(baseColor.rgb * baseColor.a, baseColor.a);
-        return;
-    }
-
-    // --- the surface: metallic workflow with KHR_materials_ior and KHR_materials_specular ---
-    float specularWeight = material.specularColor.a;
-    vec3 specularColor = material.specularColor.rgb;
-    if (hasTexture(kMaterialTextureSpecular)) specularWeight *= sampleSlot(kMaterialTextureSpecular).a;
-    if (hasTexture(kMaterialTextureSpecularColor)) specularColor *= sampleSlot(kMaterialTextureSpecularColor).rgb;
-    const float ior = material.params2.y;
-    const float r0 = (ior - 1.0) / (ior + 1.0);
-    const vec3 dielectricF0 = min(vec3(r0 * r0) * specularColor, vec3(1.0));
-    Surface s;
-    s.n = n;
-    s.v = v;
-    s.cDiff = mix(baseColor.rgb, vec3(0.0), metallic);
-    s.f0 = mix(dielectricF0, baseColor.rgb, metallic);
-    s.f90 = vec3(1.0);
-    // The specular factor scales the dielectric lobe only (a metal's is 1).
-    s.specularWeight = mix(specularWeight, 1.0, metallic);
-    s.roughness = roughness;
-    s.alpha = roughness * roughness;
-
-    const float nv = clamp(abs(dot(n, v)), 1e-4, 1.0);
-    const vec2 ab = textureLod(brdfLut, vec2(nv, roughness), 0.0).rg;
-    const float ess = max(ab.x + ab.y, 1e-4);
-    const vec3 msScale = 1.0 + s.f0 * (1.0 / ess - 1.0);
-
-    vec3 color = vec3(0.0);
-    // --- punctual lights ---
-#ifdef PRISM_DEBUG_VIEWS
-    const uint lightCount = debugView == kDebugIblOnly ? 0u : frame.counts.x;
-    const bool ibl = (frame.counts.z & kFrameIbl) != 0u && debugView != kDebugDirectOnly;
-    const bool emission = debugView == kDebugNone;
-#else
-    const uint lightCount = frame.counts.x;
-    const bool ibl = (frame.counts.z & kFrameIbl) != 0u;
-    const bool emission = true;
-#endif
-    for (uint i = 0u; i < lightCount; ++i) {
-        const Light light = frame.lights[i];
-        const uint type = uint(light.direction.w);
-        vec3 l;
-        vec3 e = light.color.rgb;
-        if (type == kLightDirectional) {
-            l = -light.direction.xyz;
-        } else {
-            const vec3 toLight = light.position.xyz - inWorldPos;
-            const float d = length(toLight);
-            l = toLight / max(d, 1e-8);
-            e *= rangeAttenuation(d, light.position.w);
-            if (type == kLightSpot) {
-                const float cd = dot(light.direction.xyz, -l);
-                const float a = clamp(cd * light.spot.x + light.spot.y, 0.0, 1.0);
-                e *= a * a;
-            }
-        }
-        if (light.color.w >= 0.0 && dot(ng, l) > 0.0) e *= shadowFactor(uint(light.color.w), inWorldPos, ng, l);
-        color += shadePunctual(s, l, e, msScale);
-    }
-
-    // --- image-based lighting: split sum with multiple scattering (Fdez-Aguera 2019) ---
-    if (ibl) {
-        const vec3 r = reflect(-v, n);
-        const vec3 ld = textureLod(specularMap, envDirection(r), specularLod(roughness)).rgb;
-        const vec3 irr = (frame.counts.z & kFrameShIrradiance) != 0u ? max(shIrradiance(envDirection(n)), vec3(0.0))
-                                                                   : textureLod(irradianceMap, envDirection(n), 0.0).rgb;
-        // Roughness-dependent Fresnel (Fdez-Aguera) on the single-scattering term.
-        const vec3 fr = max(vec3(1.0 - roughness), s.f0) - s.f0;
-        const vec3 kS = s.f0 + fr * pow(1.0 - nv, 5.0);
-        const vec3 fssEss = s.specularWeight * (kS * ab.x + ab.y);
-        const float ems = 1.0 - (ab.x + ab.y);
-        const vec3 fAvg = s.specularWeight * (s.f0 + (1.0 - s.f0) / 21.0);
-        const vec3 fmsEms = ems * fssEss * fAvg / (1.0 - fAvg * ems);
-        const vec3 kD = s.cDiff * (1.0 - fssEss - fmsEms);
-        const float specAo = specularOcclusion(nv, ao, roughness);
-        color += frame.env.x * ((fssEss * ld) * specAo + (fmsEms + kD) * irr * ao);
-    }
-
-    if (emission) color += emissive;
-    outColor = vec4(color * baseColor.a, baseColor.a);
+    SurfaceInput si;
+    si.worldPos = inWorldPos;
+    si.normal = inNormal;
+    si.tangent = inTangent;
+    si.uv = inUv;
+    si.color = inColor;
+    si.frontFacing = gl_FrontFacing;
+    si.hasTangents = (draw.flags & kDrawHasTangents) != 0u;
+    si.dpdx = dFdx(inWorldPos);
+    si.dpdy = dFdy(inWorldPos);
+    si.duvdx = dFdx(inUv);
+    si.duvdy = dFdy(inUv);
+    bool discarded;
+    outColor = shadeSurface(material, si, discarded);
+    if (discarded) discard;
 }
