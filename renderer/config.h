@@ -93,4 +93,12 @@ inline constexpr float kShadowPcfOffset = 1.0f;
 // stores the caster nearest the light as the LARGEST depth, so the bias pushes casters away from the light.
 inline constexpr float kShadowBiasConstant = -2.0f;
 inline constexpr float kShadowBiasSlope = -2.5f;
+// The visibility path costs about the same per covered pixel whatever the mesh (~0.4-0.5 us on lavapipe, more
+// than a forward fragment); the forward pass grows with the triangles, since lavapipe shades a 4x4 block for
+// every triangle touching it. A frame takes the visibility path when its opaque and mask draws have at least
+// this many triangles per pixel of their screen rectangles. Measured (prism-render --bench, 1280x720, 4x,
+// GPU ms, visibility against forward): DamagedHelmet framed (0.068 triangles per pixel) 84-97 against 125-137;
+// at orbit radius 6 (0.157) 51 against 92; at radius 1.5 (0.017) 345 against 276; the default scene (0.043)
+// 240-268 against 185. The threshold sits between the default scene and the framed helmet.
+inline constexpr double kVisibilityMinTrianglesPerPixel = 0.055;
 }  // namespace prism::config

@@ -29,6 +29,16 @@ set(PRISM_SHADER_SOURCES
   render/composite.frag   # background behind the resolved image, exposure, tone map -> 8-bit sRGB
   render/composite_hdr.frag  # the same, also writing the scene-linear image (EXR)
   render/wireframe.frag    # the window's wireframe overlay (polygon mode LINE)
+  render/vis.frag          # visibility pass: the triangle each sample sees (OPAQUE draws)
+  render/vis_mask.frag     # the same with the MASK alpha test
+  render/shade_1.comp      # visibility path: shade each pixel's surfaces (render/shade.glsl), 1 sample
+  render/shade_2.comp      #   2 samples
+  render/shade_4.comp      #   4 samples
+  render/shade_8.comp      #   8 samples
+  render/classify_1.comp   # visibility path: the pixels with samples of a draw (render/classify.glsl), 1 sample
+  render/classify_2.comp
+  render/classify_4.comp
+  render/classify_8.comp
   test/pattern.comp     # GPU round-trip test: patternValue() into an SSBO and an r32ui image
   test/triangle.vert    # raster smoke test
   test/triangle.frag

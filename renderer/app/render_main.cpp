@@ -46,6 +46,7 @@ struct Options {
     bool window = false, noVsync = false, wireframe = false, noShadowCache = false;
     uint64_t frames = 0;
     std::string screenshot, script, shaderDir;
+    std::string path = "auto";
     app::DeviceOptions device;
 };
 
@@ -213,6 +214,9 @@ int run(const Options& o, Clock::time_point start) {
     ro.debugView = debugView;
     ro.wireframe = o.wireframe;
     ro.cacheShadows = !o.noShadowCache;
+    ro.path = o.path == "forward" ? passes::ShadingPath::Forward
+            : o.path == "visibility" ? passes::ShadingPath::Visibility
+                                     : passes::ShadingPath::Auto;
     ro.readLdr = format == image::FileFormat::Png;
     ro.readHdr = format == image::FileFormat::Exr;
     // --bench N: one warm-up frame (pipeline JIT, first-touch of memory), then N timed frames.
@@ -285,6 +289,7 @@ int run(const Options& o, Clock::time_point start) {
             j["msaa"] = (*renderer)->samples();
             j["triangles"] = last.triangles;
             j["drawCalls"] = last.drawCalls;
+            j["path"] = last.visibility ? "visibility" : "forward";
             j["device"] = c.deviceInfo().name;
             std::printf("%s\n", j.dump().c_str());
         } else {
@@ -304,6 +309,7 @@ int run(const Options& o, Clock::time_point start) {
             j["passes"] = passesJson(last.passes);
             j["triangles"] = last.triangles;
             j["drawCalls"] = last.drawCalls;
+            j["path"] = last.visibility ? "visibility" : "forward";
             j["sceneMs"] = sceneMs;
             j["contextMs"] = contextMs;
             j["environmentMs"] = envMs;
@@ -315,8 +321,9 @@ int run(const Options& o, Clock::time_point start) {
             j["device"] = c.deviceInfo().name;
             std::printf("%s\n", j.dump().c_str());
         } else {
-            std::fprintf(stderr, "%s: %ux%u msaa %u, %llu triangles, %u draw calls\n", kTool, s.render.width,
-                         s.render.height, (*renderer)->samples(), (unsigned long long)last.triangles, last.drawCalls);
+            std::fprintf(stderr, "%s: %ux%u msaa %u, %llu triangles, %u draw calls, %s path\n", kTool, s.render.width,
+                         s.render.height, (*renderer)->samples(), (unsigned long long)last.triangles, last.drawCalls,
+                         last.visibility ? "visibility" : "forward");
             for (const auto& p : last.passes) std::fprintf(stderr, "  %-10s %8.2f ms\n", p.name.c_str(), p.ms);
             std::fprintf(stderr,
                          "  frame      %8.2f ms (GPU)\n  scene %.0f ms, device %.0f ms, environment %.0f ms%s, upload "
@@ -375,6 +382,10 @@ int main(int argc, char** argv) {
     app.add_flag("--no-vsync", o.noVsync, "--window: present without waiting for vertical blank");
     app.add_flag("--no-shadow-cache", o.noShadowCache,
                  "Render the shadow maps every frame, even when the view, lights and scene are unchanged (benchmarks)");
+    app.add_option("--path", o.path,
+                   "auto | forward | visibility: how opaque surfaces are shaded (default auto: the visibility path "
+                   "for fine meshes, where it is faster; it needs a frame without BLEND materials or debug view)")
+        ->check(CLI::IsMember({"auto", "forward", "visibility"}));
     app::addDeviceOptions(app, o.device);
     if (auto code = app::parseCommandLine(app, argc, argv, kTool)) return *code;
     if (o.device.listDevices) {

@@ -1,13 +1,16 @@
 #include "passes/renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "config.h"
 #include "core/log.h"
 #include "gpu/environment.h"
 #include "gpu/gpu_scene.h"
 #include "image/pack.h"
+#include "passes/pass_helpers.h"
 #include "shader/embedded.h"
 #include "shared/material.h"
 #include "vk/check.h"
@@ -15,11 +18,13 @@
 #include "vk/context.h"
 
 namespace prism::passes {
+using namespace detail;
 namespace {
 
 constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 constexpr VkFormat kLdrFormat = VK_FORMAT_R8G8B8A8_SRGB;
+constexpr VkFormat kVisFormat = VK_FORMAT_R32_SFLOAT;  // lavapipe has no multisampled integer colour targets
 
 // Appends the files of `more` that `files` does not list yet.
 void addFiles(std::vector<std::filesystem::path>& files, const std::vector<std::filesystem::path>& more) {
@@ -35,20 +40,7 @@ Result<std::vector<uint32_t>> spirv(const char* name, const std::filesystem::pat
     return std::move(s->spirv);
 }
 
-// The first barrier of a shared render target in a frame: everything the previous frame (possibly still in
-// flight) did with it happens before, its contents are discarded.
-constexpr VkPipelineStageFlags2 kPreviousFrame = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-constexpr VkAccessFlags2 kPreviousWrites = VK_ACCESS_2_MEMORY_WRITE_BIT;
 
-gpu::DrawPush drawPush(const gpu::DrawItem& d, bool hasTangents) {
-    gpu::DrawPush p{};
-    p.world = d.world;
-    p.normal0 = d.normalMatrix[0];
-    p.normal1 = d.normalMatrix[1];
-    p.normal2 = d.normalMatrix[2];
-    p.flags = (hasTangents ? gpu::kDrawHasTangents : 0u) | (d.mirrored ? gpu::kDrawMirrored : 0u);
-    return p;
-}
 
 // The forward pass's two pipelines from one fragment shader: opaque and mask draws write depth; blend draws do
 // not, and are composited with premultiplied "over".
@@ -78,18 +70,8 @@ Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, st
     return {};
 }
 
-void setViewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
-    VkViewport vp{0, 0, float(w), float(h), 0, 1};
-    VkRect2D sc{{0, 0}, {w, h}};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
-}
 
-// Back-face culling unless double-sided; a mirrored transform turns counter-clockwise faces clockwise.
-void setCulling(VkCommandBuffer cmd, const gpu::DrawItem& d) {
-    vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
-    vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-}
+
 
 }  // namespace
 
@@ -204,7 +186,58 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     if (!compositeHdr) return std::move(compositeHdr).takeError();
     out.compositeHdr = std::move(*compositeHdr);
 
+    if (visibilitySupported()) {
+        const std::string shadeName = "render/shade_" + std::to_string(uint32_t(samples_)) + ".comp";
+        auto visFs = spirv("render/vis.frag", dir, out.files);
+        auto visMaskFs = spirv("render/vis_mask.frag", dir, out.files);
+        auto shadeCs = spirv(shadeName.c_str(), dir, out.files);
+        const std::string classifyName = "render/classify_" + std::to_string(uint32_t(samples_)) + ".comp";
+        auto classifyCs = spirv(classifyName.c_str(), dir, out.files);
+        for (auto* s : {&visFs, &visMaskFs, &shadeCs, &classifyCs})
+            if (!*s) return Error{s->error()};
+        vk::GraphicsPipelineDesc v;
+        v.vertex = *fwdVs;
+        v.fragment = *visFs;
+        v.name = "visibility opaque";
+        v.colorFormats = {kVisFormat};
+        v.depthFormat = kDepthFormat;
+        v.samples = samples_;
+        v.depthTest = v.depthWrite = true;
+        v.dynamicCulling = true;
+        v.vertexBindings = gpu::GpuScene::vertexBindings();
+        v.vertexAttributes = gpu::GpuScene::vertexAttributes();
+        auto visOpaque = vk::createGraphicsPipeline(ctx_, v);
+        if (!visOpaque) return std::move(visOpaque).takeError();
+        v.fragment = *visMaskFs;
+        v.name = "visibility mask";
+        auto visMask = vk::createGraphicsPipeline(ctx_, v);
+        if (!visMask) return std::move(visMask).takeError();
+        auto shade = vk::createComputePipeline(ctx_, *shadeCs, "shade");
+        if (!shade) return std::move(shade).takeError();
+        auto classify = vk::createComputePipeline(ctx_, *classifyCs, "classify");
+        if (!classify) return std::move(classify).takeError();
+        out.classify = std::move(*classify);
+        out.visOpaque = std::move(*visOpaque);
+        out.visMask = std::move(*visMask);
+        out.shade = std::move(*shade);
+    }
     return out;
+}
+
+bool Renderer::visibilitySupported() const {
+    VkPhysicalDeviceFeatures features;
+    vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
+    const auto& limits = ctx_.properties().limits;
+    VkFormatProperties hdr, vis;
+    vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), kHdrFormat, &hdr);
+    vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), kVisFormat, &vis);
+    const auto need = [](VkFormatFeatureFlags have, VkFormatFeatureFlags want) { return (have & want) == want; };
+    // gl_PrimitiveID in fragment shaders needs geometryShader; shade.glsl assumes the standard sample locations.
+    return features.geometryShader && limits.standardSampleLocations &&
+           need(hdr.optimalTilingFeatures, VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT) &&
+           need(vis.optimalTilingFeatures, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT) &&
+           (limits.framebufferColorSampleCounts & samples_) && (limits.sampledImageColorSampleCounts & samples_) &&
+           (limits.sampledImageDepthSampleCounts & samples_);
 }
 
 Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::filesystem::path& dir) const {
@@ -251,10 +284,20 @@ void Renderer::createTargets() {
     if (samples_ != VK_SAMPLE_COUNT_1_BIT)
         color_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, samples_,
                                   attach | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT, "msaa colour"});
+    const bool vis = bool(p_.shade);
     depth_ = vk::Image(ctx_, {kDepthFormat, width_, height_, 1, 1, false, samples_,
-                              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "depth"});
+                              VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
+                                  (vis ? VkImageUsageFlags(VK_IMAGE_USAGE_SAMPLED_BIT) : 0u),
+                              "depth"});
+    visIds_ = {};
+    if (vis)
+        visIds_ = vk::Image(ctx_, {kVisFormat, width_, height_, 1, 1, false, samples_,
+                                   attach | VK_IMAGE_USAGE_SAMPLED_BIT, "visibility ids"});
+    const VkImageUsageFlags shadeOut =
+        vis ? VkImageUsageFlags(VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT) : 0u;
     resolved_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
-                                 attach | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "hdr"});
+                                 attach | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | shadeOut,
+                                 "hdr"});
     ldr_ = vk::Image(ctx_, {kLdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                             attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "ldr"});
     hdrOut_ = {};
@@ -332,7 +375,7 @@ void Renderer::ensureShadowLayers(uint32_t layers) {
         vkCmdClearDepthStencilImage(cmd, shadowMap_.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &range);
         vk::imageBarrier(cmd, shadowMap_,
                          {VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                          VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_PIPELINE_STAGE_2_CLEAR_BIT, kShadowReaders,
                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
     });
 }
@@ -344,6 +387,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
     ctx_.submitAndWait([&](VkCommandBuffer cmd) { stats = record(cmd, 0, scene, gs, env, options); });
     out.drawCalls = stats.drawCalls;
     out.shadowsRendered = stats.shadowsRendered;
+    out.visibility = stats.visibility;
     out.triangles = stats.triangles;
     out.warnings = std::move(stats.warnings);
     out.passes = passTimes(0);
@@ -494,79 +538,105 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         }
         vk::imageBarrier(cmd, shadowMap_,
                          {VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                          VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, kShadowReaders,
                           VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
         timer.end(cmd);
     }
 
-    // --- main pass: opaque + mask, skybox, blend, resolve ---
-    const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
-    const VkPipelineStageFlags2 attachStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
-    if (msaa)
-        vk::imageBarrier(cmd, color_,
-                         {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kPreviousFrame,
-                          attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-    vk::imageBarrier(cmd, resolved_,
-                     {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                      kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-    vk::imageBarrier(cmd, depth_,
-                     {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                      kPreviousFrame,
-                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                      kPreviousWrites, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
-                                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
-    VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    ca.imageView = msaa ? color_.view() : resolved_.view();
-    ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    ca.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-    ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // the background is composited later
-    if (msaa) {
-        ca.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-        ca.resolveImageView = resolved_.view();
-        ca.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    // --- the resolved image: the visibility path, or the forward pass ---
+    uint64_t visTriangles = 0;
+    for (uint32_t i : opaque) visTriangles += draws[i].indexCount / 3;
+    // Which path is faster depends on the triangles per covered pixel (config::kVisibilityMinTrianglesPerPixel);
+    // the draws' screen rectangles bound the covered pixels.
+    std::vector<VkRect2D> visRects;
+    double visArea = 0;
+    for (uint32_t i : opaque) {
+        visRects.push_back(screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_));
+        visArea += double(visRects.back().extent.width) * visRects.back().extent.height;
     }
-    VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    da.imageView = depth_.view();
-    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    da.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: far
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, {width_, height_}};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
-    ri.pColorAttachments = &ca;
-    ri.pDepthAttachment = &da;
-
-    timer.begin(cmd, "forward");
-    vkCmdBeginRendering(cmd, &ri);
-    setViewport(cmd, width_, height_);
-    auto drawList = [&](const vk::Pipeline& p, const std::vector<uint32_t>& list) {
-        if (list.empty()) return;
-        p.bind(cmd);
-        bindGeometry();
-        for (uint32_t i : list) {
-            const gpu::DrawItem& d = draws[i];
-            setCulling(cmd, d);
-            pushForwardDraw(p, d);
-            p.pushConstants(cmd, drawPush(d, hasTangents(d)));
-            vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
-            ++out.drawCalls;
-            out.triangles += d.indexCount / 3;
+    const bool visAllowed = p_.shade && !debug && blend.empty() && visTriangles <= kMaxVisTriangles;
+    const bool useVis = visAllowed && (options.path == ShadingPath::Visibility ||
+                                       (options.path == ShadingPath::Auto &&
+                                        double(visTriangles) >= config::kVisibilityMinTrianglesPerPixel * visArea));
+    out.visibility = useVis;
+    const VkPipelineStageFlags2 attachStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    if (useVis) {
+        recordVisibility(cmd, slot, scene, gs, env, opaque, visRects, out);
+    } else {
+        // --- main pass: opaque + mask, skybox, blend, resolve ---
+        const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
+        if (msaa)
+            vk::imageBarrier(cmd, color_,
+                             {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kPreviousFrame,
+                              attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+        vk::imageBarrier(cmd, resolved_,
+                         {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                          kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+        vk::imageBarrier(cmd, depth_,
+                         {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+                          kPreviousFrame,
+                          VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                          kPreviousWrites, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                                                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
+        VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        ca.imageView = msaa ? color_.view() : resolved_.view();
+        ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        ca.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+        ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // the background is composited later
+        if (msaa) {
+            ca.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+            ca.resolveImageView = resolved_.view();
+            ca.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         }
-    };
-    drawList(debug ? extras_->opaqueDebug : p_.opaque, opaque);
-    drawList(debug ? extras_->blendDebug : p_.blend, blend);
-    vkCmdEndRendering(cmd);
-    timer.end(cmd);
+        VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        da.imageView = depth_.view();
+        da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        da.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: far
+        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        ri.renderArea = {{0, 0}, {width_, height_}};
+        ri.layerCount = 1;
+        ri.colorAttachmentCount = 1;
+        ri.pColorAttachments = &ca;
+        ri.pDepthAttachment = &da;
+
+        timer.begin(cmd, "forward");
+        vkCmdBeginRendering(cmd, &ri);
+        setViewport(cmd, width_, height_);
+        auto drawList = [&](const vk::Pipeline& p, const std::vector<uint32_t>& list) {
+            if (list.empty()) return;
+            p.bind(cmd);
+            bindGeometry();
+            for (uint32_t i : list) {
+                const gpu::DrawItem& d = draws[i];
+                setCulling(cmd, d);
+                pushForwardDraw(p, d);
+                p.pushConstants(cmd, drawPush(d, hasTangents(d)));
+                vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+                ++out.drawCalls;
+                out.triangles += d.indexCount / 3;
+            }
+        };
+        drawList(debug ? extras_->opaqueDebug : p_.opaque, opaque);
+        drawList(debug ? extras_->blendDebug : p_.blend, blend);
+        vkCmdEndRendering(cmd);
+        timer.end(cmd);
+    }
 
     // --- composite + tone map ---
     timer.begin(cmd, "composite");
-    vk::imageBarrier(cmd, resolved_,
-                     {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                      attachStages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+    if (useVis)
+        vk::imageBarrier(cmd, resolved_,
+                         {VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+    else
+        vk::imageBarrier(cmd, resolved_,
+                         {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                          attachStages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
     const bool hdrOut = options.readHdr;
     std::vector<const vk::Image*> targets = {&ldr_};
     if (hdrOut) targets.push_back(&hdrOut_);
@@ -634,5 +704,6 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     timer.end(cmd);
     return out;
 }
+
 
 }  // namespace prism::passes

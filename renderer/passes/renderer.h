@@ -1,11 +1,20 @@
-// The forward renderer: one frame of a scene into an offscreen image, read back for PNG/EXR, with GPU
-// timestamps per pass. Passes, in order:
+// The renderer: one frame of a scene into an offscreen image, read back for PNG/EXR, with GPU timestamps per
+// pass. Passes, in order:
 //   shadow     depth of each shadow caster (directional: fitted orthographic; spot: perspective)
-//   opaque     OPAQUE then MASK draws, reversed-Z depth (clear 0, GREATER_OR_EQUAL), MSAA
-//   blend      BLEND draws sorted back to front, premultiplied alpha, depth test without writes
-//   resolve    MSAA average into a single-sample RGBA16F image (dynamic rendering resolve); alpha = coverage
+//   then one of two paths to the resolved image (single-sample RGBA16F, premultiplied, alpha = coverage):
+//   forward    OPAQUE then MASK draws, reversed-Z depth (clear 0, GREATER_OR_EQUAL), MSAA; BLEND draws sorted
+//              back to front, premultiplied alpha, depth test without writes; MSAA resolve (dynamic rendering)
+//   or, when the frame has no BLEND draw and no debug view and its meshes are fine for their size on screen
+//   (RenderOptions::path, config::kVisibilityMinTrianglesPerPixel):
+//   visibility OPAQUE then MASK draws, storing per sample which triangle it sees (render/vis.frag), MSAA
+//   shade      compute, per draw: classify the pixels of its screen rectangle with its samples into a list,
+//              then shade each listed pixel's surfaces once with the forward pass's code, weighted by their
+//              samples (render/classify.glsl, render/shade.glsl; indirect dispatches over the lists)
 //   composite  the background (environment, blurred environment or colour) behind the resolved image, exposure,
 //              tone mapper, sRGB encode into RGBA8 (and the scene-linear image for EXR): one fragment per pixel
+// Both paths give the same picture up to the shading of internal edges (the visibility path shades a smooth
+// surface once per pixel where MSAA shades each triangle); on lavapipe the visibility path is several times
+// faster on fine meshes, because lavapipe shades fragments in 4x4 blocks for every triangle touching a block.
 // The render targets are made once per size and reused across frames (benchmarks render many).
 #pragma once
 #include <filesystem>
@@ -27,6 +36,8 @@ struct GpuEnvironment;
 
 namespace prism::passes {
 
+enum class ShadingPath { Auto, Forward, Visibility };
+
 struct RenderOptions {
     uint32_t debugView = gpu::kDebugNone;
     bool readLdr = true;   // tone-mapped sRGB RGBA8 (PNG)
@@ -36,6 +47,10 @@ struct RenderOptions {
     // light matrices; the directional fit follows the camera, so a moving view re-renders them). false: render
     // them every frame (benchmarks of the shadow pass).
     bool cacheShadows = true;
+    // Auto: the visibility path where it is allowed and expected to be faster (see renderer.h's top comment);
+    // Visibility: wherever it is allowed (no BLEND draw, no debug view, a device with fragment-shader primitive
+    // ids and standard sample locations); Forward: never. Tests compare the two.
+    ShadingPath path = ShadingPath::Auto;
 };
 
 struct RenderOutput {
@@ -44,6 +59,7 @@ struct RenderOutput {
     std::vector<vk::PassTime> passes;  // GPU ms per pass
     double gpuMs = 0;                  // first pass begin to last pass end (sum of passes)
     bool shadowsRendered = false;      // false: no caster, or the cached shadow maps were still valid
+    bool visibility = false;           // the frame took the visibility path (else the forward pass)
     uint32_t drawCalls = 0;
     uint64_t triangles = 0;
     std::vector<std::string> warnings;
@@ -53,6 +69,8 @@ struct RenderOutput {
 struct FrameStats {
     uint32_t shadowMaps = 0;       // casters with a shadow map this frame
     bool shadowsRendered = false;  // false with shadowMaps > 0: the maps were kept from an earlier frame
+    bool visibility = false;       // the frame took the visibility path
+    uint32_t shadeDispatches = 0;  // visibility path: draws shaded (those with pixels on screen)
     uint32_t drawCalls = 0;
     uint64_t triangles = 0;
     std::vector<std::string> warnings;
@@ -102,6 +120,7 @@ public:
 private:
     struct Pipelines {
         vk::Pipeline opaque, blend, shadowOpaque, shadowMask, composite, compositeHdr;
+        vk::Pipeline visOpaque, visMask, classify, shade;  // empty when the device cannot take the visibility path
         std::vector<std::filesystem::path> files;
     };
     Renderer(vk::Context& ctx) : ctx_(ctx) {}
@@ -113,10 +132,16 @@ private:
         std::vector<std::filesystem::path> files;
     };
     Result<Pipelines> createPipelines(const std::filesystem::path& shaderDir) const;
+    bool visibilitySupported() const;  // the features and formats the visibility path needs
     Result<ExtraPipelines> createExtraPipelines(const std::filesystem::path& shaderDir) const;
     std::string ensureExtraPipelines();  // empty on success, else the error
     Status checkSize(uint32_t width, uint32_t height) const;  // 1..the device's framebuffer limits
     void createTargets();
+    // The visibility pass and the shade dispatches of record() (`list`: the opaque then mask draws, `rects`
+    // their screen rectangles), leaving resolved_ in GENERAL after compute writes.
+    void recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene::Scene& scene, const gpu::GpuScene& gs,
+                          const gpu::GpuEnvironment& env, const std::vector<uint32_t>& list,
+                          const std::vector<VkRect2D>& rects, FrameStats& out);
     void ensureShadowLayers(uint32_t layers);
 
     vk::Context& ctx_;
@@ -127,7 +152,8 @@ private:
     std::filesystem::path shaderDir_;  // what the pipelines were compiled from (empty: embedded)
     std::vector<std::filesystem::path> shaderFiles_;
     vk::Image color_;     // MSAA RGBA16F (unused when msaa == 1)
-    vk::Image depth_;     // D32, MSAA
+    vk::Image depth_;     // D32, MSAA (sampled by the shade pass)
+    vk::Image visIds_;    // R32_SFLOAT, MSAA: 1 + the triangle each sample sees (visibility path)
     vk::Image resolved_;  // RGBA16F, single sample: the HDR result
     vk::Image ldr_;       // R8G8B8A8_SRGB: tone-mapped, encoded by the attachment store
     vk::Image hdrOut_;    // RGBA16F: composited scene-linear x exposure (EXR), made on first use
@@ -141,6 +167,8 @@ private:
     } shadowKey_;
     vk::Sampler shadowSampler_, pointSampler_;
     vk::Buffer frameBuffers_[kSlots];  // gpu::Frame per slot, host-visible
+    vk::Buffer visDraws_[kSlots];      // gpu::VisDraw per opaque/mask draw and slot, host-visible, grown on demand
+    vk::Buffer visWork_[kSlots];       // the shade pass's work lists per slot (shared/frame.h VisListHeader)
     std::unique_ptr<vk::GpuTimer> timers_[kSlots];
 };
 

@@ -322,6 +322,8 @@ Status Context::init(const ContextOptions& options) {
     enable.core.features.sampleRateShading = supported.core.features.sampleRateShading;
     enable.core.features.depthClamp = supported.core.features.depthClamp;
     enable.core.features.imageCubeArray = supported.core.features.imageCubeArray;
+    // gl_PrimitiveID in fragment shaders (the renderer's visibility pass) needs the geometry shader feature.
+    enable.core.features.geometryShader = supported.core.features.geometryShader;
 
     std::vector<const char*> deviceExtensions = options.deviceExtensions;
     // Push descriptors keep one-off compute dispatches free of descriptor pools.

@@ -20,6 +20,16 @@ PRISM_CONST uint kBindingSpecular = 10u;        // samplerCube GGX-prefiltered r
 PRISM_CONST uint kBindingBrdfLut = 11u;         // sampler2D split-sum (A, B)
 PRISM_CONST uint kBindingShadowMap = 12u;       // sampler2DArrayShadow, one layer per shadow caster
 
+// Visibility path (render/vis*.frag, render/shade.glsl): set 0 of the shade pass adds these to the forward
+// pass's bindings 0..2 and 9..12 (binding 1 is the material of the dispatch's draw).
+PRISM_CONST uint kBindingVisIds = 13u;       // sampler2D(MS) R32_SFLOAT: 1 + the triangle's index in the frame
+PRISM_CONST uint kBindingVisDepth = 14u;     // sampler2D(MS) the visibility pass's depth
+PRISM_CONST uint kBindingVisOut = 15u;       // image2D rgba16f: the resolved, premultiplied radiance
+PRISM_CONST uint kBindingVisDraw = 16u;      // uniform VisDraw: the dispatch's draw
+PRISM_CONST uint kBindingVertices = 17u;     // scene::Vertex[] as floats (18 per vertex)
+PRISM_CONST uint kBindingIndices = 18u;      // uint[] (relative to each draw's vertexOffset)
+PRISM_CONST uint kBindingVisWork = 19u;      // VisListHeader[2 x draws], then uvec2 entries (pixel, sample mask)
+
 // Light.direction.w: type (scene::LightType).
 PRISM_CONST uint kLightDirectional = 0u;
 PRISM_CONST uint kLightPoint = 1u;
@@ -81,7 +91,38 @@ struct DrawPush {
     vec4 normal0, normal1, normal2;  // columns of the normal matrix (inverse transpose of world's 3x3)
     uint flags;                      // kDraw* bits
     uint shadowLayer;                // shadow pass: which Shadow to use
-    uint pad0, pad1;
+    uint firstTriangle;              // visibility pass: the draw's first triangle in the frame (VisDraw.geometry.z)
+    uint pad1;
+};
+
+// One opaque or mask draw of the visibility path: what the shade pass needs to rebuild its triangles from the
+// ids the visibility pass stored. One record per draw in a uniform buffer, bound as a range per dispatch.
+struct VisDraw {
+    mat4 world;
+    vec4 normal0, normal1, normal2;  // columns of the normal matrix
+    uvec4 geometry;  // x first index, y vertex offset (int bits), z first triangle of the frame, w triangles
+    uvec4 flags;     // x kDraw* flags, yzw unused
+};
+
+// The shade pass's work lists (binding kBindingVisWork): for each draw, list A holds the pixels with samples of
+// the draw (render/classify), list B those that still have samples after the first shade. Headers first (two
+// per draw, A then B: an indirect dispatch's group count and the entry count), then the entries.
+struct VisListHeader {
+    uint groupsX, groupsY, groupsZ;  // VkDispatchIndirectCommand: ceil(count / 64), 1, 1
+    uint count;
+};
+
+// Push constants of the classify and shade dispatches of one draw.
+struct VisPush {
+    uvec4 rect;        // classify: the draw's screen rectangle x0, y0, width, height in pixels
+    uint inList;       // shade: the header of the list it reads
+    uint outList;      // the header of the list it appends to
+    uint inBase;       // first entry of the input list (uvec2 entries after the headers)
+    uint outBase;      // first entry of the output list
+    uint capacity;     // entries each list of this draw holds (the rectangle's pixels)
+    uint maxClusters;  // shade: surfaces shaded per pixel before the pixel goes to the output list
+    uint headerCount;  // VisListHeaders before the entries (2 x draws)
+    uint pad0;
 };
 
 PRISM_CONST uint kDrawHasTangents = 1u;   // vertex tangents are valid (else: per-pixel frame from derivatives)
@@ -100,6 +141,9 @@ PRISM_GPU_END
 static_assert(sizeof(prism::gpu::Light) == 64);
 static_assert(sizeof(prism::gpu::Shadow) == 80);
 static_assert(sizeof(prism::gpu::DrawPush) == 128);
+static_assert(sizeof(prism::gpu::VisDraw) == 144);
+static_assert(sizeof(prism::gpu::VisListHeader) == 16);
+static_assert(sizeof(prism::gpu::VisPush) == 48);
 static_assert(sizeof(prism::gpu::Frame) % 16 == 0);
 #endif
 

@@ -63,8 +63,20 @@ for k in ("output", "width", "height", "frameMs", "passes", "triangles", "drawCa
     assert k in j, k
 assert j["width"] == 64 and j["height"] == 36, j
 assert j["triangles"] > 1000 and j["drawCalls"] >= 26, j
-assert "forward" in j["passes"] and "composite" in j["passes"] and "shadow" in j["passes"], j["passes"]
+# The default scene at 64x36 is fine for its size on screen: the visibility path (see README, Passes).
+assert j["path"] == "visibility", j
+assert {"visibility", "shade", "composite", "shadow"} <= set(j["passes"]) and "forward" not in j["passes"], j
 PY
+for path in forward visibility; do
+  expect_ok "$scene" -o j.png --size 64x36 --json --path $path
+  python3 - out.txt $path <<'PY' || fail "--path $path: $(cat out.txt)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["path"] == sys.argv[2], j
+assert ("forward" in j["passes"]) == (sys.argv[2] == "forward") and ("shade" in j["passes"]) == (sys.argv[2] != "forward"), j
+PY
+done
+expect_error 2 "--path" sideways.png -- "$scene" -o sideways.png --path sideways
 expect_ok "$scene" -o k.png --size 64x36 --bench 3 --json
 python3 - out.txt <<'PY' || fail "--bench --json: $(cat out.txt)"
 import json, sys
@@ -72,7 +84,7 @@ j = json.load(open(sys.argv[1]))
 assert j["frames"] == 3, j
 assert 0 < j["frameMs"]["min"] <= j["frameMs"]["median"], j
 # The view and lights do not change: the shadow maps of the warm-up frame are kept (no shadow pass timed).
-assert set(j["passes"]) >= {"forward", "composite"} and "shadow" not in j["passes"], j
+assert set(j["passes"]) >= {"shade", "composite"} and "shadow" not in j["passes"], j
 assert j["shadowFrames"] == 0, j
 assert j["wallMs"] > 0 and j["peakRssMb"] > 0, j
 PY
@@ -80,11 +92,12 @@ expect_ok "$scene" -o k.png --size 64x36 --bench 3 --json --no-shadow-cache
 python3 - out.txt <<'PY' || fail "--bench --json --no-shadow-cache: $(cat out.txt)"
 import json, sys
 j = json.load(open(sys.argv[1]))
-assert set(j["passes"]) >= {"shadow", "forward", "composite"}, j
+assert set(j["passes"]) >= {"shadow", "shade", "composite"}, j
 assert j["shadowFrames"] == 3, j
 PY
 expect_ok "$scene" -o s.png --size 64x36 --stats
-grep -q "forward" err.txt || fail "--stats does not list the forward pass: $(cat err.txt)"
+grep -q "shade" err.txt || fail "--stats does not list the shade pass: $(cat err.txt)"
+grep -q "visibility path" err.txt || fail "--stats does not name the path: $(cat err.txt)"
 
 # --- bad input: one line naming the file and the problem, exit 1, no output ---
 printf '{"models": [' > broken.json

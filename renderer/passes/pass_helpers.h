@@ -1,0 +1,73 @@
+// Helpers shared by the renderer's translation units (renderer.cpp: the frame, visibility.cpp: the visibility
+// path). Internal to renderer/passes.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <glm/glm.hpp>
+
+#include "gpu/gpu_scene.h"
+#include "shared/frame.h"
+
+namespace prism::passes::detail {
+
+// The first barrier of a shared render target in a frame: everything the previous frame (possibly still in
+// flight) did with it happens before, its contents are discarded.
+inline constexpr VkPipelineStageFlags2 kPreviousFrame = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+inline constexpr VkAccessFlags2 kPreviousWrites = VK_ACCESS_2_MEMORY_WRITE_BIT;
+
+// The shadow maps are sampled by the forward pass and by the visibility path's shade pass.
+inline constexpr VkPipelineStageFlags2 kShadowReaders =
+    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+
+// Triangle ids are stored as floats, exact up to 2^24; a frame with more opaque and mask triangles is drawn
+// with the forward pass.
+inline constexpr uint64_t kMaxVisTriangles = (1u << 24) - 1;
+
+inline gpu::DrawPush drawPush(const gpu::DrawItem& d, bool hasTangents) {
+    gpu::DrawPush p{};
+    p.world = d.world;
+    p.normal0 = d.normalMatrix[0];
+    p.normal1 = d.normalMatrix[1];
+    p.normal2 = d.normalMatrix[2];
+    p.flags = (hasTangents ? gpu::kDrawHasTangents : 0u) | (d.mirrored ? gpu::kDrawMirrored : 0u);
+    return p;
+}
+
+inline void setViewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
+    VkViewport vp{0, 0, float(w), float(h), 0, 1};
+    VkRect2D sc{{0, 0}, {w, h}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+}
+
+// Back-face culling unless double-sided; a mirrored transform turns counter-clockwise faces clockwise.
+inline void setCulling(VkCommandBuffer cmd, const gpu::DrawItem& d) {
+    vkCmdSetCullMode(cmd, d.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+    vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+}
+
+// The pixels a draw can cover: its world bounds projected, 2 pixels wider (samples lie inside their pixel); the
+// whole image when a corner is behind the eye.
+inline VkRect2D screenRect(const scene::Bounds& b, const glm::mat4& viewProj, uint32_t width, uint32_t height) {
+    glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z);
+        const glm::vec4 c = viewProj * glm::vec4(corner, 1.0f);
+        if (!(c.w > 1e-6f)) return {{0, 0}, {width, height}};
+        const glm::vec2 pixel = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(width, height);
+        lo = glm::min(lo, pixel);
+        hi = glm::max(hi, pixel);
+    }
+    const float x0 = std::clamp(std::floor(lo.x) - 2.0f, 0.0f, float(width));
+    const float y0 = std::clamp(std::floor(lo.y) - 2.0f, 0.0f, float(height));
+    const float x1 = std::clamp(std::ceil(hi.x) + 2.0f, 0.0f, float(width));
+    const float y1 = std::clamp(std::ceil(hi.y) + 2.0f, 0.0f, float(height));
+    return {{int32_t(x0), int32_t(y0)}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
+}
+
+}  // namespace prism::passes::detail

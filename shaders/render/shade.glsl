@@ -1,0 +1,212 @@
+// The visibility path's shade pass (compute): every pixel of a rectangle, once per surface its samples see.
+//
+// The visibility pass stored, per sample, which triangle covers it (render/vis.frag). Here each invocation reads
+// its pixel's samples, rebuilds the triangle of the first one not yet shaded (its three vertices from the scene
+// buffers), intersects the ray through the pixel centre with it for perspective-correct barycentrics, and
+// shades that point with lib/surface.glsl, the forward pass's code. The shade counts for every sample of the
+// same draw that lies on that triangle's plane (its depth within the plane's spread over the pixel): a mesh's
+// neighbouring triangles are one smooth surface and are shaded once, while a silhouette, an occluding part of
+// the same mesh or another draw gets its own shade. The weighted sum is the resolved, premultiplied radiance
+// that MSAA would give (alpha = coverage).
+//
+// Why: lavapipe shades a fragment shader in 4x4 blocks, for every triangle touching a block, so a mesh of
+// pixel-sized triangles (DamagedHelmet: 46k triangles on ~95k pixels at 1280x720) paid for its shading many
+// times over. Here a pixel is shaded about once; the rasterizer's work per triangle is a trivial shader.
+//
+// Per draw, with the draw and its material as uniforms (on lavapipe a load that differs per lane is a gather,
+// a uniform one a scalar load), the shade pass runs twice, as indirect dispatches over work lists
+// (render/vis_lists.glsl): over list A, the pixels with samples of the draw (render/classify.glsl), shading
+// their first surface and appending the pixels with samples left to list B; then over list B, shading the
+// rest. No branch skips work on lavapipe 22.3, and a loop runs as often as its busiest lane, so the lists keep
+// every lane on a pixel that needs the work. Samples of other draws are left to their dispatches; each adds
+// what it shaded to the output image.
+#extension GL_EXT_control_flow_attributes : require
+#define PRISM_EXPLICIT_GRADIENTS
+#include "shared/frame.h"
+#include "shared/material.h"
+
+layout(local_size_x = 64) in;
+
+layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
+layout(set = 0, binding = 1, std140) uniform MaterialBlock { Material material; };
+layout(set = 0, binding = 2) uniform sampler2D materialTextures[kMaterialTextureCount];
+layout(set = 0, binding = 9) uniform samplerCube irradianceMap;
+layout(set = 0, binding = 10) uniform samplerCube specularMap;
+layout(set = 0, binding = 11) uniform sampler2D brdfLut;
+layout(set = 0, binding = 12) uniform sampler2DArrayShadow shadowMaps;
+layout(set = 0, binding = 15, rgba16f) uniform image2D outImage;
+layout(set = 0, binding = 16, std140) uniform DrawBlock { VisDraw dr; };
+layout(set = 0, binding = 17, std430) readonly buffer Vertices { float vertices[]; };
+layout(set = 0, binding = 18, std430) readonly buffer Indices { uint indices[]; };
+layout(push_constant, std430) uniform Push { VisPush p; };
+
+#include "render/vis_lists.glsl"
+#include "lib/surface.glsl"
+
+#if S > 1
+layout(set = 0, binding = 14) uniform sampler2DMS visDepth;
+#else
+layout(set = 0, binding = 14) uniform sampler2D visDepth;
+#endif
+
+// Vulkan's standard sample locations (the renderer takes this path only where the device uses them).
+#if S == 1
+const vec2 kSampleLocations[1] = vec2[](vec2(0.5));
+#elif S == 2
+const vec2 kSampleLocations[2] = vec2[](vec2(0.75), vec2(0.25));
+#elif S == 4
+const vec2 kSampleLocations[4] = vec2[](vec2(0.375, 0.125), vec2(0.875, 0.375), vec2(0.125, 0.625), vec2(0.625, 0.875));
+#else
+const vec2 kSampleLocations[8] =
+    vec2[](vec2(0.5625, 0.3125), vec2(0.4375, 0.6875), vec2(0.8125, 0.5625), vec2(0.3125, 0.1875),
+           vec2(0.1875, 0.8125), vec2(0.0625, 0.4375), vec2(0.6875, 0.9375), vec2(0.9375, 0.0625));
+#endif
+// A sample of another triangle of the draw joins this shade when its depth is off this triangle's plane by at
+// most this fraction of the plane's depth change over a pixel (|d/dx| + |d/dy|): about a 6 degree bend.
+const float kPlaneTolerance = 0.05;
+
+const uint kVertexFloats = 18u;  // scene::Vertex: position 0, normal 3, tangent 6, uv0 10, uv1 12, colour 14
+
+vec3 vertexVec3(uint v, uint at) {
+    const uint b = v * kVertexFloats + at;
+    return vec3(vertices[b], vertices[b + 1u], vertices[b + 2u]);
+}
+vec4 vertexVec4(uint v, uint at) {
+    const uint b = v * kVertexFloats + at;
+    return vec4(vertices[b], vertices[b + 1u], vertices[b + 2u], vertices[b + 3u]);
+}
+vec2 vertexVec2(uint v, uint at) {
+    const uint b = v * kVertexFloats + at;
+    return vec2(vertices[b], vertices[b + 1u]);
+}
+
+// The ray through a point of the image (pixels, y down): origin on the near plane, direction towards depth 0.5.
+// Works for perspective (infinite reversed-Z) and orthographic projections alike.
+void pixelRay(vec2 pixel, out vec3 origin, out vec3 dir) {
+    const vec2 ndc = pixel * frame.viewport.zw * 2.0 - 1.0;
+    const vec4 a = frame.invViewProj * vec4(ndc, 1.0, 1.0);
+    const vec4 b = frame.invViewProj * vec4(ndc, 0.5, 1.0);
+    origin = a.xyz / a.w;
+    dir = b.xyz / b.w - origin;
+}
+
+// Barycentrics (b1, b2) of the ray's hit on the triangle's plane (Moller-Trumbore; outside the triangle too).
+vec2 planeHit(vec3 w0, vec3 e1, vec3 e2, vec2 pixel) {
+    vec3 o, d;
+    pixelRay(pixel, o, d);
+    const vec3 pv = cross(d, e2);
+    const float det = dot(e1, pv);
+    if (abs(det) < 1e-30) return vec2(1.0 / 3.0);
+    const vec3 tv = o - w0;
+    const vec3 qv = cross(tv, e1);
+    return vec2(dot(tv, pv), dot(d, qv)) / det;
+}
+
+float ndcDepth(vec3 world) {
+    const vec4 c = frame.viewProj * vec4(world, 1.0);
+    return c.z / c.w;
+}
+
+void main() {
+    const uint count = listCount(p.inList);
+    const bool valid = gl_GlobalInvocationID.x < count;
+    const uint w = entryWord(p.inBase, min(gl_GlobalInvocationID.x, max(count, 1u) - 1u));
+    const uint packed = words[w], mask = valid ? words[w + 1u] : 0u;
+    const ivec2 px = ivec2(packed & 0xffffu, packed >> 16);
+    const vec2 centre = vec2(px) + 0.5;
+
+    uint ids[S];
+    float depth[S];
+    bool pending[S];
+    [[unroll]] for (uint s = 0u; s < S; ++s) {
+        ids[s] = sampleId(px, s);
+#if S > 1
+        depth[s] = texelFetch(visDepth, px, int(s)).r;
+#else
+        depth[s] = texelFetch(visDepth, px, 0).r;
+#endif
+        pending[s] = (mask & (1u << s)) != 0u;
+    }
+
+    vec4 sum = vec4(0.0);
+    for (uint k = 0u; k < p.maxClusters; ++k) {
+        // The first sample not shaded yet: its triangle is this iteration's surface.
+        bool found = false;
+        uint id = 0u;
+        [[unroll]] for (uint s = 0u; s < S; ++s) {
+            if (pending[s] && !found) {
+                found = true;
+                id = ids[s];
+            }
+        }
+        if (!found) break;
+        const uint tri = id - 1u - dr.geometry.z;
+        const int vertexOffset = int(dr.geometry.y);
+        uint v[3];
+        [[unroll]] for (uint j = 0u; j < 3u; ++j) v[j] = uint(int(indices[dr.geometry.x + 3u * tri + j]) + vertexOffset);
+        vec3 w[3];
+        [[unroll]] for (uint j = 0u; j < 3u; ++j) w[j] = (dr.world * vec4(vertexVec3(v[j], 0u), 1.0)).xyz;
+        const vec3 e1 = w[1] - w[0], e2 = w[2] - w[0];
+        const vec2 b = planeHit(w[0], e1, e2, centre);
+        const vec2 bx = planeHit(w[0], e1, e2, centre + vec2(1.0, 0.0));
+        const vec2 by = planeHit(w[0], e1, e2, centre + vec2(0.0, 1.0));
+        const vec3 bc = vec3(1.0 - b.x - b.y, b), bcx = vec3(1.0 - bx.x - bx.y, bx), bcy = vec3(1.0 - by.x - by.y, by);
+
+        SurfaceInput si;
+        si.worldPos = w[0] + b.x * e1 + b.y * e2;
+        si.dpdx = (bx.x - b.x) * e1 + (bx.y - b.y) * e2;
+        si.dpdy = (by.x - b.x) * e1 + (by.y - b.y) * e2;
+        const mat3 normalMatrix = mat3(dr.normal0.xyz, dr.normal1.xyz, dr.normal2.xyz);
+        const float mirror = (dr.flags.x & kDrawMirrored) != 0u ? -1.0 : 1.0;
+        vec3 n = vec3(0.0);
+        vec4 t = vec4(0.0), uv = vec4(0.0), uvx = vec4(0.0), uvy = vec4(0.0), color = vec4(0.0);
+        [[unroll]] for (uint j = 0u; j < 3u; ++j) {
+            n += bc[j] * vertexVec3(v[j], 3u);
+            t += bc[j] * vertexVec4(v[j], 6u);
+            const vec4 tex = vec4(vertexVec2(v[j], 10u), vertexVec2(v[j], 12u));
+            uv += bc[j] * tex;
+            uvx += bcx[j] * tex;
+            uvy += bcy[j] * tex;
+            color += bc[j] * vertexVec4(v[j], 14u);
+        }
+        si.normal = normalMatrix * n;
+        si.tangent = vec4(mat3(dr.world) * t.xyz, t.w * mirror);
+        si.uv = uv;
+        si.duvdx = uvx - uv;
+        si.duvdy = uvy - uv;
+        si.color = color;
+        si.hasTangents = (dr.flags.x & kDrawHasTangents) != 0u;
+        // The rasterizer's facing: the sign of the triangle's area in framebuffer coordinates, from the
+        // homogeneous determinant of its clip-space (x, y, w), valid for triangles crossing w = 0 too (Olano &
+        // Greer 1997). Counter-clockwise (negative determinant with Vulkan's y-down) is front, clockwise for a
+        // mirrored draw, as the pipeline's front face says.
+        vec3 c[3];
+        [[unroll]] for (uint j = 0u; j < 3u; ++j) c[j] = (frame.viewProj * vec4(w[j], 1.0)).xyw;
+        const bool ccw = determinant(mat3(c[0], c[1], c[2])) < 0.0;
+        si.frontFacing = mirror > 0.0 ? ccw : !ccw;
+
+        // The samples this shade stands for: the same triangle, or another of the draw on (nearly) its plane.
+        // Depth is affine across a plane in screen space, so the plane's depth at each sample's standard location
+        // is exact; a neighbour of a smooth mesh bends away from it by a small fraction of the depth change
+        // across a pixel, a crease, a silhouette or an occluding part of the mesh by more.
+        const float d0 = ndcDepth(si.worldPos);
+        const float ddx = ndcDepth(si.worldPos + si.dpdx) - d0, ddy = ndcDepth(si.worldPos + si.dpdy) - d0;
+        const float tolerance = kPlaneTolerance * (abs(ddx) + abs(ddy)) + 1e-6 * abs(d0);
+        uint count = 0u;
+        [[unroll]] for (uint s = 0u; s < S; ++s) {
+            const vec2 o = kSampleLocations[s] - 0.5;
+            if (pending[s] && (ids[s] == id || abs(depth[s] - (d0 + o.x * ddx + o.y * ddy)) <= tolerance)) {
+                pending[s] = false;
+                ++count;
+            }
+        }
+        bool discarded;  // MASK: the visibility pass's alpha test decided coverage
+        const vec4 radiance = shadeSurface(material, si, discarded);
+        sum += radiance * (float(count) / float(S));
+    }
+    uint left = 0u;
+    [[unroll]] for (uint s = 0u; s < S; ++s)
+        if (pending[s]) left |= 1u << s;
+    append(left != 0u, uvec2(px), left);
+    if (valid) imageStore(outImage, px, imageLoad(outImage, px) + sum);
+}

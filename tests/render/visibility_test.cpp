@@ -1,0 +1,123 @@
+// The visibility path (render/vis.frag, classify.glsl, shade.glsl) against the forward pass: the same scenes
+// rendered both ways give the same picture, up to the internal edges of a mesh (which the visibility path shades
+// once per pixel where MSAA shades each triangle). The cases exercise what the shade pass rebuilds by itself:
+// several draws over each other (silhouettes between draws, the work lists of each), perspective and
+// orthographic rays, textures with their mip level from analytic gradients, mirrored transforms and double-sided
+// back faces (the facing from the clip-space determinant), MASK holes, shadows and IBL, 1 and 4 samples.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "image/compare.h"
+#include "render_fixture.h"
+#include "scene/camera.h"
+#include "scene/procedural.h"
+#include "scene/scene_file.h"
+
+namespace prism {
+namespace {
+
+// Tone-mapped PNG pixels: forward and visibility differ only at some edge pixels (measured 51-65 dB on the
+// helmet and the default scene), while a wrong facing, uv, normal or coverage falls far below.
+constexpr double kMinPsnr = 45.0;
+
+struct Pair {
+    test::Rendered forward, visibility;
+};
+
+Pair renderBoth(const scene::Scene& s) {
+    passes::RenderOptions fo, vo;
+    fo.path = passes::ShadingPath::Forward;
+    vo.path = passes::ShadingPath::Visibility;
+    return {test::renderScene(s, true, fo), test::renderScene(s, true, vo)};
+}
+
+void expectSamePicture(const scene::Scene& s, const char* what) {
+    const Pair p = renderBoth(s);
+    ASSERT_FALSE(p.forward.ldr.empty());
+    ASSERT_FALSE(p.visibility.ldr.empty());
+    EXPECT_FALSE(p.forward.output.visibility) << what;
+    EXPECT_TRUE(p.visibility.output.visibility) << what << ": the visibility path was not taken";
+    auto d = image::compareImages(p.forward.ldr, p.visibility.ldr);
+    ASSERT_TRUE(d.ok()) << d.error();
+    std::printf("%s: forward against visibility %.1f dB\n", what, d->psnr);
+    EXPECT_GE(d->psnr, kMinPsnr) << what << ": max difference " << d->maxAbs << ", " << d->differingPixels
+                                 << " pixels differ";
+    // Coverage (alpha) is where both paths agree exactly away from edges: a hole or a missing draw shows here.
+    size_t alphaOff = 0;
+    for (uint32_t y = 0; y < s.render.height; ++y)
+        for (uint32_t x = 0; x < s.render.width; ++x)
+            alphaOff += std::abs(p.forward.hdr.at(x, y, 3) - p.visibility.hdr.at(x, y, 3)) > 0.3f;
+    EXPECT_LE(alphaOff, size_t(s.render.width) * s.render.height / 200) << what;
+}
+
+scene::Scene litScene(uint32_t w, uint32_t h, uint32_t msaa) {
+    scene::Scene s = test::blankScene(w, h);
+    s.render.msaa = msaa;
+    s.render.tonemap = scene::ToneMapper::KhronosNeutral;
+    s.environment.source = scene::EnvironmentSource::Procedural;
+    s.model.lights.push_back(test::shadowedSun({-0.5f, -0.7f, -0.5f}));
+    return s;
+}
+
+TEST(VisibilityPath, SphereGridOverAFloorMatchesTheForwardPass) {
+    for (uint32_t msaa : {1u, 4u}) {
+        scene::Scene s = litScene(192, 108, msaa);
+        s.model = scene::makeSphereGrid(3, 4, 1.2f, 0.5f, glm::vec4(0.8f, 0.3f, 0.2f, 1), 32);
+        scene::appendModel(s.model, scene::makePlane(12.0f), glm::translate(glm::mat4(1), glm::vec3(0, -2, 0)));
+        s.model.lights.push_back(test::shadowedSun({-0.5f, -0.7f, -0.5f}));  // makeSphereGrid replaced the model
+        s.camera = scene::lookAtCamera({0.5f, 1.0f, 6.0f}, {0, -0.3f, 0});
+        expectSamePicture(s, msaa == 1 ? "sphere grid, 1 sample" : "sphere grid, 4 samples");
+    }
+}
+
+TEST(VisibilityPath, TexturedMirroredDoubleSidedAndMaskedMatchTheForwardPass) {
+    auto box = scene::loadScene("/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb");
+    ASSERT_TRUE(box.ok()) << box.error();
+    scene::Scene s = litScene(192, 108, 4);
+    // The textured box, a mirrored copy (negative scale: the front face flips) and a double-sided MASK plane
+    // seen from behind, cut where its alpha is below the cutoff.
+    scene::Model textured = box->model;
+    scene::appendModel(s.model, std::move(textured), glm::translate(glm::mat4(1), glm::vec3(-1.2f, 0, 0)));
+    scene::Model mirrored = box->model;
+    scene::appendModel(s.model, std::move(mirrored),
+                       glm::scale(glm::translate(glm::mat4(1), glm::vec3(1.2f, 0, 0)), glm::vec3(-1, 1, 1)));
+    scene::Material leaf;
+    leaf.doubleSided = true;
+    leaf.alphaMode = scene::AlphaMode::Mask;
+    leaf.alphaCutoff = 0.5f;
+    leaf.baseColorFactor = glm::vec4(0.2f, 0.7f, 0.3f, 0.8f);
+    scene::appendModel(s.model, scene::makePlane(1.5f, leaf),
+                       glm::translate(glm::mat4(1), glm::vec3(0, 0, -1.5f)) *
+                           glm::rotate(glm::mat4(1), glm::radians(-90.0f), glm::vec3(1, 0, 0)));
+    s.camera = scene::lookAtCamera({0.8f, 1.2f, 3.5f}, {0, 0, -0.5f});
+    expectSamePicture(s, "textured, mirrored, double-sided back face, mask");
+    s.camera = test::frontOrtho(1.5f);
+    expectSamePicture(s, "the same, orthographic");
+}
+
+TEST(VisibilityPath, AutoTakesItForFineMeshesAndNotForLargeTriangles) {
+    passes::RenderOptions autoPath;
+    scene::Scene fine = litScene(160, 90, 4);
+    fine.model = scene::makeSphere(0.5f, 256);  // 65k triangles on a few thousand pixels
+    fine.camera = scene::lookAtCamera({0, 0, 4}, {0, 0, 0});
+    EXPECT_TRUE(test::renderScene(fine, false, autoPath).output.visibility);
+    scene::Scene coarse = litScene(160, 90, 4);
+    coarse.model = scene::makePlane(10.0f);  // 2 triangles over the whole image
+    coarse.camera = scene::lookAtCamera({0, 2, 3}, {0, 0, 0});
+    EXPECT_FALSE(test::renderScene(coarse, false, autoPath).output.visibility);
+    // A BLEND draw or a debug view always takes the forward pass.
+    scene::Material glass;
+    glass.alphaMode = scene::AlphaMode::Blend;
+    glass.baseColorFactor.a = 0.5f;
+    scene::appendModel(fine.model, scene::makeCube(0.3f, glass), glm::mat4(1));
+    passes::RenderOptions forced;
+    forced.path = passes::ShadingPath::Visibility;
+    EXPECT_FALSE(test::renderScene(fine, false, forced).output.visibility);
+}
+
+}  // namespace
+}  // namespace prism
