@@ -110,8 +110,8 @@ float ndcDepth(vec3 world) {
 void main() {
     const uint count = listCount(p.inList);
     const bool valid = gl_GlobalInvocationID.x < count;
-    const uint w = entryWord(p.inBase, min(gl_GlobalInvocationID.x, max(count, 1u) - 1u));
-    const uint packed = words[w], mask = valid ? words[w + 1u] : 0u;
+    const uint word = entryWord(p.inBase, min(gl_GlobalInvocationID.x, max(count, 1u) - 1u));
+    const uint packed = words[word], mask = valid ? words[word + 1u] : 0u;
     const ivec2 px = ivec2(packed & 0xffffu, packed >> 16);
     const vec2 centre = vec2(px) + 0.5;
 
@@ -192,17 +192,17 @@ void main() {
         const float d0 = ndcDepth(si.worldPos);
         const float ddx = ndcDepth(si.worldPos + si.dpdx) - d0, ddy = ndcDepth(si.worldPos + si.dpdy) - d0;
         const float tolerance = kPlaneTolerance * (abs(ddx) + abs(ddy)) + 1e-6 * abs(d0);
-        uint count = 0u;
+        uint covered = 0u;
         [[unroll]] for (uint s = 0u; s < S; ++s) {
             const vec2 o = kSampleLocations[s] - 0.5;
             if (pending[s] && (ids[s] == id || abs(depth[s] - (d0 + o.x * ddx + o.y * ddy)) <= tolerance)) {
                 pending[s] = false;
-                ++count;
+                ++covered;
             }
         }
         bool discarded;  // MASK: the visibility pass's alpha test decided coverage
         const vec4 radiance = shadeSurface(material, si, discarded);
-        sum += radiance * (float(count) / float(S));
+        sum += radiance * (float(covered) / float(S));
     }
     uint left = 0u;
     [[unroll]] for (uint s = 0u; s < S; ++s)
