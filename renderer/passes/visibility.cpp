@@ -23,7 +23,7 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene:
         return scene.model.meshes[d.mesh].primitives[d.primitive].hasTangents;
     };
 
-    // The frame's draw records (a uniform buffer range each) and their screen rectangles.
+    // The frame's draw records, one uniform buffer range each, and where each draw's triangles start in the ids.
     const VkDeviceSize align = std::max<VkDeviceSize>(ctx_.properties().limits.minUniformBufferOffsetAlignment, 16);
     const VkDeviceSize stride = (sizeof(gpu::VisDraw) + align - 1) / align * align;
     const VkDeviceSize tableBytes = std::max<VkDeviceSize>(list.size(), 1) * stride;
