@@ -24,6 +24,7 @@ inline constexpr VkAccessFlags2 kPreviousWrites = VK_ACCESS_2_MEMORY_WRITE_BIT;
 inline constexpr VkPipelineStageFlags2 kShadowReaders =
     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
 
+inline constexpr VkFormat kVisFormat = VK_FORMAT_R32_SFLOAT;  // lavapipe has no multisampled integer colour targets
 // Triangle ids are stored as floats, exact up to 2^24; a frame with more opaque and mask triangles is drawn
 // with the forward pass.
 inline constexpr uint64_t kMaxVisTriangles = (1u << 24) - 1;

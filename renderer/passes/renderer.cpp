@@ -24,7 +24,6 @@ namespace {
 constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 constexpr VkFormat kLdrFormat = VK_FORMAT_R8G8B8A8_SRGB;
-constexpr VkFormat kVisFormat = VK_FORMAT_R32_SFLOAT;  // lavapipe has no multisampled integer colour targets
 
 // Appends the files of `more` that `files` does not list yet.
 void addFiles(std::vector<std::filesystem::path>& files, const std::vector<std::filesystem::path>& more) {
@@ -113,6 +112,7 @@ Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa, const std:
     p_ = std::move(*pipelines);
     shaderFiles_ = p_.files;
     shaderDir_ = shaderDir;
+    visSupported_ = visibilitySupported();
 
     createTargets();
     vk::SamplerDesc shadowSampler;
@@ -186,42 +186,56 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     if (!compositeHdr) return std::move(compositeHdr).takeError();
     out.compositeHdr = std::move(*compositeHdr);
 
-    if (visibilitySupported()) {
-        const std::string shadeName = "render/shade_" + std::to_string(uint32_t(samples_)) + ".comp";
-        auto visFs = spirv("render/vis.frag", dir, out.files);
-        auto visMaskFs = spirv("render/vis_mask.frag", dir, out.files);
-        auto shadeCs = spirv(shadeName.c_str(), dir, out.files);
-        const std::string classifyName = "render/classify_" + std::to_string(uint32_t(samples_)) + ".comp";
-        auto classifyCs = spirv(classifyName.c_str(), dir, out.files);
-        for (auto* s : {&visFs, &visMaskFs, &shadeCs, &classifyCs})
-            if (!*s) return Error{s->error()};
-        vk::GraphicsPipelineDesc v;
-        v.vertex = *fwdVs;
-        v.fragment = *visFs;
-        v.name = "visibility opaque";
-        v.colorFormats = {kVisFormat};
-        v.depthFormat = kDepthFormat;
-        v.samples = samples_;
-        v.depthTest = v.depthWrite = true;
-        v.dynamicCulling = true;
-        v.vertexBindings = gpu::GpuScene::vertexBindings();
-        v.vertexAttributes = gpu::GpuScene::vertexAttributes();
-        auto visOpaque = vk::createGraphicsPipeline(ctx_, v);
-        if (!visOpaque) return std::move(visOpaque).takeError();
-        v.fragment = *visMaskFs;
-        v.name = "visibility mask";
-        auto visMask = vk::createGraphicsPipeline(ctx_, v);
-        if (!visMask) return std::move(visMask).takeError();
-        auto shade = vk::createComputePipeline(ctx_, *shadeCs, "shade");
-        if (!shade) return std::move(shade).takeError();
-        auto classify = vk::createComputePipeline(ctx_, *classifyCs, "classify");
-        if (!classify) return std::move(classify).takeError();
-        out.classify = std::move(*classify);
-        out.visOpaque = std::move(*visOpaque);
-        out.visMask = std::move(*visMask);
-        out.shade = std::move(*shade);
-    }
     return out;
+}
+
+Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const std::filesystem::path& dir) const {
+    VisibilityPipelines out;
+    const std::string samples = std::to_string(uint32_t(samples_));
+    const std::string shadeName = "render/shade_" + samples + ".comp";
+    const std::string classifyName = "render/classify_" + samples + ".comp";
+    auto fwdVs = spirv("render/forward.vert", dir, out.files);
+    auto visFs = spirv("render/vis.frag", dir, out.files);
+    auto visMaskFs = spirv("render/vis_mask.frag", dir, out.files);
+    auto shadeCs = spirv(shadeName.c_str(), dir, out.files);
+    auto classifyCs = spirv(classifyName.c_str(), dir, out.files);
+    for (auto* s : {&fwdVs, &visFs, &visMaskFs, &shadeCs, &classifyCs})
+        if (!*s) return Error{s->error()};
+    vk::GraphicsPipelineDesc v;
+    v.vertex = *fwdVs;
+    v.fragment = *visFs;
+    v.name = "visibility opaque";
+    v.colorFormats = {kVisFormat};
+    v.depthFormat = kDepthFormat;
+    v.samples = samples_;
+    v.depthTest = v.depthWrite = true;
+    v.dynamicCulling = true;
+    v.vertexBindings = gpu::GpuScene::vertexBindings();
+    v.vertexAttributes = gpu::GpuScene::vertexAttributes();
+    auto visOpaque = vk::createGraphicsPipeline(ctx_, v);
+    if (!visOpaque) return std::move(visOpaque).takeError();
+    v.fragment = *visMaskFs;
+    v.name = "visibility mask";
+    auto visMask = vk::createGraphicsPipeline(ctx_, v);
+    if (!visMask) return std::move(visMask).takeError();
+    auto shade = vk::createComputePipeline(ctx_, *shadeCs, "shade");
+    if (!shade) return std::move(shade).takeError();
+    auto classify = vk::createComputePipeline(ctx_, *classifyCs, "classify");
+    if (!classify) return std::move(classify).takeError();
+    out.visOpaque = std::move(*visOpaque);
+    out.visMask = std::move(*visMask);
+    out.shade = std::move(*shade);
+    out.classify = std::move(*classify);
+    return out;
+}
+
+std::string Renderer::ensureVisibilityPipelines() {
+    if (vis_) return {};
+    auto vis = createVisibilityPipelines(shaderDir_);
+    if (!vis) return vis.error();
+    vis_ = std::make_unique<VisibilityPipelines>(std::move(*vis));
+    addFiles(shaderFiles_, vis_->files);
+    return {};
 }
 
 bool Renderer::visibilitySupported() const {
@@ -284,15 +298,12 @@ void Renderer::createTargets() {
     if (samples_ != VK_SAMPLE_COUNT_1_BIT)
         color_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, samples_,
                                   attach | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT, "msaa colour"});
-    const bool vis = bool(p_.shade);
+    const bool vis = visSupported_;  // the images the shade pass reads and writes need these usages
     depth_ = vk::Image(ctx_, {kDepthFormat, width_, height_, 1, 1, false, samples_,
                               VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
                                   (vis ? VkImageUsageFlags(VK_IMAGE_USAGE_SAMPLED_BIT) : 0u),
                               "depth"});
-    visIds_ = {};
-    if (vis)
-        visIds_ = vk::Image(ctx_, {kVisFormat, width_, height_, 1, 1, false, samples_,
-                                   attach | VK_IMAGE_USAGE_SAMPLED_BIT, "visibility ids"});
+    visIds_ = {};  // made by the first frame that takes the visibility path
     const VkImageUsageFlags shadeOut =
         vis ? VkImageUsageFlags(VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT) : 0u;
     resolved_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
@@ -315,19 +326,28 @@ Status Renderer::resize(uint32_t width, uint32_t height) {
 Status Renderer::reloadShaders(const std::filesystem::path& shaderDir) {
     auto pipelines = createPipelines(shaderDir);
     if (!pipelines) return std::move(pipelines).takeError();
-    // The debug-view and wireframe pipelines are remade only when they were in use (made on first use).
+    // The debug-view, wireframe and visibility pipelines are remade only when they were in use (made on first
+    // use).
     std::unique_ptr<ExtraPipelines> extras;
     if (extras_) {
         auto e = createExtraPipelines(shaderDir);
         if (!e) return std::move(e).takeError();
         extras = std::make_unique<ExtraPipelines>(std::move(*e));
     }
+    std::unique_ptr<VisibilityPipelines> vis;
+    if (vis_) {
+        auto v = createVisibilityPipelines(shaderDir);
+        if (!v) return std::move(v).takeError();
+        vis = std::make_unique<VisibilityPipelines>(std::move(*v));
+    }
     shadowKey_ = {};  // the shadow shaders may have changed
     p_ = std::move(*pipelines);
     extras_ = std::move(extras);
+    vis_ = std::move(vis);
     shaderDir_ = shaderDir;
     shaderFiles_ = p_.files;
     if (extras_) addFiles(shaderFiles_, extras_->files);
+    if (vis_) addFiles(shaderFiles_, vis_->files);
     return {};
 }
 
@@ -402,6 +422,26 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
     return out;
 }
 
+void Renderer::bindMaterial(vk::Descriptors& ds, uint32_t slot, const gpu::GpuScene& gs, const gpu::DrawItem& d) const {
+    ds.buffer(gpu::kBindingFrame, frameBuffers_[slot]);
+    ds.buffer(gpu::kBindingMaterial, gs.materialBuffer(), VkDeviceSize(d.material) * gs.materialStride(),
+              sizeof(gpu::Material));
+    ds.images(gpu::kBindingMaterialTextures, gs.materialTextures(d.material));
+}
+
+void Renderer::bindSurface(vk::Descriptors& ds, uint32_t slot, const gpu::GpuScene& gs, const gpu::GpuEnvironment& env,
+                           const gpu::DrawItem& d) const {
+    bindMaterial(ds, slot, gs, d);
+    ds.image(gpu::kBindingIrradiance, env.irradiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+             env.cubeSampler.handle());
+    ds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+             env.cubeSampler.handle());
+    ds.image(gpu::kBindingBrdfLut, env.brdfLut.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+             env.lutSampler.handle());
+    ds.image(gpu::kBindingShadowMap, shadowMap_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+             shadowSampler_.handle());
+}
+
 FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Scene& scene, const gpu::GpuScene& gs,
                             const gpu::GpuEnvironment& env, const RenderOptions& options) {
     slot %= kSlots;
@@ -455,25 +495,12 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         hdrOut_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                                    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "hdr out"});
 
-    // Descriptors of one draw: the frame, the material record and its textures (+ the environment and the shadow
-    // maps in the forward pass).
     auto materialDescriptors = [&](vk::Descriptors& ds, const gpu::DrawItem& d) {
-        ds.buffer(gpu::kBindingFrame, frameUbo);
-        ds.buffer(gpu::kBindingMaterial, gs.materialBuffer(), VkDeviceSize(d.material) * gs.materialStride(),
-                  sizeof(gpu::Material));
-        ds.images(gpu::kBindingMaterialTextures, gs.materialTextures(d.material));
+        bindMaterial(ds, slot, gs, d);
     };
     auto pushForwardDraw = [&](const vk::Pipeline& p, const gpu::DrawItem& d) {
         vk::Descriptors ds(p);
-        materialDescriptors(ds, d);
-        ds.image(gpu::kBindingIrradiance, env.irradiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 env.cubeSampler.handle());
-        ds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 env.cubeSampler.handle());
-        ds.image(gpu::kBindingBrdfLut, env.brdfLut.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 env.lutSampler.handle());
-        ds.image(gpu::kBindingShadowMap, shadowMap_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 shadowSampler_.handle());
+        bindSurface(ds, slot, gs, env, d);
         ds.push(cmd);
     };
     auto bindGeometry = [&] {
@@ -554,10 +581,17 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         visRects.push_back(screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_));
         visArea += double(visRects.back().extent.width) * visRects.back().extent.height;
     }
-    const bool visAllowed = p_.shade && !debug && blend.empty() && visTriangles <= kMaxVisTriangles;
-    const bool useVis = visAllowed && (options.path == ShadingPath::Visibility ||
-                                       (options.path == ShadingPath::Auto &&
-                                        double(visTriangles) >= config::kVisibilityMinTrianglesPerPixel * visArea));
+    const bool visAllowed = visSupported_ && !debug && blend.empty() && visTriangles <= kMaxVisTriangles;
+    bool useVis = visAllowed && (options.path == ShadingPath::Visibility ||
+                                 (options.path == ShadingPath::Auto &&
+                                  double(visTriangles) >= config::kVisibilityMinTrianglesPerPixel * visArea));
+    // Its pipelines are made on the first frame that takes it; if they fail to compile (a hot-reload folder with
+    // a broken shader), the frame takes the forward path, with a warning.
+    if (useVis)
+        if (std::string e = ensureVisibilityPipelines(); !e.empty()) {
+            out.warnings.push_back("visibility path unavailable: " + e);
+            useVis = false;
+        }
     out.visibility = useVis;
     const VkPipelineStageFlags2 attachStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     if (useVis) {

@@ -31,6 +31,7 @@
 
 namespace prism::gpu {
 class GpuScene;
+struct DrawItem;
 struct GpuEnvironment;
 }  // namespace prism::gpu
 
@@ -120,7 +121,11 @@ public:
 private:
     struct Pipelines {
         vk::Pipeline opaque, blend, shadowOpaque, shadowMask, composite, compositeHdr;
-        vk::Pipeline visOpaque, visMask, classify, shade;  // empty when the device cannot take the visibility path
+        std::vector<std::filesystem::path> files;
+    };
+    // The visibility path's, made on the first frame that takes it (with the forward path's fallback there).
+    struct VisibilityPipelines {
+        vk::Pipeline visOpaque, visMask, classify, shade;
         std::vector<std::filesystem::path> files;
     };
     Renderer(vk::Context& ctx) : ctx_(ctx) {}
@@ -133,6 +138,8 @@ private:
     };
     Result<Pipelines> createPipelines(const std::filesystem::path& shaderDir) const;
     bool visibilitySupported() const;  // the features and formats the visibility path needs
+    Result<VisibilityPipelines> createVisibilityPipelines(const std::filesystem::path& shaderDir) const;
+    std::string ensureVisibilityPipelines();  // empty on success, else the error
     Result<ExtraPipelines> createExtraPipelines(const std::filesystem::path& shaderDir) const;
     std::string ensureExtraPipelines();  // empty on success, else the error
     Status checkSize(uint32_t width, uint32_t height) const;  // 1..the device's framebuffer limits
@@ -143,17 +150,24 @@ private:
                           const gpu::GpuEnvironment& env, const std::vector<uint32_t>& list,
                           const std::vector<VkRect2D>& rects, FrameStats& out);
     void ensureShadowLayers(uint32_t layers);
+    // Set 0 of a draw: the frame, its material record and textures (bindMaterial); bindSurface adds what the
+    // surface shading samples (the environment and the shadow maps): forward.frag and shade.glsl.
+    void bindMaterial(vk::Descriptors& ds, uint32_t slot, const gpu::GpuScene& gs, const gpu::DrawItem& d) const;
+    void bindSurface(vk::Descriptors& ds, uint32_t slot, const gpu::GpuScene& gs, const gpu::GpuEnvironment& env,
+                     const gpu::DrawItem& d) const;
 
     vk::Context& ctx_;
     uint32_t width_ = 0, height_ = 0;
     VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
     Pipelines p_;
     std::unique_ptr<ExtraPipelines> extras_;
+    std::unique_ptr<VisibilityPipelines> vis_;
+    bool visSupported_ = false;  // visibilitySupported(), once
     std::filesystem::path shaderDir_;  // what the pipelines were compiled from (empty: embedded)
     std::vector<std::filesystem::path> shaderFiles_;
     vk::Image color_;     // MSAA RGBA16F (unused when msaa == 1)
     vk::Image depth_;     // D32, MSAA (sampled by the shade pass)
-    vk::Image visIds_;    // R32_SFLOAT, MSAA: 1 + the triangle each sample sees (visibility path)
+    vk::Image visIds_;    // R32_SFLOAT, MSAA: 1 + the triangle each sample sees (visibility path, made on use)
     vk::Image resolved_;  // RGBA16F, single sample: the HDR result
     vk::Image ldr_;       // R8G8B8A8_SRGB: tone-mapped, encoded by the attachment store
     vk::Image hdrOut_;    // RGBA16F: composited scene-linear x exposure (EXR), made on first use

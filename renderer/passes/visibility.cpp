@@ -46,6 +46,10 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene:
         triangles += d.indexCount / 3;
     }
 
+    if (!visIds_)
+        visIds_ = vk::Image(ctx_, {kVisFormat, width_, height_, 1, 1, false, samples_,
+                                   VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, "visibility ids"});
+
     // --- visibility: the triangle of every sample ---
     timer.begin(cmd, "visibility");
     const VkPipelineStageFlags2 depthStages =
@@ -86,16 +90,12 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene:
     for (size_t k = 0; k < list.size(); ++k) {
         const gpu::DrawItem& d = draws[list[k]];
         const bool mask = d.alphaMode == scene::AlphaMode::Mask;
-        const vk::Pipeline& p = mask ? p_.visMask : p_.visOpaque;
+        const vk::Pipeline& p = mask ? vis_->visMask : vis_->visOpaque;
         if (bound != &p) p.bind(cmd), bound = &p;
         setCulling(cmd, d);
         vk::Descriptors ds(p);
-        ds.buffer(gpu::kBindingFrame, frameUbo);
-        if (mask) {
-            ds.buffer(gpu::kBindingMaterial, gs.materialBuffer(), VkDeviceSize(d.material) * gs.materialStride(),
-                      sizeof(gpu::Material));
-            ds.images(gpu::kBindingMaterialTextures, gs.materialTextures(d.material));
-        }
+        if (mask) bindMaterial(ds, slot, gs, d);
+        else ds.buffer(gpu::kBindingFrame, frameUbo);
         ds.push(cmd);
         gpu::DrawPush push = drawPush(d, hasTangents(d));
         push.firstTriangle = firstTriangle[k];
@@ -166,7 +166,7 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene:
         const uint32_t listA = uint32_t(2 * k), listB = listA + 1;
         const uint32_t baseA = base[k], baseB = base[k] + push.capacity;
 
-        const vk::Pipeline& cp = p_.classify;
+        const vk::Pipeline& cp = vis_->classify;
         cp.bind(cmd);
         vk::Descriptors cds(cp);
         cds.image(gpu::kBindingVisIds, visIds_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
@@ -179,21 +179,10 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene:
         vkCmdDispatch(cmd, (r.extent.width + 7) / 8, (r.extent.height + 7) / 8, 1);
         after();
 
-        const vk::Pipeline& sp = p_.shade;
+        const vk::Pipeline& sp = vis_->shade;
         sp.bind(cmd);
         vk::Descriptors ds(sp);
-        ds.buffer(gpu::kBindingFrame, frameUbo);
-        ds.buffer(gpu::kBindingMaterial, gs.materialBuffer(), VkDeviceSize(d.material) * gs.materialStride(),
-                  sizeof(gpu::Material));
-        ds.images(gpu::kBindingMaterialTextures, gs.materialTextures(d.material));
-        ds.image(gpu::kBindingIrradiance, env.irradiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 env.cubeSampler.handle());
-        ds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 env.cubeSampler.handle());
-        ds.image(gpu::kBindingBrdfLut, env.brdfLut.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 env.lutSampler.handle());
-        ds.image(gpu::kBindingShadowMap, shadowMap_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                 shadowSampler_.handle());
+        bindSurface(ds, slot, gs, env, d);
         ds.image(gpu::kBindingVisIds, visIds_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
         ds.image(gpu::kBindingVisDepth, depth_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
         ds.image(gpu::kBindingVisOut, resolved_.view(), VK_IMAGE_LAYOUT_GENERAL);

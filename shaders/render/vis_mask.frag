@@ -12,14 +12,10 @@ layout(location = 3) in vec4 inUv;
 layout(location = 4) in vec4 inColor;
 layout(location = 0) out float outId;
 
+#include "lib/mask_alpha.glsl"
+
 void main() {
-    float alpha = material.baseColorFactor.a * inColor.a;
-    if ((material.flags.z & (1u << kMaterialTextureBaseColor)) != 0u) {
-        const vec4 r0 = material.uv[0], r1 = material.uv[1];
-        const vec2 uv = r0.w > 0.5 ? inUv.zw : inUv.xy;
-        alpha *= texture(materialTextures[kMaterialTextureBaseColor],
-                         vec2(dot(r0.xy, uv) + r0.z, dot(r1.xy, uv) + r1.z)).a;
-    }
+    const float alpha = maskAlpha(inUv, inColor.a);
     if (alpha < material.params2.x) discard;
     outId = float(draw.firstTriangle + uint(gl_PrimitiveID) + 1u);
 }
