@@ -101,4 +101,9 @@ inline constexpr float kShadowBiasSlope = -2.5f;
 // at orbit radius 6 (0.157) 51 against 92; at radius 1.5 (0.017) 345 against 276; the default scene (0.043)
 // 240-268 against 185. The threshold sits between the default scene and the framed helmet.
 inline constexpr double kVisibilityMinTrianglesPerPixel = 0.055;
+
+// The most surface variants (shaders/shared/features.h) a frame's draws get their own pipelines for; beyond it
+// every draw shares the union of their features. Each variant is one more LLVM compile on lavapipe on the first
+// frame (~0.1-0.3 s) against a shading pass that skips the code of absent features.
+inline constexpr uint32_t kMaxSurfaceVariants = 4;
 }  // namespace prism::config

@@ -235,13 +235,14 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
     std::vector<uint32_t> indices;
     vertices.reserve(vertexCount);
     indices.reserve(indexCount);
-    struct Range { uint32_t firstIndex, indexCount; int32_t vertexOffset; scene::Bounds bounds; };
+    struct Range { uint32_t firstIndex, indexCount; int32_t vertexOffset; scene::Bounds bounds; bool colored; };
     std::vector<std::vector<Range>> ranges(model.meshes.size());
     for (size_t mi = 0; mi < model.meshes.size(); ++mi)
         for (const scene::Primitive& p : model.meshes[mi].primitives) {
-            Range r{uint32_t(indices.size()), uint32_t(p.indices.size()), int32_t(vertices.size()), p.bounds};
+            Range r{uint32_t(indices.size()), uint32_t(p.indices.size()), int32_t(vertices.size()), p.bounds, false};
             if (r.bounds.empty())  // the loader normally fills it; a hand-made model may not
                 for (const scene::Vertex& v : p.vertices) r.bounds.extend(v.position);
+            for (const scene::Vertex& v : p.vertices) r.colored |= v.color != glm::vec4(1.0f);
             vertices.insert(vertices.end(), p.vertices.begin(), p.vertices.end());
             indices.insert(indices.end(), p.indices.begin(), p.indices.end());
             ranges[mi].push_back(r);
@@ -287,6 +288,8 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
             d.alphaMode = m.alphaMode;
             d.doubleSided = m.doubleSided;
             d.mirrored = mirrored;
+            d.hasTangents = p.hasTangents;
+            d.vertexColors = r.colored;
             d.world = inst.world;
             d.normalMatrix = normal;
             d.worldBounds.extend(r.bounds, inst.world);

@@ -32,6 +32,8 @@ struct DrawItem {
     scene::AlphaMode alphaMode = scene::AlphaMode::Opaque;  // from the material
     bool doubleSided = false;
     bool mirrored = false;  // determinant(world) < 0: the front face is flipped
+    bool hasTangents = false;   // the primitive's (scene::Primitive::hasTangents)
+    bool vertexColors = false;  // some vertex colour is not white (COLOR_0 matters)
     glm::mat4 world{1};
     glm::mat4 normalMatrix{1};  // inverse transpose of world's upper 3x3, in a mat4
     scene::Bounds worldBounds;

@@ -29,13 +29,13 @@ inline constexpr VkFormat kVisFormat = VK_FORMAT_R32_SFLOAT;  // lavapipe has no
 // with the forward pass.
 inline constexpr uint64_t kMaxVisTriangles = (1u << 24) - 1;
 
-inline gpu::DrawPush drawPush(const gpu::DrawItem& d, bool hasTangents) {
+inline gpu::DrawPush drawPush(const gpu::DrawItem& d) {
     gpu::DrawPush p{};
     p.world = d.world;
     p.normal0 = d.normalMatrix[0];
     p.normal1 = d.normalMatrix[1];
     p.normal2 = d.normalMatrix[2];
-    p.flags = (hasTangents ? gpu::kDrawHasTangents : 0u) | (d.mirrored ? gpu::kDrawMirrored : 0u);
+    p.flags = (d.hasTangents ? gpu::kDrawHasTangents : 0u) | (d.mirrored ? gpu::kDrawMirrored : 0u);
     return p;
 }
 

@@ -11,7 +11,9 @@
 #include "gpu/gpu_scene.h"
 #include "image/pack.h"
 #include "passes/pass_helpers.h"
+#include "passes/surface_features.h"
 #include "shader/embedded.h"
+#include "shared/features.h"
 #include "shared/material.h"
 #include "vk/check.h"
 #include "vk/commands.h"
@@ -41,15 +43,13 @@ Result<std::vector<uint32_t>> spirv(const char* name, const std::filesystem::pat
 
 
 
-// The forward pass's two pipelines from one fragment shader: opaque and mask draws write depth; blend draws do
-// not, and are composited with premultiplied "over".
-Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, std::span<const uint32_t> fs,
-                              VkSampleCountFlagBits samples, const char* opaqueName, const char* blendName,
-                              vk::Pipeline& opaque, vk::Pipeline& blend) {
+// The forward pass's opaque pipeline (opaque and mask draws write depth).
+vk::GraphicsPipelineDesc forwardDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs,
+                                     VkSampleCountFlagBits samples, const char* name) {
     vk::GraphicsPipelineDesc d;
     d.vertex = vs;
     d.fragment = fs;
-    d.name = opaqueName;
+    d.name = name;
     d.colorFormats = {kHdrFormat};
     d.depthFormat = kDepthFormat;
     d.samples = samples;
@@ -57,6 +57,16 @@ Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, st
     d.dynamicCulling = true;
     d.vertexBindings = gpu::GpuScene::vertexBindings();
     d.vertexAttributes = gpu::GpuScene::vertexAttributes();
+    return d;
+}
+
+// The forward pass's two pipelines from one fragment shader: opaque and mask draws write depth; blend draws do
+// not, and are composited with premultiplied "over". `constants`: the fragment shader's specialization.
+Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, std::span<const uint32_t> fs,
+                              VkSampleCountFlagBits samples, const char* opaqueName, const char* blendName,
+                              std::vector<uint32_t> constants, vk::Pipeline& opaque, vk::Pipeline& blend) {
+    vk::GraphicsPipelineDesc d = forwardDesc(vs, fs, samples, opaqueName);
+    d.fragmentConstants = std::move(constants);
     auto o = vk::createGraphicsPipeline(ctx, d);
     if (!o) return std::move(o).takeError();
     d.name = blendName;
@@ -69,8 +79,28 @@ Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, st
     return {};
 }
 
+// The composite pass over the resolved image: into the RGBA8 image, and the scene-linear one for EXR (`hdr`).
+vk::GraphicsPipelineDesc compositeDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs, bool hdr) {
+    vk::GraphicsPipelineDesc d;
+    d.vertex = vs;
+    d.fragment = fs;
+    d.name = hdr ? "composite hdr" : "composite";
+    d.colorFormats = {kLdrFormat};
+    if (hdr) d.colorFormats.push_back(kHdrFormat);
+    return d;
+}
 
-
+// Making a pipeline variant whose shaders createPipelines (or createVisibilityPipelines) checked cannot fail but
+// for a Vulkan error, which VK_CHECK reports.
+void checked(const Status& s) {
+    if (s) return;
+    std::fprintf(stderr, "prism: internal error: a checked pipeline failed: %s\n", s.error().c_str());
+    std::abort();
+}
+vk::Pipeline checked(Result<vk::Pipeline> p) {
+    if (!p) checked(Status(Error{p.error()}));
+    return std::move(*p);
+}
 
 }  // namespace
 
@@ -149,8 +179,15 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &fsVs, &compFs, &compHdrFs})
         if (!*s) return Error{s->error()};
 
-    PRISM_TRY(createForwardPipelines(ctx_, *fwdVs, *fwdFs, samples_, "forward opaque", "forward blend", out.opaque,
-                                     out.blend));
+    // The specialised pipelines come later, per variant; their shaders are checked now.
+    PRISM_TRY(vk::checkGraphicsPipeline(forwardDesc(*fwdVs, *fwdFs, samples_, "forward")));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*fsVs, *compFs, false)));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*fsVs, *compHdrFs, true)));
+    out.forwardVs = std::move(*fwdVs);
+    out.forwardFs = std::move(*fwdFs);
+    out.fullscreenVs = std::move(*fsVs);
+    out.compositeFs = std::move(*compFs);
+    out.compositeHdrFs = std::move(*compHdrFs);
 
     vk::GraphicsPipelineDesc sh;
     sh.vertex = *shVs;
@@ -170,23 +207,35 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     auto shadowMask = vk::createGraphicsPipeline(ctx_, sh);
     if (!shadowMask) return std::move(shadowMask).takeError();
     out.shadowMask = std::move(*shadowMask);
-
-    vk::GraphicsPipelineDesc comp;
-    comp.vertex = *fsVs;
-    comp.fragment = *compFs;
-    comp.name = "composite";
-    comp.colorFormats = {kLdrFormat};
-    auto composite = vk::createGraphicsPipeline(ctx_, comp);
-    if (!composite) return std::move(composite).takeError();
-    out.composite = std::move(*composite);
-    comp.fragment = *compHdrFs;
-    comp.name = "composite hdr";
-    comp.colorFormats = {kLdrFormat, kHdrFormat};
-    auto compositeHdr = vk::createGraphicsPipeline(ctx_, comp);
-    if (!compositeHdr) return std::move(compositeHdr).takeError();
-    out.compositeHdr = std::move(*compositeHdr);
-
     return out;
+}
+
+const vk::Pipeline& Renderer::forwardPipeline(uint32_t features, bool blend) {
+    auto it = p_.forward.find(features);
+    if (it == p_.forward.end()) {
+        ForwardPipelines f;
+        checked(createForwardPipelines(ctx_, p_.forwardVs, p_.forwardFs, samples_, "forward opaque", "forward blend",
+                                       {features}, f.opaque, f.blend));
+        it = p_.forward.emplace(features, std::move(f)).first;
+    }
+    return blend ? it->second.blend : it->second.opaque;
+}
+
+const vk::Pipeline& Renderer::shadePipeline(uint32_t features) {
+    auto it = vis_->shade.find(features);
+    if (it != vis_->shade.end()) return it->second;
+    const std::vector<uint32_t> constants = {features};
+    return vis_->shade.emplace(features, checked(vk::createComputePipeline(ctx_, vis_->shadeCs, "shade", constants)))
+        .first->second;
+}
+
+const vk::Pipeline& Renderer::compositePipeline(bool hdr, uint32_t toneMapper, uint32_t background) {
+    const uint32_t key = (hdr ? 1u << 16 : 0u) | background << 8 | toneMapper;
+    auto it = p_.composite.find(key);
+    if (it != p_.composite.end()) return it->second;
+    vk::GraphicsPipelineDesc d = compositeDesc(p_.fullscreenVs, hdr ? p_.compositeHdrFs : p_.compositeFs, hdr);
+    d.fragmentConstants = {toneMapper, background};
+    return p_.composite.emplace(key, checked(vk::createGraphicsPipeline(ctx_, d))).first->second;
 }
 
 Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const std::filesystem::path& dir) const {
@@ -218,13 +267,12 @@ Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const 
     v.name = "visibility mask";
     auto visMask = vk::createGraphicsPipeline(ctx_, v);
     if (!visMask) return std::move(visMask).takeError();
-    auto shade = vk::createComputePipeline(ctx_, *shadeCs, "shade");
-    if (!shade) return std::move(shade).takeError();
+    PRISM_TRY(vk::checkComputePipeline(*shadeCs, "shade"));  // its variants come later
     auto classify = vk::createComputePipeline(ctx_, *classifyCs, "classify");
     if (!classify) return std::move(classify).takeError();
     out.visOpaque = std::move(*visOpaque);
     out.visMask = std::move(*visMask);
-    out.shade = std::move(*shade);
+    out.shadeCs = std::move(*shadeCs);
     out.classify = std::move(*classify);
     return out;
 }
@@ -262,7 +310,7 @@ Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::files
     for (auto* s : {&fwdVs, &fwdDebugFs, &wireFs})
         if (!*s) return Error{s->error()};
     PRISM_TRY(createForwardPipelines(ctx_, *fwdVs, *fwdDebugFs, samples_, "forward opaque (debug views)",
-                                     "forward blend (debug views)", out.opaqueDebug, out.blendDebug));
+                                     "forward blend (debug views)", {}, out.opaqueDebug, out.blendDebug));
 
     VkPhysicalDeviceFeatures features;
     vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
@@ -509,9 +557,6 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
         vkCmdBindIndexBuffer(cmd, gs.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
     };
-    auto hasTangents = [&](const gpu::DrawItem& d) {
-        return scene.model.meshes[d.mesh].primitives[d.primitive].hasTangents;
-    };
 
     timer.reset(cmd);
     // --- shadow maps (kept from an earlier frame when their key is unchanged) ---
@@ -555,7 +600,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
                     if (mode == scene::AlphaMode::Mask) materialDescriptors(ds, d);
                     else ds.buffer(gpu::kBindingFrame, frameUbo);
                     ds.push(cmd);
-                    gpu::DrawPush push = drawPush(d, hasTangents(d));
+                    gpu::DrawPush push = drawPush(d);
                     push.shadowLayer = layer;
                     p.pushConstants(cmd, push);
                     vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
@@ -593,9 +638,14 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
             useVis = false;
         }
     out.visibility = useVis;
+    // Each draw's surface variant: its pipeline compiles out what neither it nor the frame uses.
+    const std::vector<uint32_t> features =
+        options.specialize
+            ? featureKeys(draws, gs.materialRecords(), frameFeatures(fd.frame), config::kMaxSurfaceVariants)
+            : std::vector<uint32_t>(draws.size(), gpu::kFeatureAll);
     const VkPipelineStageFlags2 attachStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     if (useVis) {
-        recordVisibility(cmd, slot, scene, gs, env, opaque, visRects, out);
+        recordVisibility(cmd, slot, gs, env, opaque, visRects, features, out);
     } else {
         // --- main pass: opaque + mask, skybox, blend, resolve ---
         const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
@@ -639,22 +689,24 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         timer.begin(cmd, "forward");
         vkCmdBeginRendering(cmd, &ri);
         setViewport(cmd, width_, height_);
-        auto drawList = [&](const vk::Pipeline& p, const std::vector<uint32_t>& list) {
-            if (list.empty()) return;
-            p.bind(cmd);
-            bindGeometry();
+        bindGeometry();
+        auto drawList = [&](bool blended, const std::vector<uint32_t>& list) {
+            const vk::Pipeline* bound = nullptr;
             for (uint32_t i : list) {
                 const gpu::DrawItem& d = draws[i];
+                const vk::Pipeline& p = debug ? (blended ? extras_->blendDebug : extras_->opaqueDebug)
+                                              : forwardPipeline(features[i], blended);
+                if (bound != &p) p.bind(cmd), bound = &p;
                 setCulling(cmd, d);
                 pushForwardDraw(p, d);
-                p.pushConstants(cmd, drawPush(d, hasTangents(d)));
+                p.pushConstants(cmd, drawPush(d));
                 vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
                 ++out.drawCalls;
                 out.triangles += d.indexCount / 3;
             }
         };
-        drawList(debug ? extras_->opaqueDebug : p_.opaque, opaque);
-        drawList(debug ? extras_->blendDebug : p_.blend, blend);
+        drawList(false, opaque);
+        drawList(true, blend);
         vkCmdEndRendering(cmd);
         timer.end(cmd);
     }
@@ -692,7 +744,12 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     ci.colorAttachmentCount = uint32_t(outs.size());
     ci.pColorAttachments = outs.data();
     vkCmdBeginRendering(cmd, &ci);
-    const vk::Pipeline& cp = hdrOut ? p_.compositeHdr : p_.composite;
+    gpu::TonemapPush tp{};
+    tp.exposure = std::exp2(scene.render.exposure);
+    tp.mapper = uint32_t(scene.render.tonemap);
+    const uint32_t fromUniforms = ~0u;  // the composite shader's unspecialised value
+    const vk::Pipeline& cp = options.specialize ? compositePipeline(hdrOut, tp.mapper, fd.frame.counts.w)
+                                                : compositePipeline(hdrOut, fromUniforms, fromUniforms);
     cp.bind(cmd);
     setViewport(cmd, width_, height_);
     vk::Descriptors cds(cp);
@@ -701,9 +758,6 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     cds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
               env.cubeSampler.handle());
     cds.push(cmd);
-    gpu::TonemapPush tp{};
-    tp.exposure = std::exp2(scene.render.exposure);
-    tp.mapper = uint32_t(scene.render.tonemap);
     cp.pushConstants(cmd, tp);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
@@ -725,7 +779,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
             vk::Descriptors ds(extras_->wireframe);
             ds.buffer(gpu::kBindingFrame, frameUbo);
             ds.push(cmd);
-            extras_->wireframe.pushConstants(cmd, drawPush(d, hasTangents(d)));
+            extras_->wireframe.pushConstants(cmd, drawPush(d));
             vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
         }
         vkCmdEndRendering(cmd);

@@ -15,9 +15,14 @@
 // Both paths give the same picture up to the shading of internal edges (the visibility path shades a smooth
 // surface once per pixel where MSAA shades each triangle); on lavapipe the visibility path is several times
 // faster on fine meshes, because lavapipe shades fragments in 4x4 blocks for every triangle touching a block.
+// The forward, shade and composite pipelines are specialised (shaders/shared/features.h, surface_features.h):
+// each draw's pipeline compiles out the material, vertex and light features it does not use, and the composite
+// has only the frame's tone mapper and background, since lavapipe runs both sides of every branch. They are
+// made on first use, per distinct variant.
 // The render targets are made once per size and reused across frames (benchmarks render many).
 #pragma once
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,6 +57,9 @@ struct RenderOptions {
     // Visibility: wherever it is allowed (no BLEND draw, no debug view, a device with fragment-shader primitive
     // ids and standard sample locations); Forward: never. Tests compare the two.
     ShadingPath path = ShadingPath::Auto;
+    // Specialised pipelines (shaders/shared/features.h; the composite's tone mapper and background); false:
+    // the generic shaders for every draw, which test at run time what the specialised ones fix. Tests compare.
+    bool specialize = true;
 };
 
 struct RenderOutput {
@@ -119,13 +127,25 @@ public:
     uint32_t samples() const { return uint32_t(samples_); }
 
 private:
+    // The forward pass's pipelines of one surface variant (shared/features.h): opaque and mask draws, blend draws.
+    struct ForwardPipelines {
+        vk::Pipeline opaque, blend;
+    };
+    // The forward and composite pipelines are specialised (surface features; tone mapper and background) and
+    // made on first use from the SPIR-V kept here, which createPipelines checked.
     struct Pipelines {
-        vk::Pipeline opaque, blend, shadowOpaque, shadowMask, composite, compositeHdr;
+        vk::Pipeline shadowOpaque, shadowMask;
+        std::vector<uint32_t> forwardVs, forwardFs, fullscreenVs, compositeFs, compositeHdrFs;
+        std::map<uint32_t, ForwardPipelines> forward;  // by kSurfaceFeatures
+        std::map<uint32_t, vk::Pipeline> composite;    // by compositeKey()
         std::vector<std::filesystem::path> files;
     };
-    // The visibility path's, made on the first frame that takes it (with the forward path's fallback there).
+    // The visibility path's, made on the first frame that takes it (with the forward path's fallback there); the
+    // shade pipelines per surface variant, on first use.
     struct VisibilityPipelines {
-        vk::Pipeline visOpaque, visMask, classify, shade;
+        vk::Pipeline visOpaque, visMask, classify;
+        std::vector<uint32_t> shadeCs;
+        std::map<uint32_t, vk::Pipeline> shade;  // by kSurfaceFeatures
         std::vector<std::filesystem::path> files;
     };
     Renderer(vk::Context& ctx) : ctx_(ctx) {}
@@ -137,6 +157,10 @@ private:
         std::vector<std::filesystem::path> files;
     };
     Result<Pipelines> createPipelines(const std::filesystem::path& shaderDir) const;
+    // The specialised variants, made on first use.
+    const vk::Pipeline& forwardPipeline(uint32_t features, bool blend);
+    const vk::Pipeline& shadePipeline(uint32_t features);
+    const vk::Pipeline& compositePipeline(bool hdr, uint32_t toneMapper, uint32_t background);
     bool visibilitySupported() const;  // the features and formats the visibility path needs
     Result<VisibilityPipelines> createVisibilityPipelines(const std::filesystem::path& shaderDir) const;
     std::string ensureVisibilityPipelines();  // empty on success, else the error
@@ -145,10 +169,11 @@ private:
     Status checkSize(uint32_t width, uint32_t height) const;  // 1..the device's framebuffer limits
     void createTargets();
     // The visibility pass and the shade dispatches of record() (`list`: the opaque then mask draws, `rects`
-    // their screen rectangles), leaving resolved_ in GENERAL after compute writes.
-    void recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene::Scene& scene, const gpu::GpuScene& gs,
-                          const gpu::GpuEnvironment& env, const std::vector<uint32_t>& list,
-                          const std::vector<VkRect2D>& rects, FrameStats& out);
+    // their screen rectangles, `features` every draw's surface variant), leaving resolved_ in GENERAL after
+    // compute writes.
+    void recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::GpuScene& gs, const gpu::GpuEnvironment& env,
+                          const std::vector<uint32_t>& list, const std::vector<VkRect2D>& rects,
+                          const std::vector<uint32_t>& features, FrameStats& out);
     void ensureShadowLayers(uint32_t layers);
     // Set 0 of a draw: the frame, its material record and textures (bindMaterial); bindSurface adds what the
     // surface shading samples (the environment and the shadow maps): forward.frag and shade.glsl.

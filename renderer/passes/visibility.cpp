@@ -13,15 +13,13 @@
 namespace prism::passes {
 using namespace detail;
 
-void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene::Scene& scene, const gpu::GpuScene& gs,
+void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::GpuScene& gs,
                                 const gpu::GpuEnvironment& env, const std::vector<uint32_t>& list,
-                                const std::vector<VkRect2D>& rects, FrameStats& out) {
+                                const std::vector<VkRect2D>& rects, const std::vector<uint32_t>& features,
+                                FrameStats& out) {
     const auto& draws = gs.draws();
     const vk::Buffer& frameUbo = frameBuffers_[slot];
     vk::GpuTimer& timer = *timers_[slot];
-    auto hasTangents = [&](const gpu::DrawItem& d) {
-        return scene.model.meshes[d.mesh].primitives[d.primitive].hasTangents;
-    };
 
     // The frame's draw records, one uniform buffer range each, and where each draw's triangles start in the ids.
     const VkDeviceSize align = std::max<VkDeviceSize>(ctx_.properties().limits.minUniformBufferOffsetAlignment, 16);
@@ -40,7 +38,7 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene:
         v.normal1 = d.normalMatrix[1];
         v.normal2 = d.normalMatrix[2];
         v.geometry = {d.firstIndex, uint32_t(d.vertexOffset), triangles, d.indexCount / 3};
-        v.flags = {drawPush(d, hasTangents(d)).flags, 0, 0, 0};
+        v.flags = {drawPush(d).flags, 0, 0, 0};
         std::memcpy(static_cast<uint8_t*>(visDraws_[slot].mapped()) + k * stride, &v, sizeof v);
         firstTriangle[k] = triangles;
         triangles += d.indexCount / 3;
@@ -97,7 +95,7 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene:
         if (mask) bindMaterial(ds, slot, gs, d);
         else ds.buffer(gpu::kBindingFrame, frameUbo);
         ds.push(cmd);
-        gpu::DrawPush push = drawPush(d, hasTangents(d));
+        gpu::DrawPush push = drawPush(d);
         push.firstTriangle = firstTriangle[k];
         p.pushConstants(cmd, push);
         vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
@@ -179,7 +177,7 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const scene:
         vkCmdDispatch(cmd, (r.extent.width + 7) / 8, (r.extent.height + 7) / 8, 1);
         after();
 
-        const vk::Pipeline& sp = vis_->shade;
+        const vk::Pipeline& sp = shadePipeline(features[list[k]]);
         sp.bind(cmd);
         vk::Descriptors ds(sp);
         bindSurface(ds, slot, gs, env, d);

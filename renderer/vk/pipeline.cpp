@@ -53,15 +53,22 @@ void Pipeline::pushConstants(VkCommandBuffer cmd, const void* data, uint32_t siz
 
 // Creates the set layouts (set 0 as a push-descriptor set) and the pipeline layout for a reflection.
 struct PipelineBuilder {
-    static Status makeLayout(Context& ctx, Pipeline& p) {
+    // What makeLayout cannot lay out.
+    static Status checkLayout(const shader::Reflection& r) {
+        for (const shader::Binding& b : r.bindings)
+            if (b.runtimeArray)
+                return fail("%s: runtime-sized descriptor array '%s' is not supported in pipeline layouts yet",
+                            r.source.c_str(), b.name.c_str());
+        return {};
+    }
+
+    // Set layouts and pipeline layout of a reflection that passed checkLayout.
+    static void makeLayout(Context& ctx, Pipeline& p) {
         const shader::Reflection& r = p.reflection_;
         for (uint32_t set = 0; set < r.setCount(); ++set) {
             std::vector<VkDescriptorSetLayoutBinding> bindings;
             for (const shader::Binding& b : r.bindings) {
                 if (b.set != set) continue;
-                if (b.runtimeArray)
-                    return fail("%s: runtime-sized descriptor array '%s' is not supported in pipeline layouts yet",
-                                r.source.c_str(), b.name.c_str());
                 bindings.push_back({b.binding, b.type, b.count, b.stages, nullptr});
             }
             VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
@@ -79,7 +86,6 @@ struct PipelineBuilder {
         info.pushConstantRangeCount = r.pushConstants.size ? 1 : 0;
         info.pPushConstantRanges = &range;
         VK_CHECK(vkCreatePipelineLayout(ctx.device(), &info, nullptr, &p.layout_));
-        return {};
     }
 
     static VkShaderModule module(Context& ctx, std::span<const uint32_t> spirv) {
@@ -91,22 +97,60 @@ struct PipelineBuilder {
         return m;
     }
 
+    static Result<shader::Reflection> reflectGraphics(const GraphicsPipelineDesc& d);
     static Result<Pipeline> graphics(Context& ctx, const GraphicsPipelineDesc& d);
 };
 
-Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> spirv, const char* name) {
+namespace {
+
+// constant_id i takes constants[i]; nothing when empty (the shader's defaults).
+struct Specialization {
+    std::vector<VkSpecializationMapEntry> entries;
+    VkSpecializationInfo info{};
+    explicit Specialization(std::span<const uint32_t> constants) {
+        for (uint32_t i = 0; i < constants.size(); ++i)
+            entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+        info = {uint32_t(entries.size()), entries.data(), constants.size_bytes(), constants.data()};
+    }
+    const VkSpecializationInfo* get() const { return entries.empty() ? nullptr : &info; }
+};
+
+Result<shader::Reflection> reflectCompute(std::span<const uint32_t> spirv, const char* name) {
     auto reflected = shader::reflect(spirv, name ? name : "compute");
     if (!reflected) return std::move(reflected).takeError();
     if (!(reflected->stages & VK_SHADER_STAGE_COMPUTE_BIT)) return fail("%s: not a compute shader", name);
+    PRISM_TRY(PipelineBuilder::checkLayout(*reflected));
+    return std::move(*reflected);
+}
+
+}  // namespace
+
+Status checkComputePipeline(std::span<const uint32_t> spirv, const char* name) {
+    auto r = reflectCompute(spirv, name);
+    if (!r) return std::move(r).takeError();
+    return {};
+}
+
+Status checkGraphicsPipeline(const GraphicsPipelineDesc& desc) {
+    auto r = PipelineBuilder::reflectGraphics(desc);
+    if (!r) return std::move(r).takeError();
+    return {};
+}
+
+Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> spirv, const char* name,
+                                       std::span<const uint32_t> constants) {
+    auto reflected = reflectCompute(spirv, name);
+    if (!reflected) return std::move(reflected).takeError();
     Pipeline p;
     p.ctx_ = &ctx;
     p.bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
     p.reflection_ = std::move(*reflected);
-    PRISM_TRY(PipelineBuilder::makeLayout(ctx, p));
+    PipelineBuilder::makeLayout(ctx, p);
     VkShaderModule m = PipelineBuilder::module(ctx, spirv);
+    const Specialization spec(constants);
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, m, "main",
-                  nullptr};
+                  spec.get()};
     info.layout = p.layout_;
     VkResult res = vkCreateComputePipelines(ctx.device(), ctx.pipelineCache(), 1, &info, nullptr, &p.pipeline_);
     vkDestroyShaderModule(ctx.device(), m, nullptr);
@@ -115,7 +159,7 @@ Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> s
     return p;
 }
 
-Result<Pipeline> PipelineBuilder::graphics(Context& ctx, const GraphicsPipelineDesc& d) {
+Result<shader::Reflection> PipelineBuilder::reflectGraphics(const GraphicsPipelineDesc& d) {
     const std::string name = d.name ? d.name : "graphics";
     auto vs = shader::reflect(d.vertex, name + ".vert");
     if (!vs) return std::move(vs).takeError();
@@ -130,17 +174,26 @@ Result<Pipeline> PipelineBuilder::graphics(Context& ctx, const GraphicsPipelineD
     const shader::Reflection stages[] = {*vs, *fs};
     auto merged = shader::merge(stages);
     if (!merged) return std::move(merged).takeError();
+    PRISM_TRY(checkLayout(*merged));
+    return std::move(*merged);
+}
+
+Result<Pipeline> PipelineBuilder::graphics(Context& ctx, const GraphicsPipelineDesc& d) {
+    auto merged = reflectGraphics(d);
+    if (!merged) return std::move(merged).takeError();
 
     Pipeline p;
     p.ctx_ = &ctx;
     p.bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
     p.reflection_ = std::move(*merged);
-    PRISM_TRY(makeLayout(ctx, p));
+    makeLayout(ctx, p);
 
     VkShaderModule vm = module(ctx, d.vertex), fm = module(ctx, d.fragment);
+    const Specialization spec(d.fragmentConstants);
     VkPipelineShaderStageCreateInfo shaderStages[2] = {
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, vm, "main", nullptr},
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fm, "main", nullptr},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, fm, "main",
+         spec.get()},
     };
     VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vertexInput.vertexBindingDescriptionCount = uint32_t(d.vertexBindings.size());
@@ -149,7 +202,7 @@ Result<Pipeline> PipelineBuilder::graphics(Context& ctx, const GraphicsPipelineD
     // shadow pass reads positions and uvs only), without "attribute not consumed" warnings.
     std::vector<VkVertexInputAttributeDescription> attributes;
     for (const auto& a : d.vertexAttributes)
-        for (const shader::VertexInput& in : vs->vertexInputs)
+        for (const shader::VertexInput& in : p.reflection_.vertexInputs)
             if (in.location == a.location) attributes.push_back(a);
     vertexInput.vertexAttributeDescriptionCount = uint32_t(attributes.size());
     vertexInput.pVertexAttributeDescriptions = attributes.data();

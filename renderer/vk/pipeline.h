@@ -42,7 +42,8 @@ public:
     void reset();
 
 private:
-    friend Result<Pipeline> createComputePipeline(Context&, std::span<const uint32_t>, const char*);
+    friend Result<Pipeline> createComputePipeline(Context&, std::span<const uint32_t>, const char*,
+                                                  std::span<const uint32_t>);
     friend struct PipelineBuilder;
     Context* ctx_ = nullptr;
     VkPipeline pipeline_ = VK_NULL_HANDLE;
@@ -52,8 +53,11 @@ private:
     shader::Reflection reflection_;
 };
 
-// A compute pipeline from one SPIR-V module (entry point "main").
-Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> spirv, const char* name);
+// A compute pipeline from one SPIR-V module (entry point "main"). Specialization constants (`constants` here,
+// GraphicsPipelineDesc::fragmentConstants): constant_id i takes constants[i], 32 bits each; none given, the
+// shader's defaults.
+Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> spirv, const char* name,
+                                       std::span<const uint32_t> constants = {});
 
 enum class BlendMode { None, PremultipliedAlpha, Alpha, Additive };
 
@@ -76,9 +80,15 @@ struct GraphicsPipelineDesc {
     // Vertex buffers: bindings and attributes. Every vertex input the shader declares must have an attribute.
     std::vector<VkVertexInputBindingDescription> vertexBindings;
     std::vector<VkVertexInputAttributeDescription> vertexAttributes;
+    std::vector<uint32_t> fragmentConstants;  // the fragment stage's specialization constants
 };
 
 Result<Pipeline> createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& desc);
+
+// Everything the two create functions can reject, without creating anything: a renderer that makes
+// specialised variants on first use checks its shaders once, when it loads them.
+Status checkComputePipeline(std::span<const uint32_t> spirv, const char* name);
+Status checkGraphicsPipeline(const GraphicsPipelineDesc& desc);
 
 // Builds and pushes the descriptors of one set. Types come from the pipeline's reflection, so a call names only
 // the binding and the resource; a binding the shader does not declare is a programming error (aborts).

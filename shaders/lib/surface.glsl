@@ -2,13 +2,20 @@
 // 2.0 metallic-roughness material under the punctual lights (with their shadow maps) and the environment. The
 // includer declares `frame` (FrameBlock), materialTextures, irradianceMap, specularMap, brdfLut and shadowMaps at
 // the set 0 bindings of shared/frame.h, and defines PRISM_EXPLICIT_GRADIENTS when it has no implicit derivatives
-// (compute): textures are then sampled with the gradients of SurfaceInput.
+// (compute): textures are then sampled with the gradients of SurfaceInput. The specialization constant
+// kSurfaceFeatures (constant_id 0 of the includer) compiles out what the pipeline's draws do not use.
 #ifndef PRISM_LIB_SURFACE_GLSL
 #define PRISM_LIB_SURFACE_GLSL
 
+#include "shared/features.h"
 #include "shared/frame.h"
 #include "shared/material.h"
 #include "lib/pbr.glsl"
+
+layout(constant_id = 0) const uint kSurfaceFeatures = kFeatureAll;
+
+// The pipeline keeps the feature's code (shared/features.h); a constant after specialization.
+bool feature(uint bit) { return (kSurfaceFeatures & bit) != 0u; }
 
 // What the rasterizer (or the visibility path's triangle fetch) gives one shading point.
 struct SurfaceInput {
@@ -23,19 +30,25 @@ struct SurfaceInput {
     vec4 duvdx, duvdy;  // both uv sets per pixel step
 };
 
-bool hasTexture(Material material, uint slot) { return (material.flags.z & (1u << slot)) != 0u; }
+bool hasTexture(Material material, uint slot) {
+    return feature(1u << slot) && (material.flags.z & (1u << slot)) != 0u;
+}
+
+// TEXCOORD_1 where the slot reads it (and the pipeline keeps the second set).
+bool slotUsesUv1(Material material, uint slot) { return feature(kFeatureUv1) && material.uv[2u * slot].w > 0.5; }
 
 // KHR_texture_transform of the slot applied to its texCoord set.
 vec2 slotUv(Material material, SurfaceInput si, uint slot) {
     const vec4 r0 = material.uv[2u * slot], r1 = material.uv[2u * slot + 1u];
-    const vec2 uv = r0.w > 0.5 ? si.uv.zw : si.uv.xy;
+    const vec2 uv = slotUsesUv1(material, slot) ? si.uv.zw : si.uv.xy;
     return vec2(dot(r0.xy, uv) + r0.z, dot(r1.xy, uv) + r1.z);
 }
 
 // The slot's uv per pixel step (dx: xy, dy: zw): the linear part of its transform applied to its set's steps.
 vec4 slotUvGradients(Material material, SurfaceInput si, uint slot) {
     const vec4 r0 = material.uv[2u * slot], r1 = material.uv[2u * slot + 1u];
-    const vec2 dx = r0.w > 0.5 ? si.duvdx.zw : si.duvdx.xy, dy = r0.w > 0.5 ? si.duvdy.zw : si.duvdy.xy;
+    const bool uv1 = slotUsesUv1(material, slot);
+    const vec2 dx = uv1 ? si.duvdx.zw : si.duvdx.xy, dy = uv1 ? si.duvdy.zw : si.duvdy.xy;
     return vec4(dot(r0.xy, dx), dot(r1.xy, dx), dot(r0.xy, dy), dot(r1.xy, dy));
 }
 
@@ -100,10 +113,11 @@ float shadowFactor(uint layer, vec3 worldPos, vec3 n, vec3 l) {
 vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
     discarded = false;
     // --- material inputs ---
-    vec4 baseColor = material.baseColorFactor * si.color;
+    vec4 baseColor = material.baseColorFactor;
+    if (feature(kFeatureVertexColor)) baseColor *= si.color;
     if (hasTexture(material, kMaterialTextureBaseColor)) baseColor *= sampleSlot(material, si, kMaterialTextureBaseColor);
     const uint alphaMode = material.flags.x;
-    if (alphaMode == kAlphaMask) {
+    if (feature(kFeatureAlphaMask) && alphaMode == kAlphaMask) {
         if (baseColor.a < material.params2.x) discarded = true;
         baseColor.a = 1.0;
     } else if (alphaMode == kAlphaOpaque) {
@@ -121,7 +135,10 @@ vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
 #endif
     if (hasTexture(material, kMaterialTextureNormal)) {
         vec3 t, b;
-        if (si.hasTangents) {
+        // Both frames compiled in: the draw's tangents decide; one: the only kind of draw in the pipeline.
+        const bool tangentFrame =
+            !feature(kFeatureDerivedFrame) || (feature(kFeatureTangentFrame) && si.hasTangents);
+        if (tangentFrame) {
             t = si.tangent.xyz - ng * dot(ng, si.tangent.xyz);
             t = length(t) > 1e-8 ? normalize(t) : vec3(1.0, 0.0, 0.0);
             b = cross(ng, t) * (si.tangent.w < 0.0 ? -1.0 : 1.0);
@@ -192,7 +209,7 @@ vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
         return vec4(c * baseColor.a, baseColor.a);
     }
 #endif
-    if ((material.flags.y & kMaterialUnlit) != 0u) {
+    if (feature(kFeatureUnlit) && (material.flags.y & kMaterialUnlit) != 0u) {
         return vec4(baseColor.rgb * baseColor.a, baseColor.a);
     }
 
@@ -236,7 +253,7 @@ vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
         const uint type = uint(light.direction.w);
         vec3 l;
         vec3 e = light.color.rgb;
-        if (type == kLightDirectional) {
+        if (!feature(kFeatureLocalLights) || type == kLightDirectional) {
             l = -light.direction.xyz;
         } else {
             const vec3 toLight = light.position.xyz - si.worldPos;
@@ -249,7 +266,8 @@ vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
                 e *= a * a;
             }
         }
-        if (light.color.w >= 0.0 && dot(ng, l) > 0.0) e *= shadowFactor(uint(light.color.w), si.worldPos, ng, l);
+        if (feature(kFeatureShadows) && light.color.w >= 0.0 && dot(ng, l) > 0.0)
+            e *= shadowFactor(uint(light.color.w), si.worldPos, ng, l);
         color += shadePunctual(s, l, e, msScale);
     }
 
@@ -257,8 +275,10 @@ vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
     if (ibl) {
         const vec3 r = reflect(-v, n);
         const vec3 ld = textureLod(specularMap, envDirection(r), specularLod(roughness)).rgb;
-        const vec3 irr = (frame.counts.z & kFrameShIrradiance) != 0u ? max(shIrradiance(envDirection(n)), vec3(0.0))
-                                                                   : textureLod(irradianceMap, envDirection(n), 0.0).rgb;
+        const bool sh = !feature(kFeatureIrradianceCube) ||
+                        (feature(kFeatureShIrradiance) && (frame.counts.z & kFrameShIrradiance) != 0u);
+        const vec3 irr = sh ? max(shIrradiance(envDirection(n)), vec3(0.0))
+                            : textureLod(irradianceMap, envDirection(n), 0.0).rgb;
         // Roughness-dependent Fresnel (Fdez-Aguera) on the single-scattering term.
         const vec3 fr = max(vec3(1.0 - roughness), s.f0) - s.f0;
         const vec3 kS = s.f0 + fr * pow(1.0 - nv, 5.0);

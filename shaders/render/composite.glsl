@@ -14,14 +14,26 @@ layout(set = 0, binding = 1) uniform sampler2D hdr;  // resolved, premultiplied,
 layout(set = 0, binding = 10) uniform samplerCube specularMap;
 layout(push_constant, std430) uniform Push { TonemapPush p; };
 
+// Specialised per frame (renderer.cpp): the tone mapper (a kTone* value) and the background kind (frame.counts.w),
+// so that only the chosen curve and background run (lavapipe executes every branch); all ones: from the push
+// constant and the frame.
+layout(constant_id = 0) const uint kToneMapper = 0xffffffffu;
+layout(constant_id = 1) const uint kBackground = 0xffffffffu;
+
 layout(location = 0) in vec2 inNdc;
 layout(location = 0) out vec4 outLdr;  // display-linear; the SRGB attachment encodes it
 #ifdef PRISM_COMPOSITE_HDR
 layout(location = 1) out vec4 outHdr;  // scene-linear x exposure, premultiplied (EXR)
 #endif
 
+uint toneMapper() { return kToneMapper == 0xffffffffu ? p.mapper : kToneMapper; }
+
+uint backgroundKind() {  // scene::BackgroundKind: 0 skybox, 1 blur, 2 colour, 3 transparent
+    return kBackground == 0xffffffffu ? frame.counts.w : kBackground;
+}
+
 vec3 background() {
-    const uint kind = frame.counts.w;  // scene::BackgroundKind: 0 skybox, 1 blur, 2 colour, 3 transparent
+    const uint kind = backgroundKind();
     if (kind == 2u) return frame.background.rgb;
     // The view ray through this pixel: unproject a point at small depth (depth 0 is at infinity for an infinite
     // perspective projection) and take the direction from the eye; orthographic rays are all parallel.
@@ -39,12 +51,12 @@ vec3 background() {
 
 void main() {
     vec4 color = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0);
-    if (frame.counts.w != 3u) color = vec4(color.rgb + (1.0 - color.a) * background(), 1.0);
+    if (backgroundKind() != 3u) color = vec4(color.rgb + (1.0 - color.a) * background(), 1.0);
     const float a = clamp(color.a, 0.0, 1.0);
 #ifdef PRISM_COMPOSITE_HDR
     outHdr = vec4(color.rgb * p.exposure, color.a);
 #endif
     // Un-premultiply before the (non-linear) tone curve: PNG stores straight alpha.
     const vec3 straight = a > 0.0 ? color.rgb / a : vec3(0.0);
-    outLdr = vec4(toneMap(straight * p.exposure, p.mapper), a);
+    outLdr = vec4(toneMap(straight * p.exposure, toneMapper()), a);
 }

@@ -160,14 +160,16 @@ void main() {
         const float mirror = (dr.flags.x & kDrawMirrored) != 0u ? -1.0 : 1.0;
         vec3 n = vec3(0.0);
         vec4 t = vec4(0.0), uv = vec4(0.0), uvx = vec4(0.0), uvy = vec4(0.0), color = vec4(0.0);
+        // Only the attributes the pipeline's draws use (kSurfaceFeatures): each is three gathers per lane.
         [[unroll]] for (uint j = 0u; j < 3u; ++j) {
             n += bc[j] * vertexVec3(v[j], 3u);
-            t += bc[j] * vertexVec4(v[j], 6u);
-            const vec4 tex = vec4(vertexVec2(v[j], 10u), vertexVec2(v[j], 12u));
+            if (feature(kFeatureTangentFrame)) t += bc[j] * vertexVec4(v[j], 6u);
+            vec4 tex = vec4(vertexVec2(v[j], 10u), 0.0, 0.0);
+            if (feature(kFeatureUv1)) tex.zw = vertexVec2(v[j], 12u);
             uv += bc[j] * tex;
             uvx += bcx[j] * tex;
             uvy += bcy[j] * tex;
-            color += bc[j] * vertexVec4(v[j], 14u);
+            if (feature(kFeatureVertexColor)) color += bc[j] * vertexVec4(v[j], 14u);
         }
         si.normal = normalMatrix * n;
         si.tangent = vec4(mat3(dr.world) * t.xyz, t.w * mirror);

@@ -1,0 +1,47 @@
+#include "passes/surface_features.h"
+
+#include <algorithm>
+
+#include "gpu/gpu_scene.h"
+#include "shared/features.h"
+
+namespace prism::passes {
+
+uint32_t frameFeatures(const gpu::Frame& frame) {
+    uint32_t bits = 0;
+    for (uint32_t i = 0; i < frame.counts.x; ++i) {
+        const gpu::Light& l = frame.lights[i];
+        if (uint32_t(l.direction.w) != gpu::kLightDirectional) bits |= gpu::kFeatureLocalLights;
+        if (l.color.w >= 0.0f) bits |= gpu::kFeatureShadows;
+    }
+    bits |= (frame.counts.z & gpu::kFrameShIrradiance) ? gpu::kFeatureShIrradiance : gpu::kFeatureIrradianceCube;
+    return bits;
+}
+
+uint32_t drawFeatures(uint32_t frameBits, const gpu::DrawItem& draw, const gpu::Material& material) {
+    const uint32_t textures = material.flags.z & gpu::kFeatureTextures;
+    uint32_t bits = frameBits | textures;
+    if (material.flags.x == gpu::kAlphaMask) bits |= gpu::kFeatureAlphaMask;
+    if (material.flags.y & gpu::kMaterialUnlit) bits |= gpu::kFeatureUnlit;
+    if (textures & (1u << gpu::kMaterialTextureNormal))
+        bits |= draw.hasTangents ? gpu::kFeatureTangentFrame : gpu::kFeatureDerivedFrame;
+    if (draw.vertexColors) bits |= gpu::kFeatureVertexColor;
+    for (uint32_t s = 0; s < gpu::kMaterialTextureCount; ++s)
+        if ((textures & (1u << s)) && material.uv[2 * s].w > 0.5f) bits |= gpu::kFeatureUv1;
+    return bits;
+}
+
+std::vector<uint32_t> featureKeys(const std::vector<gpu::DrawItem>& draws, const std::vector<gpu::Material>& materials,
+                                  uint32_t frameBits, uint32_t maxVariants) {
+    std::vector<uint32_t> keys, distinct;
+    uint32_t all = 0;
+    for (const gpu::DrawItem& d : draws) {
+        keys.push_back(drawFeatures(frameBits, d, materials[d.material]));
+        all |= keys.back();
+        if (std::find(distinct.begin(), distinct.end(), keys.back()) == distinct.end()) distinct.push_back(keys.back());
+    }
+    if (distinct.size() > maxVariants) std::fill(keys.begin(), keys.end(), all);
+    return keys;
+}
+
+}  // namespace prism::passes
