@@ -14,6 +14,7 @@
 
 #include "config.h"
 #include "core/log.h"
+#include "gpu/texture_packing.h"
 #include "image/image.h"
 #include "vk/check.h"
 #include "vk/commands.h"
@@ -57,7 +58,14 @@ void writeTransform(Material& rec, uint32_t slot, const scene::TextureRef& ref) 
     rec.uv[2 * slot + 1] = glm::vec4(-s * t.scale.x, c * t.scale.y, t.offset.y, 0.0f);
 }
 
+// The same texture read the same way: one fetch serves both slots.
+bool sameSampling(const scene::TextureRef& a, const scene::TextureRef& b) {
+    return a.valid() && a.texture == b.texture && a.texCoord == b.texCoord && a.transform == b.transform;
+}
+
 Material makeRecord(const scene::Material& m, uint32_t textureMask) {
+    const bool orm = sameSampling(m.occlusion, m.metallicRoughness);
+    if (orm) textureMask &= ~(1u << kMaterialTextureOcclusion);  // read with the metallic-roughness texel
     Material rec{};
     rec.baseColorFactor = m.baseColorFactor;
     rec.emissive = glm::vec4(m.emissiveFactor * m.emissiveStrength, 0.0f);
@@ -65,7 +73,8 @@ Material makeRecord(const scene::Material& m, uint32_t textureMask) {
     rec.params = glm::vec4(m.metallicFactor, m.roughnessFactor, m.normal.scale, m.occlusion.scale);
     rec.params2 = glm::vec4(m.alphaCutoff, m.ior, 0.0f, 0.0f);
     rec.flags = glm::uvec4(uint32_t(m.alphaMode), (m.unlit ? kMaterialUnlit : 0u) |
-                                                      (m.doubleSided ? kMaterialDoubleSided : 0u),
+                                                      (m.doubleSided ? kMaterialDoubleSided : 0u) |
+                                                      (orm ? kMaterialOcclusionInMr : 0u),
                            textureMask, 0u);
     const auto refs = slots(m);
     for (uint32_t s = 0; s < kMaterialTextureCount; ++s) {
@@ -248,18 +257,20 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
             ranges[mi].push_back(r);
         }
 
-    // Which (image, colour space) pairs the materials read, and so which VkImages to make.
-    imageIndex_.assign(model.images.size(), {-1, -1});
-    std::vector<std::array<bool, 2>> used(model.images.size(), {false, false});
-    for (const scene::Material& m : model.materials) {
+    // The textures as uploaded (occlusion packed with metallic-roughness where a material allows), then which
+    // (image, colour space) pairs the materials read, and so which VkImages to make.
+    const TextureSet ts = packTextures(model);
+    imageIndex_.assign(ts.images.size(), {-1, -1});
+    std::vector<std::array<bool, 2>> used(ts.images.size(), {false, false});
+    for (const scene::Material& m : ts.materials) {
         const auto refs = slots(m);
         for (uint32_t s = 0; s < kMaterialTextureCount; ++s)
-            if (refs[s]->valid()) used[model.textures[size_t(refs[s]->texture)].image][slotIsSrgb(s) ? 1 : 0] = true;
+            if (refs[s]->valid()) used[ts.textures[size_t(refs[s]->texture)].image][slotIsSrgb(s) ? 1 : 0] = true;
     }
 
     const uint32_t defaultIndex = uint32_t(model.materials.size());
     records_.clear();
-    for (const scene::Material& m : model.materials) {
+    for (const scene::Material& m : ts.materials) {
         uint32_t mask = 0;
         const auto refs = slots(m);
         for (uint32_t s = 0; s < kMaterialTextureCount; ++s)
@@ -344,10 +355,10 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
         images_.emplace_back(ctx_, desc);
     }
     std::vector<TextureJob> jobs;
-    for (uint32_t i = 0; i < model.images.size(); ++i)
+    for (uint32_t i = 0; i < ts.images.size(); ++i)
         for (int srgb = 0; srgb < 2; ++srgb) {
             if (!used[i][size_t(srgb)]) continue;
-            const scene::TextureImage& im = model.images[i];
+            const scene::TextureImage& im = *ts.images[i];
             const std::string name = im.name + (srgb ? " (sRGB)" : " (linear)");
             vk::ImageDesc desc;
             desc.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
@@ -382,13 +393,13 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
     const VkSampler neutralSampler = samplerFor(scene::Sampler{});
     textureInfos_.clear();
     for (uint32_t r = 0; r < records_.size(); ++r) {
-        const scene::Material* m = r < model.materials.size() ? &model.materials[r] : nullptr;
+        const scene::Material* m = r < ts.materials.size() ? &ts.materials[r] : nullptr;
         for (uint32_t s = 0; s < kMaterialTextureCount; ++s) {
             const scene::TextureRef* ref = m ? slots(*m)[s] : nullptr;
             VkDescriptorImageInfo info{};
             info.imageLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
             if (ref && ref->valid()) {
-                const scene::Texture& t = model.textures[size_t(ref->texture)];
+                const scene::Texture& t = ts.textures[size_t(ref->texture)];
                 info.sampler = samplerFor(model.samplers[t.sampler]);
                 info.imageView = images_[size_t(imageIndex_[t.image][slotIsSrgb(s) ? 1 : 0])].view();
             } else {
@@ -431,7 +442,7 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
         std::vector<std::vector<std::vector<uint8_t>>> cpuLevels;  // per job of the batch (CPU mips only)
         while (next < jobs.size()) {
             TextureJob& job = jobs[next];
-            const scene::TextureImage& im = model.images[job.sceneImage];
+            const scene::TextureImage& im = *ts.images[job.sceneImage];
             const bool shared = next > begin && jobs[next - 1].sceneImage == job.sceneImage;
             VkDeviceSize bytes = shared ? 0 : im.rgba8.size();
             std::vector<std::vector<uint8_t>> levels;
@@ -461,7 +472,7 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
         for (size_t j = begin; j < end; ++j) {
             const TextureJob& job = jobs[j];
             if (!(j > begin && jobs[j - 1].sceneImage == job.sceneImage)) {
-                const auto& px = model.images[job.sceneImage].rgba8;
+                const auto& px = ts.images[job.sceneImage]->rgba8;
                 std::memcpy(dst + job.offset, px.data(), px.size());
             }
             for (size_t l = 0; l < job.cpuLevelOffsets.size(); ++l)

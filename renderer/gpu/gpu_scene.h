@@ -73,7 +73,8 @@ public:
     uint64_t id() const { return id_; }
 
     // The uploaded image of scene image `image` in one colour space (R8G8B8A8_SRGB or _UNORM), or null when no
-    // material slot reads it that way. For tests and debug views.
+    // material slot reads it that way (indices past the model's images: the packed ones of texture_packing.h).
+    // For tests and debug views.
     const vk::Image* textureImage(uint32_t image, bool srgb) const;
     // The neutral 1x1 textures of empty slots: white (1,1,1,1), or the flat normal (128,128,255,255).
     const vk::Image& neutralImage(bool normal) const { return images_[normal ? 1 : 0]; }

@@ -44,6 +44,7 @@ struct TextureTransform {
     glm::vec2 offset{0}, scale{1};
     float rotation = 0;  // radians
     bool identity() const { return offset == glm::vec2(0) && scale == glm::vec2(1) && rotation == 0; }
+    bool operator==(const TextureTransform&) const = default;
 };
 
 struct TextureRef {

@@ -170,14 +170,15 @@ vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
     }
 
     float metallic = material.params.x, roughness = material.params.y;
+    float ao = 1.0;
     if (hasTexture(material, kMaterialTextureMetallicRoughness)) {
         const vec4 mr = sampleSlot(material, si, kMaterialTextureMetallicRoughness);
         roughness *= mr.g;
         metallic *= mr.b;
+        if ((material.flags.y & kMaterialOcclusionInMr) != 0u) ao = 1.0 + material.params.w * (mr.r - 1.0);
     }
     metallic = clamp(metallic, 0.0, 1.0);
     roughness = clamp(roughness, 0.0, 1.0);
-    float ao = 1.0;
     if (hasTexture(material, kMaterialTextureOcclusion))
         ao = 1.0 + material.params.w * (sampleSlot(material, si, kMaterialTextureOcclusion).r - 1.0);
     vec3 emissive = material.emissive.rgb;

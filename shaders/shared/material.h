@@ -23,6 +23,9 @@ PRISM_CONST uint kMaterialTextureCount = 7u;
 // Material.flags.y bits.
 PRISM_CONST uint kMaterialUnlit = 1u;
 PRISM_CONST uint kMaterialDoubleSided = 2u;
+// Occlusion is the R channel of the metallic-roughness texture, read once for both (the glTF "ORM" packing: the
+// same texture through the same uv set and transform). The occlusion slot's bit in flags.z is then clear.
+PRISM_CONST uint kMaterialOcclusionInMr = 4u;
 
 // Material.flags.x: alpha mode (scene::AlphaMode).
 PRISM_CONST uint kAlphaOpaque = 0u;

@@ -172,10 +172,10 @@ TEST(GpuScene, MaterialRecordsFollowSharedMaterialH) {
     EXPECT_EQ(a.params, glm::vec4(0.3f, 0.6f, 1.0f, 0.8f));
     EXPECT_EQ(a.params2.x, 0.5f);
     EXPECT_FLOAT_EQ(a.params2.y, 1.4f);
-    EXPECT_EQ(a.flags, glm::uvec4(kAlphaOpaque, 0u,
-                                  (1u << kMaterialTextureBaseColor) | (1u << kMaterialTextureMetallicRoughness) |
-                                      (1u << kMaterialTextureOcclusion),
-                                  0u));
+    // Occlusion reads the metallic-roughness texture the same way (glTF's ORM packing): one fetch for both, so
+    // its slot bit is clear and the record says where occlusion is.
+    EXPECT_EQ(a.flags, glm::uvec4(kAlphaOpaque, kMaterialOcclusionInMr,
+                                  (1u << kMaterialTextureBaseColor) | (1u << kMaterialTextureMetallicRoughness), 0u));
     // KHR_texture_transform, rotation 30 degrees, scale (2, 4), offset (0.25, 0.5), texCoord 1:
     //   u' =  cos30*2 u + sin30*4 v + 0.25 = 1.7320508 u + 2 v + 0.25
     //   v' = -sin30*2 u + cos30*4 v + 0.5  = -1 u + 3.4641016 v + 0.5
@@ -212,6 +212,16 @@ TEST(GpuScene, MaterialRecordsFollowSharedMaterialH) {
     EXPECT_EQ(d.emissive, glm::vec4(0));
     EXPECT_EQ(d.flags, glm::uvec4(0));
     EXPECT_FLOAT_EQ(d.params2.y, 1.5f);
+
+    // Read through another uv set, the same texture is a separate occlusion fetch.
+    scene::Model apart = makeModel();
+    apart.materials[0].occlusion.texCoord = 1;
+    auto t = create(std::move(apart));
+    ASSERT_TRUE(t);
+    EXPECT_EQ(t->materialRecords()[0].flags.y, 0u);
+    EXPECT_EQ(t->materialRecords()[0].flags.z, (1u << kMaterialTextureBaseColor) |
+                                                   (1u << kMaterialTextureMetallicRoughness) |
+                                                   (1u << kMaterialTextureOcclusion));
 }
 
 TEST(GpuScene, DrawsPerInstanceAndPrimitive) {
@@ -454,7 +464,8 @@ TEST(GpuScene, BadIndicesAreErrors) {
 }
 
 // Upload time of a DamagedHelmet-like texture set: five 2048^2 images (base colour and emissive sRGB, the others
-// linear), with full GPU mip chains, one submit.
+// linear), with full GPU mip chains, one submit. Occlusion and metallic-roughness are packed into one image
+// (gpu/texture_packing.h); the same set with occlusion through another uv set is uploaded as five, for comparison.
 TEST(GpuScene, UploadTimeOf2048TextureSet) {
     scene::Model m;
     m.samplers = {scene::Sampler{}};
@@ -485,8 +496,18 @@ TEST(GpuScene, UploadTimeOf2048TextureSet) {
                 s->stats().uploadMs, s->stats().stagingMs, s->stats().gpuCopyMs, s->stats().gpuMipMs, ms,
                 s->stats().textureBytes / 1e6, gpu().deviceInfo().name.c_str());
     RecordProperty("upload_ms", std::to_string(s->stats().uploadMs));
-    EXPECT_EQ(s->stats().textures, 5u);
+    EXPECT_EQ(s->stats().textures, 4u) << "occlusion and metallic-roughness packed";
     EXPECT_EQ(s->textureImage(4, true)->desc().mipLevels, 12u);
+    EXPECT_EQ(s->textureImage(1, false), nullptr) << "the metallic-roughness image alone is not uploaded";
+
+    m.materials[0].occlusion.texCoord = 1;
+    const auto t1 = std::chrono::steady_clock::now();
+    auto apart = create(m);
+    ASSERT_TRUE(apart);
+    std::printf("the same, occlusion not packed: upload %.1f ms, create %.1f ms, %.1f MB\n", apart->stats().uploadMs,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count(),
+                apart->stats().textureBytes / 1e6);
+    EXPECT_EQ(apart->stats().textures, 5u);
 }
 
 }  // namespace

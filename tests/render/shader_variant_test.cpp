@@ -70,6 +70,7 @@ scene::Scene featureScene(uint32_t msaa) {
     scene::Material all;  // every slot, the normal map through TEXCOORD_1 with a transform
     all.baseColor = all.metallicRoughness = all.occlusion = all.emissive = all.specular = all.specularColor =
         pattern();
+    all.occlusion.transform.offset = glm::vec2(0.25f, 0.0f);  // its own fetch (not the metallic-roughness one)
     all.normal = pattern(1);
     all.normal.transform.scale = glm::vec2(2.0f);
     all.normal.transform.rotation = 0.3f;
@@ -78,8 +79,8 @@ scene::Scene featureScene(uint32_t msaa) {
     all.specularColorFactor = glm::vec3(0.8f, 1.0f, 0.9f);
     scene::appendModel(s.model, texturedSphere(all, true, true), glm::translate(glm::mat4(1), glm::vec3(-1.0f, 0.5f, 0)));
 
-    scene::Material masked;  // a normal map without tangents (derived frame), cut by alpha
-    masked.baseColor = masked.normal = pattern();
+    scene::Material masked;  // a normal map without tangents (derived frame), cut by alpha, occlusion in MR's R
+    masked.baseColor = masked.normal = masked.metallicRoughness = masked.occlusion = pattern();
     masked.alphaMode = scene::AlphaMode::Mask;
     masked.alphaCutoff = 0.5f;
     masked.doubleSided = true;
@@ -164,6 +165,55 @@ TEST(ShaderVariants, CompositeIsSpecialisedPerToneMapperAndBackground) {
     }
 }
 
+// Occlusion in the metallic-roughness texel's R (one fetch for both, kMaterialOcclusionInMr) against occlusion
+// fetched on its own (through TEXCOORD_1, equal to TEXCOORD_0 here): the same picture, both for glTF's ORM (one
+// texture for both slots) and for two images that the GPU scene packs into one (gpu/texture_packing.h).
+TEST(ShaderVariants, OcclusionReadWithMetallicRoughnessEqualsItsOwnFetch) {
+    auto render = [](bool twoImages, bool ownFetch) {
+        scene::Scene s = test::blankScene(96, 64);
+        s.environment.source = scene::EnvironmentSource::Procedural;
+        scene::Material m;
+        m.baseColor = m.metallicRoughness = m.occlusion = pattern();
+        m.occlusion.scale = 0.9f;
+        if (twoImages) m.occlusion.texture = 1;
+        if (ownFetch) m.occlusion.texCoord = 1;
+        scene::Model sphere = texturedSphere(m, true, false);
+        if (twoImages) {  // an occlusion image of its own: the pattern's green as grey
+            scene::TextureImage ao = patternImage();
+            for (size_t i = 0; i < ao.rgba8.size(); i += 4) ao.rgba8[i] = ao.rgba8[i + 2] = ao.rgba8[i + 1];
+            sphere.images.push_back(std::move(ao));
+            sphere.textures.push_back(scene::Texture{1, 0});
+        }
+        for (scene::Vertex& v : sphere.meshes[0].primitives[0].vertices) v.uv1 = v.uv0;
+        s.model = std::move(sphere);
+        s.camera = scene::lookAtCamera({0, 0, 1.6f}, {0, 0, 0});
+        return test::renderScene(s, true);
+    };
+    for (bool twoImages : {false, true}) {
+        const test::Rendered once = render(twoImages, false), twice = render(twoImages, true);
+        ASSERT_FALSE(once.ldr.empty());
+        ASSERT_FALSE(twice.ldr.empty());
+        auto d = image::compareImages(once.hdr, twice.hdr);
+        ASSERT_TRUE(d.ok()) << d.error();
+        EXPECT_LE(d->maxAbs, 1e-3) << (twoImages ? "two images, packed: " : "one texture: ") << d->differingPixels
+                                   << " pixels differ";
+    }
+    const test::Rendered once = render(false, false);
+    // And the occlusion shows: without it the picture is brighter.
+    auto none = [&] {
+        scene::Scene s = test::blankScene(96, 64);
+        s.environment.source = scene::EnvironmentSource::Procedural;
+        scene::Material m;
+        m.baseColor = m.metallicRoughness = pattern();
+        s.model = texturedSphere(m, true, false);
+        s.camera = scene::lookAtCamera({0, 0, 1.6f}, {0, 0, 0});
+        return test::renderScene(s, true);
+    }();
+    auto e = image::compareImages(once.hdr, none.hdr);
+    ASSERT_TRUE(e.ok()) << e.error();
+    EXPECT_GT(e->maxAbs, 0.05) << "occlusion had no effect";
+}
+
 // The keys themselves: what each draw of the scene above asks for.
 TEST(ShaderVariants, DrawFeaturesNameWhatTheDrawAndFrameUse) {
     const scene::Scene s = featureScene(1);
@@ -188,7 +238,9 @@ TEST(ShaderVariants, DrawFeaturesNameWhatTheDrawAndFrameUse) {
     EXPECT_EQ(all, gpu::kFeatureTextures | gpu::kFeatureTangentFrame | gpu::kFeatureVertexColor | gpu::kFeatureUv1);
     const uint32_t masked = passes::drawFeatures(0, draws[1], materials[draws[1].material]);
     EXPECT_EQ(masked, (1u << gpu::kMaterialTextureBaseColor) | (1u << gpu::kMaterialTextureNormal) |
-                          gpu::kFeatureAlphaMask | gpu::kFeatureDerivedFrame);
+                          (1u << gpu::kMaterialTextureMetallicRoughness) | gpu::kFeatureAlphaMask |
+                          gpu::kFeatureDerivedFrame)
+        << "occlusion is read with the metallic-roughness texel";
     const uint32_t unlit = passes::drawFeatures(0, draws[2], materials[draws[2].material]);
     EXPECT_EQ(unlit, (1u << gpu::kMaterialTextureBaseColor) | gpu::kFeatureUnlit | gpu::kFeatureVertexColor)
         << "tangents without a normal map are not fetched";
