@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 
 #include <glm/glm.hpp>
 
@@ -37,6 +38,37 @@ inline gpu::DrawPush drawPush(const gpu::DrawItem& d) {
     p.normal2 = d.normalMatrix[2];
     p.flags = (d.hasTangents ? gpu::kDrawHasTangents : 0u) | (d.mirrored ? gpu::kDrawMirrored : 0u);
     return p;
+}
+
+// A reversed-Z depth attachment, cleared to 0 (far).
+inline VkRenderingAttachmentInfo depthAttachment(VkImageView view, VkAttachmentStoreOp store) {
+    VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    da.imageView = view;
+    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    da.storeOp = store;
+    da.clearValue.depthStencil = {0.0f, 0};
+    return da;
+}
+
+// Dynamic rendering over the whole w x h target (the attachments must outlive vkCmdBeginRendering).
+inline VkRenderingInfo renderingInfo(uint32_t w, uint32_t h, std::span<const VkRenderingAttachmentInfo> colors,
+                                     const VkRenderingAttachmentInfo* depth) {
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {w, h}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = uint32_t(colors.size());
+    ri.pColorAttachments = colors.data();
+    ri.pDepthAttachment = depth;
+    return ri;
+}
+
+// The scene's vertex and index buffers, for every draw of a pass.
+inline void bindGeometry(VkCommandBuffer cmd, const gpu::GpuScene& gs) {
+    VkBuffer vb = gs.vertexBuffer().handle();
+    VkDeviceSize zero = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+    vkCmdBindIndexBuffer(cmd, gs.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
 }
 
 inline void setViewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {

@@ -551,12 +551,6 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         bindSurface(ds, slot, gs, env, d);
         ds.push(cmd);
     };
-    auto bindGeometry = [&] {
-        VkBuffer vb = gs.vertexBuffer().handle();
-        VkDeviceSize zero = 0;
-        vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-        vkCmdBindIndexBuffer(cmd, gs.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
-    };
 
     timer.reset(cmd);
     // --- shadow maps (kept from an earlier frame when their key is unchanged) ---
@@ -572,16 +566,9 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
                           kPreviousWrites, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
                                                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT});
         for (uint32_t layer = 0; layer < fd.shadows.size(); ++layer) {
-            VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-            da.imageView = shadowLayerViews_[layer];
-            da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-            da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-            da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-            da.clearValue.depthStencil = {0.0f, 0};
-            VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-            ri.renderArea = {{0, 0}, {size, size}};
-            ri.layerCount = 1;
-            ri.pDepthAttachment = &da;
+            const VkRenderingAttachmentInfo da =
+                depthAttachment(shadowLayerViews_[layer], VK_ATTACHMENT_STORE_OP_STORE);
+            const VkRenderingInfo ri = renderingInfo(size, size, {}, &da);
             vkCmdBeginRendering(cmd, &ri);
             setViewport(cmd, size, size);
             vkCmdSetDepthBias(cmd, config::kShadowBiasConstant, 0.0f, config::kShadowBiasSlope);
@@ -589,7 +576,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
             // sides, and closed meshes shadow themselves.
             vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
             vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-            bindGeometry();
+            bindGeometry(cmd, gs);
             for (scene::AlphaMode mode : {scene::AlphaMode::Opaque, scene::AlphaMode::Mask}) {
                 const vk::Pipeline& p = mode == scene::AlphaMode::Opaque ? p_.shadowOpaque : p_.shadowMask;
                 bool bound = false;
@@ -673,23 +660,13 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
             ca.resolveImageView = resolved_.view();
             ca.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         }
-        VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        da.imageView = depth_.view();
-        da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        da.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: far
-        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        ri.renderArea = {{0, 0}, {width_, height_}};
-        ri.layerCount = 1;
-        ri.colorAttachmentCount = 1;
-        ri.pColorAttachments = &ca;
-        ri.pDepthAttachment = &da;
+        const VkRenderingAttachmentInfo da = depthAttachment(depth_.view(), VK_ATTACHMENT_STORE_OP_DONT_CARE);
+        const VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
 
         timer.begin(cmd, "forward");
         vkCmdBeginRendering(cmd, &ri);
         setViewport(cmd, width_, height_);
-        bindGeometry();
+        bindGeometry(cmd, gs);
         auto drawList = [&](bool blended, const std::vector<uint32_t>& list) {
             const vk::Pipeline* bound = nullptr;
             for (uint32_t i : list) {
@@ -738,11 +715,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
         outs.push_back(a);
     }
-    VkRenderingInfo ci{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ci.renderArea = {{0, 0}, {width_, height_}};
-    ci.layerCount = 1;
-    ci.colorAttachmentCount = uint32_t(outs.size());
-    ci.pColorAttachments = outs.data();
+    const VkRenderingInfo ci = renderingInfo(width_, height_, outs, nullptr);
     vkCmdBeginRendering(cmd, &ci);
     gpu::TonemapPush tp{};
     tp.exposure = std::exp2(scene.render.exposure);
@@ -768,13 +741,11 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
                           VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
         VkRenderingAttachmentInfo wa = outs[0];
         wa.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-        VkRenderingInfo wi = ci;
-        wi.colorAttachmentCount = 1;
-        wi.pColorAttachments = &wa;
+        const VkRenderingInfo wi = renderingInfo(width_, height_, {&wa, 1}, nullptr);
         vkCmdBeginRendering(cmd, &wi);
         extras_->wireframe.bind(cmd);
         setViewport(cmd, width_, height_);
-        bindGeometry();
+        bindGeometry(cmd, gs);
         for (const gpu::DrawItem& d : draws) {
             vk::Descriptors ds(extras_->wireframe);
             ds.buffer(gpu::kBindingFrame, frameUbo);

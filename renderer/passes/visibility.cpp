@@ -66,24 +66,12 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::G
     ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
     ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // id 0: no triangle
-    VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    da.imageView = depth_.view();
-    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-    da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // the shade pass groups samples by depth
-    da.clearValue.depthStencil = {0.0f, 0};
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, {width_, height_}};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
-    ri.pColorAttachments = &ca;
-    ri.pDepthAttachment = &da;
+    // Depth is stored: the shade pass groups samples by it.
+    const VkRenderingAttachmentInfo da = depthAttachment(depth_.view(), VK_ATTACHMENT_STORE_OP_STORE);
+    const VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
     vkCmdBeginRendering(cmd, &ri);
     setViewport(cmd, width_, height_);
-    VkBuffer vb = gs.vertexBuffer().handle();
-    VkDeviceSize zero = 0;
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-    vkCmdBindIndexBuffer(cmd, gs.indexBuffer().handle(), 0, VK_INDEX_TYPE_UINT32);
+    bindGeometry(cmd, gs);
     const vk::Pipeline* bound = nullptr;
     for (size_t k = 0; k < list.size(); ++k) {
         const gpu::DrawItem& d = draws[list[k]];

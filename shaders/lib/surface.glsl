@@ -1,8 +1,8 @@
 // The surface shading of the forward pass and of the visibility path's shade pass (render/shade.glsl): a glTF
-// 2.0 metallic-roughness material under the punctual lights (with their shadow maps) and the environment. The
-// includer declares `frame` (FrameBlock), materialTextures, irradianceMap, specularMap, brdfLut and shadowMaps at
-// the set 0 bindings of shared/frame.h, and defines PRISM_EXPLICIT_GRADIENTS when it has no implicit derivatives
-// (compute): textures are then sampled with the gradients of SurfaceInput. The specialization constant
+// 2.0 metallic-roughness material under the punctual lights (with their shadow maps) and the environment. It
+// declares what it reads at the set 0 bindings of shared/frame.h (the renderer's bindSurface fills them); the
+// includer defines PRISM_EXPLICIT_GRADIENTS when it has no implicit derivatives (compute): textures are then
+// sampled with the gradients of SurfaceInput. The specialization constant
 // kSurfaceFeatures (constant_id 0 of the includer) compiles out what the pipeline's draws do not use.
 #ifndef PRISM_LIB_SURFACE_GLSL
 #define PRISM_LIB_SURFACE_GLSL
@@ -11,6 +11,15 @@
 #include "shared/frame.h"
 #include "shared/material.h"
 #include "lib/pbr.glsl"
+
+// Set 0, numbered as shared/frame.h's kBinding* constants.
+layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
+layout(set = 0, binding = 1, std140) uniform MaterialBlock { Material material; };
+layout(set = 0, binding = 2) uniform sampler2D materialTextures[kMaterialTextureCount];
+layout(set = 0, binding = 9) uniform samplerCube irradianceMap;
+layout(set = 0, binding = 10) uniform samplerCube specularMap;
+layout(set = 0, binding = 11) uniform sampler2D brdfLut;
+layout(set = 0, binding = 12) uniform sampler2DArrayShadow shadowMaps;
 
 layout(constant_id = 0) const uint kSurfaceFeatures = kFeatureAll;
 

@@ -7,13 +7,6 @@
 #include "shared/frame.h"
 #include "shared/material.h"
 
-layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
-layout(set = 0, binding = 1, std140) uniform MaterialBlock { Material material; };
-layout(set = 0, binding = 2) uniform sampler2D materialTextures[kMaterialTextureCount];
-layout(set = 0, binding = 9) uniform samplerCube irradianceMap;
-layout(set = 0, binding = 10) uniform samplerCube specularMap;
-layout(set = 0, binding = 11) uniform sampler2D brdfLut;
-layout(set = 0, binding = 12) uniform sampler2DArrayShadow shadowMaps;
 layout(push_constant, std430) uniform Push { DrawPush draw; };
 
 layout(location = 0) in vec3 inWorldPos;

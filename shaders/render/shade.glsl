@@ -27,13 +27,6 @@
 
 layout(local_size_x = 64) in;
 
-layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
-layout(set = 0, binding = 1, std140) uniform MaterialBlock { Material material; };
-layout(set = 0, binding = 2) uniform sampler2D materialTextures[kMaterialTextureCount];
-layout(set = 0, binding = 9) uniform samplerCube irradianceMap;
-layout(set = 0, binding = 10) uniform samplerCube specularMap;
-layout(set = 0, binding = 11) uniform sampler2D brdfLut;
-layout(set = 0, binding = 12) uniform sampler2DArrayShadow shadowMaps;
 layout(set = 0, binding = 15, rgba16f) uniform image2D outImage;
 layout(set = 0, binding = 16, std140) uniform DrawBlock { VisDraw dr; };
 layout(set = 0, binding = 17, std430) readonly buffer Vertices { float vertices[]; };
