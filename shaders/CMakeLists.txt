@@ -25,7 +25,7 @@ set(PRISM_SHADER_SOURCES
   render/shadow.vert    # shadow maps (depth only; MASK materials cut holes)
   render/shadow.frag
   render/shadow_opaque.frag
-  render/fullscreen.vert  # full-screen triangle
+  render/composite.vert   # the composite's full-screen triangle and sky rays
   render/composite.frag   # background behind the resolved image, exposure, tone map -> 8-bit sRGB
   render/composite_hdr.frag  # the same, also writing the scene-linear image (EXR)
   render/wireframe.frag    # the window's wireframe overlay (polygon mode LINE)

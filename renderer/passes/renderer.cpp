@@ -173,19 +173,19 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     auto shVs = spirv("render/shadow.vert", dir, out.files);
     auto shFs = spirv("render/shadow.frag", dir, out.files);
     auto shOpaqueFs = spirv("render/shadow_opaque.frag", dir, out.files);
-    auto fsVs = spirv("render/fullscreen.vert", dir, out.files);
+    auto compVs = spirv("render/composite.vert", dir, out.files);
     auto compFs = spirv("render/composite.frag", dir, out.files);
     auto compHdrFs = spirv("render/composite_hdr.frag", dir, out.files);
-    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &fsVs, &compFs, &compHdrFs})
+    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &compVs, &compFs, &compHdrFs})
         if (!*s) return Error{s->error()};
 
     // The specialised pipelines come later, per variant; their shaders are checked now.
     PRISM_TRY(vk::checkGraphicsPipeline(forwardDesc(*fwdVs, *fwdFs, samples_, "forward")));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*fsVs, *compFs, false)));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*fsVs, *compHdrFs, true)));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compFs, false)));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrFs, true)));
     out.forwardVs = std::move(*fwdVs);
     out.forwardFs = std::move(*fwdFs);
-    out.fullscreenVs = std::move(*fsVs);
+    out.compositeVs = std::move(*compVs);
     out.compositeFs = std::move(*compFs);
     out.compositeHdrFs = std::move(*compHdrFs);
 
@@ -233,7 +233,7 @@ const vk::Pipeline& Renderer::compositePipeline(bool hdr, uint32_t toneMapper, u
     const uint32_t key = (hdr ? 1u << 16 : 0u) | background << 8 | toneMapper;
     auto it = p_.composite.find(key);
     if (it != p_.composite.end()) return it->second;
-    vk::GraphicsPipelineDesc d = compositeDesc(p_.fullscreenVs, hdr ? p_.compositeHdrFs : p_.compositeFs, hdr);
+    vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, hdr ? p_.compositeHdrFs : p_.compositeFs, hdr);
     d.fragmentConstants = {toneMapper, background};
     return p_.composite.emplace(key, checked(vk::createGraphicsPipeline(ctx_, d))).first->second;
 }

@@ -135,7 +135,7 @@ private:
     // made on first use from the SPIR-V kept here, which createPipelines checked.
     struct Pipelines {
         vk::Pipeline shadowOpaque, shadowMask;
-        std::vector<uint32_t> forwardVs, forwardFs, fullscreenVs, compositeFs, compositeHdrFs;
+        std::vector<uint32_t> forwardVs, forwardFs, compositeVs, compositeFs, compositeHdrFs;
         std::map<uint32_t, ForwardPipelines> forward;  // by kSurfaceFeatures
         std::map<uint32_t, vk::Pipeline> composite;    // by compositeKey()
         std::vector<std::filesystem::path> files;

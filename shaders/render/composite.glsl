@@ -21,6 +21,7 @@ layout(constant_id = 0) const uint kToneMapper = 0xffffffffu;
 layout(constant_id = 1) const uint kBackground = 0xffffffffu;
 
 layout(location = 0) in vec2 inNdc;
+layout(location = 1) in vec3 inSky;  // the view ray in the environment's frame (render/composite.vert)
 layout(location = 0) out vec4 outLdr;  // display-linear; the SRGB attachment encodes it
 #ifdef PRISM_COMPOSITE_HDR
 layout(location = 1) out vec4 outHdr;  // scene-linear x exposure, premultiplied (EXR)
@@ -35,18 +36,7 @@ uint backgroundKind() {  // scene::BackgroundKind: 0 skybox, 1 blur, 2 colour, 3
 vec3 background() {
     const uint kind = backgroundKind();
     if (kind == 2u) return frame.background.rgb;
-    // The view ray through this pixel: unproject a point at small depth (depth 0 is at infinity for an infinite
-    // perspective projection) and take the direction from the eye; orthographic rays are all parallel.
-    vec3 d;
-    if (frame.cameraPos.w > 0.5) {
-        const vec4 q = frame.invViewProj * vec4(inNdc, 1e-3, 1.0);
-        d = normalize(q.xyz / q.w - frame.cameraPos.xyz);
-    } else {
-        d = normalize(frame.cameraDir.xyz);
-    }
-    const float c = frame.env.y, s = frame.env.z;
-    const vec3 e = vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z);
-    return textureLod(specularMap, e, frame.background.w).rgb * frame.env.x;
+    return textureLod(specularMap, inSky, frame.background.w).rgb * frame.env.x;
 }
 
 void main() {
