@@ -15,6 +15,7 @@
 #include "config.h"
 #include "core/log.h"
 #include "gpu/texture_packing.h"
+#include "shared/frame.h"
 #include "image/image.h"
 #include "vk/check.h"
 #include "vk/commands.h"
@@ -320,12 +321,20 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
     materialStride_ = alignUp(sizeof(Material), uboAlign);
     const VkDeviceSize materialBytes = materialStride_ * records_.size();
     constexpr VkBufferUsageFlags kCopy = VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    constexpr VkBufferUsageFlags kTexels = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
     vertices_ = vk::Buffer(ctx_, {std::max<VkDeviceSize>(vertexBytes, sizeof(scene::Vertex)),
-                                  VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | kCopy,
-                                  vk::MemoryUsage::GpuOnly, "scene vertices"});
-    indices_ = vk::Buffer(ctx_, {std::max<VkDeviceSize>(indexBytes, 16),
-                                 VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | kCopy,
+                                  VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | kTexels | kCopy, vk::MemoryUsage::GpuOnly,
+                                  "scene vertices"});
+    indices_ = vk::Buffer(ctx_, {std::max<VkDeviceSize>(indexBytes, 16), VK_BUFFER_USAGE_INDEX_BUFFER_BIT | kTexels | kCopy,
                                  vk::MemoryUsage::GpuOnly, "scene indices"});
+    // R32G32_SFLOAT and R32_UINT uniform texel buffers are mandatory formats; only the element limit can fail.
+    static_assert(sizeof(scene::Vertex) == kVertexTexels * 2 * sizeof(float));
+    const uint64_t maxTexels = options.maxTexelBufferElements ? options.maxTexelBufferElements
+                                                              : ctx_.properties().limits.maxTexelBufferElements;
+    if (vertices_.size() / 8 <= maxTexels && indices_.size() / 4 <= maxTexels) {
+        vertexTexels_ = vk::BufferView(ctx_, vertices_, VK_FORMAT_R32G32_SFLOAT, "scene vertex texels");
+        indexTexels_ = vk::BufferView(ctx_, indices_, VK_FORMAT_R32_UINT, "scene index texels");
+    }
     materials_ = vk::Buffer(ctx_, {materialBytes,
                                    VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | kCopy,
                                    vk::MemoryUsage::GpuOnly, "scene materials"});

@@ -44,6 +44,8 @@ struct GpuSceneOptions {
     // Staging bytes per submit (at least one image each): config::kUploadBatchBytes; tests make it tiny.
     uint64_t uploadBatchBytes = 0;  // 0 = config::kUploadBatchBytes
     bool cpuMips = false;  // make mips on the CPU as if the device could not blit-filter RGBA8 (tests the fallback)
+    // Texel-buffer elements allowed, as if the device's maxTexelBufferElements were this (tests the fallback).
+    uint64_t maxTexelBufferElements = 0;  // 0 = the device's
 };
 
 class GpuScene {
@@ -56,6 +58,12 @@ public:
 
     const vk::Buffer& vertexBuffer() const { return vertices_; }   // scene::Vertex (72 bytes), all primitives
     const vk::Buffer& indexBuffer() const { return indices_; }     // uint32, relative to each draw's vertexOffset
+    // The same buffers as texel buffers for the visibility path's shade pass: the vertices as R32G32_SFLOAT
+    // texels (kVertexTexels per vertex, shared/frame.h), the indices as R32_UINT. Null views when the scene has
+    // more texels than the device's maxTexelBufferElements (the renderer then takes the forward path).
+    VkBufferView vertexTexels() const { return vertexTexels_.handle(); }
+    VkBufferView indexTexels() const { return indexTexels_.handle(); }
+    bool hasTexelViews() const { return bool(vertexTexels_) && bool(indexTexels_); }
     const vk::Buffer& materialBuffer() const { return materials_; }  // gpu::Material at materialStride()
     VkDeviceSize materialStride() const { return materialStride_; }  // sizeof(Material) rounded to the UBO alignment
     uint32_t materialCount() const { return uint32_t(records_.size()); }  // model materials + the default one
@@ -108,6 +116,7 @@ private:
     vk::Context& ctx_;
     uint64_t id_ = 0;
     vk::Buffer vertices_, indices_, materials_;
+    vk::BufferView vertexTexels_, indexTexels_;
     VkDeviceSize materialStride_ = 0;
     std::vector<Material> records_;
     std::vector<vk::Image> images_;                  // neutral white, neutral normal, then the scene's

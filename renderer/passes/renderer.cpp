@@ -613,7 +613,8 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         visRects.push_back(screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_));
         visArea += double(visRects.back().extent.width) * visRects.back().extent.height;
     }
-    const bool visAllowed = visSupported_ && !debug && blend.empty() && visTriangles <= kMaxVisTriangles;
+    const bool visAllowed =
+        visSupported_ && gs.hasTexelViews() && !debug && blend.empty() && visTriangles <= kMaxVisTriangles;
     bool useVis = visAllowed && (options.path == ShadingPath::Visibility ||
                                  (options.path == ShadingPath::Auto &&
                                   double(visTriangles) >= config::kVisibilityMinTrianglesPerPixel * visArea));

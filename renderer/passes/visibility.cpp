@@ -173,8 +173,8 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::G
         ds.image(gpu::kBindingVisDepth, depth_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
         ds.image(gpu::kBindingVisOut, resolved_.view(), VK_IMAGE_LAYOUT_GENERAL);
         ds.buffer(gpu::kBindingVisDraw, visDraws_[slot], k * stride, sizeof(gpu::VisDraw));
-        ds.buffer(gpu::kBindingVertices, gs.vertexBuffer());
-        ds.buffer(gpu::kBindingIndices, gs.indexBuffer());
+        ds.texelBuffer(gpu::kBindingVertices, gs.vertexTexels());
+        ds.texelBuffer(gpu::kBindingIndices, gs.indexTexels());
         ds.buffer(gpu::kBindingVisWork, visWork_[slot]);
         ds.push(cmd);
         // List A: the first surface of each pixel; what is left goes to list B, which takes every surface left.

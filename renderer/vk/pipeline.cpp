@@ -337,6 +337,18 @@ Descriptors& Descriptors::images(uint32_t binding, std::span<const VkDescriptorI
     return *this;
 }
 
+Descriptors& Descriptors::texelBuffer(uint32_t binding, VkBufferView view) {
+    const shader::Binding& b = lookup(binding);
+    texelViews_.push_back(std::make_unique<VkBufferView>(view));
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstBinding = binding;
+    w.descriptorCount = 1;
+    w.descriptorType = b.type;
+    w.pTexelBufferView = texelViews_.back().get();
+    writes_.push_back(w);
+    return *this;
+}
+
 void Descriptors::push(VkCommandBuffer cmd) const {
     pipeline_.ctx()->cmdPushDescriptorSet(cmd, pipeline_.bindPoint(), pipeline_.layout(), set_, uint32_t(writes_.size()), writes_.data());
 }

@@ -99,6 +99,7 @@ public:
                         VkDeviceSize range = VK_WHOLE_SIZE);
     Descriptors& image(uint32_t binding, VkImageView view, VkImageLayout layout, VkSampler sampler = VK_NULL_HANDLE);
     Descriptors& images(uint32_t binding, std::span<const VkDescriptorImageInfo> infos);
+    Descriptors& texelBuffer(uint32_t binding, VkBufferView view);
     void push(VkCommandBuffer cmd) const;
 
 private:
@@ -108,6 +109,7 @@ private:
     std::vector<VkWriteDescriptorSet> writes_;
     std::vector<std::unique_ptr<VkDescriptorBufferInfo>> bufferInfos_;
     std::vector<std::vector<VkDescriptorImageInfo>> imageInfos_;
+    std::vector<std::unique_ptr<VkBufferView>> texelViews_;
 };
 
 }  // namespace prism::vk

@@ -149,6 +149,30 @@ void Image::reset() {
 
 // --- Sampler --------------------------------------------------------------------------------------------------
 
+BufferView::BufferView(Context& ctx, const Buffer& buffer, VkFormat format, const char* name) : ctx_(&ctx) {
+    VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    info.buffer = buffer.handle();
+    info.format = format;
+    info.offset = 0;
+    info.range = VK_WHOLE_SIZE;
+    VK_CHECK(vkCreateBufferView(ctx.device(), &info, nullptr, &view_));
+    if (name) ctx.setName(view_, VK_OBJECT_TYPE_BUFFER_VIEW, name);
+}
+
+BufferView& BufferView::operator=(BufferView&& o) noexcept {
+    if (this != &o) {
+        reset();
+        ctx_ = std::exchange(o.ctx_, nullptr);
+        view_ = std::exchange(o.view_, VK_NULL_HANDLE);
+    }
+    return *this;
+}
+
+void BufferView::reset() {
+    if (view_) vkDestroyBufferView(ctx_->device(), view_, nullptr);
+    view_ = VK_NULL_HANDLE;
+}
+
 Sampler::Sampler(Context& ctx, const SamplerDesc& desc) : ctx_(&ctx) {
     VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     info.magFilter = info.minFilter = desc.filter;

@@ -48,6 +48,28 @@ private:
     VkDeviceSize size_ = 0;
 };
 
+// A typed view of a buffer (a uniform texel buffer: samplerBuffer in GLSL). On lavapipe a texel fetch with
+// per-lane indices gathers whole texels, where a storage-buffer load with per-lane offsets loads lane by lane.
+class BufferView {
+public:
+    BufferView() = default;
+    // The whole buffer as `format` texels (its usage must include UNIFORM_TEXEL_BUFFER).
+    BufferView(Context& ctx, const Buffer& buffer, VkFormat format, const char* name);
+    ~BufferView() { reset(); }
+    BufferView(BufferView&& o) noexcept { *this = std::move(o); }
+    BufferView& operator=(BufferView&& o) noexcept;
+    BufferView(const BufferView&) = delete;
+    BufferView& operator=(const BufferView&) = delete;
+
+    VkBufferView handle() const { return view_; }
+    explicit operator bool() const { return view_ != VK_NULL_HANDLE; }
+    void reset();
+
+private:
+    Context* ctx_ = nullptr;
+    VkBufferView view_ = VK_NULL_HANDLE;
+};
+
 struct ImageDesc {
     VkFormat format = VK_FORMAT_UNDEFINED;
     uint32_t width = 1, height = 1;

@@ -2,7 +2,7 @@
 //
 // The visibility pass stored, per sample, which triangle covers it (render/vis.frag). Here each invocation reads
 // its pixel's samples, rebuilds the triangle of the first one not yet shaded (its three vertices from the scene
-// buffers), intersects the ray through the pixel centre with it for perspective-correct barycentrics, and
+// buffers), evaluates its edge functions at the pixel centre for perspective-correct barycentrics, and
 // shades that point with lib/surface.glsl, the forward pass's code. The shade counts for every sample of the
 // same draw that lies on that triangle's plane (its depth within the plane's spread over the pixel): a mesh's
 // neighbouring triangles are one smooth surface and are shaded once, while a silhouette, an occluding part of
@@ -29,8 +29,10 @@ layout(local_size_x = 64) in;
 
 layout(set = 0, binding = 15, rgba16f) uniform image2D outImage;
 layout(set = 0, binding = 16, std140) uniform DrawBlock { VisDraw dr; };
-layout(set = 0, binding = 17, std430) readonly buffer Vertices { float vertices[]; };
-layout(set = 0, binding = 18, std430) readonly buffer Indices { uint indices[]; };
+// Texel buffers, not storage buffers: on lavapipe a load with a different offset per lane runs lane by lane,
+// while a texel fetch gathers whole texels (the vertex data took about half the time).
+layout(set = 0, binding = 17) uniform samplerBuffer vertexTexels;  // shared/frame.h kVertexTexels
+layout(set = 0, binding = 18) uniform usamplerBuffer indexTexels;
 layout(push_constant, std430) uniform Push { VisPush p; };
 
 #include "render/vis_lists.glsl"
@@ -58,46 +60,17 @@ const vec2 kSampleLocations[8] =
 // most this fraction of the plane's depth change over a pixel (|d/dx| + |d/dy|): about a 6 degree bend.
 const float kPlaneTolerance = 0.05;
 
-const uint kVertexFloats = 18u;  // scene::Vertex: position 0, normal 3, tangent 6, uv0 10, uv1 12, colour 14
+// Float pair k of vertex v (shared/frame.h: the pairs of scene::Vertex).
+vec2 vertexPair(uint v, uint k) { return texelFetch(vertexTexels, int(v * kVertexTexels + k)).xy; }
 
-vec3 vertexVec3(uint v, uint at) {
-    const uint b = v * kVertexFloats + at;
-    return vec3(vertices[b], vertices[b + 1u], vertices[b + 2u]);
-}
-vec4 vertexVec4(uint v, uint at) {
-    const uint b = v * kVertexFloats + at;
-    return vec4(vertices[b], vertices[b + 1u], vertices[b + 2u], vertices[b + 3u]);
-}
-vec2 vertexVec2(uint v, uint at) {
-    const uint b = v * kVertexFloats + at;
-    return vec2(vertices[b], vertices[b + 1u]);
-}
-
-// The ray through a point of the image (pixels, y down): origin on the near plane, direction towards depth 0.5.
-// Works for perspective (infinite reversed-Z) and orthographic projections alike.
-void pixelRay(vec2 pixel, out vec3 origin, out vec3 dir) {
-    const vec2 ndc = pixel * frame.viewport.zw * 2.0 - 1.0;
-    const vec4 a = frame.invViewProj * vec4(ndc, 1.0, 1.0);
-    const vec4 b = frame.invViewProj * vec4(ndc, 0.5, 1.0);
-    origin = a.xyz / a.w;
-    dir = b.xyz / b.w - origin;
-}
-
-// Barycentrics (b1, b2) of the ray's hit on the triangle's plane (Moller-Trumbore; outside the triangle too).
-vec2 planeHit(vec3 w0, vec3 e1, vec3 e2, vec2 pixel) {
-    vec3 o, d;
-    pixelRay(pixel, o, d);
-    const vec3 pv = cross(d, e2);
-    const float det = dot(e1, pv);
-    if (abs(det) < 1e-30) return vec2(1.0 / 3.0);
-    const vec3 tv = o - w0;
-    const vec3 qv = cross(tv, e1);
-    return vec2(dot(tv, pv), dot(d, qv)) / det;
-}
-
-float ndcDepth(vec3 world) {
-    const vec4 c = frame.viewProj * vec4(world, 1.0);
-    return c.z / c.w;
+// Perspective-correct barycentrics at an NDC point from the triangle's edge functions: with c_i the clip-space
+// (x, y, w) of its vertices, the rows of the inverse of [c0 c1 c2] are cross(c1, c2), cross(c2, c0) and
+// cross(c0, c1) (the columns of `edges`), and their dot products with (x, y, 1) are the barycentrics up to a
+// common factor (2D homogeneous rasterization, Olano & Greer 1997). Exact for perspective and orthographic
+// projections alike, and for triangles that cross w = 0; outside the triangle too.
+vec3 barycentrics(vec3 u) {
+    const float sum = u.x + u.y + u.z;
+    return sum != 0.0 ? u / sum : vec3(1.0 / 3.0);  // 0: the triangle is seen edge-on
 }
 
 void main() {
@@ -136,33 +109,42 @@ void main() {
         const uint tri = id - 1u - dr.geometry.z;
         const int vertexOffset = int(dr.geometry.y);
         uint v[3];
-        [[unroll]] for (uint j = 0u; j < 3u; ++j) v[j] = uint(int(indices[dr.geometry.x + 3u * tri + j]) + vertexOffset);
+        [[unroll]] for (uint j = 0u; j < 3u; ++j)
+            v[j] = uint(int(texelFetch(indexTexels, int(dr.geometry.x + 3u * tri + j)).x) + vertexOffset);
         vec3 w[3];
-        [[unroll]] for (uint j = 0u; j < 3u; ++j) w[j] = (dr.world * vec4(vertexVec3(v[j], 0u), 1.0)).xyz;
-        const vec3 e1 = w[1] - w[0], e2 = w[2] - w[0];
-        const vec2 b = planeHit(w[0], e1, e2, centre);
-        const vec2 bx = planeHit(w[0], e1, e2, centre + vec2(1.0, 0.0));
-        const vec2 by = planeHit(w[0], e1, e2, centre + vec2(0.0, 1.0));
-        const vec3 bc = vec3(1.0 - b.x - b.y, b), bcx = vec3(1.0 - bx.x - bx.y, bx), bcy = vec3(1.0 - by.x - by.y, by);
+        vec4 c[3];   // clip space
+        vec2 pz[3];  // (position.z, normal.x)
+        [[unroll]] for (uint j = 0u; j < 3u; ++j) {
+            pz[j] = vertexPair(v[j], 1u);
+            w[j] = (dr.world * vec4(vertexPair(v[j], 0u), pz[j].x, 1.0)).xyz;
+            c[j] = frame.viewProj * vec4(w[j], 1.0);
+        }
+        const mat3 edges = mat3(cross(c[1].xyw, c[2].xyw), cross(c[2].xyw, c[0].xyw), cross(c[0].xyw, c[1].xyw));
+        // The pixel centre and its neighbours to the right and below, in NDC (a pixel is 2 / size).
+        const vec2 step = 2.0 * frame.viewport.zw;
+        const vec3 u = vec3(centre * step - 1.0, 1.0) * edges;
+        const vec3 bc = barycentrics(u);
+        const vec3 bcx = barycentrics(u + step.x * vec3(edges[0].x, edges[1].x, edges[2].x));
+        const vec3 bcy = barycentrics(u + step.y * vec3(edges[0].y, edges[1].y, edges[2].y));
 
         SurfaceInput si;
-        si.worldPos = w[0] + b.x * e1 + b.y * e2;
-        si.dpdx = (bx.x - b.x) * e1 + (bx.y - b.y) * e2;
-        si.dpdy = (by.x - b.x) * e1 + (by.y - b.y) * e2;
+        si.worldPos = bc.x * w[0] + bc.y * w[1] + bc.z * w[2];
+        si.dpdx = (bcx.x - bc.x) * w[0] + (bcx.y - bc.y) * w[1] + (bcx.z - bc.z) * w[2];
+        si.dpdy = (bcy.x - bc.x) * w[0] + (bcy.y - bc.y) * w[1] + (bcy.z - bc.z) * w[2];
         const mat3 normalMatrix = mat3(dr.normal0.xyz, dr.normal1.xyz, dr.normal2.xyz);
         const float mirror = (dr.flags.x & kDrawMirrored) != 0u ? -1.0 : 1.0;
         vec3 n = vec3(0.0);
         vec4 t = vec4(0.0), uv = vec4(0.0), uvx = vec4(0.0), uvy = vec4(0.0), color = vec4(0.0);
-        // Only the attributes the pipeline's draws use (kSurfaceFeatures): each is three gathers per lane.
+        // Only the attributes the pipeline's draws use (kSurfaceFeatures): each costs three texel fetches.
         [[unroll]] for (uint j = 0u; j < 3u; ++j) {
-            n += bc[j] * vertexVec3(v[j], 3u);
-            if (feature(kFeatureTangentFrame)) t += bc[j] * vertexVec4(v[j], 6u);
-            vec4 tex = vec4(vertexVec2(v[j], 10u), 0.0, 0.0);
-            if (feature(kFeatureUv1)) tex.zw = vertexVec2(v[j], 12u);
+            n += bc[j] * vec3(pz[j].y, vertexPair(v[j], 2u));
+            if (feature(kFeatureTangentFrame)) t += bc[j] * vec4(vertexPair(v[j], 3u), vertexPair(v[j], 4u));
+            vec4 tex = vec4(vertexPair(v[j], 5u), 0.0, 0.0);
+            if (feature(kFeatureUv1)) tex.zw = vertexPair(v[j], 6u);
             uv += bc[j] * tex;
             uvx += bcx[j] * tex;
             uvy += bcy[j] * tex;
-            if (feature(kFeatureVertexColor)) color += bc[j] * vertexVec4(v[j], 14u);
+            if (feature(kFeatureVertexColor)) color += bc[j] * vec4(vertexPair(v[j], 7u), vertexPair(v[j], 8u));
         }
         si.normal = normalMatrix * n;
         si.tangent = vec4(mat3(dr.world) * t.xyz, t.w * mirror);
@@ -172,20 +154,19 @@ void main() {
         si.color = color;
         si.hasTangents = (dr.flags.x & kDrawHasTangents) != 0u;
         // The rasterizer's facing: the sign of the triangle's area in framebuffer coordinates, from the
-        // homogeneous determinant of its clip-space (x, y, w), valid for triangles crossing w = 0 too (Olano &
-        // Greer 1997). Counter-clockwise (negative determinant with Vulkan's y-down) is front, clockwise for a
-        // mirrored draw, as the pipeline's front face says.
-        vec3 c[3];
-        [[unroll]] for (uint j = 0u; j < 3u; ++j) c[j] = (frame.viewProj * vec4(w[j], 1.0)).xyw;
-        const bool ccw = determinant(mat3(c[0], c[1], c[2])) < 0.0;
+        // homogeneous determinant of its clip-space (x, y, w), det [c0 c1 c2] = c0 . cross(c1, c2), valid for
+        // triangles crossing w = 0 too (Olano & Greer 1997). Counter-clockwise (negative determinant with Vulkan's
+        // y-down) is front, clockwise for a mirrored draw, as the pipeline's front face says.
+        const bool ccw = dot(c[0].xyw, edges[0]) < 0.0;
         si.frontFacing = mirror > 0.0 ? ccw : !ccw;
 
         // The samples this shade stands for: the same triangle, or another of the draw on (nearly) its plane.
         // Depth is affine across a plane in screen space, so the plane's depth at each sample's standard location
         // is exact; a neighbour of a smooth mesh bends away from it by a small fraction of the depth change
         // across a pixel, a crease, a silhouette or an occluding part of the mesh by more.
-        const float d0 = ndcDepth(si.worldPos);
-        const float ddx = ndcDepth(si.worldPos + si.dpdx) - d0, ddy = ndcDepth(si.worldPos + si.dpdy) - d0;
+        const vec3 cz = vec3(c[0].z, c[1].z, c[2].z), cw = vec3(c[0].w, c[1].w, c[2].w);
+        const float d0 = dot(bc, cz) / dot(bc, cw);
+        const float ddx = dot(bcx, cz) / dot(bcx, cw) - d0, ddy = dot(bcy, cz) / dot(bcy, cw) - d0;
         const float tolerance = kPlaneTolerance * (abs(ddx) + abs(ddy)) + 1e-6 * abs(d0);
         uint covered = 0u;
         [[unroll]] for (uint s = 0u; s < S; ++s) {

@@ -56,7 +56,7 @@ inline scene::Camera frontOrtho(float ymag, float z = 5.0f) {
 
 // Renders `scene` at its render settings (with `options`' debug view / wireframe; HDR always read back). The environment cache lives in a per-process scratch directory.
 inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false,
-                            const passes::RenderOptions& options = {}) {
+                            const passes::RenderOptions& options = {}, const gpu::GpuSceneOptions& sceneOptions = {}) {
     Rendered r;
     vk::Context& ctx = gpu();
     gpu::EnvironmentOptions eo;
@@ -65,7 +65,7 @@ inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false,
     auto env = gpu::loadEnvironment(ctx, scene.environment, eo);
     EXPECT_TRUE(env.ok()) << (env.ok() ? "" : env.error());
     if (!env) return r;
-    auto gs = gpu::GpuScene::create(ctx, scene.model);
+    auto gs = gpu::GpuScene::create(ctx, scene.model, sceneOptions);
     EXPECT_TRUE(gs.ok()) << (gs.ok() ? "" : gs.error());
     if (!gs) return r;
     auto renderer = passes::Renderer::create(ctx, scene.render.width, scene.render.height, scene.render.msaa);

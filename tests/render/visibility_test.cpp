@@ -99,6 +99,35 @@ TEST(VisibilityPath, TexturedMirroredDoubleSidedAndMaskedMatchTheForwardPass) {
     expectSamePicture(s, "the same, orthographic");
 }
 
+// A floor that reaches behind the camera: its two triangles cross w = 0, where the edge functions must still
+// give the visible part's barycentrics, depth and facing.
+TEST(VisibilityPath, FloorReachingBehindTheCameraMatchesTheForwardPass) {
+    scene::Scene s = litScene(192, 108, 4);
+    s.model = scene::makePlane(40.0f);  // two triangles, 20 units to each side of the camera
+    scene::appendModel(s.model, scene::makeSphere(0.5f, 64), glm::translate(glm::mat4(1), glm::vec3(0, 0.5f, 0)));
+    s.model.lights.push_back(test::shadowedSun({-0.5f, -0.7f, -0.5f}));  // makePlane replaced the model
+    s.camera = scene::lookAtCamera({0, 1.0f, 2.5f}, {0, 0.3f, 0});
+    expectSamePicture(s, "floor reaching behind the camera");
+}
+
+// Past the device's texel-buffer limit the scene has no vertex texels, and the frame takes the forward pass.
+TEST(VisibilityPath, ScenesPastTheTexelBufferLimitTakeTheForwardPass) {
+    scene::Scene s = litScene(160, 90, 4);
+    s.model = scene::makeSphere(0.5f, 64);
+    s.camera = scene::lookAtCamera({0, 0, 3}, {0, 0, 0});
+    passes::RenderOptions forward, forced;
+    forward.path = passes::ShadingPath::Forward;
+    forced.path = passes::ShadingPath::Visibility;
+    gpu::GpuSceneOptions small;
+    small.maxTexelBufferElements = 1000;  // the sphere has ~4k vertices, 37k texels
+    const test::Rendered expected = test::renderScene(s, true, forward);
+    const test::Rendered fallback = test::renderScene(s, true, forced, small);
+    EXPECT_TRUE(test::renderScene(s, false, forced).output.visibility);
+    EXPECT_FALSE(fallback.output.visibility);
+    ASSERT_FALSE(fallback.ldr.empty());
+    EXPECT_EQ(fallback.ldr.pixels, expected.ldr.pixels);
+}
+
 TEST(VisibilityPath, AutoTakesItForFineMeshesAndNotForLargeTriangles) {
     passes::RenderOptions autoPath;
     scene::Scene fine = litScene(160, 90, 4);
