@@ -22,6 +22,7 @@ enum class EnvironmentSource : uint32_t {
     Uniform,     // constant radiance `uniform` in every direction (white furnace)
 };
 
+enum class IrradianceSource : uint32_t { Cube = 0, Sh9 = 1 };
 enum class BackgroundKind : uint32_t { Skybox, Blur, Color, Transparent };
 
 struct Environment {
@@ -33,6 +34,9 @@ struct Environment {
     BackgroundKind background = BackgroundKind::Skybox;
     glm::vec3 backgroundColor{0};  // Color (linear)
     float blurRoughness = 0.5f;    // Blur: roughness of the prefiltered specular level shown
+    // The diffuse image-based light: the baked irradiance cube, or the bake's nine SH coefficients (order 2,
+    // Ramamoorthi & Hanrahan 2001), evaluated per pixel without a texture fetch.
+    IrradianceSource irradiance = IrradianceSource::Cube;
 };
 
 enum class ToneMapper : uint32_t { Aces = 0, KhronosNeutral = 1, Agx = 2, Reinhard = 3, None = 4 };

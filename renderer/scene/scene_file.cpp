@@ -38,7 +38,8 @@ const Keys kMaterialKeys = {"name",       "baseColor", "metallic",    "roughness
 const Keys kCameraKeys = {"type", "fovY", "ymag", "near", "far", "lookAt", "orbit", "gltf"};
 const Keys kLookAtKeys = {"eye", "target", "up"};
 const Keys kOrbitKeys = {"target", "theta", "phi", "radius"};
-const Keys kEnvironmentKeys = {"hdr", "ibl", "uniform", "procedural", "intensity", "rotation", "background"};
+const Keys kEnvironmentKeys = {"hdr", "ibl", "uniform", "procedural", "intensity", "rotation", "background",
+                               "irradiance"};
 const Keys kBackgroundKeys = {"blur"};
 const Keys kLightCommonKeys = {"type", "color", "intensity", "shadows"};
 const Keys kDirectionalKeys = {"direction"};
@@ -376,6 +377,9 @@ void parseEnvironment(Reader& r, const Json& j, const std::string& ptr, Environm
     }
     env.intensity = Reader::number(j, ptr, "intensity", env.intensity, kNonNegative);
     env.rotationDegrees = Reader::number(j, ptr, "rotation", env.rotationDegrees);
+    if (const Json* i = Reader::find(j, "irradiance"))
+        env.irradiance = Reader::choice(*i, ptr + "/irradiance", {"cube", "sh9"}) == "sh9" ? IrradianceSource::Sh9
+                                                                                        : IrradianceSource::Cube;
     if (const Json* b = Reader::find(j, "background")) {
         const std::string bp = ptr + "/background";
         if (b->is_string()) {

@@ -143,6 +143,7 @@ Json environmentJson(const Environment& e, const fs::path& dir) {
         case BackgroundKind::Color: j["background"] = vec3(e.backgroundColor); break;
         case BackgroundKind::Blur: j["background"] = Json::object({{"blur", num(e.blurRoughness)}}); break;
     }
+    if (e.irradiance == IrradianceSource::Sh9) j["irradiance"] = "sh9";  // absent: the cube
     return j;
 }
 

@@ -92,6 +92,9 @@ void environmentSection(ViewerState& s) {
     if (trackedCombo(s, "background", &bg, kinds, 4)) e.background = scene::BackgroundKind(bg);
     if (e.background == scene::BackgroundKind::Blur) tracked(s, "blur roughness", ImGui::SliderFloat("blur roughness", &e.blurRoughness, 0.0f, 1.0f));
     if (e.background == scene::BackgroundKind::Color) tracked(s, "colour", ImGui::ColorEdit3("colour", &e.backgroundColor.x, ImGuiColorEditFlags_Float));
+    int irr = int(e.irradiance);
+    const char* sources[] = {"irradiance cube", "SH9"};
+    if (trackedCombo(s, "diffuse", &irr, sources, 2)) e.irradiance = scene::IrradianceSource(irr);
 }
 
 void imageSection(ViewerState& s) {

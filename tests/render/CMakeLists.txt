@@ -1,8 +1,9 @@
-# The forward renderer's tests: analytic cases (white furnace, Lambert, inverse square, camera markers) and
+# The forward renderer's tests: analytic cases (white furnace, Lambert, inverse square, camera markers, the
+# diffuse IBL against the CPU references) and
 # golden images on the device, and the prism-render CLI's contract.
 prism_add_test(prism_render_tests GPU SOURCES analytic_test.cpp lighting_test.cpp tonemap_test.cpp debug_view_test.cpp
-               renderer_api_test.cpp visibility_test.cpp shader_variant_test.cpp
-               LIBS prism_passes)
+               renderer_api_test.cpp visibility_test.cpp shader_variant_test.cpp irradiance_test.cpp
+               LIBS prism_passes prism_reference)
 prism_add_test(prism_render_golden_tests GPU SOURCES golden_test.cpp LIBS prism_passes)
 if(PRISM_HAVE_SHARED)  # extended goldens on ../shared/assets/models
   target_compile_definitions(prism_render_golden_tests PRIVATE PRISM_SHARED_DIR="${PRISM_SHARED_DIR}")

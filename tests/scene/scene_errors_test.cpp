@@ -134,6 +134,9 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         {R"({"environment": {"background": {"blur": 2}}})",
          "scene.json: /environment/background/blur: must be in [0, 1], got 2"},
         {R"({"environment": {"hdr": ""}})", "scene.json: /environment/hdr: empty path"},
+        {R"({"environment": {"irradiance": "sh3"}})",
+         "scene.json: /environment/irradiance: unknown value 'sh3' (allowed: cube, sh9)"},
+        {R"({"environment": {"irradiance": 9}})", "scene.json: /environment/irradiance: expected string"},
         // lights
         {R"({"lights": [{"type": "point"}, {"type": "point", "intensity": "bright"}]})",
          "scene.json: /lights/1/intensity: expected number"},

@@ -326,6 +326,9 @@ TEST(SceneFile, EnvironmentSourcesAndBackgrounds) {
     const Scene onlyIntensity = mustParse(R"({"environment": {"intensity": 2}})");
     EXPECT_EQ(onlyIntensity.environment.source, EnvironmentSource::Procedural);
     EXPECT_FLOAT_EQ(onlyIntensity.environment.intensity, 2.0f);
+    EXPECT_EQ(onlyIntensity.environment.irradiance, IrradianceSource::Cube);
+    EXPECT_EQ(mustParse(R"({"environment": {"irradiance": "sh9"}})").environment.irradiance, IrradianceSource::Sh9);
+    EXPECT_EQ(mustParse(R"({"environment": {"irradiance": "cube"}})").environment.irradiance, IrradianceSource::Cube);
 }
 
 TEST(SceneFile, RenderToneMappers) {

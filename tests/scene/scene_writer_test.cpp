@@ -147,8 +147,10 @@ TEST(SceneWriter, EnvironmentsComeBackTheSame) {
     const fs::path ibl = b.dir.write("bake/ibl.json", "{}");
     fs::create_directories(b.dir.path() / "sub");
     Scene scene = b.parse(R"({"environment": {"hdr": "env/sky.hdr"}})");
-    auto env = [](EnvironmentSource source, fs::path file, glm::vec3 uniform, BackgroundKind bg) {
+    auto env = [](EnvironmentSource source, fs::path file, glm::vec3 uniform, BackgroundKind bg,
+                  IrradianceSource irradiance = IrradianceSource::Cube) {
         Environment e;
+        e.irradiance = irradiance;
         e.source = source;
         e.file = std::move(file);
         e.uniform = uniform;
@@ -165,6 +167,7 @@ TEST(SceneWriter, EnvironmentsComeBackTheSame) {
         env(EnvironmentSource::Uniform, {}, glm::vec3(0.5f), BackgroundKind::Color),
         env(EnvironmentSource::Uniform, {}, {1, 2, 3}, BackgroundKind::Blur),
         env(EnvironmentSource::Procedural, {}, glm::vec3(1), BackgroundKind::Skybox),
+        env(EnvironmentSource::Procedural, {}, glm::vec3(1), BackgroundKind::Skybox, IrradianceSource::Sh9),
     };
     for (const char* name : {"saved.json", "sub/saved.json"}) {
         for (const Environment& e : cases) {
@@ -181,6 +184,7 @@ TEST(SceneWriter, EnvironmentsComeBackTheSame) {
             EXPECT_EQ(l.background, e.background);
             if (e.background == BackgroundKind::Color) { EXPECT_EQ(l.backgroundColor, e.backgroundColor); }
             if (e.background == BackgroundKind::Blur) { EXPECT_FLOAT_EQ(l.blurRoughness, e.blurRoughness); }
+            EXPECT_EQ(l.irradiance, e.irradiance);
         }
     }
     // Relative to the saved file.
