@@ -197,7 +197,8 @@ int Viewer::run() {
         nlohmann::ordered_json j;
         j["frames"] = frame_;
         j["frameMs"] = {{"median", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
-                        {"min", sorted.empty() ? 0.0 : sorted.front()}};
+                        {"min", sorted.empty() ? 0.0 : sorted.front()},
+                        {"max", sorted.empty() ? 0.0 : sorted.back()}};
         nlohmann::ordered_json passes = nlohmann::ordered_json::object();
         for (const auto& p : st_.stats.passes) passes[p.name] = p.ms;
         j["passes"] = passes;

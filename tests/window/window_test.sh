@@ -93,6 +93,11 @@ JSON
   window_run "scripted run" "$scene" --window --size 320x180 --script script.json --json
   for f in a b c; do [ -s $f.png ] && [ -s $f.json ] || fail "scripted run: $f.png / $f.json not written"; done
   grep -q '"frames":18' out.txt || fail "scripted run: --json does not report 18 frames (Escape closes before the 19th): $(cat out.txt)"
+  python3 -c '
+import json, sys
+t = open(sys.argv[1]).read()
+f = json.loads(t[t.index("{"):t.rindex("}") + 1])["frameMs"]
+assert 0 < f["min"] <= f["median"] <= f["max"], f' out.txt || fail "scripted run: --json frameMs is not min <= median <= max: $(cat out.txt)"
   [ "$(size_of a.png)" = 320x180 ] || fail "a.png is $(size_of a.png), expected 320x180"
   [ "$(size_of b.png)" = 256x144 ] || fail "b.png is $(size_of b.png), expected 256x144 (after the resize)"
   [ "$(size_of c.png)" = 320x180 ] || fail "c.png is $(size_of c.png), expected 320x180 (after 1x1 and back)"
