@@ -308,15 +308,17 @@ const shader::Binding& Descriptors::lookup(uint32_t binding) const {
     return *b;
 }
 
-Descriptors& Descriptors::buffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize range) {
-    const shader::Binding& b = lookup(binding);
-    bufferInfos_.push_back(std::make_unique<VkDescriptorBufferInfo>(VkDescriptorBufferInfo{buffer.handle(), offset, range}));
+VkWriteDescriptorSet& Descriptors::write(uint32_t binding, uint32_t count) {
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     w.dstBinding = binding;
-    w.descriptorCount = 1;
-    w.descriptorType = b.type;
-    w.pBufferInfo = bufferInfos_.back().get();
-    writes_.push_back(w);
+    w.descriptorCount = count;
+    w.descriptorType = lookup(binding).type;
+    return writes_.emplace_back(w);
+}
+
+Descriptors& Descriptors::buffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize range) {
+    bufferInfos_.push_back(std::make_unique<VkDescriptorBufferInfo>(VkDescriptorBufferInfo{buffer.handle(), offset, range}));
+    write(binding, 1).pBufferInfo = bufferInfos_.back().get();
     return *this;
 }
 
@@ -326,26 +328,14 @@ Descriptors& Descriptors::image(uint32_t binding, VkImageView view, VkImageLayou
 }
 
 Descriptors& Descriptors::images(uint32_t binding, std::span<const VkDescriptorImageInfo> infos) {
-    const shader::Binding& b = lookup(binding);
     imageInfos_.emplace_back(infos.begin(), infos.end());
-    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    w.dstBinding = binding;
-    w.descriptorCount = uint32_t(infos.size());
-    w.descriptorType = b.type;
-    w.pImageInfo = imageInfos_.back().data();
-    writes_.push_back(w);
+    write(binding, uint32_t(infos.size())).pImageInfo = imageInfos_.back().data();
     return *this;
 }
 
 Descriptors& Descriptors::texelBuffer(uint32_t binding, VkBufferView view) {
-    const shader::Binding& b = lookup(binding);
     texelViews_.push_back(std::make_unique<VkBufferView>(view));
-    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    w.dstBinding = binding;
-    w.descriptorCount = 1;
-    w.descriptorType = b.type;
-    w.pTexelBufferView = texelViews_.back().get();
-    writes_.push_back(w);
+    write(binding, 1).pTexelBufferView = texelViews_.back().get();
     return *this;
 }
 

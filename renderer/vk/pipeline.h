@@ -104,6 +104,8 @@ public:
 
 private:
     const shader::Binding& lookup(uint32_t binding) const;
+    // A write of `count` descriptors at the binding, typed as the reflection says; the caller points it at data.
+    VkWriteDescriptorSet& write(uint32_t binding, uint32_t count);
     const Pipeline& pipeline_;
     uint32_t set_;
     std::vector<VkWriteDescriptorSet> writes_;
