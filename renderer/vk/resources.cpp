@@ -147,7 +147,7 @@ void Image::reset() {
     view_ = VK_NULL_HANDLE;
 }
 
-// --- Sampler --------------------------------------------------------------------------------------------------
+// --- BufferView -----------------------------------------------------------------------------------------------
 
 BufferView::BufferView(Context& ctx, const Buffer& buffer, VkFormat format, const char* name) : ctx_(&ctx) {
     VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
@@ -172,6 +172,8 @@ void BufferView::reset() {
     if (view_) vkDestroyBufferView(ctx_->device(), view_, nullptr);
     view_ = VK_NULL_HANDLE;
 }
+
+// --- Sampler --------------------------------------------------------------------------------------------------
 
 Sampler::Sampler(Context& ctx, const SamplerDesc& desc) : ctx_(&ctx) {
     VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};

@@ -30,7 +30,7 @@ layout(local_size_x = 64) in;
 layout(set = 0, binding = 15, rgba16f) uniform image2D outImage;
 layout(set = 0, binding = 16, std140) uniform DrawBlock { VisDraw dr; };
 // Texel buffers, not storage buffers: on lavapipe a load with a different offset per lane runs lane by lane,
-// while a texel fetch gathers whole texels (the vertex data took about half the time).
+// while a texel fetch gathers whole texels (DamagedHelmet's shade pass went from 43-50 to ~40 ms).
 layout(set = 0, binding = 17) uniform samplerBuffer vertexTexels;  // shared/frame.h kVertexTexels
 layout(set = 0, binding = 18) uniform usamplerBuffer indexTexels;
 layout(push_constant, std430) uniform Push { VisPush p; };
@@ -135,7 +135,7 @@ void main() {
         const float mirror = (dr.flags.x & kDrawMirrored) != 0u ? -1.0 : 1.0;
         vec3 n = vec3(0.0);
         vec4 t = vec4(0.0), uv = vec4(0.0), uvx = vec4(0.0), uvy = vec4(0.0), color = vec4(0.0);
-        // Only the attributes the pipeline's draws use (kSurfaceFeatures): each costs three texel fetches.
+        // Only the attributes the pipeline's draws use (kSurfaceFeatures): one or two texel fetches per vertex each.
         [[unroll]] for (uint j = 0u; j < 3u; ++j) {
             n += bc[j] * vec3(pz[j].y, vertexPair(v[j], 2u));
             if (feature(kFeatureTangentFrame)) t += bc[j] * vec4(vertexPair(v[j], 3u), vertexPair(v[j], 4u));
