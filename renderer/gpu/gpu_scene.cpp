@@ -61,7 +61,7 @@ void writeTransform(Material& rec, uint32_t slot, const scene::TextureRef& ref) 
 
 // The same texture read the same way: one fetch serves both slots.
 bool sameSampling(const scene::TextureRef& a, const scene::TextureRef& b) {
-    return a.valid() && a.texture == b.texture && a.texCoord == b.texCoord && a.transform == b.transform;
+    return a.valid() && a.texture == b.texture && a.sameCoordinates(b);
 }
 
 Material makeRecord(const scene::Material& m, uint32_t textureMask) {

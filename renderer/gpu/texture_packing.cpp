@@ -15,9 +15,7 @@ TextureSet packTextures(const scene::Model& model) {
     std::map<std::pair<uint32_t, uint32_t>, int32_t> made;  // (occlusion texture, metallic-roughness texture) -> packed
     for (scene::Material& m : out.materials) {
         scene::TextureRef &ao = m.occlusion, &mr = m.metallicRoughness;
-        if (!ao.valid() || !mr.valid() || ao.texture == mr.texture || ao.texCoord != mr.texCoord ||
-            ao.transform != mr.transform)
-            continue;
+        if (!ao.valid() || !mr.valid() || ao.texture == mr.texture || !ao.sameCoordinates(mr)) continue;
         const scene::Texture &aoTex = model.textures[size_t(ao.texture)], &mrTex = model.textures[size_t(mr.texture)];
         const scene::TextureImage &aoIm = model.images[aoTex.image], &mrIm = model.images[mrTex.image];
         if (aoTex.sampler != mrTex.sampler || aoIm.width != mrIm.width || aoIm.height != mrIm.height) continue;

@@ -137,7 +137,7 @@ private:
         vk::Pipeline shadowOpaque, shadowMask;
         std::vector<uint32_t> forwardVs, forwardFs, compositeVs, compositeFs, compositeHdrFs;
         std::map<uint32_t, ForwardPipelines> forward;  // by kSurfaceFeatures
-        std::map<uint32_t, vk::Pipeline> composite;    // by compositeKey()
+        std::map<uint32_t, vk::Pipeline> composite;    // by (hdr, background, tone mapper)
         std::vector<std::filesystem::path> files;
     };
     // The visibility path's, made on the first frame that takes it (with the forward path's fallback there); the

@@ -53,6 +53,8 @@ struct TextureRef {
     float scale = 1;       // normalTexture.scale or occlusionTexture.strength; 1 otherwise
     TextureTransform transform;
     bool valid() const { return texture >= 0; }
+    // Read through the same uv set and transform (possibly of different textures).
+    bool sameCoordinates(const TextureRef& o) const { return texCoord == o.texCoord && transform == o.transform; }
 };
 
 // glTF 2.0 metallic-roughness material plus the supported KHR_materials_* extensions. Defaults are glTF's.

@@ -19,7 +19,7 @@ layout(push_constant, std430) uniform Push { EquirectToCubeParams p; };
 // those that are not bright.
 vec3 lookup(vec3 d, float c, float s, bool rest) {
     const ivec2 size = imageSize(equirect);
-    const vec2 x = equirectUv(vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z)) * vec2(size) - 0.5;
+    const vec2 x = equirectUv(rotateY(d, c, s)) * vec2(size) - 0.5;
     const vec2 x0 = floor(x), f = x - x0;
     int i0 = int(x0.x);
     if (i0 < 0) i0 += size.x;

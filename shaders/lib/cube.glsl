@@ -34,6 +34,10 @@ float cubeTexelSolidAngle(uvec2 xy, uint n) {
            cubeAreaElement(hi.x, hi.y);
 }
 
+// A direction turned into the environment's frame: rotated about +Y by the angle whose cosine and sine are c and s
+// (the scene's environment rotation; the bake's --rotate).
+vec3 rotateY(vec3 d, float c, float s) { return vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z); }
+
 // Equirect texture coordinate of a unit direction: u = 0.5 + atan2(z, x) / 2pi, v = acos(y) / pi.
 vec2 equirectUv(vec3 d) {
     return vec2(0.5 + atan(d.z, d.x) * (0.5 / PI), acos(clamp(d.y, -1.0, 1.0)) * (1.0 / PI));

@@ -10,6 +10,7 @@
 #include "shared/features.h"
 #include "shared/frame.h"
 #include "shared/material.h"
+#include "lib/cube.glsl"
 #include "lib/pbr.glsl"
 
 // Set 0, numbered as shared/frame.h's kBinding* constants.
@@ -70,10 +71,7 @@ vec4 sampleSlot(Material material, SurfaceInput si, uint slot) {
 #endif
 }
 
-vec3 envDirection(vec3 d) {
-    const float c = frame.env.y, s = frame.env.z;
-    return vec3(c * d.x + s * d.z, d.y, -s * d.x + c * d.z);
-}
+vec3 envDirection(vec3 d) { return rotateY(d, frame.env.y, frame.env.z); }
 
 // Specular LOD of a roughness under the manifest's per-mip roughness table (piecewise linear).
 float specularLod(float roughness) {

@@ -20,8 +20,7 @@ layout(push_constant, std430) uniform Push { TonemapPush p; };
 layout(constant_id = 0) const uint kToneMapper = 0xffffffffu;
 layout(constant_id = 1) const uint kBackground = 0xffffffffu;
 
-layout(location = 0) in vec2 inNdc;
-layout(location = 1) in vec3 inSky;  // the view ray in the environment's frame (render/composite.vert)
+layout(location = 0) in vec3 inSky;  // the view ray in the environment's frame (render/composite.vert)
 layout(location = 0) out vec4 outLdr;  // display-linear; the SRGB attachment encodes it
 #ifdef PRISM_COMPOSITE_HDR
 layout(location = 1) out vec4 outHdr;  // scene-linear x exposure, premultiplied (EXR)

@@ -28,10 +28,10 @@ PRISM_CONST uint kBindingVisOut = 15u;       // image2D rgba16f: the resolved, p
 PRISM_CONST uint kBindingVisDraw = 16u;      // uniform VisDraw: the dispatch's draw
 PRISM_CONST uint kBindingVertices = 17u;     // scene::Vertex[] as R32G32_SFLOAT texels (kVertexTexels each)
 PRISM_CONST uint kBindingIndices = 18u;      // R32_UINT texels (relative to each draw's vertexOffset)
+PRISM_CONST uint kBindingVisWork = 19u;      // VisListHeader[2 x draws], then uvec2 entries (pixel, sample mask)
 // scene::Vertex in float pairs: position.xy | position.z normal.x | normal.yz | tangent.xy | tangent.zw | uv0 |
 // uv1 | colour.rg | colour.ba.
 PRISM_CONST uint kVertexTexels = 9u;
-PRISM_CONST uint kBindingVisWork = 19u;      // VisListHeader[2 x draws], then uvec2 entries (pixel, sample mask)
 
 // Light.direction.w: type (scene::LightType).
 PRISM_CONST uint kLightDirectional = 0u;
