@@ -176,18 +176,24 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     auto compVs = spirv("render/composite.vert", dir, out.files);
     auto compFs = spirv("render/composite.frag", dir, out.files);
     auto compHdrFs = spirv("render/composite_hdr.frag", dir, out.files);
-    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &compVs, &compFs, &compHdrFs})
+    auto compMsFs = spirv("render/composite_msaa.frag", dir, out.files);
+    auto compHdrMsFs = spirv("render/composite_hdr_msaa.frag", dir, out.files);
+    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &compVs, &compFs, &compHdrFs, &compMsFs, &compHdrMsFs})
         if (!*s) return Error{s->error()};
 
     // The specialised pipelines come later, per variant; their shaders are checked now.
     PRISM_TRY(vk::checkGraphicsPipeline(forwardDesc(*fwdVs, *fwdFs, samples_, "forward")));
     PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compFs, false)));
     PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrFs, true)));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compMsFs, false)));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrMsFs, true)));
     out.forwardVs = std::move(*fwdVs);
     out.forwardFs = std::move(*fwdFs);
     out.compositeVs = std::move(*compVs);
     out.compositeFs = std::move(*compFs);
     out.compositeHdrFs = std::move(*compHdrFs);
+    out.compositeMsaaFs = std::move(*compMsFs);
+    out.compositeHdrMsaaFs = std::move(*compHdrMsFs);
 
     vk::GraphicsPipelineDesc sh;
     sh.vertex = *shVs;
@@ -229,12 +235,14 @@ const vk::Pipeline& Renderer::shadePipeline(uint32_t features) {
         .first->second;
 }
 
-const vk::Pipeline& Renderer::compositePipeline(bool hdr, uint32_t toneMapper, uint32_t background) {
-    const uint32_t key = (hdr ? 1u << 16 : 0u) | background << 8 | toneMapper;
+const vk::Pipeline& Renderer::compositePipeline(bool hdr, bool msaa, uint32_t toneMapper, uint32_t background) {
+    const auto key = std::make_tuple(hdr, msaa, toneMapper, background);
     auto it = p_.composite.find(key);
     if (it != p_.composite.end()) return it->second;
-    vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, hdr ? p_.compositeHdrFs : p_.compositeFs, hdr);
-    d.fragmentConstants = {toneMapper, background};
+    const std::vector<uint32_t>& fs = msaa ? (hdr ? p_.compositeHdrMsaaFs : p_.compositeMsaaFs)
+                                           : (hdr ? p_.compositeHdrFs : p_.compositeFs);
+    vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, fs, hdr);
+    d.fragmentConstants = {toneMapper, background, uint32_t(samples_)};
     return p_.composite.emplace(key, checked(vk::createGraphicsPipeline(ctx_, d))).first->second;
 }
 
@@ -345,7 +353,7 @@ void Renderer::createTargets() {
     color_ = {};
     if (samples_ != VK_SAMPLE_COUNT_1_BIT)
         color_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, samples_,
-                                  attach | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT, "msaa colour"});
+                                  attach | VK_IMAGE_USAGE_SAMPLED_BIT, "msaa colour"});
     const bool vis = visSupported_;  // the images the shade pass reads and writes need these usages
     depth_ = vk::Image(ctx_, {kDepthFormat, width_, height_, 1, 1, false, samples_,
                               VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
@@ -638,11 +646,8 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     } else {
         // --- main pass: opaque + mask, skybox, blend, resolve ---
         const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
-        if (msaa)
-            vk::imageBarrier(cmd, color_,
-                             {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, kPreviousFrame,
-                              attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-        vk::imageBarrier(cmd, resolved_,
+        // With MSAA the composite reads the samples and averages them itself (render/composite.glsl): no resolve.
+        vk::imageBarrier(cmd, msaa ? color_ : resolved_,
                          {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                           kPreviousFrame, attachStages, kPreviousWrites, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
         vk::imageBarrier(cmd, depth_,
@@ -655,13 +660,8 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         ca.imageView = msaa ? color_.view() : resolved_.view();
         ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        ca.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+        ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
         ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // the background is composited later
-        if (msaa) {
-            ca.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-            ca.resolveImageView = resolved_.view();
-            ca.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        }
         const VkRenderingAttachmentInfo da = depthAttachment(depth_.view(), VK_ATTACHMENT_STORE_OP_DONT_CARE);
         const VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
 
@@ -692,13 +692,16 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
 
     // --- composite + tone map ---
     timer.begin(cmd, "composite");
+    // What it reads: the visibility path's resolved image, or the forward pass's (MSAA) colour.
+    const bool readMsaa = !useVis && samples_ != VK_SAMPLE_COUNT_1_BIT;
+    const vk::Image& radiance = readMsaa ? color_ : resolved_;
     if (useVis)
         vk::imageBarrier(cmd, resolved_,
                          {VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
     else
-        vk::imageBarrier(cmd, resolved_,
+        vk::imageBarrier(cmd, radiance,
                          {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                           attachStages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                           VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
@@ -723,13 +726,13 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     tp.exposure = std::exp2(scene.render.exposure);
     tp.mapper = uint32_t(scene.render.tonemap);
     const uint32_t fromUniforms = ~0u;  // the composite shader's unspecialised value
-    const vk::Pipeline& cp = options.specialize ? compositePipeline(hdrOut, tp.mapper, fd.frame.counts.w)
-                                                : compositePipeline(hdrOut, fromUniforms, fromUniforms);
+    const vk::Pipeline& cp = options.specialize ? compositePipeline(hdrOut, readMsaa, tp.mapper, fd.frame.counts.w)
+                                                : compositePipeline(hdrOut, readMsaa, fromUniforms, fromUniforms);
     cp.bind(cmd);
     setViewport(cmd, width_, height_);
     vk::Descriptors cds(cp);
     cds.buffer(gpu::kBindingFrame, frameUbo);
-    cds.image(1, resolved_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
+    cds.image(1, radiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
     cds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
               env.cubeSampler.handle());
     cds.push(cmd);

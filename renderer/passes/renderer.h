@@ -1,9 +1,10 @@
 // The renderer: one frame of a scene into an offscreen image, read back for PNG/EXR, with GPU timestamps per
 // pass. Passes, in order:
 //   shadow     depth of each shadow caster (directional: fitted orthographic; spot: perspective)
-//   then one of two paths to the resolved image (single-sample RGBA16F, premultiplied, alpha = coverage):
+//   then one of two paths to the frame's radiance (RGBA16F, premultiplied, alpha = coverage):
 //   forward    OPAQUE then MASK draws, reversed-Z depth (clear 0, GREATER_OR_EQUAL), MSAA; BLEND draws sorted
-//              back to front, premultiplied alpha, depth test without writes; MSAA resolve (dynamic rendering)
+//              back to front, premultiplied alpha, depth test without writes; with MSAA the samples are stored
+//              and the composite averages them (a resolve pass of its own cost lavapipe more)
 //   or, when the frame has no BLEND draw and no debug view and its meshes are fine for their size on screen
 //   (RenderOptions::path, config::kVisibilityMinTrianglesPerPixel):
 //   visibility OPAQUE then MASK draws, storing per sample which triangle it sees (render/vis.frag), MSAA
@@ -25,6 +26,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/result.h"
@@ -136,8 +138,10 @@ private:
     struct Pipelines {
         vk::Pipeline shadowOpaque, shadowMask;
         std::vector<uint32_t> forwardVs, forwardFs, compositeVs, compositeFs, compositeHdrFs;
+        std::vector<uint32_t> compositeMsaaFs, compositeHdrMsaaFs;  // reading the MSAA colour image
         std::map<uint32_t, ForwardPipelines> forward;  // by kSurfaceFeatures
-        std::map<uint32_t, vk::Pipeline> composite;    // by (hdr, background, tone mapper)
+        // by (hdr, msaa, tone mapper, background)
+        std::map<std::tuple<bool, bool, uint32_t, uint32_t>, vk::Pipeline> composite;
         std::vector<std::filesystem::path> files;
     };
     // The visibility path's, made on the first frame that takes it (with the forward path's fallback there); the
@@ -160,7 +164,8 @@ private:
     // The specialised variants, made on first use.
     const vk::Pipeline& forwardPipeline(uint32_t features, bool blend);
     const vk::Pipeline& shadePipeline(uint32_t features);
-    const vk::Pipeline& compositePipeline(bool hdr, uint32_t toneMapper, uint32_t background);
+    // `msaa`: it reads the forward pass's multisampled colour (and resolves it) instead of the resolved image.
+    const vk::Pipeline& compositePipeline(bool hdr, bool msaa, uint32_t toneMapper, uint32_t background);
     bool visibilitySupported() const;  // the features and formats the visibility path needs
     Result<VisibilityPipelines> createVisibilityPipelines(const std::filesystem::path& shaderDir) const;
     std::string ensureVisibilityPipelines();  // empty on success, else the error
@@ -190,7 +195,7 @@ private:
     bool visSupported_ = false;  // visibilitySupported(), once
     std::filesystem::path shaderDir_;  // what the pipelines were compiled from (empty: embedded)
     std::vector<std::filesystem::path> shaderFiles_;
-    vk::Image color_;     // MSAA RGBA16F (unused when msaa == 1)
+    vk::Image color_;     // MSAA RGBA16F, the forward pass's (unused when msaa == 1); the composite resolves it
     vk::Image depth_;     // D32, MSAA (sampled by the shade pass)
     vk::Image visIds_;    // R32_SFLOAT, MSAA: 1 + the triangle each sample sees (visibility path, made on use)
     vk::Image resolved_;  // RGBA16F, single sample: the HDR result

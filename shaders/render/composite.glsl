@@ -1,4 +1,4 @@
-// The last pass, one fragment per output pixel (no MSAA): the background behind the resolved geometry, then
+// The last pass, one fragment per output pixel: the background behind the resolved geometry, then
 // exposure, tone mapping and the sRGB encode (done by the R8G8B8A8_SRGB attachment's store).
 //
 // The forward pass clears to transparent black and draws premultiplied radiance, so after the MSAA resolve
@@ -10,7 +10,14 @@
 #include "shared/tonemap.h"
 
 layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
-layout(set = 0, binding = 1) uniform sampler2D hdr;  // resolved, premultiplied, scene-linear
+#ifdef PRISM_COMPOSITE_MSAA
+// The forward pass's multisampled image, averaged here: what its MSAA resolve would store, without the resolve
+// pass (on lavapipe a full-screen pass of its own: ~8 ms at 1280x720 with 4 samples, against ~5 ms more here).
+layout(set = 0, binding = 1) uniform sampler2DMS hdr;  // premultiplied, scene-linear
+layout(constant_id = 2) const int kSamples = 4;        // the image's sample count
+#else
+layout(set = 0, binding = 1) uniform sampler2D hdr;  // resolved (the visibility path, or no MSAA)
+#endif
 layout(set = 0, binding = 10) uniform samplerCube specularMap;
 layout(push_constant, std430) uniform Push { TonemapPush p; };
 
@@ -38,8 +45,19 @@ vec3 background() {
     return textureLod(specularMap, inSky, frame.background.w).rgb * frame.env.x;
 }
 
+// The pixel's premultiplied radiance and coverage.
+vec4 resolvedColor(ivec2 px) {
+#ifdef PRISM_COMPOSITE_MSAA
+    vec4 sum = vec4(0.0);
+    for (int s = 0; s < kSamples; ++s) sum += texelFetch(hdr, px, s);
+    return sum * (1.0 / float(kSamples));
+#else
+    return texelFetch(hdr, px, 0);
+#endif
+}
+
 void main() {
-    vec4 color = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0);
+    vec4 color = resolvedColor(ivec2(gl_FragCoord.xy));
     if (backgroundKind() != 3u) color = vec4(color.rgb + (1.0 - color.a) * background(), 1.0);
     const float a = clamp(color.a, 0.0, 1.0);
 #ifdef PRISM_COMPOSITE_HDR

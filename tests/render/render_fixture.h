@@ -54,9 +54,12 @@ inline scene::Camera frontOrtho(float ymag, float z = 5.0f) {
     return c;
 }
 
-// Renders `scene` at its render settings (with `options`' debug view / wireframe; HDR always read back). The environment cache lives in a per-process scratch directory.
+// Renders `scene` at its render settings (with `options`' debug view / wireframe; HDR read back unless
+// `readHdr` is false, which leaves the composite without its EXR output). The environment cache lives in a
+// per-process scratch directory.
 inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false,
-                            const passes::RenderOptions& options = {}, const gpu::GpuSceneOptions& sceneOptions = {}) {
+                            const passes::RenderOptions& options = {}, const gpu::GpuSceneOptions& sceneOptions = {},
+                            bool readHdr = true) {
     Rendered r;
     vk::Context& ctx = gpu();
     gpu::EnvironmentOptions eo;
@@ -72,7 +75,7 @@ inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false,
     EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error());
     if (!renderer) return r;
     passes::RenderOptions ro = options;
-    ro.readHdr = true;
+    ro.readHdr = readHdr;
     ro.readLdr = readLdr;
     auto out = (*renderer)->render(scene, **gs, *env, ro);
     EXPECT_TRUE(out.ok()) << (out.ok() ? "" : out.error());
