@@ -644,7 +644,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     if (useVis) {
         recordVisibility(cmd, slot, gs, env, opaque, visRects, features, out);
     } else {
-        // --- main pass: opaque + mask, skybox, blend, resolve ---
+        // --- main pass: opaque + mask, then blend (the background and the MSAA resolve are the composite's) ---
         const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
         // With MSAA the composite reads the samples and averages them itself (render/composite.glsl): no resolve.
         vk::imageBarrier(cmd, msaa ? color_ : resolved_,

@@ -198,7 +198,7 @@ private:
     vk::Image color_;     // MSAA RGBA16F, the forward pass's (unused when msaa == 1); the composite resolves it
     vk::Image depth_;     // D32, MSAA (sampled by the shade pass)
     vk::Image visIds_;    // R32_SFLOAT, MSAA: 1 + the triangle each sample sees (visibility path, made on use)
-    vk::Image resolved_;  // RGBA16F, single sample: the HDR result
+    vk::Image resolved_;  // RGBA16F, single sample: the visibility path's output, or the forward pass's at msaa 1
     vk::Image ldr_;       // R8G8B8A8_SRGB: tone-mapped, encoded by the attachment store
     vk::Image hdrOut_;    // RGBA16F: composited scene-linear x exposure (EXR), made on first use
     vk::Image shadowMap_; // D32 array, one layer per caster
