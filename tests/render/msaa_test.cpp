@@ -17,8 +17,9 @@ namespace prism {
 namespace {
 
 TEST(Msaa, EdgePixelsAverageEverySampleOnBothPaths) {
-    // The counts the device renders (lavapipe: 4 only; the renderer would fall back to another count).
-    const VkSampleCountFlags counts = test::gpu().properties().limits.framebufferColorSampleCounts;
+    // The counts the device renders colour and depth with (lavapipe: 4 only; for others the renderer falls back).
+    const auto& limits = test::gpu().properties().limits;
+    const VkSampleCountFlags counts = limits.framebufferColorSampleCounts & limits.framebufferDepthSampleCounts;
     uint32_t tested = 0;
     for (uint32_t samples : {2u, 4u, 8u}) {
         if (!(counts & samples)) {
