@@ -7,6 +7,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "ibl/preview.h"
@@ -478,14 +479,32 @@ public:
             return error(pointer + "/" + key, "expected a non-negative integer");
         return (*m)->get<uint32_t>();
     }
+    // Numbers that fit a float (a larger one would become infinity).
     Result<std::vector<float>> numbers(const Json& parent, const std::string& pointer, const char* key) const {
         auto m = member(parent, pointer, key);
         if (!m) return std::move(m).takeError();
         if (!(*m)->is_array() || !std::all_of((*m)->begin(), (*m)->end(), [](const Json& v) { return v.is_number(); }))
             return error(pointer + "/" + key, "expected an array of numbers");
         std::vector<float> v;
-        for (const Json& e : **m) v.push_back(e.get<float>());
+        for (const Json& e : **m) {
+            if (!fitsFloat(e)) return error(pointer + "/" + key, e.dump() + " is outside the float range");
+            v.push_back(e.get<float>());
+        }
         return v;
+    }
+    // Roughness per mip, which the renderer reads as a piecewise-linear map from roughness to LOD: in [0, 1] and
+    // never falling.
+    Result<std::vector<float>> roughness(const Json& parent, const std::string& pointer, const char* key) const {
+        auto v = numbers(parent, pointer, key);
+        if (!v) return v;
+        for (size_t i = 0; i < v->size(); ++i)
+            if (!((*v)[i] >= 0.0f && (*v)[i] <= 1.0f) || (i > 0 && (*v)[i] < (*v)[i - 1]))
+                return error(pointer + "/" + key, "expected values from 0 to 1 in rising order, got " +
+                                                      nlohmann::json((*v)[i]).dump() + " at " + std::to_string(i));
+        return v;
+    }
+    static bool fitsFloat(const Json& v) {
+        return v.is_number() && std::abs(v.get<double>()) <= double(std::numeric_limits<float>::max());
     }
     Result<std::vector<uint32_t>> counts(const Json& parent, const std::string& pointer, const char* key) const {
         auto m = member(parent, pointer, key);
@@ -562,10 +581,10 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
         PRISM_GET(specFormat, c.format(*spec, "/specular", "format"));
         PRISM_GET(specSize, c.count(*spec, "/specular", "size"));
         PRISM_GET(mipCount, c.count(*spec, "/specular", "mipCount"));
-        PRISM_GET(roughness, c.numbers(*spec, "/specular", "roughness"));
+        PRISM_GET(roughness, c.roughness(*spec, "/specular", "roughness"));
         PRISM_GET(samples, c.counts(*spec, "/specular", "samplesPerMip"));
         if (specSize == 0) return c.error("/specular/size", "must be positive");
-        if (mipCount == 0 || (specSize >> (mipCount - 1)) == 0)
+        if (mipCount == 0 || mipCount > 32 || (specSize >> (mipCount - 1)) == 0)
             return c.error("/specular/mipCount", std::to_string(mipCount) + " mips do not fit size " +
                                                      std::to_string(specSize));
         if (roughness.size() != mipCount)
@@ -586,10 +605,10 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
         if (irrSize == 0) return c.error("/irradiance/size", "must be positive");
         PRISM_GET(sh, c.member(*irr, "/irradiance", "sh9"));
         auto triple = [](const Json& t) {
-            return t.is_array() && t.size() == 3 && std::all_of(t.begin(), t.end(), [](const Json& v) { return v.is_number(); });
+            return t.is_array() && t.size() == 3 && std::all_of(t.begin(), t.end(), Checker::fitsFloat);
         };
         if (!sh->is_array() || sh->size() != 9 || !std::all_of(sh->begin(), sh->end(), triple))
-            return c.error("/irradiance/sh9", "expected 9 [r, g, b] arrays of numbers");
+            return c.error("/irradiance/sh9", "expected 9 [r, g, b] arrays of numbers (each within the float range)");
         for (size_t i = 0; i < 9; ++i)
             for (size_t k = 0; k < 3; ++k) ir.sh9[i][k] = (*sh)[i][k].get<float>();
         ir.file = irrFile, ir.format = irrFormat, ir.size = irrSize;
@@ -612,7 +631,7 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
         PRISM_GET(format, c.format(*sheen, "/sheen", "format"));
         PRISM_GET(size, c.count(*sheen, "/sheen", "size"));
         PRISM_GET(mipCount, c.count(*sheen, "/sheen", "mipCount"));
-        PRISM_GET(roughness, c.numbers(*sheen, "/sheen", "roughness"));
+        PRISM_GET(roughness, c.roughness(*sheen, "/sheen", "roughness"));
         PRISM_GET(alpha, c.numbers(*sheen, "/sheen", "alpha"));
         if (size == 0) return c.error("/sheen/size", "must be positive");
         if (mipCount == 0 || mipCount > 32 || (size >> (mipCount - 1)) == 0)

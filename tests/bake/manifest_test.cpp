@@ -267,6 +267,16 @@ TEST(ReadManifest, ErrorsNameTheFileAndTheJsonPath) {
          "/specular/roughness: expected an array of numbers"},
         {"roughness too short", [](Json& j) { j["specular"]["roughness"] = {0.0}; },
          "/specular/roughness: has 1 values for 2 mips"},
+        {"more mips than the size has", [](Json& j) { j["specular"]["mipCount"] = 33; },
+         "/specular/mipCount: 33 mips do not fit size"},
+        {"roughness falling", [](Json& j) { j["specular"]["roughness"] = {0.5, 0.25}; },
+         "/specular/roughness: expected values from 0 to 1 in rising order, got 0.25 at 1"},
+        {"roughness above 1", [](Json& j) { j["specular"]["roughness"][1] = 1.5; },
+         "/specular/roughness: expected values from 0 to 1 in rising order, got 1.5 at 1"},
+        {"roughness beyond a float", [](Json& j) { j["specular"]["roughness"][1] = 1e39; },
+         "/specular/roughness: 1e+39 is outside the float range"},
+        {"sh9 beyond a float", [](Json& j) { j["irradiance"]["sh9"][4][1] = -1e39; },
+         "/irradiance/sh9: expected 9 [r, g, b] arrays of numbers (each within the float range)"},
         {"version 2", [](Json& j) { j["version"] = 2; }, "/version: unsupported version 2 (this Prism reads 1)"},
         {"version a string", [](Json& j) { j["version"] = "1"; }, "/version: expected an integer"},
         {"no specular", [](Json& j) { j.erase("specular"); }, "/specular: missing"},
@@ -541,6 +551,49 @@ TEST(Preview, SheenAddsOneRowPerSheenMipAndTheSheenLut) {
     // The sheen LUT sits in the second cell of the last row: its first texel's R is DFG(0) = 0, G = 63/128.
     const uint32_t x = gap + cell + gap, y = h1 - gap - cell;
     EXPECT_NEAR(sheet.at(x, y, 1), 63.0f / 128.0f, 1e-6);
+}
+
+// Every number in a good manifest with sheen (sizes, counts, roughness tables, SH9, timings), each replaced by
+// values at the edges of its type: the load gives the textures or a one-line error naming the manifest or the
+// texture at fault, and never crashes (the asan preset also checks for undefined behaviour, such as a shift by a
+// mip count of 33).
+TEST(LoadBakeOutput, EveryNumberAtItsEdgesLoadsOrIsAnError) {
+    const fs::path dir = scratch("numbers") / "out";
+    BakeOutputInfo info = syntheticInfo();
+    info.sheen = true;
+    ASSERT_TRUE(writeBakeOutput(dir, withSheen(syntheticResult()), info));
+    const std::string good = slurp(dir / "ibl.json");
+    const Json original = Json::parse(good);
+    std::vector<Json::json_pointer> numbers;
+    auto collect = [&](auto&& self, const Json& j, const Json::json_pointer& at) -> void {
+        if (j.is_number()) numbers.push_back(at);
+        else if (j.is_object()) for (auto it = j.begin(); it != j.end(); ++it) self(self, *it, at / it.key());
+        else if (j.is_array()) for (size_t i = 0; i < j.size(); ++i) self(self, j[i], at / i);
+    };
+    collect(collect, original, Json::json_pointer());
+    ASSERT_GT(numbers.size(), 30u);  // sizes, mip counts, roughness and sample tables, 27 SH9 values, ...
+    const Json edges[] = {0, 1, 2, 31, 32, 33, 64, 65535, 4294967295u, 4294967296u, -1, -2147483648,
+                          0.5, -0.5, 1e30, -1e30, 1e-30, 1e39, -1e39};
+    size_t loaded = 0, refused = 0;
+    for (const auto& at : numbers)
+        for (const Json& v : edges) {
+            Json j = original;
+            j[at] = v;
+            spit(dir / "ibl.json", j.dump(2));
+            auto r = loadBakeOutput(dir);
+            if (r) {
+                ++loaded;
+                continue;
+            }
+            ++refused;
+            SCOPED_TRACE(at.to_string() + " = " + v.dump());
+            EXPECT_EQ(r.error().rfind(dir.string() + "/", 0), 0u) << r.error();  // the manifest or a texture
+            EXPECT_EQ(r.error().find('\n'), std::string::npos) << r.error();
+        }
+    std::printf("%zu numbers x %zu values: %zu loaded, %zu refused\n", numbers.size(), std::size(edges), loaded,
+                refused);
+    EXPECT_GT(refused, 0u);
+    EXPECT_GT(loaded, 0u);  // timings and SH9 values are free
 }
 
 }  // namespace
