@@ -22,6 +22,11 @@ inline constexpr uint32_t kMaxTimestampQueries = 128;  // 64 begin/end pairs per
 // --- Images ---
 inline constexpr uint32_t kMaxImageSide = 16384;  // larger sides are refused as absurd (memory bomb guard)
 
+// --- Scene settings (renderer/scene, the command line, input scripts) ---
+// Exposures (EV) beyond +-this are refused: 2^EV must stay a finite float, with headroom for a sun's radiance
+// (2^128 overflows to infinity, and the picture to NaN: black in a PNG, NaN in an EXR).
+inline constexpr float kMaxExposureEv = 64.0f;
+
 }  // namespace prism::config
 
 // --- Image I/O (renderer/image) ---

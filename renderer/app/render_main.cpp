@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include "app/errors.h"
 #include "app/measure.h"
 #include "app/progress.h"
+#include "config.h"
 #include "core/log.h"
 #include "gpu/environment.h"
 #include "gpu/gpu_scene.h"
@@ -67,6 +69,9 @@ Status applyOverrides(const Options& o, scene::Scene& s) {
     }
     if (o.exposureSet) {
         if (!std::isfinite(o.exposure)) return fail("--exposure: not a finite number");
+        if (std::abs(o.exposure) > config::kMaxExposureEv)
+            return fail("--exposure %g: expected -%g..%g EV", double(o.exposure), double(config::kMaxExposureEv),
+                        double(config::kMaxExposureEv));
         s.render.exposure = o.exposure;
     }
     if (!o.tonemap.empty() && !scene::parseToneMapper(o.tonemap, s.render.tonemap))

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "config.h"
 #include "core/files.h"
 #include "scene/scene_file.h"
 
@@ -125,7 +126,16 @@ Action parseAction(const std::string& key, const Json& event, const std::string&
         return f;
     }
     if (key == "save") return action::Save{file(j, pointer, dir)};
-    if (key == "exposure") return action::Exposure{number(j, pointer)};
+    if (key == "exposure") {
+        const float ev = number(j, pointer);
+        if (std::abs(ev) > config::kMaxExposureEv) {
+            char rule[64];
+            std::snprintf(rule, sizeof rule, "expected EV in [-%g, %g]", double(config::kMaxExposureEv),
+                          double(config::kMaxExposureEv));
+            bad(pointer, rule);
+        }
+        return action::Exposure{ev};
+    }
     if (key == "tonemap") {
         if (!j.is_string()) bad(pointer, "expected string");
         action::Tonemap t;

@@ -233,7 +233,8 @@ void parseRender(Reader& r, const Json& j, const std::string& ptr, RenderSetting
         if (v != 1 && v != 2 && v != 4 && v != 8) bad(ptr + "/msaa", "must be 1, 2, 4 or 8, got " + m->dump());
         out.msaa = uint32_t(v);
     }
-    out.exposure = Reader::number(j, ptr, "exposure", out.exposure);
+    out.exposure = Reader::number(j, ptr, "exposure", out.exposure,
+                                  Range{-config::kMaxExposureEv, config::kMaxExposureEv});
     if (const Json* t = Reader::find(j, "tonemap")) {
         const std::string name = Reader::choice(*t, ptr + "/tonemap", {"aces", "khronos-neutral", "agx", "reinhard", "none"});
         parseToneMapper(name, out.tonemap);

@@ -125,6 +125,7 @@ TEST(InputScript, MalformedEventsNameTheirPointer) {
         {R"({"frame": 0, "screenshot": null})", "/events/0/screenshot: expected non-empty string"},
         {R"({"frame": 0, "save": ["a.json"]})", "/events/0/save: expected non-empty string"},
         {R"({"frame": 0, "exposure": "1"})", "/events/0/exposure: expected number"},
+        {R"({"frame": 0, "exposure": -65})", "/events/0/exposure: expected EV in [-64, 64]"},
         {R"({"frame": 0, "tonemap": "filmic"})",
          "/events/0/tonemap: unknown value 'filmic' (allowed: aces, khronos-neutral, agx, reinhard, none)"},
         {R"({"frame": 0, "tonemap": 1})", "/events/0/tonemap: expected string"},

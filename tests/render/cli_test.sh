@@ -115,6 +115,7 @@ expect_error 1 "trunc.exr" out.png -- trunc.json -o out.png
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 0x10
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 99999x10
 expect_error 2 "--msaa" out.png -- "$scene" -o out.png --msaa 3
+expect_error 2 "--exposure 1000: expected -64..64 EV" out.png -- "$scene" -o out.png --exposure 1000
 expect_error 2 "--tonemap" out.png -- "$scene" -o out.png --tonemap filmic
 expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 7
 expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 99999999999999999999999

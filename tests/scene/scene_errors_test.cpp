@@ -42,6 +42,8 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         {R"({"render": {"msaa": 3}})", "scene.json: /render/msaa: must be 1, 2, 4 or 8, got 3"},
         {R"({"render": {"exposure": "high"}})", "scene.json: /render/exposure: expected number"},
         {R"({"render": {"exposure": 1e300}})", "scene.json: /render/exposure: number out of range"},
+        // 2^200 is no float: the picture would be NaN (config::kMaxExposureEv)
+        {R"({"render": {"exposure": 200}})", "scene.json: /render/exposure: must be in [-64, 64], got 200"},
         {R"({"render": {"tonemap": "filmic"}})",
          "scene.json: /render/tonemap: unknown value 'filmic' (allowed: aces, khronos-neutral, agx, reinhard, none)"},
         {R"({"render": {"tonemap": 1}})", "scene.json: /render/tonemap: expected string"},
