@@ -177,7 +177,8 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_ok --lut-only --sheen --out sl --lut-size 16
   [ "$(ls sl | tr '\n' ' ')" = "brdf_lut.ktx2 ibl.json sheen_lut.ktx2 " ] || fail "--lut-only --sheen wrote: $(ls sl)"
 
-  # (c) bad input: exit 1, one line naming the problem, nothing left behind.
+  # (c) bad input: exit 1 (2 for an option value out of range, a usage error as in prism-render), one line
+  # naming the problem, nothing left behind.
   : >empty.exr
   head -c 3000 "$studio" >truncated.exr
   echo "this is not an image" >text.hdr
@@ -187,17 +188,19 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_error 1 "empty.exr: empty file" bad -- empty.exr --out bad --size 32
   expect_error 1 "truncated.exr" bad -- truncated.exr --out bad --size 32
   expect_error 1 "text.hdr" bad -- text.hdr --out bad --size 32
-  expect_error 1 "--size 0: must be a power of two" bad -- "$studio" --out bad --size 0
-  expect_error 1 "--size 100: must be a power of two" bad -- "$studio" --out bad --size 100
-  expect_error 1 "--size 8192: must be a power of two from 8 to 4096" bad -- "$studio" --out bad --size 8192
-  expect_error 1 "--irradiance-size 0" bad -- "$studio" --out bad --irradiance-size 0
-  expect_error 1 "--lut-size 1:" bad -- --lut-only --out bad --lut-size 1
+  expect_error 2 "--size 0: must be a power of two" bad -- "$studio" --out bad --size 0
+  expect_error 2 "--size 100: must be a power of two" bad -- "$studio" --out bad --size 100
+  expect_error 2 "--size 8192: must be a power of two from 8 to 4096" bad -- "$studio" --out bad --size 8192
+  expect_error 2 "--irradiance-size 0" bad -- "$studio" --out bad --irradiance-size 0
+  expect_error 2 "--lut-size 1:" bad -- --lut-only --out bad --lut-size 1
+  expect_error 2 "--lut-samples 0:" bad -- --lut-only --out bad --lut-samples 0
+  expect_error 2 "--rotate: not a finite number" bad -- "$studio" --out bad --size 32 --rotate nan
   expect_error 1 "tiny.hdr: 1x1 is too small for an environment" bad -- tiny.hdr --out bad --size 32
   expect_error 1 "file.txt is not a directory" "file.txt/sub" -- "$studio" --out file.txt/sub --size 32
   expect_error 1 "parent directory nodir does not exist" nodir/out -- "$studio" --out nodir/out --size 32
   expect_error 1 "file.txt: exists and is not a directory" - -- "$studio" --out file.txt --size 32
   [ "$(cat file.txt)" = x ] || fail "a failed bake changed file.txt"
-  expect_error 1 "p.jpg: the preview is a PNG" bad -- "$studio" --out bad --size 32 --preview p.jpg
+  expect_error 2 "p.jpg: the preview is a PNG" bad -- "$studio" --out bad --size 32 --preview p.jpg
   expect_error 1 "PNG is not a high-dynamic-range environment" bad -- p1.png --out bad --size 32
 
   # (e) no Vulkan driver: one line that says so, no output.

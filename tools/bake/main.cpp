@@ -1,7 +1,7 @@
 // prism-bake: image-based-lighting assets from an HDR environment (see ibl/bake.h for the passes and
 // ibl/manifest.h for the output directory). A thin main: options, input, device, bake, write, summary.
 // Exit status: 0 success; 1 runtime error (ONE stderr line "prism-bake: <file>: <problem>", no output directory
-// or temporary left behind); 2 usage error (CLI11, a missing --out or ENV).
+// or temporary left behind); 2 usage error (CLI11, a missing --out or ENV, an option value out of range).
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -150,10 +150,11 @@ void printJson(const Options& o, const bake::Environment* env, const ibl::BakeRe
 }
 
 int run(const Options& o, Clock::time_point start) {
-    if (auto s = checkSizes(o); !s) return app::printError(kTool, s.error());
+    // Option values out of range are usage errors (exit 2), as in prism-render.
+    if (auto s = checkSizes(o); !s) return app::printError(kTool, s.error(), app::kExitUsage);
     if (auto s = ibl::checkOutputDirectory(o.out); !s) return app::printError(kTool, s.error());
     if (!o.preview.empty() && image::formatFromExtension(o.preview) != image::FileFormat::Png)
-        return app::printError(kTool, o.preview + ": the preview is a PNG (give a .png name)");
+        return app::printError(kTool, o.preview + ": the preview is a PNG (give a .png name)", app::kExitUsage);
 
     app::ProgressBar progress(!o.quiet);
     // The Vulkan instance and device come up on another thread while the environment is read (the loader
