@@ -33,9 +33,9 @@ expect_error 1 truncated.hdr out.exr -- convert truncated.hdr out.exr
 expect_error 1 "truncated.png: truncated PNG header" out.exr -- convert truncated.png out.exr
 expect_error 1 "huge.ktx2: absurd image size 1073741824x4" - -- info huge.ktx2
 expect_error 1 empty.png - -- info empty.png --json
-expect_error 1 out.bmp out.bmp -- convert good.hdr out.bmp
+expect_error 2 out.bmp out.bmp -- convert good.hdr out.bmp
 expect_error 1 "no_such_dir/out.png" no_such_dir/out.png -- convert good.hdr no_such_dir/out.png
-expect_error 1 "R8_UNORM" out.ktx2 -- convert good.hdr out.ktx2 --format R8_UNORM
+expect_error 2 "R8_UNORM" out.ktx2 -- convert good.hdr out.ktx2 --format R8_UNORM
 # An existing output is not damaged by a failed conversion.
 echo keep >kept.png
 expect_error 1 missing.hdr - -- convert missing.hdr kept.png
@@ -114,7 +114,7 @@ grep -q '"mean": 0.25' out.txt || fail "compare --diff: d.png's G/B means should
 rm -f d.png
 run compare a.png b.png --diff d.png
 [ "$rc" -eq 1 ] && [ -s d.png ] || fail "a failed compare did not write its --diff (exit $rc)"
-expect_error 1 d.bmp d.bmp -- compare a.png b.png --diff d.bmp
+expect_error 2 d.bmp d.bmp -- compare a.png b.png --diff d.bmp
 expect_error 1 no_such_dir/d.png no_such_dir/d.png -- compare a.png a.png --diff no_such_dir/d.png
 # Mismatched and unreadable inputs: nothing written.
 expect_error 1 "a.png vs row.hdr: size 2x2 vs 2x1" size.png -- compare a.png row.hdr --diff size.png

@@ -1,6 +1,7 @@
 // prism-image: `info FILE [--json]`, `convert IN OUT [options]` and `compare A B [options]` over prism_image.
 // Exit status: 0 success, 1 error (one line "prism-image: <message>" on stderr, no output file left behind) or
-// images that differ more than --min-psnr allows, 2 usage error.
+// images that differ more than --min-psnr allows, 2 usage error (CLI11, or an output type or KTX2 format it cannot
+// write).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -41,9 +42,9 @@ std::vector<ChannelStats> statistics(const Image& img) {
     return stats;
 }
 
-int error(const std::string& message) {
-    std::fprintf(stderr, "prism-image: %s\n", message.c_str());
-    return 1;
+// `code`: kExitError, or kExitUsage for an output type or option value it cannot take (as in prism-render).
+int error(const std::string& message, int code = app::kExitError) {
+    return app::printError("prism-image", message, code);
 }
 
 int info(const std::string& path, bool json) {
@@ -104,11 +105,11 @@ struct ConvertOptions {
 int convert(const std::string& in, const std::string& out, const ConvertOptions& opt) {
     const FileFormat target = formatFromExtension(out);
     if (target == FileFormat::Unknown || target == FileFormat::Jpeg)
-        return error(out + ": cannot write this file type (use .png, .exr, .hdr or .ktx2)");
+        return error(out + ": cannot write this file type (use .png, .exr, .hdr or .ktx2)", app::kExitUsage);
     std::optional<VkFormat> vkFormat;
     if (target == FileFormat::Ktx2) {
         vkFormat = parseFormat(opt.ktxFormat);
-        if (!vkFormat) return error("unknown KTX2 format '" + opt.ktxFormat + "'");
+        if (!vkFormat) return error("unknown KTX2 format '" + opt.ktxFormat + "'", app::kExitUsage);
     }
     auto loaded = readImage(in);
     if (!loaded) return error(loaded.error());
@@ -150,7 +151,7 @@ struct CompareOptions {
 
 int compare(const std::string& pathA, const std::string& pathB, const CompareOptions& opt) {
     if (!opt.diff.empty() && formatFromExtension(opt.diff) != FileFormat::Png)
-        return error(opt.diff + ": cannot write this file type (the difference image is a .png)");
+        return error(opt.diff + ": cannot write this file type (the difference image is a .png)", app::kExitUsage);
     auto loadedA = readImage(pathA);
     if (!loadedA) return error(loadedA.error());
     auto loadedB = readImage(pathB);
