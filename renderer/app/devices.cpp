@@ -1,5 +1,7 @@
 #include "app/devices.h"
 
+#include "app/errors.h"
+
 #include <mutex>
 #include <utility>
 #include <vector>
@@ -12,7 +14,8 @@ void addDeviceOptions(CLI::App& app, DeviceOptions& options) {
     app.add_option("--device", options.device,
                    "Vulkan device: INDEX or case-insensitive NAME substring from --list-devices "
                    "(default: $PRISM_DEVICE, else the best suitable device)")
-        ->type_name("NAME|INDEX");
+        ->type_name("NAME|INDEX")
+        ->check(nonEmpty());
     app.add_flag("--list-devices", options.listDevices, "List the Vulkan devices and exit");
 }
 

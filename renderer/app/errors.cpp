@@ -24,6 +24,12 @@ void exitWithError(std::string_view tool, std::string_view message) {
     std::exit(kExitError);
 }
 
+const CLI::Validator& nonEmpty() {
+    static const CLI::Validator check([](std::string& v) { return v.empty() ? std::string("empty value") : std::string(); },
+                                      "", "NON_EMPTY");
+    return check;
+}
+
 std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv, std::string_view tool) {
     try {
         app.parse(argc, argv);

@@ -22,4 +22,8 @@ int printError(std::string_view tool, std::string_view message, int code);
 // reported in one line "TOOL: what (see --help)").
 std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv, std::string_view tool);
 
+// A check for file, name and path options: an empty value (`-o "$OUT"` with OUT unset) is a usage error, not the
+// option left out (which would write a default file or pick a default device unasked).
+const CLI::Validator& nonEmpty();
+
 }  // namespace prism::app

@@ -354,23 +354,28 @@ int main(int argc, char** argv) {
     CLI::App app{"Renders a scene file (.json) or a glTF 2.0 model (.gltf/.glb) to PNG or EXR with the forward PBR "
                  "renderer.",
                  kTool};
-    app.add_option("scene", o.scene, "Scene file (.json, see README) or glTF model (.gltf/.glb)")->required();
+    app.add_option("scene", o.scene, "Scene file (.json, see README) or glTF model (.gltf/.glb)")
+        ->required()
+        ->check(app::nonEmpty());
     app.add_option("-o,--output", o.output,
                    "Output image, .png (tone-mapped sRGB, 8-bit) or .exr (linear radiance x exposure, half); "
-                   "default: the scene's render.output, else SCENE-NAME.png");
+                   "default: the scene's render.output, else SCENE-NAME.png")
+        ->check(app::nonEmpty());
     app.add_option("--size", o.size, "Image size WIDTHxHEIGHT (default: the scene's, else 1280x720)");
     app.add_option("--msaa", o.msaa, "Samples per pixel: 1, 2, 4 or 8 (default: the scene's, else 4)");
     app.add_option("--exposure", o.exposure, "Exposure in EV (radiance x 2^EV; default: the scene's, else 0)")
         ->each([&](const std::string&) { o.exposureSet = true; });
     app.add_option("--tonemap", o.tonemap, "aces | khronos-neutral | agx | reinhard | none (default: the scene's, "
-                                           "else khronos-neutral)");
-    app.add_option("--camera", o.camera, "Use a glTF camera of the scene, by name or index");
-    app.add_option("--debug", o.debug, "Debug view: " + passes::debugViewList());
+                                           "else khronos-neutral)")
+        ->check(app::nonEmpty());
+    app.add_option("--camera", o.camera, "Use a glTF camera of the scene, by name or index")->check(app::nonEmpty());
+    app.add_option("--debug", o.debug, "Debug view: " + passes::debugViewList())->check(app::nonEmpty());
     app.add_option("--bench", o.bench, "Render N timed frames after one warm-up; print frame statistics")
         ->check(CLI::Range(int64_t(1), int64_t(100000)));
     app.add_option("--exr-layers", o.layers,
                    "Extra EXR channels, comma-separated: depth (Z: distance along the view axis), normal (N.X N.Y "
-                   "N.Z: world-space shading normal), base-color (albedo.R/G/B); premultiplied by coverage like RGB");
+                   "N.Z: world-space shading normal), base-color (albedo.R/G/B); premultiplied by coverage like RGB")
+        ->check(app::nonEmpty());
     app.add_flag("--exr-float", o.exrFloat, "EXR samples as 32-bit float instead of half");
     app.add_flag("--stats", o.stats, "Print per-pass GPU ms, frame ms, triangles, draw calls, peak memory");
     app.add_flag("--json", o.json, "Print the statistics as one JSON object on stdout (no other stdout output)");
@@ -379,10 +384,13 @@ int main(int argc, char** argv) {
     app.add_flag("--window", o.window, "Interactive viewer in a window (needs a display): camera controls, panel, "
                                        "hot reload, screenshots (F12), Ctrl+S saves the scene; see README");
     app.add_option("--frames", o.frames, "--window: render N frames, then exit")->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
-    app.add_option("--screenshot", o.screenshot, "--window: write the last frame to this PNG at exit");
-    app.add_option("--script", o.script, "--window: play an input script (JSON events per frame; see README)");
+    app.add_option("--screenshot", o.screenshot, "--window: write the last frame to this PNG at exit")
+        ->check(app::nonEmpty());
+    app.add_option("--script", o.script, "--window: play an input script (JSON events per frame; see README)")
+        ->check(app::nonEmpty());
     app.add_option("--shader-dir", o.shaderDir, "--window: GLSL folder to hot-reload from (default: "
-                                                "$PRISM_SHADER_DIR, else this build's shaders/)");
+                                                "$PRISM_SHADER_DIR, else this build's shaders/)")
+        ->check(app::nonEmpty());
     app.add_flag("--wireframe", o.wireframe, "Draw every triangle edge over the image (as the window's overlay)");
     app.add_flag("--no-vsync", o.noVsync, "--window: present without waiting for vertical blank");
     app.add_flag("--no-shadow-cache", o.noShadowCache,

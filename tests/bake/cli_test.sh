@@ -48,6 +48,9 @@ usage_checks() {
   expect_error 2 "--frobnicate" - -- "$studio" --out x --frobnicate
   expect_error 2 "--format" - -- "$studio" --out x --format rgb8
   expect_error 2 "--size" - -- "$studio" --out x --size lots
+  expect_error 2 "--out: empty value" - -- "$studio" --out ""
+  expect_error 2 "ENV: empty value" - -- "" --out x
+  expect_error 2 "--preview: empty value" x -- --lut-only --out x --preview ""
 }
 
 all_checks() {

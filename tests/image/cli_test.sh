@@ -52,6 +52,9 @@ grep -q compare out.txt || fail "--help does not mention compare"
 "$tool" compare --help >out.txt 2>err.txt || fail "compare --help: exit $?"
 grep -q "default 40" out.txt || fail "compare --help does not document the default --min-psnr: $(cat out.txt)"
 expect_error 2 "prism-image" - -- compare good.hdr
+expect_error 2 "OUT: empty value" - -- convert good.hdr ""
+expect_error 2 "FILE: empty value" - -- info ""
+expect_error 2 "--diff: empty value" - -- compare good.hdr good.hdr --diff ""
 expect_error 2 "abc" - -- compare good.hdr good.hdr --min-psnr abc
 expect_error 2 "nan" - -- compare good.hdr good.hdr --min-psnr nan
 

@@ -26,6 +26,11 @@ if [ "$mode" = usage ]; then
   expect_error 2 "scene" - -- 
   expect_error 2 "--nope" - -- --nope x.json
   expect_error 2 "--bench" - -- x.json --bench 0
+  # An empty value (an unset shell variable) is an error, not the option left out.
+  expect_error 2 "scene: empty value" - -- ""
+  for opt in -o --camera --tonemap --debug --exr-layers --screenshot --script --shader-dir --device; do
+    expect_error 2 "$opt" - -- x.json "$opt" ""
+  done
   echo "usage checks: $failures failures"
   exit $((failures > 0))
 fi
@@ -115,6 +120,7 @@ expect_error 1 "trunc.exr" out.png -- trunc.json -o out.png
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 0x10
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 99999x10
 expect_error 2 "--msaa" out.png -- "$scene" -o out.png --msaa 3
+expect_error 2 "--output: empty value" default.png -- "$scene" -o ""  # and no default.png written
 expect_error 2 "--exposure 1000: expected -64..64 EV" out.png -- "$scene" -o out.png --exposure 1000
 expect_error 2 "--tonemap" out.png -- "$scene" -o out.png --tonemap filmic
 expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 7

@@ -250,8 +250,11 @@ int main(int argc, char** argv) {
         "Exit status: 0 ok, 1 error (one line on stderr), 2 usage error.");
     app.set_version_flag("--version", std::string(kTool) + " " + PRISM_VERSION);
     app.add_option("ENV", o.env, "Environment: .hdr or .exr equirect, or .ktx2 cube map (not with --lut-only)")
-        ->type_name("FILE");
-    app.add_option("--out,-o", o.out, "Output directory (required; its parent must exist)")->type_name("DIR");
+        ->type_name("FILE")
+        ->check(app::nonEmpty());
+    app.add_option("--out,-o", o.out, "Output directory (required; its parent must exist)")
+        ->type_name("DIR")
+        ->check(app::nonEmpty());
     app.add_option("--size", o.size,
                    "Specular mip-0 face size, a power of two from 8 to 4096 [default: ENV width / 4 rounded to a "
                    "power of two, 256 for a 1k map; the face size for a cube]")
@@ -275,7 +278,8 @@ int main(int argc, char** argv) {
     app.add_flag("--exr", o.exr, "Also write every face of every mip as float EXR under DIR/exr/");
     app.add_option("--preview", o.preview, "Write a PNG contact sheet of the bake (faces of each mip, the "
                                            "irradiance faces, the LUT); a path inside DIR goes into DIR")
-        ->type_name("FILE.png");
+        ->type_name("FILE.png")
+        ->check(app::nonEmpty());
     app.add_flag("--lut-only", o.lutOnly, "Bake only the BRDF LUT (no ENV); with --sheen also the sheen LUT");
     app.add_flag("--sheen", o.sheen,
                  "Also bake KHR_materials_sheen's IBL: sheen.ktx2, the Charlie-prefiltered cube (specular's size, "

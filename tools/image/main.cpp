@@ -206,14 +206,14 @@ int main(int argc, char** argv) {
     std::string infoFile;
     bool json = false;
     CLI::App* infoCmd = app.add_subcommand("info", "Print size, channels, format, bad pixels and per-channel min/max/mean");
-    infoCmd->add_option("FILE", infoFile, "Image or KTX2 texture")->required();
+    infoCmd->add_option("FILE", infoFile, "Image or KTX2 texture")->required()->check(app::nonEmpty());
     infoCmd->add_flag("--json", json, "Print JSON");
 
     std::string in, out;
     ConvertOptions opt;
     CLI::App* convertCmd = app.add_subcommand("convert", "Convert by the output's extension: .png .exr .hdr .ktx2");
-    convertCmd->add_option("IN", in, "Input image")->required();
-    convertCmd->add_option("OUT", out, "Output file")->required();
+    convertCmd->add_option("IN", in, "Input image")->required()->check(app::nonEmpty());
+    convertCmd->add_option("OUT", out, "Output file")->required()->check(app::nonEmpty());
     convertCmd->add_option("--format", opt.ktxFormat, "KTX2 format (R16G16B16A16_SFLOAT, R32G32B32A32_SFLOAT, "
                                                       "R16G16_SFLOAT, E5B9G9R9_UFLOAT_PACK32, "
                                                       "B10G11R11_UFLOAT_PACK32, R8G8B8A8_UNORM, R8G8B8A8_SRGB)");
@@ -228,8 +228,8 @@ int main(int argc, char** argv) {
         "compare", "Compare two images of the same size: PSNR in dB over 8-bit code values (all channels, alpha "
                    "included; 1.0 is the peak), max and mean |difference|, differing pixels. Exit 0 when the "
                    "PSNR is at least --min-psnr, else 1 with one stderr line");
-    compareCmd->add_option("A", compareA, "First image")->required();
-    compareCmd->add_option("B", compareB, "Second image")->required();
+    compareCmd->add_option("A", compareA, "First image")->required()->check(app::nonEmpty());
+    compareCmd->add_option("B", compareB, "Second image")->required()->check(app::nonEmpty());
     compareCmd
         ->add_option("--min-psnr", cmp.minPsnr,
                      "Least PSNR in dB that passes (default 40, the golden-image tests' threshold; inf: identical "
@@ -244,7 +244,8 @@ int main(int argc, char** argv) {
                 }
             },
             ""));
-    compareCmd->add_option("--diff", cmp.diff, "Write min(1, |A - B| x 8) per colour channel, alpha 1, as this PNG");
+    compareCmd->add_option("--diff", cmp.diff, "Write min(1, |A - B| x 8) per colour channel, alpha 1, as this PNG")
+        ->check(app::nonEmpty());
     compareCmd->add_flag("--json", cmp.json, "Print JSON on stdout (also when the check fails); psnr is null "
                                              "when the images are identical");
 
