@@ -2,6 +2,9 @@
 // column C: ..." for syntax), and no scene.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <nlohmann/json.hpp>
+
 #include "scene/scene_file.h"
 #include "scene_test_util.h"
 
@@ -238,6 +241,68 @@ TEST(SceneFileErrors, UnknownKeysAreStillReportedWhenAnotherKeyFails) {
     EXPECT_EQ(errorOf(R"({"colour": 1, "render": {"msaa": 3}})"), "scene.json: /render/msaa: must be 1, 2, 4 or 8, got 3");
     ASSERT_EQ(log.messages.size(), 1u);
     EXPECT_EQ(log.messages[0], "scene.json: unknown keys ignored: /colour");
+}
+
+// Every number of a scene that uses most keys (shapes, transforms, both camera forms, the three light types,
+// a blurred background), each replaced by values at the edges of its type: the scene loads, or gives one line
+// naming the file; never a crash (the asan preset checks for undefined behaviour as well). Rendering such
+// mutations (prism-render on each, 1407 runs) gave exit 0, 1 or 2 and one-line errors throughout; that run is
+// too slow for the suite, so it is not one of its tests.
+TEST(SceneFileErrors, EveryNumberAtItsEdgesLoadsOrIsAnError) {
+    using Json = nlohmann::json;
+    const Json base = Json::parse(R"({
+      "models": [
+        {"shape": "sphereGrid", "rows": 2, "columns": 3, "spacing": 1.25, "radius": 0.5, "segments": 16,
+         "baseColor": [1.0, 0.71, 0.29]},
+        {"shape": "plane", "size": 10, "translation": [0, -1, 0], "rotation": [0, 0, 0, 1], "scale": [1, 1, 1],
+         "material": {"baseColor": [0.45, 0.45, 0.45], "metallic": 0, "roughness": 0.8}},
+        {"shape": "sphere", "radius": 0.3, "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 2, 0, 0, 1]}
+      ],
+      "camera": {"type": "perspective", "fovY": 45, "near": 0.1, "far": 100,
+                 "orbit": {"target": [0, 0, 0], "theta": 10, "phi": 80, "radius": 9}},
+      "environment": {"procedural": "studio", "intensity": 1.0, "rotation": 30, "background": {"blur": 0.3}},
+      "lights": [
+        {"type": "directional", "direction": [0.55, -0.6, -0.6], "color": [1, 0.98, 0.95], "intensity": 2,
+         "shadows": true},
+        {"type": "point", "position": [0, 2, 2], "intensity": 5, "range": 10},
+        {"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "intensity": 20, "innerConeAngle": 10,
+         "outerConeAngle": 30}
+      ],
+      "render": {"width": 48, "height": 27, "msaa": 4, "exposure": 0, "tonemap": "aces"}})");
+    Json orthographic = base;
+    orthographic["camera"] = Json::parse(R"({"type": "orthographic", "ymag": 3, "near": 0.1, "far": 50,
+                                       "lookAt": {"eye": [0, 2, 8], "target": [0, 0, 0], "up": [0, 1, 0]}})");
+    const Json edges[] = {0, 1, -1, 2, 3, 33, 65535, 4294967295u, 4294967296u, -2147483648, 0.5, -0.5,
+                          1e30, -1e30, 1e-30, 1e38, 1e39, 1e-45, 89.9999, 90, 180, 360};
+    size_t loaded = 0, refused = 0;
+    for (const Json* doc : {&base, static_cast<const Json*>(&orthographic)}) {
+        ASSERT_TRUE(parseScene(doc->dump(), "scene.json").ok()) << doc->dump();
+        std::vector<Json::json_pointer> numbers;
+        auto collect = [&](auto&& self, const Json& j, const Json::json_pointer& at) -> void {
+            if (j.is_number()) numbers.push_back(at);
+            else if (j.is_object()) for (auto it = j.begin(); it != j.end(); ++it) self(self, *it, at / it.key());
+            else if (j.is_array()) for (size_t i = 0; i < j.size(); ++i) self(self, j[i], at / i);
+        };
+        collect(collect, *doc, Json::json_pointer());
+        for (const auto& at : numbers)
+            for (const Json& v : edges) {
+                Json j = *doc;
+                j[at] = v;
+                SCOPED_TRACE(at.to_string() + " = " + v.dump());
+                auto s = parseScene(j.dump(), "scene.json");
+                if (s.ok()) {
+                    ++loaded;
+                    EXPECT_TRUE(std::isfinite(s->render.exposure) && std::isfinite(s->environment.intensity));
+                    continue;
+                }
+                ++refused;
+                EXPECT_EQ(s.error().rfind("scene.json: ", 0), 0u) << s.error();
+                EXPECT_EQ(s.error().find('\n'), std::string::npos) << s.error();
+            }
+    }
+    std::printf("%zu loaded, %zu refused\n", loaded, refused);
+    EXPECT_GT(loaded, 0u);
+    EXPECT_GT(refused, 0u);
 }
 
 }  // namespace
