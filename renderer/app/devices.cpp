@@ -1,11 +1,10 @@
 #include "app/devices.h"
 
-#include "app/errors.h"
-
 #include <mutex>
 #include <utility>
 #include <vector>
 
+#include "app/errors.h"
 #include "core/log.h"
 
 namespace prism::app {
