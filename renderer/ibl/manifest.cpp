@@ -642,6 +642,11 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
         if (alpha.size() != mipCount)
             return c.error("/sheen/alpha", "has " + std::to_string(alpha.size()) + " values for " +
                                                std::to_string(mipCount) + " mips");
+        // Charlie's alpha: 0 has no distribution (the bake writes max(roughness^2, 0.07)).
+        for (size_t i = 0; i < alpha.size(); ++i)
+            if (!(alpha[i] > 0.0f && alpha[i] <= 1.0f))
+                return c.error("/sheen/alpha", "expected values in (0, 1], got " + nlohmann::json(alpha[i]).dump() +
+                                                   " at " + std::to_string(i));
         sh.file = file, sh.format = format, sh.size = size, sh.mipCount = mipCount;
         sh.roughness = roughness, sh.alpha = alpha;
         m.sheen = sh;

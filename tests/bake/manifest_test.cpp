@@ -592,6 +592,13 @@ TEST(LoadBakeOutput, EveryNumberAtItsEdgesLoadsOrIsAnError) {
         }
     std::printf("%zu numbers x %zu values: %zu loaded, %zu refused\n", numbers.size(), std::size(edges), loaded,
                 refused);
+    // One of them, spelled out: a sheen alpha of 0 (no Charlie distribution).
+    Json zeroAlpha = original;
+    zeroAlpha["sheen"]["alpha"][0] = 0;
+    spit(dir / "ibl.json", zeroAlpha.dump(2));
+    auto r = loadBakeOutput(dir);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().find("/sheen/alpha: expected values in (0, 1], got 0.0 at 0"), std::string::npos) << r.error();
     EXPECT_GT(refused, 0u);
     EXPECT_GT(loaded, 0u);  // timings and SH9 values are free
 }
