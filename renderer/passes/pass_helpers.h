@@ -103,4 +103,19 @@ inline VkRect2D screenRect(const scene::Bounds& b, const glm::mat4& viewProj, ui
     return {{int32_t(x0), int32_t(y0)}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
 }
 
+// The smallest rectangle holding every non-empty one; the whole image when there is none (a render area
+// must not be empty).
+inline VkRect2D unionRect(std::span<const VkRect2D> rects, uint32_t width, uint32_t height) {
+    int32_t x0 = int32_t(width), y0 = int32_t(height), x1 = 0, y1 = 0;
+    for (const VkRect2D& r : rects) {
+        if (r.extent.width == 0 || r.extent.height == 0) continue;
+        x0 = std::min(x0, r.offset.x);
+        y0 = std::min(y0, r.offset.y);
+        x1 = std::max(x1, r.offset.x + int32_t(r.extent.width));
+        y1 = std::max(y1, r.offset.y + int32_t(r.extent.height));
+    }
+    if (x1 <= x0 || y1 <= y0) return {{0, 0}, {width, height}};
+    return {{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
+}
+
 }  // namespace prism::passes::detail

@@ -68,9 +68,13 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::G
     ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // id 0: no triangle
     // Depth is stored: the shade pass groups samples by it.
     const VkRenderingAttachmentInfo da = depthAttachment(depth_.view(), VK_ATTACHMENT_STORE_OP_STORE);
-    const VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
+    // Only the draws' rectangles are cleared and drawn: classify and shade read nothing outside them, and
+    // nothing else reads these images (on lavapipe the clear of a 1280x720 frame's 4 samples costs ~3 ms).
+    VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
+    ri.renderArea = unionRect(rects, width_, height_);
     vkCmdBeginRendering(cmd, &ri);
     setViewport(cmd, width_, height_);
+    vkCmdSetScissor(cmd, 0, 1, &ri.renderArea);
     bindGeometry(cmd, gs);
     const vk::Pipeline* bound = nullptr;
     for (size_t k = 0; k < list.size(); ++k) {

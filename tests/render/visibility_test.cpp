@@ -110,6 +110,17 @@ TEST(VisibilityPath, FloorReachingBehindTheCameraMatchesTheForwardPass) {
     expectSamePicture(s, "floor reaching behind the camera");
 }
 
+// The visibility pass clears and draws only the union of the draws' rectangles: two small spheres, one cut by
+// the image's left edge, leave most of the frame outside it, which must stay background.
+TEST(VisibilityPath, SmallDrawsLeaveTheRestOfTheFrameToTheBackground) {
+    scene::Scene s = litScene(192, 108, 4);
+    s.model = scene::makeSphere(0.4f, 48);
+    scene::appendModel(s.model, scene::makeSphere(0.3f, 48), glm::translate(glm::mat4(1), glm::vec3(-3.0f, 0.2f, 0)));
+    s.model.lights.push_back(test::shadowedSun({-0.5f, -0.7f, -0.5f}));  // makeSphere replaced the model
+    s.camera = scene::lookAtCamera({0, 0, 4.0f}, {0, 0, 0});
+    expectSamePicture(s, "two small spheres, one cut by the edge");
+}
+
 // Past the device's texel-buffer limit the scene has no vertex texels, and the frame takes the forward pass.
 TEST(VisibilityPath, ScenesPastTheTexelBufferLimitTakeTheForwardPass) {
     scene::Scene s = litScene(160, 90, 4);
