@@ -19,6 +19,7 @@
 #include "app/progress.h"
 #include "config.h"
 #include "core/log.h"
+#include "core/temp_paths.h"
 #include "gpu/environment.h"
 #include "gpu/gpu_scene.h"
 #include "image/image.h"
@@ -346,6 +347,7 @@ int run(const Options& o, Clock::time_point start) {
 
 int main(int argc, char** argv) {
     const auto start = Clock::now();
+    removeTemporariesOnSignal();  // Ctrl+C leaves no half-written output behind
     // lavapipe's per-draw scratch memory is returned to the OS and re-faulted every draw without this
     // (shared/lavapipe.md measured ~27% of a large draw in page faults).
     mallopt(M_TOP_PAD, 256 << 20);

@@ -26,23 +26,21 @@ Result<std::vector<uint8_t>> readFile(const fs::path& path) {
     return bytes;
 }
 
-AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
-    temp_ = target_;
-    temp_ += ".tmp." + std::to_string(::getpid());
+namespace {
+fs::path tempName(const fs::path& target) {
+    fs::path p = target;
+    p += ".tmp." + std::to_string(::getpid());
+    return p;
 }
+}  // namespace
 
-AtomicFile::~AtomicFile() {
-    if (!committed_) {
-        std::error_code ec;
-        fs::remove(temp_, ec);
-    }
-}
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)), temp_(tempName(target_)) {}
 
 Status AtomicFile::commit() {
     std::error_code ec;
-    fs::rename(temp_, target_, ec);
+    fs::rename(temp_.path(), target_, ec);
     if (ec) return fail("%s: cannot write: %s", target_.c_str(), ec.message().c_str());
-    committed_ = true;
+    temp_.release();
     return {};
 }
 

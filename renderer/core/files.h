@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/result.h"
+#include "core/temp_paths.h"
 
 namespace prism {
 
@@ -17,21 +18,19 @@ namespace fs = std::filesystem;
 Result<std::vector<uint8_t>> readFile(const fs::path& path);
 
 // A temporary file that becomes `target` on commit(); removed if never committed (error, exception, early
-// return). The temporary lives in the target's directory so that the rename is atomic.
+// return, SIGINT/SIGTERM/SIGHUP: core/temp_paths.h). The temporary lives in the target's directory so that the
+// rename is atomic.
 class AtomicFile {
 public:
     explicit AtomicFile(fs::path target);
-    ~AtomicFile();
-    AtomicFile(const AtomicFile&) = delete;
-    AtomicFile& operator=(const AtomicFile&) = delete;
 
-    const fs::path& tempPath() const { return temp_; }
+    const fs::path& tempPath() const { return temp_.path(); }
     const fs::path& target() const { return target_; }
     Status commit();  // fsync-free rename; fails with a message naming the target
 
 private:
-    fs::path target_, temp_;
-    bool committed_ = false;
+    fs::path target_;
+    TempPath temp_;
 };
 
 // Writes bytes to path atomically; or the pieces, one after another.

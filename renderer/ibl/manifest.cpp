@@ -1,5 +1,7 @@
 #include "ibl/manifest.h"
 
+#include <fcntl.h>
+#include <stdio.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +12,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "core/temp_paths.h"
 #include "ibl/preview.h"
 #include "image/ktx2.h"
 #include "shared/sheen.h"
@@ -292,15 +295,11 @@ fs::path sibling(const fs::path& dir, const char* tag) {
     return p;
 }
 
-// Removes a directory tree on scope exit unless released.
-struct RemoveOnExit {
-    fs::path path;
-    ~RemoveOnExit() {
-        if (path.empty()) return;
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
+// Swaps two directories in one step where the file system can (Linux renameat2 RENAME_EXCHANGE), so that a
+// reader of `b` sees the old directory or the new one and never neither; false where it cannot.
+bool exchange(const fs::path& a, const fs::path& b) {
+    return renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0;
+}
 
 bool samePlace(const fs::path& a, const fs::path& b) {
     std::error_code ec;
@@ -325,12 +324,11 @@ Status checkOutputDirectory(const fs::path& out) {
     if (fs::exists(dirStatus) && !fs::is_directory(dirStatus))
         return fail("%s: exists and is not a directory", out.c_str());
     // access(W_OK) says yes to root everywhere: try what the writer will do.
-    const fs::path probe = sibling(dir, ".tmp-");
-    fs::remove_all(probe, ec);
-    if (!fs::create_directory(probe, ec) || ec)
+    const TempPath probe(sibling(dir, ".tmp-"));
+    fs::remove_all(probe.path(), ec);
+    if (!fs::create_directory(probe.path(), ec) || ec)
         return fail("%s: cannot create the output directory in %s: %s", out.c_str(), parent.c_str(),
                     (ec ? ec.message() : std::string("already exists")).c_str());
-    fs::remove_all(probe, ec);
     return {};
 }
 
@@ -358,12 +356,13 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     }
 
     const fs::path dir = withoutTrailingSlash(out);
-    const fs::path tmp = sibling(dir, ".tmp-");
+    // Removed on every way out but the last rename, Ctrl+C included (core/temp_paths.h).
+    TempPath cleanup(sibling(dir, ".tmp-"));
+    const fs::path& tmp = cleanup.path();
     std::error_code ec;
     fs::remove_all(tmp, ec);
     if (!fs::create_directory(tmp, ec) || ec)
         return fail("%s: cannot create %s: %s", out.c_str(), tmp.c_str(), ec.message().c_str());
-    RemoveOnExit cleanup{tmp};
 
     std::vector<std::string> files;
     if (!info.lutOnly) {
@@ -419,9 +418,16 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         if (previewOutside) fs::remove(info.preview, ec);
     };
 
-    // Swap the new directory in: the old one (if any) is moved aside, then removed once the new one is in place.
-    const fs::path old = sibling(dir, ".old-");
+    // Swap the new directory in. An existing one is exchanged with it in one step where the file system can;
+    // the temporary then holds the old files and goes with `cleanup`. Elsewhere the old directory is moved
+    // aside first and removed once the new one is in place (between the two renames DIR is missing).
     const bool hadOld = fs::is_directory(fs::symlink_status(dir, ec));
+    if (hadOld && exchange(tmp, dir)) {
+        if (previewOutside) files.push_back(info.preview.string());
+        return files;
+    }
+    // Not watched by the signal handler: a Ctrl+C between the two renames leaves the old files as DIR.old-PID.
+    const fs::path old = sibling(dir, ".old-");
     if (hadOld) {
         fs::remove_all(old, ec);
         fs::rename(dir, old, ec);
@@ -437,8 +443,8 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         dropPreview();
         return fail("%s: cannot move the new output into place: %s", out.c_str(), why.c_str());
     }
-    cleanup.path.clear();
     if (hadOld) fs::remove_all(old, ec);
+    cleanup.release();
     if (previewOutside) files.push_back(info.preview.string());
     return files;
 }

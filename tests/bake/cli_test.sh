@@ -206,6 +206,27 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_error 2 "p.jpg: the preview is a PNG" bad -- "$studio" --out bad --size 32 --preview p.jpg
   expect_error 1 "PNG is not a high-dynamic-range environment" bad -- p1.png --out bad --size 32
 
+  # (g) interrupted (Ctrl+C, kill, a closed terminal) at any point of a bake that replaces a directory: it is
+  # done (exit 0) or killed by the signal (128 + N), never leaves swap.tmp-* or swap.old-* behind, and swap is
+  # the old bake or the new one, whole.
+  expect_ok "$studio" --out swap -q
+  local d sig left killed=0
+  # The first delays land in the bake; when:swap.tmp-* sends the signal once the output is being written.
+  for d in 0.05 0.2 0.35 0.5 when:swap.tmp-* when:swap.tmp-*/specular.ktx2 when:swap.tmp-*/ibl.json; do
+    for sig in INT TERM HUP; do
+      interrupt "$d" "$sig" "$studio" --out swap -q
+      case "$rc" in 0) ;; 129|130|143) killed=$((killed + 1)) ;; *) fail "bake, SIG$sig at $d: exit $rc: $(cat err.txt)" ;; esac
+      left=$(leftovers 'swap.tmp-*' 'swap.old-*')
+      [ -z "$left" ] || fail "bake, SIG$sig at $d: left $left"
+      py 'import json, os, sys
+m = json.load(open("swap/ibl.json"))
+for f in ("specular.ktx2", "irradiance.ktx2", "brdf_lut.ktx2"):
+    assert os.path.getsize("swap/" + f) > 0, f' || fail "bake, SIG$sig at $d: swap is not a whole bake: $(ls swap)"
+    done
+  done
+  [ "$killed" -gt 0 ] || fail "no bake was interrupted (the delays are too long for this machine)"
+  echo "interrupted bakes: $killed of 21 killed by the signal, the rest done"
+
   # (e) no Vulkan driver: one line that says so, no output.
   # (an 8x4 input: studio.exr's bad-pixel warning would be a second line)
   write_hdr 8 4 small.hdr

@@ -135,6 +135,30 @@ printf '[{"frame": 1, "orbt": [1, 2]}]' > bad-script.json
 expect_error 1 "bad-script.json: /0/orbt" - -- "$scene" --window --script bad-script.json
 expect_error 2 "--shader-dir" - -- "$scene" --window --shader-dir no/such/dir
 
+# --- interrupted (Ctrl+C, kill, a closed terminal): at a time, or once the environment's cache entry or the
+# image is being written; killed by the signal (128 + N) or done, never a temporary left (the cache's
+# HASH.tmp-*, out.png.tmp.*), out.png absent or whole, and the next run renders from what the cache holds ---
+printf '{"environment": {"hdr": "/usr/share/blender/datafiles/studiolights/world/studio.exr"}}' > studio.json
+killed=0
+for when in 0.2 when:'int-cache/ibl/*.tmp-*' when:'int-cache/ibl/*.tmp-*/specular.ktx2' when:'out.png.tmp.*'; do
+  for sig in INT TERM; do
+    rm -rf int-cache out.png
+    PRISM_CACHE_DIR=$dir/int-cache interrupt "$when" "$sig" studio.json -o out.png --size 64x36 --msaa 1 -q
+    # Killed after the rename, the image is there, whole.
+    case "$rc" in 0) [ "$(png_size out.png)" = 64x36 ] || fail "SIG$sig at $when: exit 0 without out.png" ;;
+                  130|143) killed=$((killed + 1))
+                           [ ! -e out.png ] || { [ "$(png_size out.png)" = 64x36 ] && tail -c 8 out.png | od -An -tx1 | grep -q '49 45 4e 44 ae 42 60 82'; } ||
+                             fail "SIG$sig at $when: killed, and out.png is not whole" ;;
+                  *) fail "SIG$sig at $when: exit $rc: $(cat err.txt)" ;; esac
+    left=$(leftovers 'out.png.tmp*' 'int-cache/ibl/*.tmp-*' 'int-cache/*.tmp*')
+    [ -z "$left" ] || fail "SIG$sig at $when: left $left"
+    PRISM_CACHE_DIR=$dir/int-cache expect_ok studio.json -o out.png --size 64x36 --msaa 1 -q
+  done
+done
+[ "$killed" -gt 0 ] || fail "no render was interrupted"
+echo "interrupted renders: $killed of 8 killed by the signal, the rest done"
+rm -rf int-cache out.png
+
 # --- no Vulkan driver ---
 VK_ICD_FILENAMES=$dir/none.json VK_DRIVER_FILES=$dir/none.json expect_error 1 "Vulkan" out.png -- "$scene" -o out.png
 

@@ -10,6 +10,11 @@
 #                            exit CODE, exactly one stderr line "TOOL: ..." containing NEEDLE, nothing on stdout,
 #                            OUTPUT (unless "-") absent afterwards, and no temporaries (OUTPUT.tmp*, ./*.tmp*,
 #                            ./*.old-*) left behind
+#   leftovers GLOB...        the paths that match any GLOB, one a line (nothing when none does)
+#   interrupt WHEN SIG ARGS...
+#                            the tool, sent SIGSIG (INT, TERM, HUP) after WHEN seconds, or with WHEN = when:GLOB
+#                            as soon as a path matches GLOB, unless it is done by then; sets rc (0..255, or
+#                            128 + the signal's number as a shell reports a kill)
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
@@ -22,6 +27,11 @@ no_validation() {
   if grep -qi validation err.txt; then fail "$*: validation messages: $(grep -i validation err.txt | head -3)"; fi
 }
 
+leftovers() {
+  local g
+  for g in "$@"; do compgen -G "$g" || true; done
+}
+
 expect_ok() {
   run "$@"
   [ "$rc" -eq 0 ] || fail "$*: exit $rc: $(cat err.txt)"
@@ -32,7 +42,7 @@ expect_error() {
   local code=$1 needle=$2 output=$3
   shift 4
   run "$@"
-  local lines
+  local lines left
   lines=$(wc -l <err.txt)
   [ "$rc" -eq "$code" ] || fail "$*: exit $rc, expected $code: $(cat err.txt)"
   [ "$lines" -eq 1 ] || fail "$*: $lines stderr lines, expected 1: $(cat err.txt)"
@@ -41,7 +51,33 @@ expect_error() {
   [ ! -s out.txt ] || fail "$*: wrote to stdout: $(head -c 200 out.txt)"
   if [ "$output" != - ]; then
     [ ! -e "$output" ] || fail "$*: $output was left behind"
-    ! ls -d "$output".tmp* >/dev/null 2>&1 || fail "$*: temporaries left behind: $(ls -d "$output".tmp*)"
+    left=$(leftovers "$output.tmp*")
+    [ -z "$left" ] || fail "$*: temporaries left behind: $left"
   fi
-  ! ls -d ./*.tmp* ./*.old-* >/dev/null 2>&1 || fail "$*: temporaries left behind: $(ls -d ./*.tmp* ./*.old-*)"
+  left=$(leftovers './*.tmp*' './*.old-*')
+  [ -z "$left" ] || fail "$*: temporaries left behind: $left"
+}
+
+interrupt() {
+  local when=$1 sig=$2
+  shift 2
+  # Python, not `tool &`: a shell without job control starts background jobs with SIGINT ignored.
+  python3 -c '
+import signal, subprocess, sys
+import glob, time
+when, sig, cmd = sys.argv[1], getattr(signal, "SIG" + sys.argv[2]), sys.argv[3:]
+p = subprocess.Popen(cmd)
+if when.startswith("when:"):
+    while p.poll() is None and not glob.glob(when[5:]):
+        time.sleep(0.0005)
+    if p.poll() is None:
+        p.send_signal(sig)
+else:
+    try:
+        p.wait(timeout=float(when))
+    except subprocess.TimeoutExpired:
+        p.send_signal(sig)
+rc = p.wait()
+sys.exit(128 - rc if rc < 0 else rc)' "$when" "$sig" "$tool" "$@" >out.txt 2>err.txt
+  rc=$?
 }

@@ -15,6 +15,7 @@
 #include "app/progress.h"
 #include "config.h"
 #include "core/log.h"
+#include "core/temp_paths.h"
 #include "environment.h"
 #include "ibl/bake.h"
 #include "ibl/manifest.h"
@@ -233,6 +234,7 @@ int run(const Options& o, Clock::time_point start) {
 
 int main(int argc, char** argv) {
     const auto start = Clock::now();
+    removeTemporariesOnSignal();  // Ctrl+C leaves no half-written output behind
     Options o;
     CLI::App app{
         "prism-bake: image-based-lighting assets (GGX specular cube with mips, irradiance cube + SH9, split-sum "
@@ -244,8 +246,8 @@ int main(int argc, char** argv) {
         "images smaller than 8x4 are refused. Or a KTX2 cube map: resampled on the CPU into a 4N x 2N equirect "
         "(bilinear inside each face, N = face size), then baked.\n"
         "Output: DIR/ibl.json (manifest), specular.ktx2, irradiance.ktx2, brdf_lut.ktx2 (with --sheen also "
-        "sheen.ktx2 and sheen_lut.ktx2), written as DIR.tmp-PID and renamed to DIR (an existing DIR is replaced; "
-        "on error nothing is left).\n"
+        "sheen.ktx2 and sheen_lut.ktx2), written as DIR.tmp-PID and renamed to DIR (an existing DIR is replaced in "
+        "one step; on an error, Ctrl+C, SIGTERM or SIGHUP nothing is left).\n"
         "Device: --device, else $PRISM_DEVICE; PRISM_VALIDATION=1 turns on the Khronos validation layer.\n"
         "Exit status: 0 ok, 1 error (one line on stderr), 2 usage error.");
     app.set_version_flag("--version", std::string(kTool) + " " + PRISM_VERSION);

@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "app/errors.h"
+#include "core/temp_paths.h"
 #include "image/compare.h"
 #include "image/image.h"
 #include "image/ktx2.h"
@@ -200,6 +201,7 @@ int compare(const std::string& pathA, const std::string& pathB, const CompareOpt
 }  // namespace
 
 int main(int argc, char** argv) {
+    removeTemporariesOnSignal();  // Ctrl+C leaves no half-written output behind
     CLI::App app{"prism-image: inspect, convert and compare HDR, PNG, JPEG, EXR and KTX2 images"};
     app.require_subcommand(1);
 
