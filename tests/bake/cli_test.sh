@@ -212,14 +212,14 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_ok "$studio" --out swap -q
   local d sig left killed=0
   # The first delays land in the bake; when:swap.tmp-* sends the signal once the output is being written.
-  for d in 0.05 0.2 0.35 0.5 when:swap.tmp-* when:swap.tmp-*/specular.ktx2 when:swap.tmp-*/ibl.json; do
+  for d in 0.05 0.2 0.35 0.5 'when:swap.tmp-*' 'when:swap.tmp-*/specular.ktx2' 'when:swap.tmp-*/ibl.json'; do
     for sig in INT TERM HUP; do
       interrupt "$d" "$sig" "$studio" --out swap -q
       case "$rc" in 0) ;; 129|130|143) killed=$((killed + 1)) ;; *) fail "bake, SIG$sig at $d: exit $rc: $(cat err.txt)" ;; esac
       left=$(leftovers 'swap.tmp-*' 'swap.old-*')
       [ -z "$left" ] || fail "bake, SIG$sig at $d: left $left"
-      py 'import json, os, sys
-m = json.load(open("swap/ibl.json"))
+      py 'import json, os
+json.load(open("swap/ibl.json"))
 for f in ("specular.ktx2", "irradiance.ktx2", "brdf_lut.ktx2"):
     assert os.path.getsize("swap/" + f) > 0, f' || fail "bake, SIG$sig at $d: swap is not a whole bake: $(ls swap)"
     done

@@ -63,8 +63,7 @@ interrupt() {
   shift 2
   # Python, not `tool &`: a shell without job control starts background jobs with SIGINT ignored.
   python3 -c '
-import signal, subprocess, sys
-import glob, time
+import glob, signal, subprocess, sys, time
 when, sig, cmd = sys.argv[1], getattr(signal, "SIG" + sys.argv[2]), sys.argv[3:]
 p = subprocess.Popen(cmd)
 if when.startswith("when:"):
