@@ -422,29 +422,27 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     // the temporary then holds the old files and goes with `cleanup`. Elsewhere the old directory is moved
     // aside first and removed once the new one is in place (between the two renames DIR is missing).
     const bool hadOld = fs::is_directory(fs::symlink_status(dir, ec));
-    if (hadOld && exchange(tmp, dir)) {
-        if (previewOutside) files.push_back(info.preview.string());
-        return files;
-    }
-    // Not watched by the signal handler: a Ctrl+C between the two renames leaves the old files as DIR.old-PID.
-    const fs::path old = sibling(dir, ".old-");
-    if (hadOld) {
-        fs::remove_all(old, ec);
-        fs::rename(dir, old, ec);
-        if (ec) {
-            dropPreview();
-            return fail("%s: cannot replace the existing directory: %s", out.c_str(), ec.message().c_str());
+    if (!(hadOld && exchange(tmp, dir))) {
+        // Not watched by the signal handler: a Ctrl+C between the two renames leaves the old files as DIR.old-PID.
+        const fs::path old = sibling(dir, ".old-");
+        if (hadOld) {
+            fs::remove_all(old, ec);
+            fs::rename(dir, old, ec);
+            if (ec) {
+                dropPreview();
+                return fail("%s: cannot replace the existing directory: %s", out.c_str(), ec.message().c_str());
+            }
         }
+        fs::rename(tmp, dir, ec);
+        if (ec) {
+            const std::string why = ec.message();
+            if (hadOld) fs::rename(old, dir, ec);
+            dropPreview();
+            return fail("%s: cannot move the new output into place: %s", out.c_str(), why.c_str());
+        }
+        if (hadOld) fs::remove_all(old, ec);
+        cleanup.release();
     }
-    fs::rename(tmp, dir, ec);
-    if (ec) {
-        const std::string why = ec.message();
-        if (hadOld) fs::rename(old, dir, ec);
-        dropPreview();
-        return fail("%s: cannot move the new output into place: %s", out.c_str(), why.c_str());
-    }
-    if (hadOld) fs::remove_all(old, ec);
-    cleanup.release();
     if (previewOutside) files.push_back(info.preview.string());
     return files;
 }
