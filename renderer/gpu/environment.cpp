@@ -97,10 +97,13 @@ Result<BakeDir> readBakeDir(const fs::path& manifestPath, bool cubes) {
     return out;
 }
 
+// Saturated at the largest half, 65504: brighter texels (a sun) would turn to Inf, and Inf x 0 to NaN.
+uint16_t saturatedHalf(float v) { return image::floatToHalf(std::min(v, 65504.0f)); }
+
 std::vector<uint8_t> toHalfBytes(std::span<const float> values) {
     std::vector<uint8_t> out(values.size() * 2);
     for (size_t i = 0; i < values.size(); ++i) {
-        const uint16_t h = image::floatToHalf(values[i]);
+        const uint16_t h = saturatedHalf(values[i]);
         std::memcpy(out.data() + 2 * i, &h, 2);
     }
     return out;
@@ -304,8 +307,8 @@ Result<GpuEnvironment> loadUniform(vk::Context& ctx, const glm::vec3& radiance, 
     const uint32_t specSize = config::kUniformSpecularSize;
     const uint32_t mips = ibl::specularMipCount(specSize);
     const uint32_t irrSize = config::kUniformIrradianceSize;
-    const uint16_t texel[4] = {image::floatToHalf(radiance.r), image::floatToHalf(radiance.g),
-                               image::floatToHalf(radiance.b), image::floatToHalf(1.0f)};
+    const uint16_t texel[4] = {saturatedHalf(radiance.r), saturatedHalf(radiance.g), saturatedHalf(radiance.b),
+                               saturatedHalf(1.0f)};
     auto fill = [&](uint32_t n) {
         std::vector<uint8_t> bytes(size_t(6) * n * n * sizeof texel);
         for (size_t i = 0; i < bytes.size(); i += sizeof texel) std::memcpy(bytes.data() + i, texel, sizeof texel);

@@ -723,7 +723,6 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     const VkRenderingInfo ci = renderingInfo(width_, height_, outs, nullptr);
     vkCmdBeginRendering(cmd, &ci);
     gpu::TonemapPush tp{};
-    tp.exposure = std::exp2(scene.render.exposure);
     tp.mapper = uint32_t(scene.render.tonemap);
     const uint32_t fromUniforms = ~0u;  // the composite shader's unspecialised value
     const vk::Pipeline& cp = options.specialize ? compositePipeline(hdrOut, readMsaa, tp.mapper, fd.frame.counts.w)

@@ -142,7 +142,11 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::G
         std::vector<gpu::VisListHeader> headers(headerCount, gpu::VisListHeader{0, 1, 1, 0});
         vk::memoryBarrier(cmd, kPreviousFrame, kPreviousWrites | VK_ACCESS_2_MEMORY_READ_BIT,
                           VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-        vkCmdUpdateBuffer(cmd, visWork_[slot].handle(), 0, headers.size() * sizeof(gpu::VisListHeader), headers.data());
+        // vkCmdUpdateBuffer takes at most 64 KiB a call (2048 draws' headers): the rest in more calls.
+        const VkDeviceSize bytes = headers.size() * sizeof(gpu::VisListHeader), chunk = 65536;
+        for (VkDeviceSize at = 0; at < bytes; at += chunk)
+            vkCmdUpdateBuffer(cmd, visWork_[slot].handle(), at, std::min(chunk, bytes - at),
+                              reinterpret_cast<const uint8_t*>(headers.data()) + at);
         vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, workStages, workAccess);
     }
     for (size_t k = 0; k < list.size(); ++k) {

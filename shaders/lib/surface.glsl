@@ -115,9 +115,8 @@ float shadowFactor(uint layer, vec3 worldPos, vec3 n, vec3 l) {
     return sum * 0.25;
 }
 
-// The shaded, premultiplied radiance of one surface point; `discarded`: a MASK material's alpha is below its
-// cutoff (the forward pass discards the fragment).
-vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
+// The shaded, premultiplied radiance of one surface point before exposure (see shadeSurface).
+vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarded) {
     discarded = false;
     // --- material inputs ---
     vec4 baseColor = material.baseColorFactor;
@@ -301,6 +300,17 @@ vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
 
     if (emission) color += emissive;
     return vec4(color * baseColor.a, baseColor.a);
+}
+
+// Largest finite half float: the forward and shade passes store radiance in R16G16B16A16_SFLOAT.
+const float kHalfMax = 65504.0;
+
+// The shaded, premultiplied radiance of one surface point times the exposure, in [0, kHalfMax x alpha] (a
+// premultiplied "over" or MSAA average of such values stays finite); `discarded`: a MASK material's alpha is
+// below its cutoff (the forward pass discards the fragment).
+vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
+    const vec4 c = shadeSurfaceUnexposed(material, si, discarded);
+    return vec4(clamp(c.rgb * frame.exposure.x, vec3(0.0), vec3(kHalfMax * c.a)), c.a);
 }
 
 #endif  // PRISM_LIB_SURFACE_GLSL

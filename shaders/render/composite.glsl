@@ -1,5 +1,6 @@
-// The last pass, one fragment per output pixel: the background behind the resolved geometry, then
-// exposure, tone mapping and the sRGB encode (done by the R8G8B8A8_SRGB attachment's store).
+// The last pass, one fragment per output pixel: the background behind the resolved geometry (both already times
+// the exposure: lib/surface.glsl), then tone mapping and the sRGB encode (done by the R8G8B8A8_SRGB attachment's
+// store).
 //
 // The forward pass clears to transparent black and draws premultiplied radiance, so after the MSAA resolve
 // alpha is the geometry's coverage (and the opacity of blended layers). Putting the background behind it is one
@@ -39,10 +40,11 @@ uint backgroundKind() {  // scene::BackgroundKind: 0 skybox, 1 blur, 2 colour, 3
     return kBackground == 0xffffffffu ? frame.counts.w : kBackground;
 }
 
+// Times the exposure, as the resolved image already is (lib/surface.glsl).
 vec3 background() {
     const uint kind = backgroundKind();
-    if (kind == 2u) return frame.background.rgb;
-    return textureLod(specularMap, inSky, frame.background.w).rgb * frame.env.x;
+    if (kind == 2u) return frame.background.rgb * frame.exposure.x;
+    return textureLod(specularMap, inSky, frame.background.w).rgb * (frame.env.x * frame.exposure.x);
 }
 
 // The pixel's premultiplied radiance and coverage.
@@ -61,9 +63,9 @@ void main() {
     if (backgroundKind() != 3u) color = vec4(color.rgb + (1.0 - color.a) * background(), 1.0);
     const float a = clamp(color.a, 0.0, 1.0);
 #ifdef PRISM_COMPOSITE_HDR
-    outHdr = vec4(color.rgb * p.exposure, color.a);
+    outHdr = vec4(min(color.rgb, vec3(65504.0)), color.a);  // half float's largest (the attachment's format)
 #endif
     // Un-premultiply before the (non-linear) tone curve: PNG stores straight alpha.
     const vec3 straight = a > 0.0 ? color.rgb / a : vec3(0.0);
-    outLdr = vec4(toneMap(straight * p.exposure, toneMapper()), a);
+    outLdr = vec4(toneMap(straight, toneMapper()), a);
 }

@@ -82,6 +82,9 @@ struct Frame {
     vec4 background;   // rgb colour (linear, before exposure), w = blur LOD (skybox)
     uvec4 counts;      // x lights, y debug view, z flags (kFrame*), w background kind (scene::BackgroundKind)
     vec4 viewport;     // width, height, 1/width, 1/height
+    // x: 2^EV, applied where radiance is shaded (pre-exposure), so the half-float targets hold what the EXR
+    // gets: an environment past half's 65504 under a negative EV is not lost to infinity. yzw unused.
+    vec4 exposure;
     vec4 sh9[9];       // E/pi SH coefficients (rgb)
     vec4 mipRoughness[PRISM_MAX_SPECULAR_MIPS / 4];  // roughness of specular mip m in component m % 4 of [m / 4]
     Light lights[PRISM_MAX_LIGHTS];
@@ -133,9 +136,8 @@ PRISM_CONST uint kDrawMirrored = 2u;      // det(world) < 0
 
 // Composite pass (render/composite.glsl): set 0 = {0: Frame, 1: sampler2D resolved HDR, 10: specular cube}.
 struct TonemapPush {
-    float exposure;  // 2^EV
-    uint mapper;     // shared/tonemap.h kTone*
-    uint pad0, pad1;
+    uint mapper;  // shared/tonemap.h kTone*
+    uint pad0, pad1, pad2;
 };
 
 PRISM_GPU_END

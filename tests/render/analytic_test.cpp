@@ -104,6 +104,42 @@ TEST(Analytic, LambertianSphereUnderDirectionalLight) {
     std::printf("lambert: %zu pixels, worst abs error %.5f\n", checked, worst);
 }
 
+// Exposure is applied where radiance is shaded, before the half-float targets (whose largest value is 65504):
+// a sun of 3e6 lux on the sphere (radiance up to ~5.7e5) and a background colour of 2e5, at -10 EV, come out
+// at 1/1024 of their radiance. Applied after the targets, as before, they had turned into Inf (EXR) and NaN
+// (black PNG pixels).
+TEST(Analytic, ExposureComesBeforeTheHalfFloatTargets) {
+    scene::Scene s = test::blankScene(128, 128);
+    scene::Material m;
+    m.baseColorFactor = glm::vec4(0.6f, 0.5f, 0.4f, 1);
+    m.metallicFactor = 0;
+    m.specularFactor = 0;
+    scene::appendModel(s.model, scene::makeSphere(0.9f, 128, m), glm::mat4(1));
+    scene::Light light;
+    light.type = scene::LightType::Directional;
+    light.direction = glm::vec3(0, 0, -1);  // head-on: n.l = n.z
+    light.intensity = 3e6f;
+    s.model.lights.push_back(light);
+    s.environment.background = scene::BackgroundKind::Color;
+    s.environment.backgroundColor = glm::vec3(2e5f);
+    s.render.exposure = -10;
+    s.camera = test::frontOrtho(1.0f, 5);
+    test::Rendered r = test::renderScene(s);
+    ASSERT_FALSE(r.hdr.empty());
+    const float scale = 1.0f / 1024.0f;
+    for (int c = 0; c < 3; ++c) {
+        // The centre pixel (n.z ~ 1) and a corner (background only).
+        const float centre = m.baseColorFactor[c] / kPi * light.intensity * scale;
+        EXPECT_NEAR(r.hdr.at(64, 64, c), centre, 0.01f * centre) << "channel " << c;
+        EXPECT_NEAR(r.hdr.at(2, 2, c), 2e5f * scale, 0.002f * 2e5f * scale) << "channel " << c;
+    }
+    // The tone-mapped image: the background's 195 is white, not the NaN black of an overflowed target.
+    test::Rendered ldr = test::renderScene(s, true);
+    ASSERT_FALSE(ldr.ldr.empty());
+    EXPECT_GT(ldr.ldr.at(2, 2, 0), 0.99f);
+    EXPECT_GT(ldr.ldr.at(64, 64, 0), 0.99f);
+}
+
 // A point light in front of a Lambertian wall: the irradiance at the foot of the perpendicular is I / d^2.
 TEST(Analytic, PointLightInverseSquare) {
     for (float d : {1.0f, 2.0f, 4.0f}) {

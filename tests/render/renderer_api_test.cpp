@@ -180,10 +180,10 @@ TEST(RendererApi, ReloadShadersSwapsPipelinesAndKeepsTheOldOnesOnError) {
 
     // A working edit: the composite writes red 0.
     std::string fixed = text.str();
-    const std::string from = "outLdr = vec4(toneMap(straight * p.exposure, toneMapper()), a);";
+    const std::string from = "outLdr = vec4(toneMap(straight, toneMapper()), a);";
     const size_t at = fixed.find(from);
     ASSERT_NE(at, std::string::npos) << "composite.glsl changed; update this test's edit";
-    fixed.replace(at, from.size(), "outLdr = vec4(0.0, toneMap(straight * p.exposure, toneMapper()).gb, a);");
+    fixed.replace(at, from.size(), "outLdr = vec4(0.0, toneMap(straight, toneMapper()).gb, a);");
     std::ofstream(composite) << fixed;
     const Status ok = (*r)->reloadShaders(dir);
     ASSERT_TRUE(ok.ok()) << ok.error();

@@ -121,6 +121,37 @@ TEST(VisibilityPath, SmallDrawsLeaveTheRestOfTheFrameToTheBackground) {
     expectSamePicture(s, "two small spheres, one cut by the edge");
 }
 
+// More than 2048 draws: their list headers are over vkCmdUpdateBuffer's 64 KiB a call (a validation error before
+// the upload was split); every one of the 2116 spheres is still drawn.
+TEST(VisibilityPath, MoreDrawsThanOneHeaderUploadHolds) {
+    scene::Scene s = litScene(184, 184, 4);
+    s.model = scene::Model{};
+    constexpr int kSide = 46;
+    for (int y = 0; y < kSide; ++y)
+        for (int x = 0; x < kSide; ++x)
+            scene::appendModel(s.model, scene::makeSphere(0.018f, 8),
+                               glm::translate(glm::mat4(1), glm::vec3((x - 22.5f) * 0.043f, (y - 22.5f) * 0.043f, 0)));
+    s.model.lights.push_back(test::shadowedSun({-0.5f, -0.7f, -0.5f}));
+    s.camera = test::frontOrtho(1.0f);  // 1 world unit = 92 px: the spheres are 4 px apart, 3.3 px across
+    const test::Rendered r = test::renderScene(s, true, [] {
+        passes::RenderOptions o;
+        o.path = passes::ShadingPath::Visibility;
+        return o;
+    }());
+    ASSERT_FALSE(r.ldr.empty());
+    EXPECT_TRUE(r.output.visibility);
+    EXPECT_GT(r.output.drawCalls, 2048u);
+    // One covered pixel at every sphere's centre (4 px apart), the background between them.
+    size_t covered = 0;
+    for (int y = 0; y < kSide; ++y)
+        for (int x = 0; x < kSide; ++x) {
+            const float px = ((x - 22.5f) * 0.043f * 0.5f + 0.5f) * 184.0f;
+            const float py = (0.5f - (y - 22.5f) * 0.043f * 0.5f) * 184.0f;
+            covered += r.hdr.at(uint32_t(px), uint32_t(py), 3) > 0.99f;
+        }
+    EXPECT_EQ(covered, size_t(kSide * kSide));
+}
+
 // Past the device's texel-buffer limit the scene has no vertex texels, and the frame takes the forward pass.
 TEST(VisibilityPath, ScenesPastTheTexelBufferLimitTakeTheForwardPass) {
     scene::Scene s = litScene(160, 90, 4);

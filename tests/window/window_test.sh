@@ -129,7 +129,7 @@ JSON
   { cat orig.glsl; echo "this is not GLSL"; } >edit.tmp && mv edit.tmp $comp
   wait_for s1.png || fail "hot reload: s1.png never written after the broken edit: $(tail -3 err.txt)"
   # The fix: the same shader with the red channel zeroed, a change the screenshot must show.
-  sed 's/outLdr = vec4(toneMap(straight \* p.exposure, toneMapper()), a);/outLdr = vec4(0.0, toneMap(straight * p.exposure, toneMapper()).gb, a);/' \
+  sed 's/outLdr = vec4(toneMap(straight, toneMapper()), a);/outLdr = vec4(0.0, toneMap(straight, toneMapper()).gb, a);/' \
     orig.glsl >edit.tmp
   grep -q 'vec4(0.0, toneMap' edit.tmp || fail "hot reload: the test's edit no longer matches composite.glsl"
   mv edit.tmp $comp
