@@ -4,6 +4,11 @@
 #include <cstdint>
 
 namespace prism::config {
+// Largest environment radiance the bake takes: brighter texels are clamped to it and counted
+// (ibl::BakeResult::clampedTexels, a warning). The bake sums millions of texels with weights up to ~1e7 (a
+// sharp GGX lobe), which overflowed float to Inf and NaN for inputs near 1e38; 1e20 keeps every sum finite,
+// and the brightest real skies (an unclipped sun, ~1e9 cd/m^2) are far below it.
+inline constexpr float kMaxEnvironmentRadiance = 1e20f;
 
 // --- Vulkan memory sub-allocator (renderer/vk/memory) ---
 // Block size for pooled allocations: big enough that a scene's textures share a handful of blocks, small

@@ -1,6 +1,7 @@
 #include "app/devices.h"
 
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <utility>
 #include <vector>
 
@@ -64,7 +65,20 @@ Result<std::string> deviceListText() {
     return text;
 }
 
-Status printDeviceList(std::FILE* out) {
+Status printDeviceList(std::FILE* out, bool json) {
+    if (json) {
+        auto devices = vk::listDevices();
+        if (!devices) return std::move(devices).takeError();
+        if (devices->empty()) return fail("no Vulkan device found (install mesa-vulkan-drivers for lavapipe)");
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        for (const vk::DeviceInfo& d : *devices)
+            list.push_back({{"index", d.index}, {"name", d.name}, {"type", vk::deviceTypeName(d.type)},
+                            {"driver", d.driverName}, {"driverInfo", d.driverInfo},
+                            {"apiVersion", vk::versionString(d.apiVersion)}, {"suitable", d.suitable},
+                            {"whyUnsuitable", d.whyUnsuitable}});
+        std::fprintf(out, "%s\n", list.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
+        return {};
+    }
     auto text = deviceListText();
     if (!text) return std::move(text).takeError();
     std::fputs(text->c_str(), out);

@@ -37,7 +37,8 @@ Result<std::unique_ptr<vk::Context>> createContext(const DeviceOptions& options,
 // Lines like "0: llvmpipe (LLVM 15.0.6, 256 bits) [cpu] driver llvmpipe (Mesa 22.3.6 ...), Vulkan 1.3.230",
 // with "  -- unsuitable: REASON" appended where it applies. Fails when no Vulkan driver is present.
 Result<std::string> deviceListText();
-// Prints deviceListText() to `out`.
-Status printDeviceList(std::FILE* out);
+// Prints deviceListText() to `out`, or with `json` one JSON array of {"index", "name", "type", "driver",
+// "driverInfo", "apiVersion", "suitable", "whyUnsuitable"} (--list-devices --json).
+Status printDeviceList(std::FILE* out, bool json = false);
 
 }  // namespace prism::app

@@ -3,6 +3,7 @@
 // Exit status: 0 success; 1 runtime error (ONE stderr line "prism-render: <file>: <problem>", no output file
 // left behind); 2 usage error.
 #include <malloc.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -10,7 +11,9 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "app/devices.h"
@@ -27,6 +30,7 @@
 #include "passes/renderer.h"
 #include "shared/frame.h"
 #include "scene/scene_file.h"
+#include "vk/check.h"
 #include "vk/context.h"
 #include "window/viewer.h"
 
@@ -55,10 +59,18 @@ struct Options {
 
 Status applyOverrides(const Options& o, scene::Scene& s) {
     if (!o.size.empty()) {
+        // Decimal digits only, at most 5 of them each: sscanf's %u would wrap 4294967616 round to 320.
+        auto side = [](std::string_view digits, unsigned& v) {
+            if (digits.empty() || digits.size() > 5 ||
+                !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c) != 0; }))
+                return false;
+            v = unsigned(std::stoul(std::string(digits)));
+            return v >= 1 && v <= 16384;
+        };
+        const std::string_view size = o.size;
+        const size_t x = size.find_first_of("xX");
         unsigned w = 0, h = 0;
-        char x = 0, extra = 0;
-        if (std::sscanf(o.size.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w == 0 ||
-            h == 0 || w > 16384 || h > 16384)
+        if (x == std::string_view::npos || !side(size.substr(0, x), w) || !side(size.substr(x + 1), h))
             return fail("--size %s: expected WIDTHxHEIGHT, each 1..16384", o.size.c_str());
         s.render.width = w;
         s.render.height = h;
@@ -127,6 +139,8 @@ int runWindow(const Options& o) {
     vo.vsync = !o.noVsync;
     vo.wireframe = o.wireframe;
     vo.frames = o.frames;
+    if (!o.screenshot.empty() && image::formatFromExtension(o.screenshot) != image::FileFormat::Png)
+        return app::printError(kTool, "--screenshot " + o.screenshot + ": must be .png", app::kExitUsage);
     vo.screenshot = o.screenshot;
     vo.script = o.script;
     vo.quiet = o.quiet;
@@ -188,10 +202,15 @@ int run(const Options& o, Clock::time_point start) {
         return app::printError(tool, output.string() + ": output must be .png or .exr", app::kExitUsage);
     if (!layers.empty() && format != image::FileFormat::Exr)
         return app::printError(tool, "--exr-layers needs an .exr output", app::kExitUsage);
+    if (o.exrFloat && format != image::FileFormat::Exr)
+        return app::printError(tool, "--exr-float needs an .exr output", app::kExitUsage);
     {
         const fs::path dir = output.has_parent_path() ? output.parent_path() : fs::path(".");
         std::error_code ec;
         if (!fs::is_directory(dir, ec)) return app::printError(tool, output.string() + ": no such directory " + dir.string());
+        // Before the render, not after it: the temporary is made beside the output.
+        if (::access(dir.c_str(), W_OK) != 0)
+            return app::printError(tool, output.string() + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
     }
 
     auto ctx = contextFuture.get();
@@ -404,8 +423,14 @@ int main(int argc, char** argv) {
     app::addDeviceOptions(app, o.device);
     if (auto code = app::parseCommandLine(app, argc, argv, kTool)) return *code;
     if (o.device.listDevices) {
-        Status st = app::printDeviceList(stdout);
+        Status st = app::printDeviceList(stdout, o.json);
         return st ? 0 : app::printError(kTool, st.error());
     }
-    return run(o, start);
+    try {
+        return run(o, start);
+    } catch (const vk::OutOfMemory& e) {  // an image the device cannot hold, a system out of RAM (vk/check.h)
+        return app::printError(kTool, o.scene + ": " + e.what() + ": try a smaller --size or --msaa");
+    } catch (const std::bad_alloc&) {
+        return app::printError(kTool, o.scene + ": out of host memory: try a smaller --size or --msaa");
+    }
 }

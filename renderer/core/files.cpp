@@ -13,7 +13,11 @@ std::string osError() { return std::strerror(errno); }
 
 Result<std::vector<uint8_t>> readFile(const fs::path& path) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) return fail("%s: is a directory, expected a file", path.c_str());
+    const fs::file_status st = fs::status(path, ec);
+    if (fs::is_directory(st)) return fail("%s: is a directory, expected a file", path.c_str());
+    // A device never ends (/dev/zero had been read until memory ran out); a pipe does (`<(command)`), so it stays.
+    if (fs::is_character_file(st) || fs::is_block_file(st) || fs::is_socket(st))
+        return fail("%s: is a device or socket, expected a file", path.c_str());
     FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) return fail("%s: %s", path.c_str(), osError().c_str());
     std::vector<uint8_t> bytes;

@@ -28,9 +28,9 @@ public:
 
     const fs::path& path() const { return path_; }
     void release();  // keep the path (and stop watching it)
+    void reset();    // remove the path now (what the destructor does), unless released; then as released
 
 private:
-    void reset();  // remove the path now, unless released
     fs::path path_;
     int slot_ = -1;  // in the signal handler's table; -1: not there (the table was full, or a path too long)
 };

@@ -12,6 +12,8 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "core/json_errors.h"
+#include "core/log.h"
 #include "core/temp_paths.h"
 #include "ibl/preview.h"
 #include "image/ktx2.h"
@@ -308,7 +310,7 @@ bool samePlace(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
-Status checkOutputDirectory(const fs::path& out) {
+Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
     const fs::path dir = withoutTrailingSlash(out);
     const std::string name = dir.filename().string();
     if (name.empty() || name == "." || name == "..")
@@ -321,8 +323,24 @@ Status checkOutputDirectory(const fs::path& out) {
     if (!fs::is_directory(parentStatus))
         return fail("%s: %s is not a directory", out.c_str(), parent.c_str());
     const auto dirStatus = fs::symlink_status(dir, ec);
+    if (fs::is_symlink(dirStatus))
+        return fail("%s: is a symbolic link (give the directory it points to)", out.c_str());
     if (fs::exists(dirStatus) && !fs::is_directory(dirStatus))
         return fail("%s: exists and is not a directory", out.c_str());
+    // DIR is replaced whole: only an empty directory or an earlier bake (it has an ibl.json), and never one that
+    // holds the input (`--out .` next to the HDR, or a home directory, had been wiped).
+    if (fs::is_directory(dirStatus)) {
+        if (!fs::is_empty(dir, ec) && !fs::exists(dir / kManifestFile, ec))
+            return fail("%s: exists and is not a bake directory (no %s; give a new directory or an earlier bake's)",
+                        out.c_str(), kManifestFile);
+        if (!input.empty()) {
+            const fs::path in = fs::weakly_canonical(fs::absolute(input, ec), ec);
+            const fs::path d = fs::weakly_canonical(fs::absolute(dir, ec), ec);
+            const auto [end, at] = std::mismatch(d.begin(), d.end(), in.begin(), in.end());
+            if (!d.empty() && end == d.end())
+                return fail("%s: holds the input %s, which replacing it would delete", out.c_str(), input.c_str());
+        }
+    }
     // access(W_OK) says yes to root everywhere: try what the writer will do.
     const TempPath probe(sibling(dir, ".tmp-"));
     fs::remove_all(probe.path(), ec);
@@ -422,7 +440,17 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     // the temporary then holds the old files and goes with `cleanup`. Elsewhere the old directory is moved
     // aside first and removed once the new one is in place (between the two renames DIR is missing).
     const bool hadOld = fs::is_directory(fs::symlink_status(dir, ec));
-    if (!(hadOld && exchange(tmp, dir))) {
+    // The new bake is in place either way; old files that cannot be removed (no write permission in them) are
+    // said so, not left behind unmentioned.
+    auto oldLeft = [&](const fs::path& old) {
+        if (fs::exists(fs::symlink_status(old, ec)))
+            PRISM_WARN("%s: the previous bake, moved to %s, could not be removed", out.c_str(), old.c_str());
+    };
+    if (hadOld && exchange(tmp, dir)) {
+        const fs::path old = tmp;  // `tmp` names the guard's path, which reset() clears
+        cleanup.reset();
+        oldLeft(old);
+    } else {
         // Not watched by the signal handler: a Ctrl+C between the two renames leaves the old files as DIR.old-PID.
         const fs::path old = sibling(dir, ".old-");
         if (hadOld) {
@@ -440,8 +468,11 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
             dropPreview();
             return fail("%s: cannot move the new output into place: %s", out.c_str(), why.c_str());
         }
-        if (hadOld) fs::remove_all(old, ec);
         cleanup.release();
+        if (hadOld) {
+            fs::remove_all(old, ec);
+            oldLeft(old);
+        }
     }
     if (previewOutside) files.push_back(info.preview.string());
     return files;
@@ -693,12 +724,8 @@ Result<Manifest> readManifest(const fs::path& path) {
     Json j;
     try {
         j = Json::parse(bytes->begin(), bytes->end());
-    } catch (const Json::parse_error& e) {
-        // "[json.exception.parse_error.101] parse error at line 3, column 1: ..." without the bracketed id.
-        std::string what = e.what();
-        if (auto close = what.find("] "); what.rfind("[json.exception", 0) == 0 && close != std::string::npos)
-            what = what.substr(close + 2);
-        return fail("%s: invalid JSON: %s", path.c_str(), what.c_str());
+    } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double
+        return fail("%s: invalid JSON: %s", path.c_str(), jsonErrorMessage(e.what()).c_str());
     }
     fs::path dir = path.parent_path();
     if (dir.empty()) dir = ".";

@@ -67,8 +67,9 @@ struct BakeOutputInfo {
 };
 
 // Checks, before any GPU work, that DIR can be produced: its parent is an existing writable directory and DIR
-// is not an existing non-directory. Probes by creating and removing DIR.tmp-PID. Messages name DIR.
-Status checkOutputDirectory(const fs::path& dir);
+// is new, empty or an earlier bake (it has an ibl.json), neither a symbolic link nor a non-directory, and does not
+// hold `input` (the environment baked). Probes by creating and removing DIR.tmp-PID. Messages name DIR.
+Status checkOutputDirectory(const fs::path& dir, const fs::path& input = {});
 
 // Writes the whole directory atomically (see above). Returns the files written, relative to DIR, sorted
 // (the preview as given when it lies outside DIR).

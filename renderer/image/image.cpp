@@ -92,8 +92,7 @@ Result<LoadedImage> decodeImage(std::span<const uint8_t> bytes, const std::strin
     result.format = format;
     result.badPixels = clampBadPixels(result.image);
     if (result.badPixels)
-        PRISM_WARN("%s: %llu bad pixels (NaN/Inf/negative) clamped to 0", name.c_str(),
-                   (unsigned long long)result.badPixels);
+        PRISM_WARN("%s: %llu bad pixels (%s)", name.c_str(), (unsigned long long)result.badPixels, kBadPixelRule);
     if (options.srgbToLinear && (format == FileFormat::Png || format == FileFormat::Jpeg)) {
         Image& img = result.image;
         const uint32_t colour = img.channels == 2 || img.channels == 4 ? img.channels - 1 : img.channels;
@@ -206,6 +205,9 @@ uint64_t clampBadPixels(Image& image) {
             // !(v >= 0) catches NaN as well as negatives.
             if (!(v >= 0.0f) || std::isinf(v)) {
                 v = 0.0f;
+                pixelBad = true;
+            } else if (v > kMaxPixelValue) {
+                v = kMaxPixelValue;
                 pixelBad = true;
             }
         }

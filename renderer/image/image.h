@@ -52,7 +52,7 @@ struct LoadedImage {
     FileFormat format = FileFormat::Unknown;
     uint32_t sourceBits = 0;   // bits per stored sample: PNG 8/16, JPEG 8, HDR 8 (RGBE), EXR 16/32, KTX2 per format
     bool sourceFloat = false;  // stored samples are floating point (HDR, EXR, float KTX2 formats)
-    uint64_t badPixels = 0;    // pixels that had a NaN, Inf or negative sample, now clamped to 0
+    uint64_t badPixels = 0;    // pixels that had a NaN, Inf, negative or huge sample, now clamped (clampBadPixels)
 };
 
 // Reads any supported format. KTX2 gives its level 0, layer 0, face 0 (read the whole texture with readKtx2).
@@ -101,7 +101,15 @@ Image convertChannels(const Image& image, uint32_t channels);
 // Half-size image by a 2x2 box filter (odd sides: the last row/column is averaged in); 1x1 stays 1x1.
 Image downsample2x(const Image& image);
 
-// Sets NaN, +-Inf and negative samples to 0; returns how many pixels had at least one such sample.
+// Largest sample value an input image keeps. Environments above it are broken files, not skies (an unclipped
+// sun is ~1e9): a bake sums millions of texels with weights up to ~1e7, which overflowed float to Inf and NaN
+// for inputs near 1e38, while 1e20 keeps every sum finite.
+inline constexpr float kMaxPixelValue = 1e20f;
+// What clampBadPixels does, for the warnings that count them.
+inline constexpr const char* kBadPixelRule = "NaN/Inf/negative clamped to 0, above 1e20 to 1e20";
+
+// Sets NaN, +-Inf and negative samples to 0 and those above kMaxPixelValue to it; returns how many pixels had
+// at least one such sample.
 uint64_t clampBadPixels(Image& image);
 
 }  // namespace prism::image

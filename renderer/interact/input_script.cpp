@@ -8,6 +8,7 @@
 
 #include "config.h"
 #include "core/files.h"
+#include "core/json_errors.h"
 #include "scene/scene_file.h"
 
 namespace prism::interact {
@@ -230,8 +231,8 @@ Result<InputScript> parseInputScript(const std::string& text, const fs::path& pa
     Json doc;
     try {
         doc = Json::parse(text);
-    } catch (const Json::parse_error& e) {
-        return fail("%s: %s", path.c_str(), scene::jsonSyntaxError(e.what()).c_str());
+    } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double
+        return fail("%s: %s", path.c_str(), jsonErrorMessage(e.what()).c_str());
     }
     try {
         return parseDocument(doc, path);

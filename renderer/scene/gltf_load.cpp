@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "core/files.h"
+#include "core/json_errors.h"
 #include "core/log.h"
 #include "scene/gltf_internal.h"
 #include "scene/gltf_validate.h"
@@ -108,9 +109,7 @@ Status precheck(const char* text, size_t length) {
     try {
         doc = nlohmann::json::parse(text, text + length);
     } catch (const nlohmann::json::exception& e) {
-        std::string what = e.what();  // "[json.exception.parse_error.101] parse error at line 1, ..."
-        if (what.size() && what[0] == '[' && what.find("] ") != std::string::npos) what = what.substr(what.find("] ") + 2);
-        return fail("invalid JSON: %s", what.c_str());
+        return fail("invalid JSON: %s", jsonErrorMessage(e.what()).c_str());
     }
     // The version first: a glTF 1.0 file fails 2.0's schema in ways that would hide the real reason.
     // (Old exporters wrote the 1.0 version as a number.)

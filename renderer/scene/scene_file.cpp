@@ -13,6 +13,7 @@
 
 #include "config.h"
 #include "core/files.h"
+#include "core/json_errors.h"
 #include "core/log.h"
 #include "scene/camera.h"
 #include "scene/gltf.h"
@@ -573,8 +574,8 @@ Result<Scene> parseScene(const std::string& text, const fs::path& path, const Lo
     Json doc;
     try {
         doc = Json::parse(text);
-    } catch (const Json::parse_error& e) {
-        return fail("%s: %s", path.c_str(), jsonSyntaxError(e.what()).c_str());
+    } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double
+        return fail("%s: %s", path.c_str(), jsonErrorMessage(e.what()).c_str());
     }
     try {
         Result<Scene> scene = parseDocument(doc, path, options);
@@ -621,23 +622,6 @@ const std::vector<KnownKeys>& knownKeys() {
         };
     }();
     return keys;
-}
-
-// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..." becomes
-// "line 3 column 1: syntax error ...".
-std::string jsonSyntaxError(const std::string& exceptionWhat) {
-    std::string what = exceptionWhat;
-    unsigned long line = 0, column = 0;
-    int consumed = 0;
-    const size_t at = what.find("parse error at line ");
-    if (at != std::string::npos &&
-        std::sscanf(what.c_str() + at, "parse error at line %lu, column %lu: %n", &line, &column, &consumed) == 2 &&
-        consumed > 0)
-        what = "line " + std::to_string(line) + " column " + std::to_string(column) + ": " + what.substr(at + size_t(consumed));
-    else if (auto close = what.find("] "); close != std::string::npos)
-        what = what.substr(close + 2);
-    std::replace(what.begin(), what.end(), '\n', ' ');
-    return what;
 }
 
 std::string jsonPointerKey(const std::string& key) {

@@ -59,9 +59,6 @@ struct KnownKeys {
 };
 const std::vector<KnownKeys>& knownKeys();
 
-// nlohmann's parse_error text ("[json.exception.parse_error.101] parse error at line 3, column 1: ...") in the
-// scene files' wording, "line 3 column 1: ...", one line (input scripts use it too).
-std::string jsonSyntaxError(const std::string& exceptionWhat);
 // A key as a JSON pointer token (RFC 6901: "~" is written "~0" and "/" "~1").
 std::string jsonPointerKey(const std::string& key);
 

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 namespace prism::vk {
 
@@ -22,6 +23,25 @@ const char* resultString(VkResult r) {
 #undef PRISM_CASE
         default: return "VK_RESULT_UNKNOWN";
     }
+}
+
+bool isOutOfMemory(VkResult result) {
+    return result == VK_ERROR_OUT_OF_DEVICE_MEMORY || result == VK_ERROR_OUT_OF_HOST_MEMORY;
+}
+
+std::string byteSize(uint64_t bytes) {
+    char text[32];
+    if (bytes >= 1000000000ull) std::snprintf(text, sizeof text, "%.2f GB", double(bytes) / 1e9);
+    else if (bytes >= 1000000ull) std::snprintf(text, sizeof text, "%.0f MB", double(bytes) / 1e6);
+    else std::snprintf(text, sizeof text, "%.0f KB", double(bytes) / 1e3);
+    return text;
+}
+
+void throwOutOfMemory(VkResult result, const char* name, uint64_t bytes) {
+    std::string what = result == VK_ERROR_OUT_OF_HOST_MEMORY ? "out of host memory" : "out of device memory";
+    if (name && *name) what += std::string(" for '") + name + "'";
+    if (bytes) what += " (" + byteSize(bytes) + ")";
+    throw OutOfMemory(what);
 }
 
 void vkFailed(VkResult result, const char* call, const char* file, int line) {

@@ -39,7 +39,7 @@ uint32_t MemoryAllocator::chooseType(uint32_t typeBits, MemoryUsage usage) const
         if (usage == MemoryUsage::GpuOnly && !(f & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)) score += 1;
         if (score > bestScore) best = int(i), bestScore = score;
     }
-    if (best < 0) vkFailed(VK_ERROR_OUT_OF_DEVICE_MEMORY, "MemoryAllocator: no memory type fits", __FILE__, __LINE__);
+    if (best < 0) throwOutOfMemory(VK_ERROR_OUT_OF_DEVICE_MEMORY, "no memory type fits", 0);
     return uint32_t(best);
 }
 
@@ -48,7 +48,7 @@ VkDeviceMemory MemoryAllocator::allocateMemory(uint32_t type, VkDeviceSize size,
     info.allocationSize = size;
     info.memoryTypeIndex = type;
     VkDeviceMemory memory;
-    VK_CHECK(vkAllocateMemory(ctx_.device(), &info, nullptr, &memory));
+    VK_CHECK_MEMORY(vkAllocateMemory(ctx_.device(), &info, nullptr, &memory), nullptr, size);
     *mapped = nullptr;
     if (props_.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
         VK_CHECK(vkMapMemory(ctx_.device(), memory, 0, VK_WHOLE_SIZE, 0, mapped));

@@ -41,11 +41,17 @@ Buffer::Buffer(Context& ctx, const BufferDesc& desc) : ctx_(&ctx), size_(desc.si
     info.size = desc.size;
     info.usage = desc.usage;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    VK_CHECK(vkCreateBuffer(ctx.device(), &info, nullptr, &buffer_));
-    VkMemoryRequirements req;
-    vkGetBufferMemoryRequirements(ctx.device(), buffer_, &req);
-    allocation_ = ctx.memory().allocate(req, desc.memory, ResourceKind::Linear);
-    VK_CHECK(vkBindBufferMemory(ctx.device(), buffer_, allocation_.memory, allocation_.offset));
+    VK_CHECK_MEMORY(vkCreateBuffer(ctx.device(), &info, nullptr, &buffer_), desc.name, desc.size);
+    try {
+        VkMemoryRequirements req;
+        vkGetBufferMemoryRequirements(ctx.device(), buffer_, &req);
+        allocation_ = ctx.memory().allocate(req, desc.memory, ResourceKind::Linear);
+        VK_CHECK_MEMORY(vkBindBufferMemory(ctx.device(), buffer_, allocation_.memory, allocation_.offset), desc.name,
+                        req.size);
+    } catch (const OutOfMemory&) {
+        reset();  // a constructor that throws runs no destructor
+        throwOutOfMemory(VK_ERROR_OUT_OF_DEVICE_MEMORY, desc.name, desc.size);
+    }
     ctx.setName(buffer_, VK_OBJECT_TYPE_BUFFER, desc.name);
 }
 
@@ -90,13 +96,23 @@ Image::Image(Context& ctx, const ImageDesc& desc) : ctx_(&ctx), desc_(desc) {
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
     info.usage = desc.usage;
     info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    VK_CHECK(vkCreateImage(ctx.device(), &info, nullptr, &image_));
+    // The size for messages: texels x samples x layers, the mips' third more.
+    const uint64_t texels = uint64_t(desc.width) * desc.height * desc.layers * uint64_t(desc.samples);
+    const uint64_t estimate = texels * formatTexelSize(desc.format) * (desc.mipLevels > 1 ? 4 : 3) / 3;
+    VK_CHECK_MEMORY(vkCreateImage(ctx.device(), &info, nullptr, &image_), desc.name, estimate);
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device(), image_, &req);
-    // Render targets are re-created on resize: give them their own memory.
-    const bool attachment = desc.usage & (VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
-    allocation_ = ctx.memory().allocate(req, MemoryUsage::GpuOnly, ResourceKind::Optimal, attachment);
-    VK_CHECK(vkBindImageMemory(ctx.device(), image_, allocation_.memory, allocation_.offset));
+    try {
+        // Render targets are re-created on resize: give them their own memory.
+        const bool attachment =
+            desc.usage & (VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
+        allocation_ = ctx.memory().allocate(req, MemoryUsage::GpuOnly, ResourceKind::Optimal, attachment);
+        VK_CHECK_MEMORY(vkBindImageMemory(ctx.device(), image_, allocation_.memory, allocation_.offset), desc.name,
+                        req.size);
+    } catch (const OutOfMemory&) {
+        reset();  // a constructor that throws runs no destructor
+        throwOutOfMemory(VK_ERROR_OUT_OF_DEVICE_MEMORY, desc.name, req.size);
+    }
     ctx.setName(image_, VK_OBJECT_TYPE_IMAGE, desc.name);
 
     auto makeView = [&](VkImageViewType type, uint32_t baseLevel, uint32_t levels) {

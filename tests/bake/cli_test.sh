@@ -51,6 +51,12 @@ usage_checks() {
   expect_error 2 "--out: empty value" - -- "$studio" --out ""
   expect_error 2 "ENV: empty value" - -- "" --out x
   expect_error 2 "--preview: empty value" x -- --lut-only --out x --preview ""
+  # Numbers too (CLI11 alone read an empty --rotate as 0), in both spellings; and an option name is no value.
+  for opt in --size --irradiance-size --lut-size --lut-samples --rotate --format --device; do
+    expect_error 2 "$opt: empty value" x -- "$studio" --out x "$opt" ""
+    expect_error 2 "$opt: empty value" x -- "$studio" --out x "$opt="
+  done
+  expect_error 2 "--out: missing value (the next argument is the option --size)" - -- "$studio" --out --size 8
 }
 
 all_checks() {
@@ -59,9 +65,13 @@ all_checks() {
   expect_ok --list-devices
   grep -q 'llvmpipe' out.txt || fail "--list-devices does not list llvmpipe: $(cat out.txt)"
   grep -q '^0: .*\[CPU\] driver .*, Vulkan 1\.3' out.txt || fail "--list-devices line format: $(cat out.txt)"
+  expect_ok --list-devices --json
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert any("llvmpipe" in x["name"] and x["type"]=="CPU" and x["suitable"] and x["apiVersion"].startswith("1.3") for x in d), d' out.txt ||
+    fail "--list-devices --json: $(cat out.txt)"
 
   # (a) a full bake with every output
-  mkdir o2 && echo stale >o2/stale.txt  # (b) below replaces it
+  # (b) below replaces an earlier bake (a LUT-only one, with a file added), whole
+  expect_ok --lut-only --out o2 -q && echo stale >o2/stale.txt
   expect_ok "$studio" --out o1 --size 64 --preview p1.png --exr --json
   cp out.txt o1.json
   for f in ibl.json specular.ktx2 irradiance.ktx2 brdf_lut.ktx2; do [ -s "o1/$f" ] || fail "o1/$f missing"; done
@@ -186,6 +196,8 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   head -c 3000 "$studio" >truncated.exr
   echo "this is not an image" >text.hdr
   write_hdr 1 1 tiny.hdr
+  # (an 8x4 input: studio.exr's bad-pixel warning would be a second line)
+  write_hdr 8 4 small.hdr
   echo x >file.txt
   expect_error 1 "missing.exr" bad -- missing.exr --out bad --size 32
   expect_error 1 "empty.exr: empty file" bad -- empty.exr --out bad --size 32
@@ -203,6 +215,32 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_error 1 "parent directory nodir does not exist" nodir/out -- "$studio" --out nodir/out --size 32
   expect_error 1 "file.txt: exists and is not a directory" - -- "$studio" --out file.txt --size 32
   [ "$(cat file.txt)" = x ] || fail "a failed bake changed file.txt"
+  # DIR is replaced whole, so it must be new, empty or an earlier bake, and must not hold the input: a folder of
+  # the user's (or `--out .` beside the HDR) had been wiped, the input with it.
+  mkdir -p userdir/sub && echo keep >userdir/sub/notes.txt && cp small.hdr userdir/my.hdr
+  expect_error 1 "userdir: exists and is not a bake directory (no ibl.json" - -- userdir/my.hdr --out userdir --size 8
+  expect_error 1 "userdir: exists and is not a bake directory" - -- small.hdr --out userdir --size 8
+  [ "$(cat userdir/sub/notes.txt)" = keep ] && [ -f userdir/my.hdr ] || fail "a refused bake changed userdir: $(ls -R userdir)"
+  mkdir -p emptydir && expect_ok small.hdr --out emptydir --size 8 -q
+  cp small.hdr emptydir/inside.hdr
+  expect_error 1 "emptydir: holds the input emptydir/inside.hdr" - -- emptydir/inside.hdr --out emptydir --size 8
+  expect_error 1 "emptydir/: holds the input" - -- "$dir/emptydir/sub/../inside.hdr" --out emptydir/ --size 8
+  [ -f emptydir/inside.hdr ] || fail "a refused bake removed its input"
+  ln -s emptydir linkdir
+  expect_error 1 "linkdir: is a symbolic link" - -- small.hdr --out linkdir --size 8
+  # An old bake that cannot be removed (read-only inside, as another user's): the new one is in place and the
+  # leftover is said, not left unmentioned. (Root ignores permissions, so only as another user.)
+  if [ "$(id -u)" = 0 ] && command -v setpriv >/dev/null; then
+    mkdir -p ro && chmod 777 ro && cp small.hdr ro/
+    as_nobody() { setpriv --reuid=65534 --regid=65534 --clear-groups "$tool" "$@"; }
+    as_nobody ro/small.hdr --out ro/b --size 8 -q 2>err.txt || fail "bake as nobody: $(cat err.txt)"
+    chmod -R a-w ro/b
+    as_nobody ro/small.hdr --out ro/b --size 8 2>err.txt >/dev/null || fail "rebake as nobody: $(cat err.txt)"
+    grep -q "ro/b: the previous bake, moved to ro/b.tmp-[0-9]*, could not be removed" err.txt ||
+      fail "an old bake left behind was not reported: $(cat err.txt)"
+    [ -f ro/b/ibl.json ] || fail "the rebake as nobody is not in place"
+    chmod -R u+w ro && rm -rf ro
+  fi
   expect_error 2 "p.jpg: the preview is a PNG" bad -- "$studio" --out bad --size 32 --preview p.jpg
   expect_error 1 "PNG is not a high-dynamic-range environment" bad -- p1.png --out bad --size 32
 
@@ -228,8 +266,6 @@ for f in ("specular.ktx2", "irradiance.ktx2", "brdf_lut.ktx2"):
   echo "interrupted bakes: $killed of 21 killed by the signal, the rest done"
 
   # (e) no Vulkan driver: one line that says so, no output.
-  # (an 8x4 input: studio.exr's bad-pixel warning would be a second line)
-  write_hdr 8 4 small.hdr
   VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json \
     expect_error 1 "Vulkan" nodev -- small.hdr --out nodev --size 8
   VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json expect_error 1 "Vulkan" - -- --list-devices

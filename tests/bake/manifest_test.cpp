@@ -309,8 +309,12 @@ TEST(ReadManifest, ErrorsNameTheFileAndTheJsonPath) {
     spit(dir / "ibl.json", good.substr(0, good.size() / 2));
     auto truncated = readManifest(dir / "ibl.json");
     ASSERT_FALSE(truncated);
-    EXPECT_NE(truncated.error().find(path + ": invalid JSON: parse error at line"), std::string::npos)
-        << truncated.error();
+    EXPECT_NE(truncated.error().find(path + ": invalid JSON: line "), std::string::npos) << truncated.error();
+    // A number beyond a double is refused by the parser itself (nlohmann throws out_of_range, not parse_error).
+    spit(dir / "ibl.json", R"({"version": 1, "specular": {"roughness": [0, 1e999]}})");
+    auto overflow = readManifest(dir / "ibl.json");
+    ASSERT_FALSE(overflow);
+    EXPECT_EQ(overflow.error(), path + ": invalid JSON: number 1e999 is out of range");
     auto missing = readManifest(dir / "none.json");
     ASSERT_FALSE(missing);
     EXPECT_NE(missing.error().find("none.json"), std::string::npos);
@@ -342,6 +346,7 @@ TEST(LoadBakeOutput, TextureThatDisagreesWithTheManifestIsAnError) {
 TEST(BakeOutput, ReplacesAnExistingDirectoryWholesale) {
     const fs::path dir = scratch("replace") / "out";
     fs::create_directories(dir);
+    spit(dir / "ibl.json", "{}");  // an earlier bake, with a file of someone else's in it
     spit(dir / "stale.txt", "old");
     auto files = writeBakeOutput(dir, syntheticResult(), syntheticInfo());
     ASSERT_TRUE(files) << files.error();
@@ -370,6 +375,7 @@ TEST(BakeOutput, FailuresLeaveNoOutputAndNoTemporaries) {
     // A failure late in the write (the preview's directory is missing): the new directory is not left behind
     // and an existing one is kept.
     fs::create_directories(root / "out");
+    spit(root / "out" / "ibl.json", "{}");
     spit(root / "out" / "keep.txt", "keep");
     BakeOutputInfo info = syntheticInfo();
     info.preview = root / "missing" / "p.png";
@@ -386,7 +392,7 @@ TEST(BakeOutput, FailuresLeaveNoOutputAndNoTemporaries) {
     EXPECT_TRUE(leftovers(root / "new").empty());
 }
 
-TEST(CheckOutputDirectory, AcceptsNewAndExistingDirectoriesOnly) {
+TEST(CheckOutputDirectory, AcceptsNewEmptyOrBakeDirectoriesOnly) {
     const fs::path root = scratch("check");
     EXPECT_TRUE(checkOutputDirectory(root / "new"));
     EXPECT_FALSE(fs::exists(root / "new"));  // the probe is removed again
@@ -395,6 +401,26 @@ TEST(CheckOutputDirectory, AcceptsNewAndExistingDirectoriesOnly) {
     EXPECT_TRUE(checkOutputDirectory(root / "existing"));
     EXPECT_FALSE(checkOutputDirectory("."));
     EXPECT_FALSE(checkOutputDirectory(root / "a" / "b"));
+    // Replaced whole, so only an empty directory or an earlier bake, never one that holds the input.
+    fs::create_directories(root / "user");
+    spit(root / "user" / "notes.txt", "keep");
+    auto user = checkOutputDirectory(root / "user");
+    ASSERT_FALSE(user);
+    EXPECT_EQ(user.error(), (root / "user").string() +
+                                ": exists and is not a bake directory (no ibl.json; give a new directory or an "
+                                "earlier bake's)");
+    spit(root / "user" / "ibl.json", "{}");
+    EXPECT_TRUE(checkOutputDirectory(root / "user"));
+    EXPECT_TRUE(checkOutputDirectory(root / "user", root / "elsewhere.hdr"));
+    EXPECT_TRUE(checkOutputDirectory(root / "user", root / "user-2" / "env.hdr"));  // a prefix of the name only
+    auto holds = checkOutputDirectory(root / "user", root / "user" / "sub" / ".." / "env.hdr");
+    ASSERT_FALSE(holds);
+    EXPECT_NE(holds.error().find(": holds the input"), std::string::npos) << holds.error();
+    fs::create_directory_symlink(root / "user", root / "link");
+    auto link = checkOutputDirectory(root / "link");
+    ASSERT_FALSE(link);
+    EXPECT_EQ(link.error(), (root / "link").string() + ": is a symbolic link (give the directory it points to)");
+    EXPECT_TRUE(fs::exists(root / "user" / "notes.txt"));
 }
 
 // --- Preview ---

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <fstream>
 
 #include "core/files.h"
@@ -45,6 +47,21 @@ TEST(Files, ErrorsNameTheFile) {
     auto unwritable = writeFileAtomic("/nonexistent/prism/out.png", std::vector<uint8_t>{1});
     ASSERT_FALSE(unwritable);
     EXPECT_NE(unwritable.error().find("/nonexistent/prism/out.png"), std::string::npos);
+}
+
+// A device is refused at once (reading /dev/zero had never ended); a pipe is read to its end, as `<(command)`.
+TEST(Files, DevicesAreRefusedAndPipesRead) {
+    auto device = readFile("/dev/zero");
+    ASSERT_FALSE(device);
+    EXPECT_EQ(device.error(), "/dev/zero: is a device or socket, expected a file");
+    int fds[2];
+    ASSERT_EQ(::pipe(fds), 0);
+    ASSERT_EQ(::write(fds[1], "abc", 3), 3);
+    ::close(fds[1]);
+    auto piped = readFile("/dev/fd/" + std::to_string(fds[0]));
+    ::close(fds[0]);
+    ASSERT_TRUE(piped) << piped.error();
+    EXPECT_EQ(std::string(piped->begin(), piped->end()), "abc");
 }
 
 TEST(Files, HashIsStableAndSensitive) {

@@ -254,5 +254,51 @@ TEST(GltfMaterials, MaterialIndexOutOfRangeIsAnError) {
     EXPECT_NE(model.error().find("mesh 0 primitive 0: material 3 does not exist"), std::string::npos);
 }
 
+// Factors outside the ranges of the glTF schema and of the material extensions: errors naming the material and
+// the value (emissiveFactor 1e39 and emissiveStrength -5 had rendered Inf and negative pixels).
+TEST(GltfMaterials, FactorsOutOfRangeAreErrors) {
+    struct Case {
+        json material;
+        const char* message;
+    };
+    const Case cases[] = {
+        {{{"emissiveFactor", {1e39, 1, 1}}}, "material 0: emissiveFactor[0] 1e+39: expected 0..1"},
+        {{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1.5, 1}}}}}, "material 0: baseColorFactor[2] 1.5: expected 0..1"},
+        {{{"pbrMetallicRoughness", {{"metallicFactor", -0.1}}}}, "material 0: metallicFactor -0.1: expected 0..1"},
+        {{{"pbrMetallicRoughness", {{"roughnessFactor", 2}}}}, "material 0: roughnessFactor 2: expected 0..1"},
+        {{{"alphaCutoff", -1}}, "material 0: alphaCutoff -1: expected a number >= 0"},
+        {{{"occlusionTexture", {{"index", 0}, {"strength", 3}}}}, "material 0: occlusionTexture.strength 3: expected 0..1"},
+        {{{"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", -5}}}}}},
+         "material 0: emissiveStrength -5: expected a number >= 0"},
+        {{{"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 1e39}}}}}},
+         "material 0: emissiveStrength 1e+39: expected a number >= 0"},
+        {{{"extensions", {{"KHR_materials_ior", {{"ior", 0.5}}}}}}, "material 0: ior 0.5: expected 0 or a number >= 1"},
+        {{{"extensions", {{"KHR_materials_specular", {{"specularFactor", 1.5}}}}}},
+         "material 0: specularFactor 1.5: expected 0..1"},
+        {{{"extensions", {{"KHR_materials_specular", {{"specularColorFactor", {1, -1, 1}}}}}}},
+         "material 0: specularColorFactor[1] -1: expected a number >= 0"},
+    };
+    const fs::path dir = testDir();
+    writeBytes(dir / "a.png", twoPixelPng(dir));
+    for (const Case& c : cases) {
+        GltfBuilder b = withTriangle(0);
+        b.j["images"] = json::array({{{"uri", "a.png"}}});
+        b.j["textures"] = json::array({{{"source", 0}}});
+        b.j["materials"] = json::array({c.material});
+        auto model = importGltf(b.write(dir, "range"));
+        ASSERT_FALSE(model.ok()) << c.material.dump();
+        EXPECT_NE(model.error().find(c.message), std::string::npos) << model.error();
+    }
+    // The ends of each range load, and so does ior 0, which the KHR_materials_ior schema allows besides >= 1.
+    GltfBuilder b = withTriangle(0);
+    b.j["materials"] = json::array({{{"emissiveFactor", {0, 1, 0}},
+                                     {"alphaCutoff", 0},
+                                     {"pbrMetallicRoughness", {{"metallicFactor", 0}, {"roughnessFactor", 1}}},
+                                     {"extensions", {{"KHR_materials_ior", {{"ior", 0}}},
+                                                     {"KHR_materials_emissive_strength", {{"emissiveStrength", 0}}}}}}});
+    auto model = importGltf(b.write(dir, "edges"));
+    EXPECT_TRUE(model.ok()) << model.error();
+}
+
 }  // namespace
 }  // namespace prism::test

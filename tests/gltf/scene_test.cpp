@@ -178,5 +178,30 @@ TEST(GltfScene, PunctualLightsWithNodeTransforms) {
     EXPECT_EQ(model->lights[2].intensity, 3.0f);
 }
 
+// Lights the KHR_lights_punctual schema does not allow: negative or beyond a float (1e39 is valid JSON, Inf as a
+// float), a colour outside 0..1. Each is an error naming the light and the value (they had rendered Inf and
+// negative pixels).
+TEST(GltfScene, PunctualLightsOutOfRangeAreErrors) {
+    struct Case {
+        json light;
+        const char* message;
+    };
+    const Case cases[] = {
+        {{{"type", "point"}, {"intensity", -1}}, "light 0: intensity -1: expected a number >= 0"},
+        {{{"type", "point"}, {"intensity", 1e39}}, "light 0: intensity 1e+39: expected a number >= 0"},
+        {{{"type", "directional"}, {"color", {1, -0.5, 1}}}, "light 0: color[1] -0.5: expected 0..1"},
+        {{{"type", "point"}, {"range", 1e39}}, "light 0: range 1e+39: expected a number > 0"},
+    };
+    for (const Case& c : cases) {
+        GltfBuilder b = withTriangle();
+        b.j["extensionsUsed"] = {"KHR_lights_punctual"};
+        b.j["extensions"]["KHR_lights_punctual"]["lights"] = json::array({c.light});
+        b.j["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+        auto model = importGltf(b.write(testDir(), "badlight"));
+        ASSERT_FALSE(model.ok()) << c.light.dump();
+        EXPECT_NE(model.error().find(c.message), std::string::npos) << model.error();
+    }
+}
+
 }  // namespace
 }  // namespace prism::test

@@ -55,6 +55,11 @@ expect_error 2 "prism-image" - -- compare good.hdr
 expect_error 2 "OUT: empty value" - -- convert good.hdr ""
 expect_error 2 "FILE: empty value" - -- info ""
 expect_error 2 "--diff: empty value" - -- compare good.hdr good.hdr --diff ""
+# Every value option of every command (an empty --bits had been read as 0, an empty --format as none given).
+expect_error 2 "--bits: empty value" - -- convert good.hdr e.png --bits ""
+expect_error 2 "--format: empty value" - -- convert good.hdr e.ktx2 --format ""
+expect_error 2 "--min-psnr: empty value" - -- compare good.hdr good.hdr --min-psnr=
+expect_error 2 "--bits: missing value (the next argument is the option --format)" - -- convert good.hdr e.png --bits --format x
 expect_error 2 "abc" - -- compare good.hdr good.hdr --min-psnr abc
 expect_error 2 "nan" - -- compare good.hdr good.hdr --min-psnr nan
 

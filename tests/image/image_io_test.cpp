@@ -248,19 +248,22 @@ TEST(Exr, BadPixelsAreClampedCountedAndReportedOnce) {
     img.at(3, 1, 3) = -1.0f;
     img.at(0, 1, 0) = -2.0f;
     img.at(0, 1, 1) = -3.0f;  // same pixel as above: counted once
+    img.at(2, 1, 0) = 3e38f;  // finite, but past what a bake can sum (kMaxPixelValue)
     const fs::path p = scratch("bad.exr");
     ASSERT_TRUE(writeExr(p, img, {.half = false}));
     test::LogCatcher logs;
     auto back = readImage(p);
     ASSERT_TRUE(back) << back.error();
-    EXPECT_EQ(back->badPixels, 5u);
+    EXPECT_EQ(back->badPixels, 6u);
+    EXPECT_EQ(back->image.at(2, 1, 0), kMaxPixelValue);
+    back->image.at(2, 1, 0) = 0.5f;
     for (float v : back->image.pixels) EXPECT_TRUE(v == 0.0f || v == 0.5f) << v;
     EXPECT_EQ(back->image.at(0, 0, 0), 0.0f);
     EXPECT_EQ(back->image.at(3, 1, 3), 0.0f);
     EXPECT_EQ(back->image.at(1, 1, 1), 0.5f);
     const auto lines = logs.lines();
     ASSERT_EQ(lines.size(), 1u);
-    EXPECT_EQ(lines[0], p.string() + ": 5 bad pixels (NaN/Inf/negative) clamped to 0");
+    EXPECT_EQ(lines[0], p.string() + ": 6 bad pixels (NaN/Inf/negative clamped to 0, above 1e20 to 1e20)");
 }
 
 std::vector<uint8_t> hdrHeader(const std::string& resolution) {

@@ -175,6 +175,12 @@ TEST(InputScript, MalformedEventsNameTheirPointer) {
     }
 }
 
+TEST(InputScript, ANumberBeyondADoubleIsAnError) {
+    const Result<InputScript> r = parseInputScript(R"([{"frame": 0, "orbit": [1e999, 0]}])", "run.json");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error(), "run.json: number 1e999 is out of range");
+}
+
 TEST(InputScript, FramesMustNotDecrease) {
     const Result<InputScript> r = parseInputScript(
         R"({"events": [{"frame": 5, "pan": [1, 1]}, {"frame": 5, "pan": [1, 1]}, {"frame": 2, "quit": true}]})",

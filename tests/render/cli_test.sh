@@ -31,6 +31,14 @@ if [ "$mode" = usage ]; then
   for opt in -o --camera --tonemap --debug --exr-layers --screenshot --script --shader-dir --device; do
     expect_error 2 "$opt" - -- x.json "$opt" ""
   done
+  # Sizes and numbers too (--size "" and --exposure "" had rendered the scene's; --msaa "" said "--msaa 0").
+  for opt in --size --msaa --exposure --bench --frames --path; do
+    expect_error 2 "$opt: empty value" - -- x.json "$opt" ""
+    expect_error 2 "$opt: empty value" - -- x.json "$opt="
+  done
+  # An option's value is never the next option's name ("-o --size" had written a file named --size).
+  expect_error 2 "--output: missing value (the next argument is the option --size)" - -- x.json -o --size 10x10
+  expect_error 2 "--camera: missing value (the next argument is the option --json)" - -- x.json --camera --json
   echo "usage checks: $failures failures"
   exit $((failures > 0))
 fi
@@ -119,6 +127,10 @@ printf '{"environment": {"hdr": "trunc.exr"}}' > trunc.json
 expect_error 1 "trunc.exr" out.png -- trunc.json -o out.png
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 0x10
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 99999x10
+# 2^32 + 320: sscanf's %u had wrapped it round to 320.
+expect_error 2 "--size 4294967616x240" out.png -- "$scene" -o out.png --size 4294967616x240
+expect_error 2 "--size" out.png -- "$scene" -o out.png --size 00000016x16
+expect_error 2 "--size" out.png -- "$scene" -o out.png --size 16x
 expect_error 2 "--msaa" out.png -- "$scene" -o out.png --msaa 3
 expect_error 2 "--output: empty value" default.png -- "$scene" -o ""  # and no default.png written
 expect_error 2 "--exposure 1000: expected -64..64 EV" out.png -- "$scene" -o out.png --exposure 1000
@@ -129,6 +141,9 @@ expect_error 2 "out.jpg" out.jpg -- "$scene" -o out.jpg
 expect_error 1 "no/such/dir" - -- "$scene" -o no/such/dir/x.png
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --frames 3
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --screenshot s.png
+# Screenshots are PNGs: another extension had been written as PNG bytes under that name (no display needed).
+expect_error 2 "--screenshot shot.exr: must be .png" shot.exr -- "$scene" --window --screenshot shot.exr
+expect_error 2 "--exr-float needs an .exr output" out.png -- "$scene" -o out.png --exr-float
 expect_error 2 "--debug" out.png -- "$scene" -o out.png --debug sepia
 # The window's own input errors come before any window opens (no display needed).
 printf '[{"frame": 1, "orbt": [1, 2]}]' > bad-script.json

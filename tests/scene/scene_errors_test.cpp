@@ -174,6 +174,10 @@ TEST(SceneFileErrors, SyntaxErrorsGiveLineAndColumn) {
                            "expected '[', '{', or a literal");
     EXPECT_EQ(errorOf("{\"render\": {\"width\": 1280,}}"),
               "scene.json: line 1 column 27: syntax error while parsing object key - unexpected '}'; expected string literal");
+    // A number beyond a double: nlohmann reports it without a position (and as out_of_range, not parse_error).
+    EXPECT_EQ(errorOf("{\"render\": {\"exposure\": 1e999}}"), "scene.json: number 1e999 is out of range");
+    EXPECT_EQ(errorOf("{\"lights\": [{\"type\": \"point\", \"intensity\": -1e999}]}"),
+              "scene.json: number -1e999 is out of range");
     // A raw newline inside a string: the message stays one line (errorOf checks) and keeps the position.
     const std::string broken = errorOf("{\"a\": \"x\ny\"}");
     EXPECT_EQ(broken.rfind("scene.json: line 2 column 0: syntax error while parsing value - invalid string", 0), 0u)

@@ -90,7 +90,7 @@ Result<Environment> loadEnvironment(const std::string& path) {
             env.badPixels = image::clampBadPixels(env.equirect);
             if (env.badPixels)
                 env.warnings.push_back(path + ": " + std::to_string(env.badPixels) +
-                                       " bad pixels (NaN/Inf/negative) clamped to 0");
+                                       " bad pixels (" + image::kBadPixelRule + ")");
             return env;
         }
         if (texture->layers > 1)

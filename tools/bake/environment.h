@@ -6,7 +6,7 @@
 //     inside each face (clamped at face edges), with the conventions of ibl.json (Vulkan face table, u/v
 //     formulas); the bake then turns it back into a cube of N (the default size). A 2D KTX2 is an equirect.
 //   PNG / JPEG are refused: they are display-referred, not radiance.
-// NaN/Inf/negative samples are clamped to 0 and counted (badPixels).
+// NaN/Inf/negative samples are clamped to 0, those above 1e20 to 1e20, and counted (badPixels).
 #pragma once
 #include <string>
 #include <vector>

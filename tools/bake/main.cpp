@@ -19,6 +19,7 @@
 #include "environment.h"
 #include "ibl/bake.h"
 #include "ibl/manifest.h"
+#include "vk/check.h"
 #include "vk/context.h"
 
 #ifndef PRISM_VERSION
@@ -153,7 +154,8 @@ void printJson(const Options& o, const bake::Environment* env, const ibl::BakeRe
 int run(const Options& o, Clock::time_point start) {
     // Option values out of range are usage errors (exit 2), as in prism-render.
     if (auto s = checkSizes(o); !s) return app::printError(kTool, s.error(), app::kExitUsage);
-    if (auto s = ibl::checkOutputDirectory(o.out); !s) return app::printError(kTool, s.error());
+    if (auto s = ibl::checkOutputDirectory(o.out, o.lutOnly ? fs::path() : fs::path(o.env)); !s)
+        return app::printError(kTool, s.error());
     if (!o.preview.empty() && image::formatFromExtension(o.preview) != image::FileFormat::Png)
         return app::printError(kTool, o.preview + ": the preview is a PNG (give a .png name)", app::kExitUsage);
 
@@ -296,7 +298,7 @@ int main(int argc, char** argv) {
     if (o.quiet) log::setLevel(log::Level::Error);
     try {
         if (o.device.listDevices) {
-            if (auto s = app::printDeviceList(stdout); !s) return app::printError(kTool, vulkanError(s.error()));
+            if (auto s = app::printDeviceList(stdout, o.json); !s) return app::printError(kTool, vulkanError(s.error()));
             return 0;
         }
         if (o.out.empty()) return app::printError(kTool, "--out DIR is required", app::kExitUsage);
@@ -306,6 +308,8 @@ int main(int argc, char** argv) {
             return app::printError(kTool, "ENV is required (an .hdr/.exr equirect or a KTX2 cube) unless --lut-only",
                                    app::kExitUsage);
         return run(o, start);
+    } catch (const vk::OutOfMemory& e) {  // a cube the device cannot hold (lavapipe: 1 GiB an image), no RAM left
+        return app::printError(kTool, (o.lutOnly ? o.out : o.env) + ": " + e.what() + ": try a smaller --size");
     } catch (const std::exception& e) {  // std::bad_alloc for a huge input, a filesystem error
         return app::printError(kTool, std::string("unexpected error: ") + e.what());
     }

@@ -1,0 +1,14 @@
+// nlohmann::json's exception texts in the wording of Prism's messages, shared by every JSON reader (scene files,
+// input scripts, ibl.json manifests, the glTF pre-check). A string in, a string out: core has no JSON library.
+#pragma once
+#include <string>
+
+namespace prism {
+
+// "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error ..." becomes
+// "line 3 column 1: syntax error ...", and "[json.exception.out_of_range.406] number overflow parsing '1e999'"
+// (a number beyond a double, which the parser reports without a position) "number 1e999 is out of range".
+// Other texts lose their bracketed id. Always one line.
+std::string jsonErrorMessage(const std::string& exceptionWhat);
+
+}  // namespace prism
