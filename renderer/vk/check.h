@@ -2,7 +2,7 @@
 // file, line and the failing call. Recoverable failures (no device, bad files) use Result.
 //
 // Running out of memory for a resource is the exception, in both senses: an image the device cannot hold (an
-// absurd --size; lavapipe refuses images over 1 GiB) or a system out of RAM is the user's input, not a bug, so
+// absurd --size; lavapipe has a 2 GiB heap) or a system out of RAM is the user's input, not a bug, so
 // the allocator and the resource constructors throw OutOfMemory. It unwinds through the RAII wrappers (no
 // Vulkan object leaks, every temporary file is removed) to the tool's main, which prints one line and exits 1.
 #pragma once

@@ -12,6 +12,16 @@ namespace prism::vk {
 
 MemoryAllocator::MemoryAllocator(Context& ctx) : ctx_(ctx) {
     vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice(), &props_);
+    VkPhysicalDeviceVulkan11Properties v11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_PROPERTIES};
+    VkPhysicalDeviceProperties2 p{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &v11};
+    vkGetPhysicalDeviceProperties2(ctx.physicalDevice(), &p);
+    VkDeviceSize heap = 0;
+    for (uint32_t i = 0; i < props_.memoryHeapCount; ++i) heap = std::max(heap, props_.memoryHeaps[i].size);
+    largestAllocation_ = std::min(heap, v11.maxMemoryAllocationSize ? v11.maxMemoryAllocationSize : heap);
+}
+
+void MemoryAllocator::checkFits(VkDeviceSize bytes, const char* name) const {
+    if (bytes > largestAllocation_) throwOutOfMemory(VK_ERROR_OUT_OF_DEVICE_MEMORY, name, bytes);
 }
 
 MemoryAllocator::~MemoryAllocator() {
@@ -44,6 +54,8 @@ uint32_t MemoryAllocator::chooseType(uint32_t typeBits, MemoryUsage usage) const
 }
 
 VkDeviceMemory MemoryAllocator::allocateMemory(uint32_t type, VkDeviceSize size, void** mapped) {
+    const VkDeviceSize heap = props_.memoryHeaps[props_.memoryTypes[type].heapIndex].size;
+    if (size > std::min(heap, largestAllocation_)) throwOutOfMemory(VK_ERROR_OUT_OF_DEVICE_MEMORY, nullptr, size);
     VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     info.allocationSize = size;
     info.memoryTypeIndex = type;

@@ -54,6 +54,9 @@ public:
     MemoryAllocator& operator=(const MemoryAllocator&) = delete;
 
     Allocation allocate(const VkMemoryRequirements& req, MemoryUsage usage, ResourceKind kind, bool dedicated = false);
+    // Throws OutOfMemory (vk/check.h) naming `name` when no single allocation of `bytes` can exist on this device
+    // (past maxMemoryAllocationSize or the largest heap), before Vulkan is asked: asking is a validation error.
+    void checkFits(VkDeviceSize bytes, const char* name) const;
     void free(Allocation& allocation);
     MemoryStats stats() const;
 
@@ -70,6 +73,7 @@ private:
 
     Context& ctx_;
     VkPhysicalDeviceMemoryProperties props_{};
+    VkDeviceSize largestAllocation_ = 0;  // min(maxMemoryAllocationSize, the largest heap)
     mutable std::mutex mutex_;
     std::vector<Block> blocks_;
     MemoryStats stats_;

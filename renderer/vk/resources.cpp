@@ -41,6 +41,7 @@ Buffer::Buffer(Context& ctx, const BufferDesc& desc) : ctx_(&ctx), size_(desc.si
     info.size = desc.size;
     info.usage = desc.usage;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    ctx.memory().checkFits(desc.size, desc.name);
     VK_CHECK_MEMORY(vkCreateBuffer(ctx.device(), &info, nullptr, &buffer_), desc.name, desc.size);
     try {
         VkMemoryRequirements req;
@@ -96,10 +97,21 @@ Image::Image(Context& ctx, const ImageDesc& desc) : ctx_(&ctx), desc_(desc) {
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
     info.usage = desc.usage;
     info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    // The size for messages: texels x samples x layers, the mips' third more.
-    const uint64_t texels = uint64_t(desc.width) * desc.height * desc.layers * uint64_t(desc.samples);
-    const uint64_t estimate = texels * formatTexelSize(desc.format) * (desc.mipLevels > 1 ? 4 : 3) / 3;
-    VK_CHECK_MEMORY(vkCreateImage(ctx.device(), &info, nullptr, &image_), desc.name, estimate);
+    // What the image holds, for the limits and the messages: every level's texels x layers x samples.
+    uint64_t bytes = 0;
+    for (uint32_t l = 0; l < desc.mipLevels; ++l)
+        bytes += uint64_t(std::max(1u, desc.width >> l)) * std::max(1u, desc.height >> l);
+    bytes *= uint64_t(desc.layers) * uint64_t(desc.samples) * formatTexelSize(desc.format);
+    // Past the device's limits for the format (maxResourceSize, extents) or its largest allocation (lavapipe's
+    // heap is 2 GiB), asking Vulkan would be a validation error: out of memory, said before.
+    VkImageFormatProperties limits{};
+    if (vkGetPhysicalDeviceImageFormatProperties(ctx.physicalDevice(), info.format, info.imageType, info.tiling,
+                                                 info.usage, info.flags, &limits) == VK_SUCCESS &&
+        (bytes > limits.maxResourceSize || desc.width > limits.maxExtent.width ||
+         desc.height > limits.maxExtent.height || desc.layers > limits.maxArrayLayers))
+        throwOutOfMemory(VK_ERROR_OUT_OF_DEVICE_MEMORY, desc.name, bytes);
+    ctx.memory().checkFits(bytes, desc.name);
+    VK_CHECK_MEMORY(vkCreateImage(ctx.device(), &info, nullptr, &image_), desc.name, bytes);
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device(), image_, &req);
     try {

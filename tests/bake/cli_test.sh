@@ -226,6 +226,9 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_error 1 "emptydir: holds the input emptydir/inside.hdr" - -- emptydir/inside.hdr --out emptydir --size 8
   expect_error 1 "emptydir/: holds the input" - -- "$dir/emptydir/sub/../inside.hdr" --out emptydir/ --size 8
   [ -f emptydir/inside.hdr ] || fail "a refused bake removed its input"
+  # A cube lavapipe cannot hold (its heap is 2 GiB): one line naming the image, no abort, no validation message.
+  PRISM_DEVICE=llvmpipe expect_error 1 "small.hdr: out of device memory for 'ibl radiance pyramid' (2.15 GB): try a smaller --size" \
+    o4k -- small.hdr --out o4k --size 4096
   ln -s emptydir linkdir
   expect_error 1 "linkdir: is a symbolic link" - -- small.hdr --out linkdir --size 8
   # An old bake that cannot be removed (read-only inside, as another user's): the new one is in place and the

@@ -139,6 +139,11 @@ expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 7
 expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 99999999999999999999999
 expect_error 2 "out.jpg" out.jpg -- "$scene" -o out.jpg
 expect_error 1 "no/such/dir" - -- "$scene" -o no/such/dir/x.png
+# Images lavapipe cannot hold (its heap is 2 GiB): one line naming the image, no abort, no validation message.
+PRISM_DEVICE=llvmpipe expect_error 1 "out of device memory for 'msaa colour' (8.59 GB): try a smaller --size or --msaa" \
+  big.png -- "$scene" -o big.png --size 16384x16384 --msaa 4
+PRISM_DEVICE=llvmpipe expect_error 1 "out of device memory for 'visibility work lists'" \
+  big.png -- "$scene" -o big.png --size 16384x16384 --msaa 1 --path visibility
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --frames 3
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --screenshot s.png
 # Screenshots are PNGs: another extension had been written as PNG bytes under that name (no display needed).

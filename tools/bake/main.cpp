@@ -308,7 +308,7 @@ int main(int argc, char** argv) {
             return app::printError(kTool, "ENV is required (an .hdr/.exr equirect or a KTX2 cube) unless --lut-only",
                                    app::kExitUsage);
         return run(o, start);
-    } catch (const vk::OutOfMemory& e) {  // a cube the device cannot hold (lavapipe: 1 GiB an image), no RAM left
+    } catch (const vk::OutOfMemory& e) {  // a cube the device cannot hold (lavapipe: a 2 GiB heap), no RAM left
         return app::printError(kTool, (o.lutOnly ? o.out : o.env) + ": " + e.what() + ": try a smaller --size");
     } catch (const std::exception& e) {  // std::bad_alloc for a huge input, a filesystem error
         return app::printError(kTool, std::string("unexpected error: ") + e.what());
