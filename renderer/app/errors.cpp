@@ -4,12 +4,12 @@
 #include <cstdlib>
 #include <string>
 
+#include "core/log.h"
+
 namespace prism::app {
 
 int printError(std::string_view tool, std::string_view message, int code) {
-    std::string line(message);
-    for (char& c : line)
-        if (c == '\n' || c == '\r') c = ' ';
+    std::string line = log::printable(message);
     while (!line.empty() && line.back() == ' ') line.pop_back();
     if (code == kExitUsage) line += " (see --help)";
     std::fprintf(stderr, "%.*s: %s\n", int(tool.size()), tool.data(), line.c_str());

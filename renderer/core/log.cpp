@@ -37,6 +37,24 @@ const char* prefix(Level l) {
 
 }  // namespace
 
+std::string printable(std::string_view text) {
+    std::string out;
+    out.reserve(text.size());
+    for (const char ch : text) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c == '\n' || c == '\r' || c == '\t') {
+            out += ' ';
+        } else if (c < 0x20 || c == 0x7f) {
+            char hex[5];
+            std::snprintf(hex, sizeof hex, "\\x%02x", c);
+            out += hex;
+        } else {
+            out += ch;
+        }
+    }
+    return out;
+}
+
 void setLevel(Level l) { g_level = l; }
 Level level() { return g_level; }
 
@@ -69,7 +87,7 @@ void write(Level l, const char* fmt, ...) {
     if (g_sink) {
         g_sink(l, text);
     } else {
-        std::fprintf(stderr, "%s%s\n", prefix(l), text.c_str());
+        std::fprintf(stderr, "%s%s\n", prefix(l), printable(text).c_str());
     }
 }
 

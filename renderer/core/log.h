@@ -2,6 +2,7 @@
 // net counts them). Thread-safe.
 #pragma once
 #include <functional>
+#include <string>
 #include <string_view>
 
 namespace prism::log {
@@ -16,6 +17,10 @@ using Sink = std::function<void(Level, std::string_view)>;
 Sink setSink(Sink sink);
 
 void write(Level level, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+
+// `text` as one printable line: newlines, carriage returns and tabs become spaces, other control bytes (an
+// escape sequence from a file name or a JSON key) "\xNN"; UTF-8 is kept. What reaches stderr goes through it.
+std::string printable(std::string_view text);
 
 }  // namespace prism::log
 

@@ -153,6 +153,7 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
     const std::array<glm::vec3, 8> visible =
         visibleFrustum(cam, camWorld, cam.aspectRatio > 0 ? cam.aspectRatio : aspect, bounds);
     uint32_t n = 0;
+    std::vector<std::string> unshadowed;  // casters past PRISM_MAX_SHADOWS: one warning names them all
     for (size_t i = 0; i < scene.model.lights.size(); ++i) {
         const scene::Light& l = scene.model.lights[i];
         if (n == PRISM_MAX_LIGHTS) {
@@ -175,8 +176,7 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
             continue;
         }
         if (out.shadows.size() == PRISM_MAX_SHADOWS) {
-            out.warnings.push_back("light '" + l.name + "': more than " + std::to_string(PRISM_MAX_SHADOWS) +
-                                   " shadow casters; rendered without a shadow");
+            unshadowed.push_back("'" + l.name + "'");
             continue;
         }
         ShadowCaster s = l.type == scene::LightType::Directional
@@ -189,6 +189,12 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
         f.shadows[layer].params = glm::vec4(1.0f / float(options.shadowMapSize), s.texelWorld,
                                             config::kShadowPcfOffset, 0);
         out.shadows.push_back(s);
+    }
+    if (!unshadowed.empty()) {
+        std::string names;
+        for (const std::string& u : unshadowed) names += (names.empty() ? "" : ", ") + u;
+        out.warnings.push_back("more than " + std::to_string(PRISM_MAX_SHADOWS) + " shadow casters: light" +
+                               (unshadowed.size() > 1 ? "s " : " ") + names + " rendered without a shadow");
     }
     f.counts.x = n;
     return out;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <string_view>
 
@@ -141,9 +142,22 @@ public:
         const Json* j = find(object, key);
         return j ? number(*j, pointer + "/" + key, r) : def;
     }
+    // JSON Schema's "integer": a number with no fractional part, 160.0 and 16e1 included.
+    static bool isInteger(const Json& j) {
+        if (j.is_number_integer()) return true;
+        if (!j.is_number_float()) return false;
+        const double d = j.get<double>();
+        return std::isfinite(d) && d == std::floor(d);
+    }
+    static int64_t asInteger(const Json& j) {  // saturated at int64's ends
+        if (j.is_number_unsigned()) return j.get<uint64_t>() > uint64_t(INT64_MAX) ? INT64_MAX : j.get<int64_t>();
+        if (j.is_number_integer()) return j.get<int64_t>();
+        const double d = j.get<double>();
+        return d >= 9.2e18 ? INT64_MAX : d <= -9.2e18 ? INT64_MIN : int64_t(d);
+    }
     static int64_t integer(const Json& j, const std::string& pointer, int64_t lo, int64_t hi) {
-        if (!j.is_number_integer()) bad(pointer, "expected integer");
-        const int64_t v = j.is_number_unsigned() && j.get<uint64_t>() > uint64_t(INT64_MAX) ? INT64_MAX : j.get<int64_t>();
+        if (!isInteger(j)) bad(pointer, "expected integer");
+        const int64_t v = asInteger(j);
         if (v < lo || v > hi)
             bad(pointer, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
         return v;
@@ -229,8 +243,8 @@ void parseRender(Reader& r, const Json& j, const std::string& ptr, RenderSetting
     out.width = Reader::count(j, ptr, "width", out.width, 1, maxSide);
     out.height = Reader::count(j, ptr, "height", out.height, 1, maxSide);
     if (const Json* m = Reader::find(j, "msaa")) {
-        if (!m->is_number_integer()) bad(ptr + "/msaa", "expected integer");
-        const int64_t v = m->get<int64_t>();
+        if (!Reader::isInteger(*m)) bad(ptr + "/msaa", "expected integer");
+        const int64_t v = Reader::asInteger(*m);
         if (v != 1 && v != 2 && v != 4 && v != 8) bad(ptr + "/msaa", "must be 1, 2, 4 or 8, got " + m->dump());
         out.msaa = uint32_t(v);
     }
@@ -470,8 +484,8 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
                                    [&](const Camera& cam) { return cam.name == name; });
             if (it == model.cameras.end()) bad(gp, "no camera named '" + name + "' (" + have + ")");
             c = *it;
-        } else if (g->is_number_integer()) {
-            const int64_t index = g->get<int64_t>();
+        } else if (Reader::isInteger(*g)) {
+            const int64_t index = Reader::asInteger(*g);
             if (index < 0 || size_t(index) >= model.cameras.size())
                 bad(gp, "no camera " + std::to_string(index) + " (" + have + ")");
             c = model.cameras[size_t(index)];
@@ -586,8 +600,21 @@ Result<Scene> parseScene(const std::string& text, const fs::path& path, const Lo
     }
 }
 
+namespace {
+// A binary glTF whatever its name says ("model" without .glb had been parsed as a scene file's JSON).
+bool startsWithGlbMagic(const fs::path& path) {
+    char magic[4] = {};
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    const bool glb = std::fread(magic, 1, 4, f) == 4 && std::memcmp(magic, "glTF", 4) == 0;
+    std::fclose(f);
+    return glb;
+}
+}  // namespace
+
 Result<Scene> loadScene(const fs::path& path, const LoadOptions& options) {
-    if (isGltfPath(path)) {
+    std::error_code ec;
+    if (isGltfPath(path) || (fs::is_regular_file(path, ec) && startsWithGlbMagic(path))) {
         Result<Model> model = options.importModel ? options.importModel(path) : importGltf(path);
         if (!model) return std::move(model).takeError();
         Scene scene;

@@ -45,6 +45,10 @@ usage_checks() {
   expect_error 2 "--out DIR is required" - --
   expect_error 2 "ENV is required" - -- --out x
   expect_error 2 "--lut-only takes no ENV" - -- "$studio" --lut-only --out x
+  for opt in "--size 64" "--irradiance-size 16" "--rotate 90" "--format rgba32f"; do
+    # shellcheck disable=SC2086
+    expect_error 2 "--lut-only makes no cube: ${opt% *} does not apply" x -- --lut-only --out x $opt
+  done
   expect_error 2 "--frobnicate" - -- "$studio" --out x --frobnicate
   expect_error 2 "--format" - -- "$studio" --out x --format rgb8
   expect_error 2 "--size" - -- "$studio" --out x --size lots
@@ -222,6 +226,11 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_error 1 "userdir: exists and is not a bake directory" - -- small.hdr --out userdir --size 8
   [ "$(cat userdir/sub/notes.txt)" = keep ] && [ -f userdir/my.hdr ] || fail "a refused bake changed userdir: $(ls -R userdir)"
   mkdir -p emptydir && expect_ok small.hdr --out emptydir --size 8 -q
+  # An 8x8 cube has one mip, roughness 0 only: said, on stderr and in --json's warnings.
+  expect_ok small.hdr --out onemip --size 8 --json
+  grep -q "^prism-bake: warning: the 8x8 specular cube has one mip (roughness 0): rough materials reflect it as a mirror" err.txt ||
+    fail "--size 8: no one-mip warning: $(cat err.txt)"
+  py 'import json,sys; assert any("one mip" in w for w in json.load(open("out.txt"))["warnings"])' || fail "--size 8: --json has no one-mip warning"
   cp small.hdr emptydir/inside.hdr
   expect_error 1 "emptydir: holds the input emptydir/inside.hdr" - -- emptydir/inside.hdr --out emptydir --size 8
   expect_error 1 "emptydir/: holds the input" - -- "$dir/emptydir/sub/../inside.hdr" --out emptydir/ --size 8

@@ -57,6 +57,11 @@ expect_error 2 "FILE: empty value" - -- info ""
 expect_error 2 "--diff: empty value" - -- compare good.hdr good.hdr --diff ""
 # Every value option of every command (an empty --bits had been read as 0, an empty --format as none given).
 expect_error 2 "--bits: empty value" - -- convert good.hdr e.png --bits ""
+# An option of another output type is an error, not dropped.
+expect_error 2 "--bits is for .png outputs, not e.exr" e.exr -- convert good.hdr e.exr --bits 16
+expect_error 2 "--format is for .ktx2 outputs, not e.png" e.png -- convert good.hdr e.png --format R8G8B8A8_UNORM
+expect_error 2 "--mips is for .ktx2 outputs" e.png -- convert good.hdr e.png --mips
+expect_error 2 "--float is for .exr outputs" e.hdr -- convert good.hdr e.hdr --float
 expect_error 2 "--format: empty value" - -- convert good.hdr e.ktx2 --format ""
 expect_error 2 "--min-psnr: empty value" - -- compare good.hdr good.hdr --min-psnr=
 expect_error 2 "--bits: missing value (the next argument is the option --format)" - -- convert good.hdr e.png --bits --format x

@@ -65,6 +65,10 @@ expect_ok "$assimp/BoxTextured-glTF/BoxTextured.gltf" -o box.png --size 64x64 --
 expect_ok "$assimp/cameras/Cameras.gltf" -o cam.png --size 64x48 --camera 1 -q
 # Default output name: SCENE-NAME.png in the current directory.
 expect_ok "$assimp/BoxTextured-glTF/BoxTextured.gltf" --size 32x32 -q
+# A binary glTF is one by its magic, whatever its name (without .glb it had been read as a scene file's JSON).
+cp "$assimp/BoxTextured-glTF-Binary/BoxTextured.glb" boxmodel
+expect_ok boxmodel -o boxmodel.png --size 32x32 -q
+[ "$(png_size boxmodel.png 2>/dev/null)" = 32x32 ] || fail "boxmodel (a .glb without its extension) did not render"
 [ -f BoxTextured.png ] || fail "default output BoxTextured.png not written"
 
 # --- machine-readable output ---

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "passes/frame_data.h"
 #include "render_fixture.h"
 #include "scene/camera.h"
 #include "scene/procedural.h"
@@ -113,6 +114,28 @@ TEST(Shadows, SpotLightConeAndBlocker) {
     const glm::vec3 shadowed(2.0f, 0, 0);
     EXPECT_GT(expected(shadowed), 0.02f);
     EXPECT_LT(redAt(r.hdr, floorPixel(s.camera, shadowed, 256)), 0.05f * expected(shadowed));
+}
+
+// Casters past the shadow-map array: one warning naming every light left without a shadow (it had been a line
+// each), and the first PRISM_MAX_SHADOWS keep theirs.
+TEST(Shadows, CastersPastTheLimitShareOneWarning) {
+    scene::Scene s = test::blankScene(64, 64);
+    s.model = scene::makeSphere(0.5f, 16);
+    for (int i = 0; i < PRISM_MAX_SHADOWS + 3; ++i) {
+        scene::Light sun = test::shadowedSun({-0.5f, -1.0f, -0.1f * float(i)});
+        sun.name = "sun" + std::to_string(i);
+        s.model.lights.push_back(sun);
+    }
+    s.camera = scene::lookAtCamera({0, 0, 3}, {0, 0, 0});
+    passes::FrameOptions fo;
+    fo.width = fo.height = 64;
+    const passes::FrameData fd = passes::buildFrame(s, {}, fo);
+    EXPECT_EQ(fd.shadows.size(), size_t(PRISM_MAX_SHADOWS));
+    ASSERT_EQ(fd.warnings.size(), 1u);
+    const std::string want = "more than " + std::to_string(PRISM_MAX_SHADOWS) + " shadow casters: lights 'sun" +
+                             std::to_string(PRISM_MAX_SHADOWS) + "', 'sun" + std::to_string(PRISM_MAX_SHADOWS + 1) +
+                             "', 'sun" + std::to_string(PRISM_MAX_SHADOWS + 2) + "' rendered without a shadow";
+    EXPECT_EQ(fd.warnings[0], want);
 }
 
 TEST(Lights, RangeWindowFollowsTheKhrFormula) {

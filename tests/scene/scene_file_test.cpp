@@ -88,6 +88,15 @@ TEST(SceneFile, TheExampleOfTheContractLoads) {
     EXPECT_TRUE(scene->render.output.empty());
 }
 
+// JSON Schema 2020-12 counts 160.0 and 16e1 as integers (scene.schema.json says "integer"): so does the loader.
+TEST(SceneFile, IntegersWrittenWithAFractionOrExponentLoad) {
+    const Scene s = mustParse(R"({"render": {"width": 160.0, "height": 12e1, "msaa": 4.0},
+                                  "models": [{"shape": "sphere", "segments": 1.6e1}]})");
+    EXPECT_EQ(s.render.width, 160u);
+    EXPECT_EQ(s.render.height, 120u);
+    EXPECT_EQ(s.render.msaa, 4u);
+}
+
 TEST(SceneFile, AnEmptyDocumentGetsEveryDefault) {
     LogCapture log;
     const Scene s = mustParse("{}");

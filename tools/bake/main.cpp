@@ -221,6 +221,14 @@ int run(const Options& o, Clock::time_point start) {
     info.exr = o.exr;
     info.preview = o.preview;
     info.wallMs = msSince(start);
+    // One specular mip is roughness 0 alone: the renderer then reflects it as a mirror at every roughness.
+    if (env && result->specular.levels.size() == 1) {
+        const std::string side = std::to_string(result->specular.size);
+        const std::string w = "the " + side + "x" + side + " specular cube has one mip (roughness 0): rough materials reflect it as a mirror; "
+                              "--size 16 or more gives rough mips";
+        env->warnings.push_back(w);
+        if (!o.quiet) std::fprintf(stderr, "%s: warning: %s\n", kTool, w.c_str());
+    }
     progress.update("writing", 0);
     auto files = ibl::writeBakeOutput(o.out, *result, info);
     progress.clear();
@@ -304,6 +312,12 @@ int main(int argc, char** argv) {
         if (o.out.empty()) return app::printError(kTool, "--out DIR is required", app::kExitUsage);
         if (o.lutOnly && !o.env.empty())
             return app::printError(kTool, "--lut-only takes no ENV (" + o.env + ")", app::kExitUsage);
+        // Options of the cubes mean nothing to a LUT-only bake: said, not silently dropped.
+        if (o.lutOnly)
+            for (const char* cubeOption : {"--size", "--irradiance-size", "--rotate", "--format"})
+                if (app.count(cubeOption))
+                    return app::printError(kTool, std::string("--lut-only makes no cube: ") + cubeOption +
+                                                      " does not apply", app::kExitUsage);
         if (!o.lutOnly && o.env.empty())
             return app::printError(kTool, "ENV is required (an .hdr/.exr equirect or a KTX2 cube) unless --lut-only",
                                    app::kExitUsage);

@@ -254,5 +254,17 @@ int main(int argc, char** argv) {
     if (auto exitCode = prism::app::parseCommandLine(app, argc, argv, "prism-image")) return *exitCode;
     if (infoCmd->parsed()) return info(infoFile, json);
     if (compareCmd->parsed()) return compare(compareA, compareB, cmp);
+    // An option of another output type would be dropped without a word (--bits with an .exr output).
+    const FileFormat target = formatFromExtension(out);
+    const struct {
+        const char* option;
+        FileFormat type;
+        const char* extension;
+    } owned[] = {{"--format", FileFormat::Ktx2, ".ktx2"}, {"--mips", FileFormat::Ktx2, ".ktx2"},
+                 {"--bits", FileFormat::Png, ".png"}, {"--srgb", FileFormat::Png, ".png"},
+                 {"--float", FileFormat::Exr, ".exr"}};
+    for (const auto& o : owned)
+        if (convertCmd->count(o.option) && target != o.type && target != FileFormat::Unknown)
+            return error(std::string(o.option) + " is for " + o.extension + " outputs, not " + out, app::kExitUsage);
     return convert(in, out, opt);
 }
