@@ -484,7 +484,8 @@ Result<Ktx2Texture> decodeKtx2(std::span<const uint8_t> b, const std::string& na
 
     // Cheap checks first, so that nothing is allocated for a header that claims absurd sizes.
     PRISM_TRY(detail::checkImageSize(name, t.width, t.height));
-    if (depth > 1) return fail("%s: 3D KTX2 textures are not supported (depth %u)", file, depth);
+    // pixelDepth is 0 for 1D and 2D textures; 1 would be a 3D texture one slice deep.
+    if (depth != 0) return fail("%s: 3D KTX2 textures are not supported (pixelDepth %u)", file, depth);
     if (!known) return fail("%s: unsupported KTX2 format VkFormat(%u)", file, rawFormat);
     if (get32(b, 16) != findFormat(t.format)->typeSize)
         return fail("%s: KTX2 typeSize %u does not match %s", file, get32(b, 16), formatName(t.format));
@@ -501,6 +502,11 @@ Result<Ktx2Texture> decodeKtx2(std::span<const uint8_t> b, const std::string& na
     if (dfdLength < 28 || uint64_t(dfdOffset) + dfdLength > b.size() || get32(b, dfdOffset) != dfdLength)
         return fail("%s: corrupt KTX2 data format descriptor", file);
     if (uint64_t(kvdOffset) + kvdLength > b.size()) return fail("%s: corrupt KTX2 key/value data", file);
+    // The file's order: header, level index, descriptor, key/value data, then the levels. Data that overlaps what
+    // comes before it (a level at offset 0, inside the header) is corrupt, not texels.
+    if (dfdOffset < indexEnd || (kvdLength && kvdOffset < uint64_t(dfdOffset) + dfdLength))
+        return fail("%s: corrupt KTX2 file (the descriptor or key/value data overlaps the level index)", file);
+    const uint64_t dataStart = std::max<uint64_t>(uint64_t(dfdOffset) + dfdLength, kvdLength ? uint64_t(kvdOffset) + kvdLength : 0);
 
     for (uint32_t l = 0; l < levels; ++l) {
         const size_t at = kHeaderBytes + 24 * size_t(l);
@@ -510,6 +516,9 @@ Result<Ktx2Texture> decodeKtx2(std::span<const uint8_t> b, const std::string& na
                         t.levelBytes(l));
         if (offset > b.size() || b.size() - offset < length)
             return fail("%s: truncated KTX2 file (level %u lies past the end)", file, l);
+        if (offset < dataStart)
+            return fail("%s: corrupt KTX2 file (level %u at byte %llu overlaps the header or descriptors)", file, l,
+                        (unsigned long long)offset);
         t.levels.emplace_back(b.begin() + offset, b.begin() + offset + length);
     }
     for (size_t pos = kvdOffset, end = size_t(kvdOffset) + kvdLength; kvdLength && pos < end;) {

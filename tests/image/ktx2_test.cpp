@@ -261,5 +261,26 @@ TEST(Ktx2, InvalidTexturesAreRefusedWithTheName) {
     EXPECT_FALSE(parseFormat("R8_UNORM"));
 }
 
+// Headers a reader must refuse although every size in them adds up (found by mutating headers: they had been read
+// as garbage texels): a 2D texture with pixelDepth 1, and a level whose bytes start inside the header.
+TEST(Ktx2, LevelsInsideTheHeaderAndOneSliceDepthAreRefused) {
+    const Ktx2Texture t = makeTexture(VK_FORMAT_R16G16B16A16_SFLOAT, 8, 0, 6, false);
+    auto bytes = encodeKtx2(t, "good.ktx2");
+    ASSERT_TRUE(bytes) << bytes.error();
+    ASSERT_TRUE(decodeKtx2(*bytes, "good.ktx2"));
+    std::vector<uint8_t> depth = *bytes;
+    depth[28] = 1;  // pixelDepth
+    EXPECT_EQ(decodeKtx2(depth, "depth.ktx2").error(), "depth.ktx2: 3D KTX2 textures are not supported (pixelDepth 1)");
+    for (const uint8_t offset : {0, 1, 80}) {
+        std::vector<uint8_t> inside = *bytes;
+        std::memset(inside.data() + 80, 0, 8);  // level 0's byteOffset (the level index follows the 80-byte header)
+        inside[80] = offset;
+        auto r = decodeKtx2(inside, "inside.ktx2");
+        ASSERT_FALSE(r) << int(offset);
+        EXPECT_EQ(r.error(), "inside.ktx2: corrupt KTX2 file (level 0 at byte " + std::to_string(offset) +
+                                 " overlaps the header or descriptors)");
+    }
+}
+
 }  // namespace
 }  // namespace prism::image
