@@ -78,6 +78,9 @@ std::string firstLine(const std::string& text) {
 // tinygltf's messages, made into this project's one-liners where we know them.
 std::string translate(const std::string& err, const std::string& base) {
     std::string line = firstLine(err);
+    // tinygltf quotes a bad data URI whole: megabytes of base64 on one line.
+    constexpr size_t kMaxQuoted = 240;
+    if (line.size() > kMaxQuoted) line = line.substr(0, kMaxQuoted) + "... (" + std::to_string(line.size()) + " bytes)";
     auto relative = [&](std::string p) {
         if (p.compare(0, base.size(), base) == 0) p = p.substr(base.size());
         while (!p.empty() && p.front() == '/') p.erase(0, 1);

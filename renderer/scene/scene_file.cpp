@@ -214,6 +214,7 @@ public:
     fs::path existingFile(const Json& j, const std::string& pointer) const {
         const fs::path p = resolve(j, pointer);
         std::error_code ec;
+        if (fs::is_directory(p, ec)) bad(pointer, "is a directory, expected a file: " + p.string());
         if (!fs::is_regular_file(p, ec)) bad(pointer, "file not found: " + p.string());
         return p;
     }

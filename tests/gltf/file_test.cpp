@@ -152,6 +152,18 @@ TEST(GltfFiles, MalformedJsonIsAOneLineError) {
     }
 }
 
+// A broken data URI of a big model: the message quotes its start, not megabytes of base64.
+TEST(GltfFiles, ABadDataUriIsQuotedShort) {
+    const fs::path dir = testDir();
+    const std::string uri = "data:application/octet-stream;base64," + std::string(100000, '!');
+    writeText(dir / "uri.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 75000, "uri": ")" + uri +
+                                    R"("}]})");
+    auto model = importGltf(dir / "uri.gltf");
+    ASSERT_FALSE(model.ok());
+    EXPECT_LT(model.error().size(), 400u) << model.error().substr(0, 400);
+    EXPECT_EQ(model.error().rfind((dir / "uri.gltf").string() + ": ", 0), 0u) << model.error().substr(0, 400);
+}
+
 TEST(GltfFiles, ExternalFilesResolveOnlyAgainstTheModelDirectory) {
     // A buffer named like a file in the current directory must not be found there.
     const fs::path dir = testDir();

@@ -194,6 +194,9 @@ TEST(SceneFileErrors, ReferencedFilesMustExist) {
         {R"({"environment": {"hdr": "sky.hdr"}})", "/environment/hdr: file not found: {D}/sky.hdr"},
         {R"({"environment": {"ibl": "bake"}})", "/environment/ibl: file not found: {D}/bake"},
         {R"({"environment": {"ibl": "empty-bake"}})", "/environment/ibl: file not found: {D}/empty-bake/ibl.json"},
+        // A directory where a file belongs is said to be one ("file not found" misled).
+        {R"({"environment": {"hdr": "empty-bake"}})", "/environment/hdr: is a directory, expected a file: {D}/empty-bake"},
+        {R"({"models": [{"gltf": "empty-bake"}]})", "/models/0/gltf: is a directory, expected a file: {D}/empty-bake"},
     };
     for (const Case& c : cases) {
         const fs::path file = dir.write("scene.json", c.document);
