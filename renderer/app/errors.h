@@ -22,8 +22,9 @@ int printError(std::string_view tool, std::string_view message, int code);
 // reported in one line "TOOL: what (see --help)").
 std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv, std::string_view tool);
 
-// A check for file, name and path options: an empty value (`-o "$OUT"` with OUT unset) is a usage error, not the
-// option left out (which would write a default file or pick a default device unasked).
+// A check for positional file arguments: an empty value (`prism-render "$SCENE"` with SCENE unset) is a usage
+// error, not the argument left out. parseCommandLine refuses an empty value of every named option before
+// this check runs, so on those it is only a second net.
 const CLI::Validator& nonEmpty();
 
 }  // namespace prism::app

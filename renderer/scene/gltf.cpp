@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -119,16 +118,13 @@ Result<Light> convertLight(const tinygltf::Light& l, size_t index, const glm::ma
     else return fail("light %zu: unknown type '%s'", index, l.type.c_str());
     if (!l.color.empty()) {
         if (l.color.size() != 3) return fail("light %zu: color must have 3 numbers", index);
-        for (int i = 0; i < 3; ++i)
-            if (!(l.color[size_t(i)] >= 0 && l.color[size_t(i)] <= 1))
-                return fail("light %zu: color[%d] %g: expected 0..1", index, i, l.color[size_t(i)]);
+        if (Status s = factorsInRange(l.color, 0, 1, "color"); !s) return fail("light %zu: %s", index, s.error().c_str());
         out.color = glm::vec3(l.color[0], l.color[1], l.color[2]);
     }
-    // Negative light, or beyond a float (1e39 is valid JSON): Inf and negative pixels otherwise.
-    if (!(l.intensity >= 0 && l.intensity <= double(std::numeric_limits<float>::max())))
-        return fail("light %zu: intensity %g: expected a number >= 0", index, l.intensity);
+    if (Status s = factorInRange(l.intensity, 0, kAnyFloat, "intensity"); !s)
+        return fail("light %zu: %s", index, s.error().c_str());
     out.intensity = float(l.intensity);
-    if (l.range < 0 || l.range > double(std::numeric_limits<float>::max()))
+    if (l.range < 0 || l.range > kAnyFloat)
         return fail("light %zu: range %g: expected a number > 0", index, l.range);
     out.range = float(l.range);
     if (out.type == LightType::Spot) {

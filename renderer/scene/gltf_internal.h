@@ -9,6 +9,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,13 @@ struct MaterialNotes {
 };
 Status convertMaterials(const tinygltf::Model& gltf, Model& model, std::vector<int>& imageSources,
                         MaterialNotes& notes);
+
+// A number outside the range the glTF schema (or an extension's) gives it is an error, as glTF-Validator has it:
+// rendering it would give negative or infinite radiance (1e39 is a valid JSON number, and Inf as a float).
+// "WHAT V: expected LO..HI", or "expected a number >= LO" when hi is kAnyFloat. Materials and lights use it.
+inline constexpr double kAnyFloat = 3.4028234663852886e38;  // FLT_MAX
+Status factorInRange(double v, double lo, double hi, const std::string& what);
+Status factorsInRange(std::span<const double> v, double lo, double hi, const char* what);  // WHAT[i] each
 
 // Decodes model.images[i] from glTF image imageSources[i] to RGBA8, in parallel over images.
 Status decodeImages(const Loaded& loaded, const std::vector<int>& imageSources, Model& model);

@@ -2,7 +2,6 @@
 // unsupported extension (KHR_texture_basisu, EXT_texture_webp, ...) are dropped with a warning and every
 // reference to them becomes "no texture"; images are kept only if a texture uses them, in first-use order.
 #include <cmath>
-#include <limits>
 #include <span>
 #include <string>
 
@@ -136,41 +135,28 @@ Result<TextureRef> textureRef(Context& c, const tinygltf::Value& ext, const char
     return textureRef(c, info.Get("index").GetNumberAsInt(), texCoord, transform, 1.0f, slot);
 }
 
-// A factor outside the range the glTF schema (or the extension's) gives it is an error, as glTF-Validator has it:
-// rendering it would give negative or infinite radiance (1e39 is a valid JSON number, and Inf as a float).
-Status factorInRange(double v, double lo, double hi, const std::string& what) {
-    if (v >= lo && v <= hi) return {};
-    if (hi == double(std::numeric_limits<float>::max())) return fail("%s %g: expected a number >= %g", what.c_str(), v, lo);
-    return fail("%s %g: expected %g..%g", what.c_str(), v, lo, hi);
-}
-
-Status factorsInRange(std::span<const double> v, double lo, double hi, const char* what) {
-    for (size_t i = 0; i < v.size(); ++i) PRISM_TRY(factorInRange(v[i], lo, hi, what + ("[" + std::to_string(i) + "]")));
-    return {};
-}
-
+// The material's factors against the ranges of the glTF schema and of the material extensions.
 Status checkFactors(const tinygltf::Material& m) {
-    constexpr double kAny = std::numeric_limits<float>::max();
     const auto& pbr = m.pbrMetallicRoughness;
     PRISM_TRY(factorsInRange(pbr.baseColorFactor, 0, 1, "baseColorFactor"));
     PRISM_TRY(factorInRange(pbr.metallicFactor, 0, 1, "metallicFactor"));
     PRISM_TRY(factorInRange(pbr.roughnessFactor, 0, 1, "roughnessFactor"));
     PRISM_TRY(factorsInRange(m.emissiveFactor, 0, 1, "emissiveFactor"));
-    PRISM_TRY(factorInRange(m.alphaCutoff, 0, kAny, "alphaCutoff"));
-    PRISM_TRY(factorInRange(m.normalTexture.scale, -kAny, kAny, "normalTexture.scale"));
+    PRISM_TRY(factorInRange(m.alphaCutoff, 0, kAnyFloat, "alphaCutoff"));
+    PRISM_TRY(factorInRange(m.normalTexture.scale, -kAnyFloat, kAnyFloat, "normalTexture.scale"));
     PRISM_TRY(factorInRange(m.occlusionTexture.strength, 0, 1, "occlusionTexture.strength"));
     if (const tinygltf::Value* e = extension(m.extensions, "KHR_materials_emissive_strength"))
-        PRISM_TRY(factorInRange(number(*e, "emissiveStrength", 1.0), 0, kAny, "emissiveStrength"));
+        PRISM_TRY(factorInRange(number(*e, "emissiveStrength", 1.0), 0, kAnyFloat, "emissiveStrength"));
     if (const tinygltf::Value* e = extension(m.extensions, "KHR_materials_ior")) {
         const double ior = number(*e, "ior", 1.5);
         // The schema allows exactly 0 (a Fresnel of 1 everywhere: F0 = ((0 - 1) / (0 + 1))^2) or >= 1.
-        if (ior != 0 && !(ior >= 1 && ior <= kAny)) return fail("ior %g: expected 0 or a number >= 1", ior);
+        if (ior != 0 && !(ior >= 1 && ior <= kAnyFloat)) return fail("ior %g: expected 0 or a number >= 1", ior);
     }
     if (const tinygltf::Value* e = extension(m.extensions, "KHR_materials_specular")) {
         PRISM_TRY(factorInRange(number(*e, "specularFactor", 1.0), 0, 1, "specularFactor"));
         const glm::vec3 sc = vector<3>(*e, "specularColorFactor", glm::vec3(1));
         for (int i = 0; i < 3; ++i)
-            PRISM_TRY(factorInRange(sc[i], 0, kAny, "specularColorFactor[" + std::to_string(i) + "]"));
+            PRISM_TRY(factorInRange(sc[i], 0, kAnyFloat, "specularColorFactor[" + std::to_string(i) + "]"));
     }
     return {};
 }
@@ -223,6 +209,17 @@ Result<Material> convertMaterial(Context& c, const tinygltf::Material& m) {
 }
 
 }  // namespace
+
+Status factorInRange(double v, double lo, double hi, const std::string& what) {
+    if (v >= lo && v <= hi) return {};
+    if (hi == kAnyFloat) return fail("%s %g: expected a number >= %g", what.c_str(), v, lo);
+    return fail("%s %g: expected %g..%g", what.c_str(), v, lo, hi);
+}
+
+Status factorsInRange(std::span<const double> v, double lo, double hi, const char* what) {
+    for (size_t i = 0; i < v.size(); ++i) PRISM_TRY(factorInRange(v[i], lo, hi, what + ("[" + std::to_string(i) + "]")));
+    return {};
+}
 
 Status convertMaterials(const tinygltf::Model& gltf, Model& model, std::vector<int>& imageSources,
                         MaterialNotes& notes) {
