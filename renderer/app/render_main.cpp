@@ -401,7 +401,7 @@ int main(int argc, char** argv) {
     app.add_flag("--stats", o.stats, "Print per-pass GPU ms, frame ms, triangles, draw calls, peak memory");
     app.add_flag("--json", o.json, "Print the statistics as one JSON object on stdout (no other stdout output)");
     app.add_flag("--no-cache", o.noCache, "Bake the environment even if a cached bake exists (and do not cache it)");
-    app.add_flag("-q,--quiet", o.quiet, "No progress bar and no summary line");
+    app.add_flag("-q,--quiet", o.quiet, "No progress bar, summary line or warnings (errors are still printed)");
     app.add_flag("--window", o.window, "Interactive viewer in a window (needs a display): camera controls, panel, "
                                        "hot reload, screenshots (F12), Ctrl+S saves the scene; see README");
     app.add_option("--frames", o.frames, "--window: render N frames, then exit")->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
@@ -422,6 +422,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "forward", "visibility"}));
     app::addDeviceOptions(app, o.device);
     if (auto code = app::parseCommandLine(app, argc, argv, kTool)) return *code;
+    if (o.quiet) log::setLevel(log::Level::Error);  // warnings hidden too, as with prism-bake -q
     if (o.device.listDevices) {
         Status st = app::printDeviceList(stdout, o.json);
         return st ? 0 : app::printError(kTool, st.error());

@@ -13,13 +13,18 @@ namespace {
 
 constexpr size_t kMaxHeaderBytes = 1 << 16;  // a header longer than this is not a Radiance file
 
-// Reads one '\n'-terminated line; false at end of data.
+// Reads one '\n'-terminated line without its terminator; false at end of data. A '\r' before the '\n' is dropped
+// too: a header saved with Windows line ends is still a Radiance header (the pixel data after it is binary, so
+// only the header can have been converted).
 bool nextLine(std::span<const uint8_t> bytes, size_t& pos, std::string& line) {
     const size_t end = std::min(bytes.size(), kMaxHeaderBytes);
     line.clear();
     while (pos < end) {
         const char c = char(bytes[pos++]);
-        if (c == '\n') return true;
+        if (c == '\n') {
+            if (!line.empty() && line.back() == '\r') line.pop_back();
+            return true;
+        }
         line.push_back(c);
     }
     return false;

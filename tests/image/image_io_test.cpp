@@ -311,6 +311,22 @@ TEST(Hdr, ReadsHandWrittenFlatAndRleScanlines) {
     EXPECT_EQ(c->image.at(0, 1), 1.0f);
 }
 
+// A header saved with Windows line ends (CR LF) reads as the same image; a CR inside a line is still an error.
+TEST(Hdr, HeaderWithWindowsLineEndsReads) {
+    const std::vector<uint8_t> pixels = {128, 64, 32, 129, 255, 0, 0, 136};
+    std::vector<uint8_t> crlf = test::bytesOf("#?RADIANCE\r\nFORMAT=32-bit_rle_rgbe\r\n\r\n-Y 1 +X 2\r\n");
+    crlf.insert(crlf.end(), pixels.begin(), pixels.end());
+    auto a = decodeImage(crlf, "crlf.hdr");
+    ASSERT_TRUE(a) << a.error();
+    EXPECT_EQ(a->image.pixels, (std::vector<float>{1.0f, 0.5f, 0.25f, 255.0f, 0.0f, 0.0f}));
+
+    std::vector<uint8_t> bad = test::bytesOf("#?RADIANCE\nFORMAT=32-bit_rle\rrgbe\n\n-Y 1 +X 2\n");
+    bad.insert(bad.end(), pixels.begin(), pixels.end());
+    auto b = decodeImage(bad, "bad.hdr");
+    ASSERT_FALSE(b);
+    EXPECT_NE(b.error().find("bad.hdr: unsupported HDR pixel format"), std::string::npos) << b.error();
+}
+
 TEST(Hdr, WriterRoundTripsAndStbAgrees) {
     for (uint32_t w : {5u, 64u}) {  // flat and RLE scanlines
         Image img = randomImage(w, 6, 3, w, 0.0f, 50.0f);

@@ -49,6 +49,12 @@ scene=$src/renderer/scene/default/default.json
 expect_ok "$scene" -o a.png --size 160x90 --msaa 4 -q
 [ "$(png_size a.png 2>/dev/null)" = 160x90 ] || fail "a.png: expected 160x90, got $(png_size a.png 2>&1)"
 [ ! -s err.txt ] || fail "-q printed: $(cat err.txt)"
+# -q hides warnings too (as prism-bake -q), not errors: an unknown key warns without it.
+printf '{"models": [], "render": {"width": 16, "height": 16}, "colour": 1}\n' >warn.json
+expect_ok warn.json -o w.png
+grep -q "warning: .*colour" err.txt || fail "no warning for an unknown key: $(cat err.txt)"
+expect_ok warn.json -o w.png -q
+[ ! -s err.txt ] || fail "-q printed a warning: $(cat err.txt)"
 expect_ok "$scene" -o b.exr --size 96x64 --msaa 1 -q
 head -c 4 b.exr | od -An -tx1 | grep -q "76 2f 31 01" || fail "b.exr is not an OpenEXR file"
 expect_ok "$scene" -o f.exr --size 96x64 --msaa 1 --exr-float -q
