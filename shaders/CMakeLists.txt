@@ -37,6 +37,10 @@ set(PRISM_SHADER_SOURCES
   render/shade_2.comp      #   2 samples
   render/shade_4.comp      #   4 samples
   render/shade_8.comp      #   8 samples
+  render/shade_1_f32.comp  # the same into RGBA32F targets (prism-render --exr-float), 1 sample
+  render/shade_2_f32.comp
+  render/shade_4_f32.comp
+  render/shade_8_f32.comp
   render/classify_1.comp   # visibility path: the pixels with samples of a draw (render/classify.glsl), 1 sample
   render/classify_2.comp
   render/classify_4.comp

@@ -232,7 +232,9 @@ int run(const Options& o, Clock::time_point start) {
     if (!gs) return app::printError(tool, std::string(o.scene) + ": " + gs.error());
     const double uploadMs = msSince(uploadStart);
 
-    auto renderer = passes::Renderer::create(c, s.render.width, s.render.height, s.render.msaa);
+    // --exr-float: float targets through the whole frame, so the EXR has float precision, not half's in 32 bits.
+    auto renderer = passes::Renderer::create(c, s.render.width, s.render.height, s.render.msaa, {},
+                                             o.exrFloat ? passes::HdrTargets::Float : passes::HdrTargets::Half);
     if (!renderer) return app::printError(tool, renderer.error());
 
     passes::RenderOptions ro;
@@ -397,7 +399,7 @@ int main(int argc, char** argv) {
                    "Extra EXR channels, comma-separated: depth (Z: distance along the view axis), normal (N.X N.Y "
                    "N.Z: world-space shading normal), base-color (albedo.R/G/B); premultiplied by coverage like RGB")
         ->check(app::nonEmpty());
-    app.add_flag("--exr-float", o.exrFloat, "EXR samples as 32-bit float instead of half");
+    app.add_flag("--exr-float", o.exrFloat, "EXR samples as 32-bit float instead of half (rendered into float targets)");
     app.add_flag("--stats", o.stats, "Print per-pass GPU ms, frame ms, triangles, draw calls, peak memory");
     app.add_flag("--json", o.json, "Print the statistics as one JSON object on stdout (no other stdout output)");
     app.add_flag("--no-cache", o.noCache, "Bake the environment even if a cached bake exists (and do not cache it)");

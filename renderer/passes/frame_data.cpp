@@ -122,7 +122,7 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
     f.cameraDir = glm::vec4(-glm::normalize(glm::vec3(camWorld[2])), 0.0f);
     f.viewport = glm::vec4(float(options.width), float(options.height), 1.0f / float(std::max(options.width, 1u)),
                            1.0f / float(std::max(options.height, 1u)));
-    f.exposure = glm::vec4(std::exp2(scene.render.exposure), 0, 0, 0);
+    f.exposure = glm::vec4(std::exp2(scene.render.exposure), options.maxRadiance, 0, 0);
 
     // Environment.
     const scene::Environment& e = scene.environment;

@@ -36,6 +36,7 @@ struct FrameOptions {
     uint32_t width = 0, height = 0;
     uint32_t shadowMapSize = 2048;
     uint32_t debugView = gpu::kDebugNone;
+    float maxRadiance = 65504.0f;  // the largest value the radiance targets hold (half float's; Frame.exposure.y)
 };
 
 FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, const FrameOptions& options);

@@ -23,7 +23,6 @@ namespace prism::passes {
 using namespace detail;
 namespace {
 
-constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 constexpr VkFormat kLdrFormat = VK_FORMAT_R8G8B8A8_SRGB;
 
@@ -45,12 +44,12 @@ Result<std::vector<uint32_t>> spirv(const char* name, const std::filesystem::pat
 
 // The forward pass's opaque pipeline (opaque and mask draws write depth).
 vk::GraphicsPipelineDesc forwardDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs,
-                                     VkSampleCountFlagBits samples, const char* name) {
+                                     VkSampleCountFlagBits samples, VkFormat hdr, const char* name) {
     vk::GraphicsPipelineDesc d;
     d.vertex = vs;
     d.fragment = fs;
     d.name = name;
-    d.colorFormats = {kHdrFormat};
+    d.colorFormats = {hdr};
     d.depthFormat = kDepthFormat;
     d.samples = samples;
     d.depthTest = d.depthWrite = true;
@@ -63,9 +62,10 @@ vk::GraphicsPipelineDesc forwardDesc(std::span<const uint32_t> vs, std::span<con
 // The forward pass's two pipelines from one fragment shader: opaque and mask draws write depth; blend draws do
 // not, and are composited with premultiplied "over". `constants`: the fragment shader's specialization.
 Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, std::span<const uint32_t> fs,
-                              VkSampleCountFlagBits samples, const char* opaqueName, const char* blendName,
-                              std::vector<uint32_t> constants, vk::Pipeline& opaque, vk::Pipeline& blend) {
-    vk::GraphicsPipelineDesc d = forwardDesc(vs, fs, samples, opaqueName);
+                              VkSampleCountFlagBits samples, VkFormat hdr, const char* opaqueName,
+                              const char* blendName, std::vector<uint32_t> constants, vk::Pipeline& opaque,
+                              vk::Pipeline& blend) {
+    vk::GraphicsPipelineDesc d = forwardDesc(vs, fs, samples, hdr, opaqueName);
     d.fragmentConstants = std::move(constants);
     auto o = vk::createGraphicsPipeline(ctx, d);
     if (!o) return std::move(o).takeError();
@@ -79,14 +79,16 @@ Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, st
     return {};
 }
 
-// The composite pass over the resolved image: into the RGBA8 image, and the scene-linear one for EXR (`hdr`).
-vk::GraphicsPipelineDesc compositeDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs, bool hdr) {
+// The composite pass over the resolved image: into the RGBA8 image, and the scene-linear one for EXR (`hdr`,
+// in `hdrFormat`).
+vk::GraphicsPipelineDesc compositeDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs, bool hdr,
+                                       VkFormat hdrFormat) {
     vk::GraphicsPipelineDesc d;
     d.vertex = vs;
     d.fragment = fs;
     d.name = hdr ? "composite hdr" : "composite";
     d.colorFormats = {kLdrFormat};
-    if (hdr) d.colorFormats.push_back(kHdrFormat);
+    if (hdr) d.colorFormats.push_back(hdrFormat);
     return d;
 }
 
@@ -105,8 +107,9 @@ vk::Pipeline checked(Result<vk::Pipeline> p) {
 }  // namespace
 
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa,
-                                                   const std::filesystem::path& shaderDir) {
+                                                   const std::filesystem::path& shaderDir, HdrTargets targets) {
     std::unique_ptr<Renderer> r(new Renderer(ctx));
+    r->hdrFormat_ = targets == HdrTargets::Float ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
     PRISM_TRY(r->init(width, height, msaa, shaderDir));
     return r;
 }
@@ -182,11 +185,11 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
         if (!*s) return Error{s->error()};
 
     // The specialised pipelines come later, per variant; their shaders are checked now.
-    PRISM_TRY(vk::checkGraphicsPipeline(forwardDesc(*fwdVs, *fwdFs, samples_, "forward")));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compFs, false)));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrFs, true)));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compMsFs, false)));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrMsFs, true)));
+    PRISM_TRY(vk::checkGraphicsPipeline(forwardDesc(*fwdVs, *fwdFs, samples_, hdrFormat_, "forward")));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compFs, false, hdrFormat_)));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrFs, true, hdrFormat_)));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compMsFs, false, hdrFormat_)));
+    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrMsFs, true, hdrFormat_)));
     out.forwardVs = std::move(*fwdVs);
     out.forwardFs = std::move(*fwdFs);
     out.compositeVs = std::move(*compVs);
@@ -220,8 +223,8 @@ const vk::Pipeline& Renderer::forwardPipeline(uint32_t features, bool blend) {
     auto it = p_.forward.find(features);
     if (it == p_.forward.end()) {
         ForwardPipelines f;
-        checked(createForwardPipelines(ctx_, p_.forwardVs, p_.forwardFs, samples_, "forward opaque", "forward blend",
-                                       {features}, f.opaque, f.blend));
+        checked(createForwardPipelines(ctx_, p_.forwardVs, p_.forwardFs, samples_, hdrFormat_, "forward opaque",
+                                       "forward blend", {features}, f.opaque, f.blend));
         it = p_.forward.emplace(features, std::move(f)).first;
     }
     return blend ? it->second.blend : it->second.opaque;
@@ -241,7 +244,7 @@ const vk::Pipeline& Renderer::compositePipeline(bool hdr, bool msaa, uint32_t to
     if (it != p_.composite.end()) return it->second;
     const std::vector<uint32_t>& fs = msaa ? (hdr ? p_.compositeHdrMsaaFs : p_.compositeMsaaFs)
                                            : (hdr ? p_.compositeHdrFs : p_.compositeFs);
-    vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, fs, hdr);
+    vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, fs, hdr, hdrFormat_);
     d.fragmentConstants = {toneMapper, background, uint32_t(samples_)};
     return p_.composite.emplace(key, checked(vk::createGraphicsPipeline(ctx_, d))).first->second;
 }
@@ -249,7 +252,10 @@ const vk::Pipeline& Renderer::compositePipeline(bool hdr, bool msaa, uint32_t to
 Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const std::filesystem::path& dir) const {
     VisibilityPipelines out;
     const std::string samples = std::to_string(uint32_t(samples_));
-    const std::string shadeName = "render/shade_" + samples + ".comp";
+    // The output image's format is in the shader (an imageLoad needs it: lavapipe has no
+    // shaderStorageImageReadWithoutFormat), so float targets have shaders of their own.
+    const std::string shadeName =
+        "render/shade_" + samples + (hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT ? "_f32" : "") + ".comp";
     const std::string classifyName = "render/classify_" + samples + ".comp";
     auto fwdVs = spirv("render/forward.vert", dir, out.files);
     auto visFs = spirv("render/vis.frag", dir, out.files);
@@ -299,7 +305,7 @@ bool Renderer::visibilitySupported() const {
     vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
     const auto& limits = ctx_.properties().limits;
     VkFormatProperties hdr, vis;
-    vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), kHdrFormat, &hdr);
+    vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), hdrFormat_, &hdr);
     vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), kVisFormat, &vis);
     const auto need = [](VkFormatFeatureFlags have, VkFormatFeatureFlags want) { return (have & want) == want; };
     // gl_PrimitiveID in fragment shaders needs geometryShader; shade.glsl assumes the standard sample locations.
@@ -317,7 +323,7 @@ Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::files
     auto wireFs = spirv("render/wireframe.frag", dir, out.files);
     for (auto* s : {&fwdVs, &fwdDebugFs, &wireFs})
         if (!*s) return Error{s->error()};
-    PRISM_TRY(createForwardPipelines(ctx_, *fwdVs, *fwdDebugFs, samples_, "forward opaque (debug views)",
+    PRISM_TRY(createForwardPipelines(ctx_, *fwdVs, *fwdDebugFs, samples_, hdrFormat_, "forward opaque (debug views)",
                                      "forward blend (debug views)", {}, out.opaqueDebug, out.blendDebug));
 
     VkPhysicalDeviceFeatures features;
@@ -352,7 +358,7 @@ void Renderer::createTargets() {
     const VkImageUsageFlags attach = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
     color_ = {};
     if (samples_ != VK_SAMPLE_COUNT_1_BIT)
-        color_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, samples_,
+        color_ = vk::Image(ctx_, {hdrFormat_, width_, height_, 1, 1, false, samples_,
                                   attach | VK_IMAGE_USAGE_SAMPLED_BIT, "msaa colour"});
     const bool vis = visSupported_;  // the images the shade pass reads and writes need these usages
     depth_ = vk::Image(ctx_, {kDepthFormat, width_, height_, 1, 1, false, samples_,
@@ -362,7 +368,7 @@ void Renderer::createTargets() {
     visIds_ = {};  // made by the first frame that takes the visibility path
     const VkImageUsageFlags shadeOut =
         vis ? VkImageUsageFlags(VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT) : 0u;
-    resolved_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
+    resolved_ = vk::Image(ctx_, {hdrFormat_, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                                  attach | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | shadeOut,
                                  "hdr"});
     ldr_ = vk::Image(ctx_, {kLdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
@@ -472,8 +478,12 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
     if (options.readHdr) {
         std::vector<uint8_t> bytes = vk::readbackImage(ctx_, hdrOut_, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         out.hdr = image::Image(width_, height_, 4);
-        const auto* half = reinterpret_cast<const uint16_t*>(bytes.data());
-        for (size_t i = 0; i < out.hdr.pixels.size(); ++i) out.hdr.pixels[i] = image::halfToFloat(half[i]);
+        if (hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT) {
+            std::memcpy(out.hdr.pixels.data(), bytes.data(), std::min(bytes.size(), out.hdr.pixels.size() * sizeof(float)));
+        } else {
+            const auto* half = reinterpret_cast<const uint16_t*>(bytes.data());
+            for (size_t i = 0; i < out.hdr.pixels.size(); ++i) out.hdr.pixels[i] = image::halfToFloat(half[i]);
+        }
     }
     return out;
 }
@@ -514,6 +524,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     fo.height = height_;
     fo.shadowMapSize = config::kShadowMapSize;
     fo.debugView = options.debugView;
+    fo.maxRadiance = hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT ? std::numeric_limits<float>::max() : 65504.0f;
     FrameData fd = buildFrame(scene, envInfo, fo);
     out.warnings = fd.warnings;
     // Debug views and the wireframe use pipelines made on their first frame; if those fail to compile (a
@@ -549,7 +560,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     std::stable_sort(blend.begin(), blend.end(), [&](uint32_t a, uint32_t b) { return depthOf(a) > depthOf(b); });
 
     if (options.readHdr && !hdrOut_)
-        hdrOut_ = vk::Image(ctx_, {kHdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
+        hdrOut_ = vk::Image(ctx_, {hdrFormat_, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                                    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "hdr out"});
 
     auto materialDescriptors = [&](vk::Descriptors& ds, const gpu::DrawItem& d) {

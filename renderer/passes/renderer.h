@@ -1,7 +1,7 @@
 // The renderer: one frame of a scene into an offscreen image, read back for PNG/EXR, with GPU timestamps per
 // pass. Passes, in order:
 //   shadow     depth of each shadow caster (directional: fitted orthographic; spot: perspective)
-//   then one of two paths to the frame's radiance (RGBA16F, premultiplied, alpha = coverage):
+//   then one of two paths to the frame's radiance (RGBA16F or RGBA32F, premultiplied, alpha = coverage):
 //   forward    OPAQUE then MASK draws, reversed-Z depth (clear 0, GREATER_OR_EQUAL), MSAA; BLEND draws sorted
 //              back to front, premultiplied alpha, depth test without writes; with MSAA the samples are stored
 //              and the composite averages them (a resolve pass of its own cost lavapipe more)
@@ -45,6 +45,10 @@ struct GpuEnvironment;
 namespace prism::passes {
 
 enum class ShadingPath { Auto, Forward, Visibility };
+
+// The format of the radiance targets (the forward pass's colour, the shade pass's output, the EXR image): half
+// float (the default: half the memory and bandwidth), or 32-bit float for an EXR of float precision.
+enum class HdrTargets { Half, Float };
 
 struct RenderOptions {
     uint32_t debugView = gpu::kDebugNone;
@@ -97,7 +101,8 @@ public:
     // to the largest supported one below it, with a warning (samples() says what is used). `shaderDir` empty:
     // the embedded SPIR-V; else every shader is compiled from that folder (hot reload, PRISM_SHADER_DIR).
     static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa,
-                                                    const std::filesystem::path& shaderDir = {});
+                                                    const std::filesystem::path& shaderDir = {},
+                                                    HdrTargets targets = HdrTargets::Half);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
@@ -127,6 +132,7 @@ public:
     uint32_t width() const { return width_; }
     uint32_t height() const { return height_; }
     uint32_t samples() const { return uint32_t(samples_); }
+    HdrTargets hdrTargets() const { return hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT ? HdrTargets::Float : HdrTargets::Half; }
 
 private:
     // The forward pass's pipelines of one surface variant (shared/features.h): opaque and mask draws, blend draws.
@@ -189,18 +195,19 @@ private:
     vk::Context& ctx_;
     uint32_t width_ = 0, height_ = 0;
     VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
+    VkFormat hdrFormat_ = VK_FORMAT_R16G16B16A16_SFLOAT;  // HdrTargets: RGBA16F or RGBA32F
     Pipelines p_;
     std::unique_ptr<ExtraPipelines> extras_;
     std::unique_ptr<VisibilityPipelines> vis_;
     bool visSupported_ = false;  // visibilitySupported(), once
     std::filesystem::path shaderDir_;  // what the pipelines were compiled from (empty: embedded)
     std::vector<std::filesystem::path> shaderFiles_;
-    vk::Image color_;     // MSAA RGBA16F, the forward pass's (unused when msaa == 1); the composite resolves it
+    vk::Image color_;     // MSAA hdrFormat_, the forward pass's (unused when msaa == 1); the composite resolves it
     vk::Image depth_;     // D32, MSAA (sampled by the shade pass)
     vk::Image visIds_;    // R32_SFLOAT, MSAA: 1 + the triangle each sample sees (visibility path, made on use)
-    vk::Image resolved_;  // RGBA16F, single sample: the visibility path's output, or the forward pass's at msaa 1
+    vk::Image resolved_;  // hdrFormat_, single sample: the visibility path's output, or the forward pass's at msaa 1
     vk::Image ldr_;       // R8G8B8A8_SRGB: tone-mapped, encoded by the attachment store
-    vk::Image hdrOut_;    // RGBA16F: composited scene-linear x exposure (EXR), made on first use
+    vk::Image hdrOut_;    // hdrFormat_: composited scene-linear x exposure (EXR), made on first use
     vk::Image shadowMap_; // D32 array, one layer per caster
     std::vector<VkImageView> shadowLayerViews_;
     // What the shadow maps hold: the scene and the casters' matrices (empty: nothing valid).

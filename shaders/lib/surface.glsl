@@ -302,15 +302,13 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
     return vec4(color * baseColor.a, baseColor.a);
 }
 
-// Largest finite half float: the forward and shade passes store radiance in R16G16B16A16_SFLOAT.
-const float kHalfMax = 65504.0;
-
-// The shaded, premultiplied radiance of one surface point times the exposure, in [0, kHalfMax x alpha] (a
-// premultiplied "over" or MSAA average of such values stays finite); `discarded`: a MASK material's alpha is
-// below its cutoff (the forward pass discards the fragment).
+// The shaded, premultiplied radiance of one surface point times the exposure, in [0, M x alpha] with M the
+// largest value of the radiance targets (frame.exposure.y: 65504 for half float), so that a premultiplied
+// "over" or MSAA average of such values stays finite; `discarded`: a MASK material's alpha is below its cutoff
+// (the forward pass discards the fragment).
 vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
     const vec4 c = shadeSurfaceUnexposed(material, si, discarded);
-    return vec4(clamp(c.rgb * frame.exposure.x, vec3(0.0), vec3(kHalfMax * c.a)), c.a);
+    return vec4(clamp(c.rgb * frame.exposure.x, vec3(0.0), vec3(frame.exposure.y * c.a)), c.a);
 }
 
 #endif  // PRISM_LIB_SURFACE_GLSL

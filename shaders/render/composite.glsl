@@ -63,7 +63,7 @@ void main() {
     if (backgroundKind() != 3u) color = vec4(color.rgb + (1.0 - color.a) * background(), 1.0);
     const float a = clamp(color.a, 0.0, 1.0);
 #ifdef PRISM_COMPOSITE_HDR
-    outHdr = vec4(min(color.rgb, vec3(65504.0)), color.a);  // half float's largest (the attachment's format)
+    outHdr = vec4(min(color.rgb, vec3(frame.exposure.y)), color.a);  // the attachment format's largest value
 #endif
     // Un-premultiply before the (non-linear) tone curve: PNG stores straight alpha.
     const vec3 straight = a > 0.0 ? color.rgb / a : vec3(0.0);

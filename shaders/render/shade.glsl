@@ -27,7 +27,13 @@
 
 layout(local_size_x = 64) in;
 
+// The radiance target (Renderer's HdrTargets): imageLoad needs its format in the shader on lavapipe, which has no
+// shaderStorageImageReadWithoutFormat, so RGBA32F has its own shade_N_f32.comp.
+#ifdef PRISM_SHADE_RGBA32F
+layout(set = 0, binding = 15, rgba32f) uniform image2D outImage;
+#else
 layout(set = 0, binding = 15, rgba16f) uniform image2D outImage;
+#endif
 layout(set = 0, binding = 16, std140) uniform DrawBlock { VisDraw dr; };
 // Texel buffers, not storage buffers: on lavapipe a load with a different offset per lane runs lane by lane,
 // while a texel fetch gathers whole texels (DamagedHelmet's shade pass went from 43-50 to ~40 ms).

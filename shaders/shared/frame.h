@@ -83,7 +83,9 @@ struct Frame {
     uvec4 counts;      // x lights, y debug view, z flags (kFrame*), w background kind (scene::BackgroundKind)
     vec4 viewport;     // width, height, 1/width, 1/height
     // x: 2^EV, applied where radiance is shaded (pre-exposure), so the half-float targets hold what the EXR
-    // gets: an environment past half's 65504 under a negative EV is not lost to infinity. yzw unused.
+    // gets: an environment past half's 65504 under a negative EV is not lost to infinity. y: the largest value
+    // the radiance targets hold (65504 for RGBA16F, FLT_MAX for RGBA32F), where shaded radiance saturates. zw
+    // unused.
     vec4 exposure;
     vec4 sh9[9];       // E/pi SH coefficients (rgb)
     vec4 mipRoughness[PRISM_MAX_SPECULAR_MIPS / 4];  // roughness of specular mip m in component m % 4 of [m / 4]

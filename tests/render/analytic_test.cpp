@@ -140,6 +140,42 @@ TEST(Analytic, ExposureComesBeforeTheHalfFloatTargets) {
     EXPECT_GT(ldr.ldr.at(64, 64, 0), 0.99f);
 }
 
+// Float radiance targets (prism-render --exr-float) keep float precision and range on both shading paths: an
+// unlit square of colours that half float rounds (0.3333333 to 0.33325, 1234.5678 to 1235) or cannot hold
+// (1e6), in front of a background of 3e5, comes back to float's precision. The half targets round them, which
+// is what makes the check able to fail.
+TEST(Analytic, FloatTargetsKeepFloatPrecision) {
+    scene::Scene s = test::blankScene(32, 32);
+    s.render.msaa = 4;
+    scene::Material m;
+    m.unlit = true;
+    m.baseColorFactor = glm::vec4(0.3333333f, 1234.5678f, 1e6f, 1);
+    // makePlane faces +Y; turn it to face the camera on +Z. Half the frame's height: the square is 16x16 pixels.
+    scene::appendModel(s.model, scene::makePlane(1.0f, m),
+                       glm::rotate(glm::mat4(1), glm::radians(90.0f), glm::vec3(1, 0, 0)));
+    s.environment.background = scene::BackgroundKind::Color;
+    s.environment.backgroundColor = glm::vec3(3e5f, 0.1f, 7.654321f);
+    s.camera = test::frontOrtho(1.0f);
+    for (auto path : {passes::ShadingPath::Forward, passes::ShadingPath::Visibility}) {
+        passes::RenderOptions o;
+        o.path = path;
+        const char* name = path == passes::ShadingPath::Forward ? "forward" : "visibility";
+        const test::Rendered f = test::renderScene(s, false, o, {}, true, passes::HdrTargets::Float);
+        ASSERT_FALSE(f.hdr.empty()) << name;
+        EXPECT_EQ(f.output.visibility, path == passes::ShadingPath::Visibility) << name;
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(f.hdr.at(16, 16, c), m.baseColorFactor[c], 1e-6f * m.baseColorFactor[c]) << name << " " << c;
+            EXPECT_NEAR(f.hdr.at(1, 1, c), s.environment.backgroundColor[c], 1e-6f * s.environment.backgroundColor[c])
+                << name << " " << c;
+        }
+        const test::Rendered h = test::renderScene(s, false, o);
+        ASSERT_FALSE(h.hdr.empty()) << name;
+        EXPECT_GT(std::abs(h.hdr.at(16, 16, 0) - 0.3333333f), 1e-5f) << name << ": half targets did not round";
+        EXPECT_EQ(h.hdr.at(16, 16, 2), 65504.0f) << name;
+        EXPECT_EQ(h.hdr.at(1, 1, 0), 65504.0f) << name;
+    }
+}
+
 // A point light in front of a Lambertian wall: the irradiance at the foot of the perpendicular is I / d^2.
 TEST(Analytic, PointLightInverseSquare) {
     for (float d : {1.0f, 2.0f, 4.0f}) {

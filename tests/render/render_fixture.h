@@ -55,11 +55,11 @@ inline scene::Camera frontOrtho(float ymag, float z = 5.0f) {
 }
 
 // Renders `scene` at its render settings (with `options`' debug view / wireframe; HDR read back unless
-// `readHdr` is false, which leaves the composite without its EXR output). The environment cache lives in a
-// per-process scratch directory.
+// `readHdr` is false, which leaves the composite without its EXR output; `targets`: the radiance targets'
+// format). The environment cache lives in a per-process scratch directory.
 inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false,
                             const passes::RenderOptions& options = {}, const gpu::GpuSceneOptions& sceneOptions = {},
-                            bool readHdr = true) {
+                            bool readHdr = true, passes::HdrTargets targets = passes::HdrTargets::Half) {
     Rendered r;
     vk::Context& ctx = gpu();
     gpu::EnvironmentOptions eo;
@@ -71,7 +71,8 @@ inline Rendered renderScene(const scene::Scene& scene, bool readLdr = false,
     auto gs = gpu::GpuScene::create(ctx, scene.model, sceneOptions);
     EXPECT_TRUE(gs.ok()) << (gs.ok() ? "" : gs.error());
     if (!gs) return r;
-    auto renderer = passes::Renderer::create(ctx, scene.render.width, scene.render.height, scene.render.msaa);
+    auto renderer =
+        passes::Renderer::create(ctx, scene.render.width, scene.render.height, scene.render.msaa, {}, targets);
     EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error());
     if (!renderer) return r;
     passes::RenderOptions ro = options;
