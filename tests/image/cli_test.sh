@@ -82,6 +82,17 @@ expect_ok info good.ktx2 --json
 grep -q '"levels": 2' out.txt || fail "info good.ktx2: expected 2 levels: $(cat out.txt)"
 grep -q '"vkFormat": "E5B9G9R9_UFLOAT_PACK32"' out.txt || fail "info good.ktx2: format missing: $(cat out.txt)"
 expect_ok convert good.ktx2 back.hdr
+grep -q "warning: good.ktx2 holds 2 level(s), 1 layer(s) and 1 face(s): converting level 0" err.txt ||
+  fail "convert of a mip chain did not say which level it wrote: $(cat err.txt)"
+# --level / --layer / --face pick an image of a KTX2 input; level 1 of the 2x2 is its 1x1 box average.
+expect_ok convert good.ktx2 level1.exr --level 1
+[ ! -s err.txt ] || fail "convert --level 1 warned: $(cat err.txt)"
+expect_ok info level1.exr --json
+grep -q '"width": 1' out.txt && grep -q '"height": 1' out.txt || fail "--level 1 is not 1x1: $(cat out.txt)"
+expect_error 1 "good.ktx2: --level 2 is out of range (the texture has 2 levels)" l.exr -- convert good.ktx2 l.exr --level 2
+expect_error 1 "good.ktx2: --face 1 is out of range (the texture has 1 face)" l.exr -- convert good.ktx2 l.exr --face 1
+expect_error 1 "good.ktx2: --layer 1 is out of range (the texture has 1 layer)" l.exr -- convert good.ktx2 l.exr --layer 1
+expect_error 2 "--face is for KTX2 inputs, not good.hdr" l.exr -- convert good.hdr l.exr --face 0
 expect_ok info back.hdr --json
 grep -q '"max": 255' out.txt || fail "hdr -> ktx2 -> hdr lost the 255: $(cat out.txt)"
 expect_ok convert good16.png good.png --srgb

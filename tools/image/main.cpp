@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <exception>
 #include <limits>
+#include <optional>
 
 #include "app/errors.h"
 #include "core/temp_paths.h"
@@ -101,7 +102,33 @@ struct ConvertOptions {
     uint32_t bits = 8;
     bool srgb = false;
     bool exrFloat = false;
+    // Which image of a KTX2 input (a cube map, an array, a mip chain); unset: the first, with a warning when the
+    // texture holds more than one.
+    std::optional<uint32_t> level, layer, face;
 };
+
+// The image of a KTX2 input that `opt` picks, or the error naming `in` and the texture's extent.
+Result<Image> ktx2Image(const std::string& in, const ConvertOptions& opt) {
+    auto texture = readKtx2(in);
+    if (!texture) return std::move(texture).takeError();
+    const uint32_t level = opt.level.value_or(0), layer = opt.layer.value_or(0), face = opt.face.value_or(0);
+    if (level >= texture->levelCount())
+        return fail("%s: --level %u is out of range (the texture has %u level%s)", in.c_str(), level,
+                    texture->levelCount(), texture->levelCount() == 1 ? "" : "s");
+    if (layer >= texture->layerCount())
+        return fail("%s: --layer %u is out of range (the texture has %u layer%s)", in.c_str(), layer,
+                    texture->layerCount(), texture->layerCount() == 1 ? "" : "s");
+    if (face >= texture->faces)
+        return fail("%s: --face %u is out of range (the texture has %u face%s)", in.c_str(), face, texture->faces,
+                    texture->faces == 1 ? "" : "s");
+    const bool several = texture->levelCount() > 1 || texture->layerCount() > 1 || texture->faces > 1;
+    if (several && !opt.level && !opt.layer && !opt.face)
+        std::fprintf(stderr,
+                     "prism-image: warning: %s holds %u level(s), %u layer(s) and %u face(s): converting level 0, "
+                     "layer 0, face 0 (--level, --layer and --face pick another)\n",
+                     in.c_str(), texture->levelCount(), texture->layerCount(), texture->faces);
+    return textureImage(*texture, level, layer, face);
+}
 
 int convert(const std::string& in, const std::string& out, const ConvertOptions& opt) {
     const FileFormat target = formatFromExtension(out);
@@ -115,6 +142,14 @@ int convert(const std::string& in, const std::string& out, const ConvertOptions&
     auto loaded = readImage(in);
     if (!loaded) return error(loaded.error());
     Image img = std::move(loaded->image);
+    if (loaded->format == FileFormat::Ktx2) {
+        auto picked = ktx2Image(in, opt);
+        if (!picked) return error(picked.error());
+        img = std::move(*picked);
+    } else if (opt.level || opt.layer || opt.face) {
+        return error(std::string(opt.level ? "--level" : opt.layer ? "--layer" : "--face") + " is for KTX2 inputs, not " + in,
+                     app::kExitUsage);
+    }
     // A KTX2 RG texture decodes to 2 channels holding R and G, not grey + alpha: spell it out as RGB.
     if (loaded->format == FileFormat::Ktx2 && img.channels == 2) {
         Image rgb(img.width, img.height, 3);
@@ -223,6 +258,9 @@ int main(int argc, char** argv) {
     convertCmd->add_option("--bits", opt.bits, "PNG bits per sample")->check(CLI::IsMember({8u, 16u}));
     convertCmd->add_flag("--srgb", opt.srgb, "PNG: sRGB-encode linear input");
     convertCmd->add_flag("--float", opt.exrFloat, "EXR: 32-bit float samples instead of half");
+    convertCmd->add_option("--level", opt.level, "KTX2 input: the mip level to convert (default 0)");
+    convertCmd->add_option("--layer", opt.layer, "KTX2 input: the array layer to convert (default 0)");
+    convertCmd->add_option("--face", opt.face, "KTX2 input: the cube face to convert, 0..5 = +X -X +Y -Y +Z -Z (default 0)");
 
     std::string compareA, compareB;
     CompareOptions cmp;
