@@ -42,6 +42,12 @@ const char* formatName(FileFormat format);              // "HDR", "PNG", ...
 FileFormat detectFormat(std::span<const uint8_t> bytes);  // by magic number; Unknown if none matches
 FileFormat formatFromExtension(const fs::path& path);     // by extension (case-insensitive); for writers
 
+// Whether a JPEG's markers run from its start-of-image to an end-of-image marker within `bytes` (false: the file
+// ends inside it). stb_image decodes a truncated JPEG without a word, the missing rows from zeros, so the
+// readers check this first. Data after the end-of-image marker (a trailer, an appended video) is allowed, and a
+// marker structure this walk does not follow counts as complete: stb_image judges those.
+bool jpegReachesEnd(std::span<const uint8_t> bytes);
+
 struct ReadOptions {
     bool srgbToLinear = false;  // PNG/JPEG: decode colour channels from sRGB to linear (alpha stays)
     uint32_t channels = 0;      // 0: as the file has them (EXR: always RGBA); 1..4: converted (convertChannels)

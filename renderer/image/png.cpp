@@ -63,6 +63,39 @@ bool storedSize(std::span<const uint8_t> b, FileFormat format, int64_t& w, int64
 
 }  // namespace
 
+}  // namespace prism::image::detail
+
+namespace prism::image {
+
+bool jpegReachesEnd(std::span<const uint8_t> b) {
+    const size_t n = b.size();
+    const auto isRestart = [](uint8_t m) { return m >= 0xd0 && m <= 0xd7; };
+    if (n < 2 || b[0] != 0xff || b[1] != 0xd8) return true;  // not a JPEG's start: for the decoder to refuse
+    size_t i = 2;
+    while (i < n) {
+        if (b[i] != 0xff) return true;  // not at a marker: a structure left to stb_image
+        while (i < n && b[i] == 0xff) ++i;  // fill bytes before the marker code
+        if (i >= n) return false;
+        const uint8_t marker = b[i++];
+        if (marker == 0xd9) return true;                        // EOI
+        if (marker == 0x01 || isRestart(marker)) continue;      // TEM, RSTn: no length field
+        if (i + 2 > n) return false;
+        const size_t length = size_t(b[i]) << 8 | b[i + 1];  // counts itself
+        if (length < 2) return true;
+        if (i + length > n) return false;
+        i += length;
+        if (marker == 0xda) {  // SOS: entropy-coded data up to the next marker (FF 00 is a stuffed FF)
+            while (i + 1 < n && !(b[i] == 0xff && b[i + 1] != 0x00 && b[i + 1] != 0xff && !isRestart(b[i + 1]))) ++i;
+            if (i + 1 >= n) return false;
+        }
+    }
+    return false;
+}
+
+}  // namespace prism::image
+
+namespace prism::image::detail {
+
 Result<LoadedImage> decodePngJpeg(std::span<const uint8_t> bytes, const std::string& name, FileFormat format) {
     const char* file = name.c_str();
     const char* kind = format == FileFormat::Png ? "PNG" : "JPEG";
@@ -78,6 +111,8 @@ Result<LoadedImage> decodePngJpeg(std::span<const uint8_t> bytes, const std::str
         return fail("%s: corrupt %s header (%s)", file, kind, why.c_str());
     }
     PRISM_TRY(checkImageSize(name, w, h));
+    if (format == FileFormat::Jpeg && !jpegReachesEnd(bytes))
+        return fail("%s: truncated JPEG data (the file ends before its end-of-image marker)", file);
     const bool sixteen = format == FileFormat::Png && stbi_is_16_bit_from_memory(bytes.data(), len);
 
     LoadedImage result;

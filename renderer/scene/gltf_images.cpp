@@ -45,13 +45,14 @@ void toRgba8(const image::Image& img, std::vector<uint8_t>& out) {
     }
 }
 
-// The fast path; false when the image needs decodeImage (16-bit, unusual size, or stb failed).
+// The fast path; false when the image needs decodeImage (16-bit, unusual size, truncated, or stb failed).
 bool decodeRgba8(std::span<const uint8_t> bytes, image::FileFormat format, TextureImage& out) {
     if (bytes.size() > size_t(INT_MAX)) return false;
     const int len = int(bytes.size());
     int w = 0, h = 0, comp = 0;
     if (!stbi_info_from_memory(bytes.data(), len, &w, &h, &comp)) return false;
     if (format == image::FileFormat::Png && stbi_is_16_bit_from_memory(bytes.data(), len)) return false;
+    if (format == image::FileFormat::Jpeg && !image::jpegReachesEnd(bytes)) return false;  // decodeImage says so
     if (w <= 0 || h <= 0 || uint32_t(w) > config::kMaxImageSide || uint32_t(h) > config::kMaxImageSide) return false;
     int x = 0, y = 0, n = 0;
     stbi_uc* data = stbi_load_from_memory(bytes.data(), len, &x, &y, &n, 4);

@@ -142,8 +142,10 @@ TEST(BadInput, TruncatedFilesGiveErrors) {
         const size_t step = std::max<size_t>(1, bytes.size() / 400);
         for (size_t n = 0; n < bytes.size(); n += (n < 300 ? 1 : step)) {
             auto r = decodeImage(std::span(bytes).first(n), name);
-            // Our own decoders (HDR, KTX2) and OpenEXR notice every truncation; stb may pad PNG/JPEG data.
-            const bool strict = name.ends_with(".hdr") || name.ends_with(".ktx2") || name.ends_with(".exr");
+            // Our own decoders (HDR, KTX2), OpenEXR and the JPEG marker walk (image::jpegReachesEnd) notice every
+            // truncation; stb may pad PNG data.
+            const bool strict = name.ends_with(".hdr") || name.ends_with(".ktx2") || name.ends_with(".exr") ||
+                                name.ends_with(".jpg");
             if (strict) {
                 ASSERT_FALSE(r) << "truncated at " << n << " of " << bytes.size();
             }

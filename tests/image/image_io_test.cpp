@@ -270,6 +270,38 @@ std::vector<uint8_t> hdrHeader(const std::string& resolution) {
     return test::bytesOf("#?RADIANCE\n# made by hand\nFORMAT=32-bit_rle_rgbe\nEXPOSURE=1.0\n\n" + resolution + "\n");
 }
 
+// The JPEG end check against real files: every JPEG of Debian's assimp test models (baseline and progressive
+// encoders of many programs) reaches its end-of-image marker, and is refused cut short, with an error naming it.
+// Data after the marker (a trailer) is allowed.
+TEST(Jpeg, RealFilesReachTheirEndAndTruncatedOnesAreRefused) {
+    const std::filesystem::path root = "/usr/share/assimp/models";
+    if (!std::filesystem::exists(root)) GTEST_SKIP() << root << " not installed (assimp-testmodels)";
+    size_t checked = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
+        if (!e.is_regular_file()) continue;
+        auto bytes = readFile(e.path());
+        ASSERT_TRUE(bytes) << bytes.error();
+        if (detectFormat(*bytes) != FileFormat::Jpeg) continue;
+        SCOPED_TRACE(e.path().string());
+        ++checked;
+        EXPECT_TRUE(jpegReachesEnd(*bytes));
+        std::vector<uint8_t> trailer = *bytes;
+        trailer.insert(trailer.end(), 3000, 0x55);
+        EXPECT_TRUE(jpegReachesEnd(trailer));
+        // Just before the end, where the file ends with its marker (one has 256 bytes after it).
+        const bool endsWithMarker = (*bytes)[bytes->size() - 2] == 0xff && bytes->back() == 0xd9;
+        for (size_t cut : {endsWithMarker ? bytes->size() - 1 : bytes->size() / 3, bytes->size() * 9 / 10,
+                           bytes->size() / 2}) {
+            EXPECT_FALSE(jpegReachesEnd(std::span(*bytes).first(cut))) << "cut at " << cut;
+            auto r = decodeImage(std::span(*bytes).first(cut), "cut.jpg");
+            ASSERT_FALSE(r) << "cut at " << cut;
+            EXPECT_EQ(r.error(), "cut.jpg: truncated JPEG data (the file ends before its end-of-image marker)");
+        }
+    }
+    std::printf("%zu JPEG files checked\n", checked);
+    EXPECT_GE(checked, 10u);
+}
+
 TEST(Hdr, ReadsHandWrittenFlatAndRleScanlines) {
     // Flat 3x1: RGBE (128,64,32,129) = (1, 0.5, 0.25); (255,0,0,136) = 255; exponent 0 = black.
     std::vector<uint8_t> flat = hdrHeader("-Y 1 +X 3");
