@@ -166,6 +166,21 @@ Result<LoadedImage> decodeExr(std::span<const uint8_t> bytes, const std::string&
         if (grey)
             for (size_t p = 0; p < size_t(w) * size_t(h); ++p)
                 result.image.pixels[p * 4 + 1] = result.image.pixels[p * 4 + 2] = result.image.pixels[p * 4];
+        // The image is the display window (an environment's 2:1 frame, a render's full frame); the data window
+        // holds the stored pixels, which may cover only part of it (a crop) or reach past it (overscan). Outside
+        // it every channel is 0, as OpenEXR defines.
+        const Imath::Box2i disp = header.displayWindow();
+        if (disp != dw) {
+            const int64_t dispW = int64_t(disp.max.x) - disp.min.x + 1, dispH = int64_t(disp.max.y) - disp.min.y + 1;
+            PRISM_TRY(checkImageSize(name, dispW, dispH));
+            Image framed(uint32_t(dispW), uint32_t(dispH), 4, 0.0f);
+            for (int64_t y = std::max(dw.min.y, disp.min.y); y <= std::min(dw.max.y, disp.max.y); ++y)
+                for (int64_t x = std::max(dw.min.x, disp.min.x); x <= std::min(dw.max.x, disp.max.x); ++x)
+                    for (uint32_t c = 0; c < 4; ++c)
+                        framed.at(uint32_t(x - disp.min.x), uint32_t(y - disp.min.y), c) =
+                            result.image.at(uint32_t(x - dw.min.x), uint32_t(y - dw.min.y), c);
+            result.image = std::move(framed);
+        }
         return result;
     } catch (const std::exception& e) {
         return fail("%s: cannot read EXR: %s", file, printable(e.what()).c_str());

@@ -3,6 +3,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfOutputFile.h>
 #include <ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
 #include <stb_image.h>
@@ -238,6 +239,53 @@ TEST(Exr, ReadsTiledFilesWithAnOffsetDataWindow) {
     EXPECT_EQ(back->image.at(0, 0, 0), 0.0f);
     EXPECT_EQ(back->image.at(3, 2, 1), float((2 * w + 3) * 3 + 1));
     EXPECT_EQ(back->image.at(w - 1, h - 1, 2), float(rgb.size() - 1));
+}
+
+// The image is the display window: a data window inside it (a crop) is placed where it belongs with every
+// channel 0 around it, and one reaching past it (overscan) is cut to it. Written by OpenEXR's scanline writer.
+TEST(Exr, TheImageIsTheDisplayWindow) {
+    const Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(7, 3));  // 8x4
+    const Imath::Box2i windows[] = {
+        Imath::Box2i(Imath::V2i(2, 1), Imath::V2i(5, 2)),    // inside: 4x2 at (2, 1)
+        Imath::Box2i(Imath::V2i(-2, -1), Imath::V2i(3, 1)),  // overscan up and left: (0, 0)..(3, 1) visible
+    };
+    for (const Imath::Box2i& dw : windows) {
+        const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+        Imf::Header header(display, dw);
+        header.channels().insert("R", Imf::Channel(Imf::FLOAT));
+        header.channels().insert("G", Imf::Channel(Imf::FLOAT));
+        header.channels().insert("B", Imf::Channel(Imf::FLOAT));
+        std::vector<float> rgb(size_t(w) * h * 3);
+        for (int y = 0; y < h; ++y)  // R, G: the pixel's display coordinates + 1; B: 7
+            for (int x = 0; x < w; ++x) {
+                float* px = &rgb[(size_t(y) * w + x) * 3];
+                px[0] = float(dw.min.x + x + 1), px[1] = float(dw.min.y + y + 1), px[2] = 7.0f;
+            }
+        const fs::path p = scratch("display-window.exr");
+        {
+            Imf::OutputFile out(p.c_str(), header);
+            Imf::FrameBuffer fb;
+            const char* names[3] = {"R", "G", "B"};
+            for (int c = 0; c < 3; ++c)
+                fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, rgb.data() + c, dw, 12, 12 * size_t(w)));
+            out.setFrameBuffer(fb);
+            out.writePixels(h);
+        }
+        auto back = readImage(p);
+        ASSERT_TRUE(back) << back.error();
+        ASSERT_EQ(back->image.width, 8u);
+        ASSERT_EQ(back->image.height, 4u);
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 8; ++x) {
+                const bool stored = x >= dw.min.x && x <= dw.max.x && y >= dw.min.y && y <= dw.max.y;
+                SCOPED_TRACE(testing::Message() << "pixel " << x << "," << y << " of data window " << dw.min.x << ","
+                                                << dw.min.y << ".." << dw.max.x << "," << dw.max.y);
+                EXPECT_EQ(back->image.at(x, y, 0), stored ? float(x + 1) : 0.0f);
+                EXPECT_EQ(back->image.at(x, y, 1), stored ? float(y + 1) : 0.0f);
+                EXPECT_EQ(back->image.at(x, y, 2), stored ? 7.0f : 0.0f);
+                EXPECT_EQ(back->image.at(x, y, 3), stored ? 1.0f : 0.0f);
+            }
+    }
 }
 
 TEST(Exr, BadPixelsAreClampedCountedAndReportedOnce) {
