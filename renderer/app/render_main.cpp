@@ -90,10 +90,14 @@ Status applyOverrides(const Options& o, scene::Scene& s) {
     if (!o.tonemap.empty() && !scene::parseToneMapper(o.tonemap, s.render.tonemap))
         return fail("--tonemap %s: expected aces, khronos-neutral, agx, reinhard or none", o.tonemap.c_str());
     if (!o.camera.empty()) {
+        // A name first (a camera may be called "1"), then an index in node order.
         const auto& cams = s.model.cameras;
-        const scene::Camera* found = nullptr;
-        for (const auto& c : cams)
-            if (c.name == o.camera) found = &c;
+        size_t named = 0;
+        const int64_t index = scene::findCamera(s.model, o.camera, &named);
+        const scene::Camera* found = index >= 0 ? &cams[size_t(index)] : nullptr;
+        if (named > 1)
+            PRISM_WARN("--camera %s: %zu cameras have this name: using the first, index %lld", o.camera.c_str(),
+                       named, static_cast<long long>(index));
         // An index: digits only, and short enough not to overflow (stoul would throw on "99999999999999999999").
         if (!found && o.camera.size() <= 9 &&
             std::all_of(o.camera.begin(), o.camera.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; })) {
@@ -391,7 +395,7 @@ int main(int argc, char** argv) {
     app.add_option("--tonemap", o.tonemap, "aces | khronos-neutral | agx | reinhard | none (default: the scene's, "
                                            "else khronos-neutral)")
         ->check(app::nonEmpty());
-    app.add_option("--camera", o.camera, "Use a glTF camera of the scene, by name or index")->check(app::nonEmpty());
+    app.add_option("--camera", o.camera, "Use a glTF camera of the scene: by name, else by index (camera nodes in scene order, from 0)")->check(app::nonEmpty());
     app.add_option("--debug", o.debug, "Debug view: " + passes::debugViewList())->check(app::nonEmpty());
     app.add_option("--bench", o.bench, "Render N timed frames after one warm-up; print frame statistics")
         ->check(CLI::Range(int64_t(1), int64_t(100000)));

@@ -67,4 +67,16 @@ void appendModel(Model& dst, Model&& src, const glm::mat4& transform) {
     }
 }
 
+int64_t findCamera(const Model& model, const std::string& name, size_t* count) {
+    int64_t first = -1;
+    size_t n = 0;
+    for (size_t i = 0; i < model.cameras.size(); ++i)
+        if (model.cameras[i].name == name) {
+            if (first < 0) first = int64_t(i);
+            ++n;
+        }
+    if (count) *count = n;
+    return first;
+}
+
 }  // namespace prism::scene

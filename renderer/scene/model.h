@@ -165,6 +165,10 @@ struct Model {
     size_t triangleCount() const;  // over instances
 };
 
+// The index in model.cameras (node order, the order glTF viewers list them) of the first camera called `name`,
+// or -1; `count`, when given, gets how many are called so (names need not be unique in glTF).
+int64_t findCamera(const Model& model, const std::string& name, size_t* count = nullptr);
+
 // Moves `src` into `dst` with every index offset and every world transform (instances, lights, cameras)
 // premultiplied by `transform`.
 void appendModel(Model& dst, Model&& src, const glm::mat4& transform);

@@ -105,6 +105,9 @@ public:
     Reader(fs::path dir, LoadOptions options) : dir_(std::move(dir)), options_(std::move(options)) {}
 
     const std::vector<std::string>& unknownKeys() const { return unknown_; }
+    // Warnings about a value that loads ("POINTER: message"), printed with the file's name after the parse.
+    void warn(const std::string& pointer, const std::string& message) { warnings_.push_back(pointer + ": " + message); }
+    const std::vector<std::string>& warnings() const { return warnings_; }
 
     // Records the keys of `object` that are not in `allowed`.
     void checkKeys(const Json& object, const std::string& pointer, const Keys& allowed) {
@@ -233,6 +236,7 @@ private:
     fs::path dir_;
     LoadOptions options_;
     std::vector<std::string> unknown_;
+    std::vector<std::string> warnings_;
 };
 
 // --- Sections ---
@@ -481,10 +485,13 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
                                                              ": " + names;
         if (g->is_string()) {
             const std::string name = g->get<std::string>();
-            auto it = std::find_if(model.cameras.begin(), model.cameras.end(),
-                                   [&](const Camera& cam) { return cam.name == name; });
-            if (it == model.cameras.end()) bad(gp, "no camera named '" + name + "' (" + have + ")");
-            c = *it;
+            size_t named = 0;
+            const int64_t found = findCamera(model, name, &named);
+            if (found < 0) bad(gp, "no camera named '" + name + "' (" + have + ")");
+            if (named > 1)
+                r.warn(gp, std::to_string(named) + " cameras are named '" + name + "': using the first, index " +
+                               std::to_string(found));
+            c = model.cameras[size_t(found)];
         } else if (Reader::isInteger(*g)) {
             const int64_t index = Reader::asInteger(*g);
             if (index < 0 || size_t(index) >= model.cameras.size())
@@ -551,6 +558,7 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
     Scene scene;
     scene.file = path;
     auto warnUnknown = [&] {
+        for (const std::string& w : r.warnings()) PRISM_WARN("%s: %s", file.c_str(), w.c_str());
         if (r.unknownKeys().empty()) return;
         std::string keys;
         for (const std::string& k : r.unknownKeys()) keys += (keys.empty() ? "" : ", ") + k;

@@ -243,6 +243,30 @@ TEST(SceneFileErrors, GltfCameraNotFoundListsTheAvailableOnes) {
     }
 }
 
+// Camera names need not be unique (the same model placed twice): a name picks the first in node order, with a
+// warning, and an index reaches the others.
+TEST(SceneFileErrors, ADuplicateCameraNamePicksTheFirstWithAWarning) {
+    ScratchDir dir;
+    dir.write("m.glb", "x");
+    FakeGltf fake;
+    const std::string models = R"({"models": [{"gltf": "m.glb"}, {"gltf": "m.glb", "translation": [10, 0, 0]}], )";
+    {
+        LogCapture log;
+        const fs::path file = dir.write("scene.json", models + R"("camera": {"gltf": "front"}})");
+        auto s = loadScene(file, fake.options());
+        ASSERT_TRUE(s.ok()) << s.error();
+        EXPECT_EQ(s->camera.world[3], glm::vec4(0, 0, 5, 1));
+        ASSERT_EQ(log.messages.size(), 1u);
+        EXPECT_EQ(log.messages[0], file.string() + ": /camera/gltf: 2 cameras are named 'front': using the first, index 0");
+    }
+    LogCapture log;
+    const fs::path file = dir.write("scene.json", models + R"("camera": {"gltf": 2}})");
+    auto s = loadScene(file, fake.options());
+    ASSERT_TRUE(s.ok()) << s.error();
+    EXPECT_EQ(s->camera.world[3], glm::vec4(10, 0, 5, 1));
+    EXPECT_TRUE(log.messages.empty());
+}
+
 TEST(SceneFileErrors, UnknownKeysAreStillReportedWhenAnotherKeyFails) {
     LogCapture log;
     EXPECT_EQ(errorOf(R"({"colour": 1, "render": {"msaa": 3}})"), "scene.json: /render/msaa: must be 1, 2, 4 or 8, got 3");
