@@ -383,6 +383,9 @@ Result<GpuEnvironment> loadEnvironment(vk::Context& ctx, const scene::Environmen
                 if (loaded->image.width < 8 || loaded->image.height < 4)
                     return fail("%s: %ux%u is too small for an environment (at least 8x4)", name.c_str(),
                                 loaded->image.width, loaded->image.height);
+                if (loaded->image.width != 2 * loaded->image.height)
+                    PRISM_WARN("%s: %ux%u is not a 2:1 equirect; baking it stretched to 2:1", name.c_str(),
+                               loaded->image.width, loaded->image.height);
                 if (loaded->image.channels < 3) return image::convertChannels(loaded->image, 3);
                 return std::move(loaded->image);
             };
