@@ -203,6 +203,10 @@ ibl::BakeSettings bakeSettings(const EnvironmentOptions& o) {
 Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<image::Image>()>& produce,
                                   uint64_t contentHash, const std::string& name, ibl::BakeOutputInfo info,
                                   const EnvironmentOptions& options, const Clock::time_point start) {
+    // As prism-bake says it; from the cache entry's record of the source too, so every run says it.
+    const auto warnShape = [&](uint32_t w, uint32_t h) {
+        if (w != 2 * h) PRISM_WARN("%s: %ux%u is not a 2:1 equirect; baking it stretched to 2:1", name.c_str(), w, h);
+    };
     GpuEnvironment out;
     const fs::path cacheRoot = options.useCache ? environmentCacheDir(options) : fs::path();
     fs::path entry;
@@ -213,6 +217,7 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
         if (fs::exists(entry / ibl::kManifestFile, ec)) {
             auto cached = readBakeDir(entry / ibl::kManifestFile, true);
             if (cached) {
+                if (const auto& src = cached->manifest.source) warnShape(src->width, src->height);
                 uploadDir(ctx, *cached, out);
                 out.fromCache = true;
                 out.cacheEntry = entry;
@@ -229,6 +234,7 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
     if (!equirect) return std::move(equirect).takeError();
     info.sourceWidth = equirect->width;
     info.sourceHeight = equirect->height;
+    warnShape(equirect->width, equirect->height);
     const auto bakeStart = Clock::now();
     auto baked = ibl::bake(ctx, *equirect, bakeSettings(options));
     if (!baked) return fail("%s: %s", name.c_str(), baked.error().c_str());
@@ -383,9 +389,6 @@ Result<GpuEnvironment> loadEnvironment(vk::Context& ctx, const scene::Environmen
                 if (loaded->image.width < 8 || loaded->image.height < 4)
                     return fail("%s: %ux%u is too small for an environment (at least 8x4)", name.c_str(),
                                 loaded->image.width, loaded->image.height);
-                if (loaded->image.width != 2 * loaded->image.height)
-                    PRISM_WARN("%s: %ux%u is not a 2:1 equirect; baking it stretched to 2:1", name.c_str(),
-                               loaded->image.width, loaded->image.height);
                 if (loaded->image.channels < 3) return image::convertChannels(loaded->image, 3);
                 return std::move(loaded->image);
             };

@@ -100,6 +100,7 @@ public:
     // Sizes and sample count are validated (msaa 1, 2, 4 or 8); a count the device does not support falls back
     // to the largest supported one below it, with a warning (samples() says what is used). `shaderDir` empty:
     // the embedded SPIR-V; else every shader is compiled from that folder (hot reload, PRISM_SHADER_DIR).
+    // `targets`: the radiance targets' format (HdrTargets).
     static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa,
                                                     const std::filesystem::path& shaderDir = {},
                                                     HdrTargets targets = HdrTargets::Half);
@@ -132,7 +133,6 @@ public:
     uint32_t width() const { return width_; }
     uint32_t height() const { return height_; }
     uint32_t samples() const { return uint32_t(samples_); }
-    HdrTargets hdrTargets() const { return hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT ? HdrTargets::Float : HdrTargets::Half; }
 
 private:
     // The forward pass's pipelines of one surface variant (shared/features.h): opaque and mask draws, blend draws.

@@ -135,12 +135,14 @@ expect_error 1 "nope.hdr" out.png -- nohdr.json -o out.png
 head -c 100 /usr/share/blender/datafiles/studiolights/world/studio.exr > trunc.exr
 printf '{"environment": {"hdr": "trunc.exr"}}' > trunc.json
 expect_error 1 "trunc.exr" out.png -- trunc.json -o out.png
-# A non-2:1 equirect warns, as prism-bake does (a flat 64x8 grey map).
+# A non-2:1 equirect warns, as prism-bake does (a flat 64x8 grey map), baked or from the cache.
 python3 -c "import sys; sys.stdout.buffer.write(b'#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 8 +X 64\n' + bytes([128, 128, 128, 129]) * 512)" >wide.hdr
 printf '{"environment": {"hdr": "wide.hdr"}, "render": {"width": 16, "height": 16}}' > wide.json
-expect_ok wide.json -o wide.png --no-cache
-grep -q "warning: wide.hdr: 64x8 is not a 2:1 equirect; baking it stretched to 2:1" err.txt ||
-  fail "no warning for a 64x8 equirect: $(cat err.txt)"
+for run in --no-cache --cache --cache; do  # baked; then baked or cached; then from the environment cache
+  expect_ok wide.json -o wide.png ${run#--cache}
+  grep -q "warning: wide.hdr: 64x8 is not a 2:1 equirect; baking it stretched to 2:1" err.txt ||
+    fail "no warning for a 64x8 equirect ($run): $(cat err.txt)"
+done
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 0x10
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 99999x10
 # 2^32 + 320: sscanf's %u had wrapped it round to 320.
