@@ -69,6 +69,17 @@ expect_ok "$scene" -o m2.png --size 32x32 --msaa 2 -q
 expect_ok "$assimp/BoxTextured-glTF/BoxTextured.gltf" -o box.png --size 64x64 --tonemap aces --exposure 1 -q
 [ "$(png_size box.png 2>/dev/null)" = 64x64 ] || fail "box.png: expected 64x64"
 expect_ok "$assimp/cameras/Cameras.gltf" -o cam.png --size 64x48 --camera 1 -q
+# Two cameras of one name: --camera takes the first, with a warning (as a scene file's "gltf": NAME does).
+python3 - "$assimp/cameras" <<'PY'
+import json, os, shutil, sys
+d = json.load(open(os.path.join(sys.argv[1], "Cameras.gltf")))
+for c in d["cameras"]: c["name"] = "a"
+json.dump(d, open("twins.gltf", "w"))
+for b in d["buffers"]: shutil.copy(os.path.join(sys.argv[1], b["uri"]), b["uri"])
+PY
+expect_ok twins.gltf -o twins.png --size 32x32 --camera a
+grep -q "warning: --camera a: 2 cameras have this name: using the first, index 0" err.txt ||
+  fail "--camera with a name two cameras have: $(cat err.txt)"
 # Default output name: SCENE-NAME.png in the current directory.
 expect_ok "$assimp/BoxTextured-glTF/BoxTextured.gltf" --size 32x32 -q
 # A binary glTF is one by its magic, whatever its name (without .glb it had been read as a scene file's JSON).
