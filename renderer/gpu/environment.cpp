@@ -205,7 +205,8 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
                                   const EnvironmentOptions& options, const Clock::time_point start) {
     // As prism-bake says it; from the cache entry's record of the source too, so every run says it.
     const auto warnShape = [&](uint32_t w, uint32_t h) {
-        if (w != 2 * h) PRISM_WARN("%s: %ux%u is not a 2:1 equirect; baking it stretched to 2:1", name.c_str(), w, h);
+        if (std::string warning = ibl::equirectShapeWarning(name, w, h); !warning.empty())
+            PRISM_WARN("%s", warning.c_str());
     };
     GpuEnvironment out;
     const fs::path cacheRoot = options.useCache ? environmentCacheDir(options) : fs::path();

@@ -296,6 +296,12 @@ float sheenAlpha(float roughness) {
     return std::max(r * r, kSheenMinAlpha);
 }
 
+std::string equirectShapeWarning(const std::string& name, uint32_t width, uint32_t height) {
+    if (width == 2 * height) return {};
+    return name + ": " + std::to_string(width) + "x" + std::to_string(height) +
+           " is not a 2:1 equirect; baking it stretched to 2:1";
+}
+
 Status validateSettings(const BakeSettings& s) {
     if (s.specularSize && (!isPow2(s.specularSize) || s.specularSize < config::kSpecularMinSize ||
                            s.specularSize > config::kSpecularMaxSize))

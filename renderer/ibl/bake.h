@@ -88,6 +88,10 @@ float sheenAlpha(float roughness);  // max(roughness^2, kSheenMinAlpha), roughne
 // Checks sizes (powers of two, within limits) before any GPU work; messages name the setting.
 Status validateSettings(const BakeSettings& settings);
 
+// The warning for an equirect of `width` x `height` that is not 2:1 (the bake stretches it), or "" for 2:1; one
+// wording for prism-bake and the renderer's on-the-fly bake.
+std::string equirectShapeWarning(const std::string& name, uint32_t width, uint32_t height);
+
 // Bakes everything from an equirect image (RGB or RGBA float, linear; bad pixels already clamped).
 Result<BakeResult> bake(vk::Context& ctx, const image::Image& equirect, const BakeSettings& settings);
 

@@ -10,17 +10,14 @@
 
 namespace prism::image::detail {
 
-// Text quoted from a file or a library (a header line, an exception) with control characters replaced by '?', so
-// that an error stays one printable line.
-std::string printable(std::string text);
-
 // "NAME: absurd image size WxH" unless 1 <= w, h <= config::kMaxImageSide.
 Status checkImageSize(const std::string& name, int64_t width, int64_t height);
 
 Result<LoadedImage> decodeHdr(std::span<const uint8_t> bytes, const std::string& name);
 Result<LoadedImage> decodePngJpeg(std::span<const uint8_t> bytes, const std::string& name, FileFormat format);
 Result<LoadedImage> decodeExr(std::span<const uint8_t> bytes, const std::string& name);
-Result<LoadedImage> decodeKtx2Image(std::span<const uint8_t> bytes, const std::string& name);
+Result<LoadedImage> decodeKtx2Image(std::span<const uint8_t> bytes, const std::string& name, uint32_t level,
+                                    uint32_t layer, uint32_t face);
 
 std::vector<uint8_t> encodeHdr(const Image& image);
 Result<std::vector<uint8_t>> encodePng(const Image& image, const PngOptions& options, const std::string& name);

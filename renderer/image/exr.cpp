@@ -14,6 +14,7 @@
 #include <mutex>
 
 #include "config.h"
+#include "core/log.h"
 #include "image/codecs.h"
 #include "image/pack.h"
 
@@ -135,7 +136,7 @@ Result<LoadedImage> decodeExr(std::span<const uint8_t> bytes, const std::string&
         if (!anyRgb && !grey) {
             std::string have;
             for (auto it = channels.begin(); it != channels.end(); ++it) have += std::string(have.empty() ? "" : ", ") + it.name();
-            return fail("%s: no R, G, B or Y channel in EXR (has: %s)", file, have.empty() ? "none" : printable(have).c_str());
+            return fail("%s: no R, G, B or Y channel in EXR (has: %s)", file, have.empty() ? "none" : log::printable(have).c_str());
         }
 
         LoadedImage result;
@@ -183,7 +184,7 @@ Result<LoadedImage> decodeExr(std::span<const uint8_t> bytes, const std::string&
         }
         return result;
     } catch (const std::exception& e) {
-        return fail("%s: cannot read EXR: %s", file, printable(e.what()).c_str());
+        return fail("%s: cannot read EXR: %s", file, log::printable(e.what()).c_str());
     }
 }
 
@@ -235,7 +236,7 @@ Result<std::vector<uint8_t>> encodeExr(const Image& image, const ExrOptions& opt
         }  // the destructor finishes the file (line offset table)
         return std::move(stream.bytes);
     } catch (const std::exception& e) {
-        return fail("%s: cannot write EXR: %s", file, printable(e.what()).c_str());
+        return fail("%s: cannot write EXR: %s", file, log::printable(e.what()).c_str());
     }
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/log.h"
 #include "image/codecs.h"
 
 namespace prism::image::detail {
@@ -96,7 +97,7 @@ Result<LoadedImage> decodeHdr(std::span<const uint8_t> bytes, const std::string&
         if (line.empty()) break;
         if (line.rfind("FORMAT=", 0) == 0) {
             if (line != "FORMAT=32-bit_rle_rgbe")
-                return fail("%s: unsupported HDR pixel format '%.40s' (only 32-bit_rle_rgbe)", file, printable(line.substr(7)).c_str());
+                return fail("%s: unsupported HDR pixel format '%.40s' (only 32-bit_rle_rgbe)", file, log::printable(line.substr(7)).c_str());
         }
     }
     // (FORMAT= is optional: RGBE is the default.)
@@ -107,8 +108,8 @@ Result<LoadedImage> decodeHdr(std::span<const uint8_t> bytes, const std::string&
     if (std::sscanf(line.c_str(), "%c%c %lld %c%c %lld%n", &ySign, &yAxis, &h, &xSign, &xAxis, &w, &consumed) != 6 ||
         size_t(consumed) != line.size() || yAxis != 'Y' || xAxis != 'X' || (ySign != '-' && ySign != '+') ||
         (xSign != '-' && xSign != '+'))
-        return fail("%s: bad HDR resolution line '%.40s'", file, printable(line).c_str());
-    if (xSign != '+') return fail("%s: unsupported HDR orientation '%.40s'", file, printable(line).c_str());
+        return fail("%s: bad HDR resolution line '%.40s'", file, log::printable(line).c_str());
+    if (xSign != '+') return fail("%s: unsupported HDR orientation '%.40s'", file, log::printable(line).c_str());
     PRISM_TRY(checkImageSize(name, w, h));
     const bool bottomUp = ySign == '+';
 

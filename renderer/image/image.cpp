@@ -21,12 +21,6 @@ bool startsWith(std::span<const uint8_t> bytes, const char* magic, size_t n) {
 
 namespace detail {
 
-std::string printable(std::string text) {
-    for (char& c : text)
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-    return text;
-}
-
 Status checkImageSize(const std::string& name, int64_t width, int64_t height) {
     const int64_t maxSide = config::kMaxImageSide;
     if (width < 1 || height < 1 || width > maxSide || height > maxSide)
@@ -79,7 +73,9 @@ Result<LoadedImage> decodeImage(std::span<const uint8_t> bytes, const std::strin
         case FileFormat::Png:
         case FileFormat::Jpeg: loaded = detail::decodePngJpeg(bytes, name, format); break;
         case FileFormat::Exr: loaded = detail::decodeExr(bytes, name); break;
-        case FileFormat::Ktx2: loaded = detail::decodeKtx2Image(bytes, name); break;
+        case FileFormat::Ktx2:
+            loaded = detail::decodeKtx2Image(bytes, name, options.level, options.layer, options.face);
+            break;
         case FileFormat::Unknown: {
             const FileFormat claimed = formatFromExtension(name);
             if (claimed != FileFormat::Unknown)

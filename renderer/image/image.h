@@ -51,6 +51,7 @@ bool jpegReachesEnd(std::span<const uint8_t> bytes);
 struct ReadOptions {
     bool srgbToLinear = false;  // PNG/JPEG: decode colour channels from sRGB to linear (alpha stays)
     uint32_t channels = 0;      // 0: as the file has them (EXR: always RGBA); 1..4: converted (convertChannels)
+    uint32_t level = 0, layer = 0, face = 0;  // KTX2: which image of the texture (out of range: an error)
 };
 
 struct LoadedImage {
@@ -59,9 +60,11 @@ struct LoadedImage {
     uint32_t sourceBits = 0;   // bits per stored sample: PNG 8/16, JPEG 8, HDR 8 (RGBE), EXR 16/32, KTX2 per format
     bool sourceFloat = false;  // stored samples are floating point (HDR, EXR, float KTX2 formats)
     uint64_t badPixels = 0;    // pixels that had a NaN, Inf, negative or huge sample, now clamped (clampBadPixels)
+    uint32_t levels = 1, layers = 1, faces = 1;  // KTX2: the images the texture holds (the image is one of them)
 };
 
-// Reads any supported format. KTX2 gives its level 0, layer 0, face 0 (read the whole texture with readKtx2).
+// Reads any supported format. KTX2 gives the level, layer and face ReadOptions picks (read the whole texture with
+// readKtx2).
 // Bad samples (NaN, +-Inf, negative) are set to 0 and counted; one warning names the file and the count.
 // Sides of 0 or above config::kMaxImageSide are refused: "FILE: absurd image size WxH".
 Result<LoadedImage> readImage(const fs::path& path, const ReadOptions& options = {});

@@ -546,11 +546,22 @@ Result<Ktx2Texture> readKtx2(const fs::path& path) {
 
 namespace detail {
 
-Result<LoadedImage> decodeKtx2Image(std::span<const uint8_t> bytes, const std::string& name) {
+Result<LoadedImage> decodeKtx2Image(std::span<const uint8_t> bytes, const std::string& name, uint32_t level,
+                                    uint32_t layer, uint32_t face) {
     auto texture = decodeKtx2(bytes, name);
     if (!texture) return std::move(texture).takeError();
+    const auto outOfRange = [&](const char* what, uint32_t index, uint32_t count) {
+        return fail("%s: %s %u is out of range (the texture has %u %s%s)", name.c_str(), what, index, count, what,
+                    count == 1 ? "" : "s");
+    };
+    if (level >= texture->levelCount()) return outOfRange("level", level, texture->levelCount());
+    if (layer >= texture->layerCount()) return outOfRange("layer", layer, texture->layerCount());
+    if (face >= texture->faces) return outOfRange("face", face, texture->faces);
     LoadedImage result;
-    result.image = textureImage(*texture, 0);
+    result.image = textureImage(*texture, level, layer, face);
+    result.levels = texture->levelCount();
+    result.layers = texture->layerCount();
+    result.faces = texture->faces;
     result.sourceFloat = formatIsFloat(texture->format);
     const FormatInfo& f = *findFormat(texture->format);
     result.sourceBits = f.format == VK_FORMAT_E5B9G9R9_UFLOAT_PACK32 || f.format == VK_FORMAT_B10G11R11_UFLOAT_PACK32

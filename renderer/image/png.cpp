@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/log.h"
 #include "image/codecs.h"
 
 namespace prism::image::detail {
@@ -29,7 +30,7 @@ void putChunk(std::vector<uint8_t>& out, const char type[4], const std::vector<u
 }
 
 // stb's reasons may quote bytes of the file (a chunk name).
-std::string reason() { return printable(stbi_failure_reason() ? stbi_failure_reason() : ""); }
+std::string reason() { return log::printable(stbi_failure_reason() ? stbi_failure_reason() : ""); }
 
 uint32_t be16(const uint8_t* p) { return uint32_t(p[0]) << 8 | p[1]; }
 uint32_t be32(const uint8_t* p) { return be16(p) << 16 | be16(p + 2); }

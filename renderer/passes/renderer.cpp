@@ -255,7 +255,7 @@ Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const 
     // The output image's format is in the shader (an imageLoad needs it: lavapipe has no
     // shaderStorageImageReadWithoutFormat), so float targets have shaders of their own.
     const std::string shadeName =
-        "render/shade_" + samples + (hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT ? "_f32" : "") + ".comp";
+        "render/shade_" + samples + (floatTargets() ? "_f32" : "") + ".comp";
     const std::string classifyName = "render/classify_" + samples + ".comp";
     auto fwdVs = spirv("render/forward.vert", dir, out.files);
     auto visFs = spirv("render/vis.frag", dir, out.files);
@@ -478,7 +478,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
     if (options.readHdr) {
         std::vector<uint8_t> bytes = vk::readbackImage(ctx_, hdrOut_, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
         out.hdr = image::Image(width_, height_, 4);
-        if (hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT) {
+        if (floatTargets()) {
             std::memcpy(out.hdr.pixels.data(), bytes.data(), std::min(bytes.size(), out.hdr.pixels.size() * sizeof(float)));
         } else {
             const auto* half = reinterpret_cast<const uint16_t*>(bytes.data());
@@ -524,7 +524,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     fo.height = height_;
     fo.shadowMapSize = config::kShadowMapSize;
     fo.debugView = options.debugView;
-    fo.maxRadiance = hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT ? std::numeric_limits<float>::max() : 65504.0f;
+    fo.maxRadiance = floatTargets() ? std::numeric_limits<float>::max() : 65504.0f;
     FrameData fd = buildFrame(scene, envInfo, fo);
     out.warnings = fd.warnings;
     // Debug views and the wireframe use pipelines made on their first frame; if those fail to compile (a

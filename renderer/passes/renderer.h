@@ -196,6 +196,7 @@ private:
     uint32_t width_ = 0, height_ = 0;
     VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
     VkFormat hdrFormat_ = VK_FORMAT_R16G16B16A16_SFLOAT;  // HdrTargets: RGBA16F or RGBA32F
+    bool floatTargets() const { return hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT; }
     Pipelines p_;
     std::unique_ptr<ExtraPipelines> extras_;
     std::unique_ptr<VisibilityPipelines> vis_;

@@ -89,9 +89,9 @@ expect_ok convert good.ktx2 level1.exr --level 1
 [ ! -s err.txt ] || fail "convert --level 1 warned: $(cat err.txt)"
 expect_ok info level1.exr --json
 grep -q '"width": 1' out.txt && grep -q '"height": 1' out.txt || fail "--level 1 is not 1x1: $(cat out.txt)"
-expect_error 1 "good.ktx2: --level 2 is out of range (the texture has 2 levels)" l.exr -- convert good.ktx2 l.exr --level 2
-expect_error 1 "good.ktx2: --face 1 is out of range (the texture has 1 face)" l.exr -- convert good.ktx2 l.exr --face 1
-expect_error 1 "good.ktx2: --layer 1 is out of range (the texture has 1 layer)" l.exr -- convert good.ktx2 l.exr --layer 1
+expect_error 1 "good.ktx2: level 2 is out of range (the texture has 2 levels)" l.exr -- convert good.ktx2 l.exr --level 2
+expect_error 1 "good.ktx2: face 1 is out of range (the texture has 1 face)" l.exr -- convert good.ktx2 l.exr --face 1
+expect_error 1 "good.ktx2: layer 1 is out of range (the texture has 1 layer)" l.exr -- convert good.ktx2 l.exr --layer 1
 expect_error 2 "--face is for KTX2 inputs, not good.hdr" l.exr -- convert good.hdr l.exr --face 0
 expect_ok info back.hdr --json
 grep -q '"max": 255' out.txt || fail "hdr -> ktx2 -> hdr lost the 255: $(cat out.txt)"

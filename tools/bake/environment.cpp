@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ibl/bake.h"
+
 namespace prism::bake {
 
 namespace {
@@ -106,9 +108,8 @@ Result<Environment> loadEnvironment(const std::string& path) {
     if (img.width < kMinEquirectWidth || img.height < kMinEquirectHeight)
         return fail("%s: %ux%u is too small for an environment (at least %ux%u)", path.c_str(), img.width,
                     img.height, kMinEquirectWidth, kMinEquirectHeight);
-    if (img.width != 2 * img.height)
-        env.warnings.push_back(path + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                               " is not a 2:1 equirect; baking it stretched to 2:1");
+    if (std::string w = ibl::equirectShapeWarning(path, img.width, img.height); !w.empty())
+        env.warnings.push_back(std::move(w));
     env.equirect = img.channels >= 3 ? std::move(img) : image::convertChannels(img, 3);
     return env;
 }

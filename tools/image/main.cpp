@@ -107,29 +107,6 @@ struct ConvertOptions {
     std::optional<uint32_t> level, layer, face;
 };
 
-// The image of a KTX2 input that `opt` picks, or the error naming `in` and the texture's extent.
-Result<Image> ktx2Image(const std::string& in, const ConvertOptions& opt) {
-    auto texture = readKtx2(in);
-    if (!texture) return std::move(texture).takeError();
-    const uint32_t level = opt.level.value_or(0), layer = opt.layer.value_or(0), face = opt.face.value_or(0);
-    if (level >= texture->levelCount())
-        return fail("%s: --level %u is out of range (the texture has %u level%s)", in.c_str(), level,
-                    texture->levelCount(), texture->levelCount() == 1 ? "" : "s");
-    if (layer >= texture->layerCount())
-        return fail("%s: --layer %u is out of range (the texture has %u layer%s)", in.c_str(), layer,
-                    texture->layerCount(), texture->layerCount() == 1 ? "" : "s");
-    if (face >= texture->faces)
-        return fail("%s: --face %u is out of range (the texture has %u face%s)", in.c_str(), face, texture->faces,
-                    texture->faces == 1 ? "" : "s");
-    const bool several = texture->levelCount() > 1 || texture->layerCount() > 1 || texture->faces > 1;
-    if (several && !opt.level && !opt.layer && !opt.face)
-        std::fprintf(stderr,
-                     "prism-image: warning: %s holds %u level(s), %u layer(s) and %u face(s): converting level 0, "
-                     "layer 0, face 0 (--level, --layer and --face pick another)\n",
-                     in.c_str(), texture->levelCount(), texture->layerCount(), texture->faces);
-    return textureImage(*texture, level, layer, face);
-}
-
 int convert(const std::string& in, const std::string& out, const ConvertOptions& opt) {
     const FileFormat target = formatFromExtension(out);
     if (target == FileFormat::Unknown || target == FileFormat::Jpeg)
@@ -139,17 +116,19 @@ int convert(const std::string& in, const std::string& out, const ConvertOptions&
         vkFormat = parseFormat(opt.ktxFormat);
         if (!vkFormat) return error("unknown KTX2 format '" + opt.ktxFormat + "'", app::kExitUsage);
     }
-    auto loaded = readImage(in);
+    const bool picked = opt.level || opt.layer || opt.face;
+    auto loaded = readImage(in, {.level = opt.level.value_or(0), .layer = opt.layer.value_or(0),
+                                 .face = opt.face.value_or(0)});
     if (!loaded) return error(loaded.error());
-    Image img = std::move(loaded->image);
-    if (loaded->format == FileFormat::Ktx2) {
-        auto picked = ktx2Image(in, opt);
-        if (!picked) return error(picked.error());
-        img = std::move(*picked);
-    } else if (opt.level || opt.layer || opt.face) {
+    if (picked && loaded->format != FileFormat::Ktx2)
         return error(std::string(opt.level ? "--level" : opt.layer ? "--layer" : "--face") + " is for KTX2 inputs, not " + in,
                      app::kExitUsage);
-    }
+    if (!picked && loaded->levels * loaded->layers * loaded->faces > 1)
+        std::fprintf(stderr,
+                     "prism-image: warning: %s holds %u level(s), %u layer(s) and %u face(s): converting level 0, "
+                     "layer 0, face 0 (--level, --layer and --face pick another)\n",
+                     in.c_str(), loaded->levels, loaded->layers, loaded->faces);
+    Image img = std::move(loaded->image);
     // A KTX2 RG texture decodes to 2 channels holding R and G, not grey + alpha: spell it out as RGB.
     if (loaded->format == FileFormat::Ktx2 && img.channels == 2) {
         Image rgb(img.width, img.height, 3);
