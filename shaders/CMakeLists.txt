@@ -30,6 +30,8 @@ set(PRISM_SHADER_SOURCES
   render/composite_hdr.frag  # the same, also writing the scene-linear image (EXR)
   render/composite_msaa.frag      # the two, reading the forward pass's MSAA image (its resolve)
   render/composite_hdr_msaa.frag
+  render/composite_sky.frag       # the two, the background alone (outside the visibility path's draws)
+  render/composite_hdr_sky.frag
   render/wireframe.frag    # the window's wireframe overlay (polygon mode LINE)
   render/vis.frag          # visibility pass: the triangle each sample sees (OPAQUE draws)
   render/vis_mask.frag     # the same with the MASK alpha test

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -103,10 +104,9 @@ inline VkRect2D screenRect(const scene::Bounds& b, const glm::mat4& viewProj, ui
     return {{int32_t(x0), int32_t(y0)}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
 }
 
-// The smallest rectangle holding every non-empty one; the whole image when there is none (a render area
-// must not be empty).
-inline VkRect2D unionRect(std::span<const VkRect2D> rects, uint32_t width, uint32_t height) {
-    int32_t x0 = int32_t(width), y0 = int32_t(height), x1 = 0, y1 = 0;
+// The smallest rectangle holding every non-empty one; an empty one when there is none.
+inline VkRect2D boundingRect(std::span<const VkRect2D> rects) {
+    int32_t x0 = std::numeric_limits<int32_t>::max(), y0 = x0, x1 = 0, y1 = 0;
     for (const VkRect2D& r : rects) {
         if (r.extent.width == 0 || r.extent.height == 0) continue;
         x0 = std::min(x0, r.offset.x);
@@ -114,8 +114,31 @@ inline VkRect2D unionRect(std::span<const VkRect2D> rects, uint32_t width, uint3
         x1 = std::max(x1, r.offset.x + int32_t(r.extent.width));
         y1 = std::max(y1, r.offset.y + int32_t(r.extent.height));
     }
-    if (x1 <= x0 || y1 <= y0) return {{0, 0}, {width, height}};
+    if (x1 <= x0 || y1 <= y0) return {{0, 0}, {0, 0}};
     return {{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
+}
+
+// boundingRect, or the whole image when there is nothing (a render area must not be empty).
+inline VkRect2D unionRect(std::span<const VkRect2D> rects, uint32_t width, uint32_t height) {
+    const VkRect2D r = boundingRect(rects);
+    return r.extent.width == 0 ? VkRect2D{{0, 0}, {width, height}} : r;
+}
+
+// The rest of a width x height image around a rectangle inside it, as up to four non-empty bands (the rows
+// above and below it, then the columns left and right of it): with the rectangle, they cover every pixel once.
+// The whole image when the rectangle is empty.
+inline std::vector<VkRect2D> bandsAround(VkRect2D r, uint32_t width, uint32_t height) {
+    if (r.extent.width == 0 || r.extent.height == 0) return {{{0, 0}, {width, height}}};
+    const uint32_t x0 = uint32_t(r.offset.x), y0 = uint32_t(r.offset.y);
+    const uint32_t x1 = x0 + r.extent.width, y1 = y0 + r.extent.height;
+    const VkRect2D bands[4] = {{{0, 0}, {width, y0}},
+                               {{0, int32_t(y1)}, {width, height - y1}},
+                               {{0, int32_t(y0)}, {x0, r.extent.height}},
+                               {{int32_t(x1), int32_t(y0)}, {width - x1, r.extent.height}}};
+    std::vector<VkRect2D> out;
+    for (const VkRect2D& b : bands)
+        if (b.extent.width > 0 && b.extent.height > 0) out.push_back(b);
+    return out;
 }
 
 }  // namespace prism::passes::detail

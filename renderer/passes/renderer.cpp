@@ -177,26 +177,25 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     auto shFs = spirv("render/shadow.frag", dir, out.files);
     auto shOpaqueFs = spirv("render/shadow_opaque.frag", dir, out.files);
     auto compVs = spirv("render/composite.vert", dir, out.files);
-    auto compFs = spirv("render/composite.frag", dir, out.files);
-    auto compHdrFs = spirv("render/composite_hdr.frag", dir, out.files);
-    auto compMsFs = spirv("render/composite_msaa.frag", dir, out.files);
-    auto compHdrMsFs = spirv("render/composite_hdr_msaa.frag", dir, out.files);
-    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &compVs, &compFs, &compHdrFs, &compMsFs, &compHdrMsFs})
+    for (auto* s : {&fwdVs, &fwdFs, &shVs, &shFs, &shOpaqueFs, &compVs})
         if (!*s) return Error{s->error()};
+    // By CompositeInput, then without and with the HDR output.
+    const char* compNames[3][2] = {{"render/composite.frag", "render/composite_hdr.frag"},
+                                   {"render/composite_msaa.frag", "render/composite_hdr_msaa.frag"},
+                                   {"render/composite_sky.frag", "render/composite_hdr_sky.frag"}};
+    for (int input = 0; input < 3; ++input)
+        for (int hdr = 0; hdr < 2; ++hdr) {
+            auto fs = spirv(compNames[input][hdr], dir, out.files);
+            if (!fs) return Error{fs.error()};
+            PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *fs, hdr == 1, hdrFormat_)));
+            out.compositeFs[input][hdr] = std::move(*fs);
+        }
 
     // The specialised pipelines come later, per variant; their shaders are checked now.
     PRISM_TRY(vk::checkGraphicsPipeline(forwardDesc(*fwdVs, *fwdFs, samples_, hdrFormat_, "forward")));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compFs, false, hdrFormat_)));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrFs, true, hdrFormat_)));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compMsFs, false, hdrFormat_)));
-    PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *compHdrMsFs, true, hdrFormat_)));
     out.forwardVs = std::move(*fwdVs);
     out.forwardFs = std::move(*fwdFs);
     out.compositeVs = std::move(*compVs);
-    out.compositeFs = std::move(*compFs);
-    out.compositeHdrFs = std::move(*compHdrFs);
-    out.compositeMsaaFs = std::move(*compMsFs);
-    out.compositeHdrMsaaFs = std::move(*compHdrMsFs);
 
     vk::GraphicsPipelineDesc sh;
     sh.vertex = *shVs;
@@ -238,12 +237,12 @@ const vk::Pipeline& Renderer::shadePipeline(uint32_t features) {
         .first->second;
 }
 
-const vk::Pipeline& Renderer::compositePipeline(bool hdr, bool msaa, uint32_t toneMapper, uint32_t background) {
-    const auto key = std::make_tuple(hdr, msaa, toneMapper, background);
+const vk::Pipeline& Renderer::compositePipeline(CompositeInput input, bool hdr, uint32_t toneMapper,
+                                                uint32_t background) {
+    const auto key = std::make_tuple(input, hdr, toneMapper, background);
     auto it = p_.composite.find(key);
     if (it != p_.composite.end()) return it->second;
-    const std::vector<uint32_t>& fs = msaa ? (hdr ? p_.compositeHdrMsaaFs : p_.compositeMsaaFs)
-                                           : (hdr ? p_.compositeHdrFs : p_.compositeFs);
+    const std::vector<uint32_t>& fs = p_.compositeFs[size_t(input)][hdr ? 1 : 0];
     vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, fs, hdr, hdrFormat_);
     d.fragmentConstants = {toneMapper, background, uint32_t(samples_)};
     return p_.composite.emplace(key, checked(vk::createGraphicsPipeline(ctx_, d))).first->second;
@@ -736,18 +735,35 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     gpu::TonemapPush tp{};
     tp.mapper = uint32_t(scene.render.tonemap);
     const uint32_t fromUniforms = ~0u;  // the composite shader's unspecialised value
-    const vk::Pipeline& cp = options.specialize ? compositePipeline(hdrOut, readMsaa, tp.mapper, fd.frame.counts.w)
-                                                : compositePipeline(hdrOut, readMsaa, fromUniforms, fromUniforms);
-    cp.bind(cmd);
-    setViewport(cmd, width_, height_);
-    vk::Descriptors cds(cp);
-    cds.buffer(gpu::kBindingFrame, frameUbo);
-    cds.image(1, radiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
-    cds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-              env.cubeSampler.handle());
-    cds.push(cmd);
-    cp.pushConstants(cmd, tp);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
+    // The full-screen triangle, drawn once per scissor rectangle.
+    auto composite = [&](CompositeInput input, std::span<const VkRect2D> rects) {
+        const vk::Pipeline& cp = options.specialize
+                                     ? compositePipeline(input, hdrOut, tp.mapper, fd.frame.counts.w)
+                                     : compositePipeline(input, hdrOut, fromUniforms, fromUniforms);
+        cp.bind(cmd);
+        setViewport(cmd, width_, height_);
+        vk::Descriptors cds(cp);
+        cds.buffer(gpu::kBindingFrame, frameUbo);
+        cds.image(1, radiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
+        cds.image(gpu::kBindingSpecular, env.specular.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  env.cubeSampler.handle());
+        cds.push(cmd);
+        cp.pushConstants(cmd, tp);
+        for (const VkRect2D& r : rects) {
+            vkCmdSetScissor(cmd, 0, 1, &r);
+            vkCmdDraw(cmd, 3, 1, 0, 0);
+        }
+    };
+    if (useVis) {
+        // Outside the draws' rectangles the resolved image holds the shade pass's clear (transparent black):
+        // the background alone goes there, without reading it.
+        const VkRect2D drawn = boundingRect(visRects);
+        if (drawn.extent.width > 0) composite(CompositeInput::Resolved, std::span(&drawn, 1));
+        composite(CompositeInput::None, bandsAround(drawn, width_, height_));
+    } else {
+        const VkRect2D all{{0, 0}, {width_, height_}};
+        composite(readMsaa ? CompositeInput::Msaa : CompositeInput::Resolved, std::span(&all, 1));
+    }
     vkCmdEndRendering(cmd);
     if (wireframe) {
         vk::imageBarrier(cmd, ldr_,

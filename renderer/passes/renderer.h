@@ -22,6 +22,7 @@
 // made on first use, per distinct variant.
 // The render targets are made once per size and reused across frames (benchmarks render many).
 #pragma once
+#include <array>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -135,6 +136,10 @@ public:
     uint32_t samples() const { return uint32_t(samples_); }
 
 private:
+    // What the composite reads: the resolved image, the forward pass's multisampled colour (which it resolves),
+    // or nothing (the background alone: the pixels outside the visibility path's draws, where the resolved image
+    // is transparent black).
+    enum class CompositeInput { Resolved, Msaa, None };
     // The forward pass's pipelines of one surface variant (shared/features.h): opaque and mask draws, blend draws.
     struct ForwardPipelines {
         vk::Pipeline opaque, blend;
@@ -143,11 +148,12 @@ private:
     // made on first use from the SPIR-V kept here, which createPipelines checked.
     struct Pipelines {
         vk::Pipeline shadowOpaque, shadowMask;
-        std::vector<uint32_t> forwardVs, forwardFs, compositeVs, compositeFs, compositeHdrFs;
-        std::vector<uint32_t> compositeMsaaFs, compositeHdrMsaaFs;  // reading the MSAA colour image
+        std::vector<uint32_t> forwardVs, forwardFs, compositeVs;
+        // The composite's fragment shaders by [CompositeInput][writes the HDR image too].
+        std::array<std::array<std::vector<uint32_t>, 2>, 3> compositeFs;
         std::map<uint32_t, ForwardPipelines> forward;  // by kSurfaceFeatures
-        // by (hdr, msaa, tone mapper, background)
-        std::map<std::tuple<bool, bool, uint32_t, uint32_t>, vk::Pipeline> composite;
+        // by (input, hdr, tone mapper, background)
+        std::map<std::tuple<CompositeInput, bool, uint32_t, uint32_t>, vk::Pipeline> composite;
         std::vector<std::filesystem::path> files;
     };
     // The visibility path's, made on the first frame that takes it (with the forward path's fallback there); the
@@ -170,8 +176,7 @@ private:
     // The specialised variants, made on first use.
     const vk::Pipeline& forwardPipeline(uint32_t features, bool blend);
     const vk::Pipeline& shadePipeline(uint32_t features);
-    // `msaa`: it reads the forward pass's multisampled colour (and resolves it) instead of the resolved image.
-    const vk::Pipeline& compositePipeline(bool hdr, bool msaa, uint32_t toneMapper, uint32_t background);
+    const vk::Pipeline& compositePipeline(CompositeInput input, bool hdr, uint32_t toneMapper, uint32_t background);
     bool visibilitySupported() const;  // the features and formats the visibility path needs
     Result<VisibilityPipelines> createVisibilityPipelines(const std::filesystem::path& shaderDir) const;
     std::string ensureVisibilityPipelines();  // empty on success, else the error

@@ -121,6 +121,40 @@ TEST(VisibilityPath, SmallDrawsLeaveTheRestOfTheFrameToTheBackground) {
     expectSamePicture(s, "two small spheres, one cut by the edge");
 }
 
+// Outside the draws' rectangles the composite draws the background alone (render/composite_sky.frag), without
+// reading the resolved image: there, and everywhere off the geometry, the picture and the EXR image must be the
+// forward pass's exactly, for every kind of background.
+TEST(VisibilityPath, OffTheGeometryTheBackgroundIsExactlyTheForwardPasses) {
+    scene::Scene s = litScene(192, 108, 4);
+    s.model = scene::makeSphere(0.4f, 48);
+    scene::appendModel(s.model, scene::makeSphere(0.3f, 48), glm::translate(glm::mat4(1), glm::vec3(-3.0f, 0.2f, 0)));
+    s.camera = scene::lookAtCamera({0, 0, 4.0f}, {0, 0, 0});
+    s.environment.background = scene::BackgroundKind::Transparent;
+    const Pair cut = renderBoth(s);  // where the geometry is: alpha above 0 on either path
+    ASSERT_FALSE(cut.forward.hdr.empty());
+    ASSERT_FALSE(cut.visibility.hdr.empty());
+    ASSERT_TRUE(cut.visibility.output.visibility);
+    for (scene::BackgroundKind b : {scene::BackgroundKind::Skybox, scene::BackgroundKind::Blur,
+                                    scene::BackgroundKind::Color, scene::BackgroundKind::Transparent}) {
+        s.environment.background = b;
+        s.environment.backgroundColor = glm::vec3(0.2f, 0.4f, 0.9f);
+        const Pair p = renderBoth(s);
+        ASSERT_FALSE(p.forward.ldr.empty());
+        ASSERT_FALSE(p.visibility.ldr.empty());
+        size_t off = 0, differ = 0;
+        for (uint32_t y = 0; y < s.render.height; ++y)
+            for (uint32_t x = 0; x < s.render.width; ++x) {
+                if (cut.forward.hdr.at(x, y, 3) > 0.0f || cut.visibility.hdr.at(x, y, 3) > 0.0f) continue;
+                ++off;
+                for (uint32_t c = 0; c < 4; ++c)
+                    differ += p.forward.ldr.at(x, y, c) != p.visibility.ldr.at(x, y, c) ||
+                              p.forward.hdr.at(x, y, c) != p.visibility.hdr.at(x, y, c);
+            }
+        EXPECT_GT(off, size_t(s.render.width) * s.render.height / 2) << "background " << int(b);
+        EXPECT_EQ(differ, 0u) << "background " << int(b) << ": of " << off << " pixels off the geometry";
+    }
+}
+
 // More than 2048 draws: their list headers are over vkCmdUpdateBuffer's 64 KiB a call (a validation error before
 // the upload was split); every one of the 2116 spheres is still drawn.
 TEST(VisibilityPath, MoreDrawsThanOneHeaderUploadHolds) {
