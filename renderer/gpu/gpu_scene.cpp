@@ -64,9 +64,12 @@ bool sameSampling(const scene::TextureRef& a, const scene::TextureRef& b) {
     return a.valid() && a.texture == b.texture && a.sameCoordinates(b);
 }
 
-Material makeRecord(const scene::Material& m, uint32_t textureMask) {
+// `normalInAlpha`: the normal map is in the alpha channels of the base colour and metallic-roughness texels
+// (gpu/texture_packing.h), and the normal slot names the latter.
+Material makeRecord(const scene::Material& m, uint32_t textureMask, bool normalInAlpha) {
     const bool orm = sameSampling(m.occlusion, m.metallicRoughness);
     if (orm) textureMask &= ~(1u << kMaterialTextureOcclusion);  // read with the metallic-roughness texel
+    if (normalInAlpha) textureMask &= ~(1u << kMaterialTextureNormal);
     Material rec{};
     rec.baseColorFactor = m.baseColorFactor;
     rec.emissive = glm::vec4(m.emissiveFactor * m.emissiveStrength, 0.0f);
@@ -75,7 +78,8 @@ Material makeRecord(const scene::Material& m, uint32_t textureMask) {
     rec.params2 = glm::vec4(m.alphaCutoff, m.ior, 0.0f, 0.0f);
     rec.flags = glm::uvec4(uint32_t(m.alphaMode), (m.unlit ? kMaterialUnlit : 0u) |
                                                       (m.doubleSided ? kMaterialDoubleSided : 0u) |
-                                                      (orm ? kMaterialOcclusionInMr : 0u),
+                                                      (orm ? kMaterialOcclusionInMr : 0u) |
+                                                      (normalInAlpha ? kMaterialNormalInAlpha : 0u),
                            textureMask, 0u);
     const auto refs = slots(m);
     for (uint32_t s = 0; s < kMaterialTextureCount; ++s) {
@@ -271,14 +275,15 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
 
     const uint32_t defaultIndex = uint32_t(model.materials.size());
     records_.clear();
-    for (const scene::Material& m : ts.materials) {
+    for (size_t i = 0; i < ts.materials.size(); ++i) {
+        const scene::Material& m = ts.materials[i];
         uint32_t mask = 0;
         const auto refs = slots(m);
         for (uint32_t s = 0; s < kMaterialTextureCount; ++s)
             if (refs[s]->valid()) mask |= 1u << s;
-        records_.push_back(makeRecord(m, mask));
+        records_.push_back(makeRecord(m, mask, ts.normalInAlpha[i]));
     }
-    records_.push_back(makeRecord(scene::Material{}, 0));  // glTF default: base colour 1, metallic 1, roughness 1
+    records_.push_back(makeRecord(scene::Material{}, 0, false));  // glTF default: base colour 1, metallic 1, roughness 1
 
     draws_.clear();
     for (uint32_t ii = 0; ii < model.instances.size(); ++ii) {

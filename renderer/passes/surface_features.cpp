@@ -23,7 +23,9 @@ uint32_t drawFeatures(uint32_t frameBits, const gpu::DrawItem& draw, const gpu::
     uint32_t bits = frameBits | textures;
     if (material.flags.x == gpu::kAlphaMask) bits |= gpu::kFeatureAlphaMask;
     if (material.flags.y & gpu::kMaterialUnlit) bits |= gpu::kFeatureUnlit;
-    if (textures & (1u << gpu::kMaterialTextureNormal))
+    const bool normalInAlpha = (material.flags.y & gpu::kMaterialNormalInAlpha) != 0u;
+    if (normalInAlpha) bits |= gpu::kFeatureNormalInAlpha;
+    if ((textures & (1u << gpu::kMaterialTextureNormal)) || normalInAlpha)
         bits |= draw.hasTangents ? gpu::kFeatureTangentFrame : gpu::kFeatureDerivedFrame;
     if (draw.vertexColors) bits |= gpu::kFeatureVertexColor;
     for (uint32_t s = 0; s < gpu::kMaterialTextureCount; ++s)

@@ -44,6 +44,11 @@ bool hasTexture(Material material, uint slot) {
     return feature(1u << slot) && (material.flags.z & (1u << slot)) != 0u;
 }
 
+// The normal map is in the base colour and metallic-roughness texels' alpha (shared/material.h).
+bool normalInAlpha(Material material) {
+    return feature(kFeatureNormalInAlpha) && (material.flags.y & kMaterialNormalInAlpha) != 0u;
+}
+
 // TEXCOORD_1 where the slot reads it (and the pipeline keeps the second set).
 bool slotUsesUv1(Material material, uint slot) { return feature(kFeatureUv1) && material.uv[2u * slot].w > 0.5; }
 
@@ -121,7 +126,11 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
     // --- material inputs ---
     vec4 baseColor = material.baseColorFactor;
     if (feature(kFeatureVertexColor)) baseColor *= si.color;
-    if (hasTexture(material, kMaterialTextureBaseColor)) baseColor *= sampleSlot(material, si, kMaterialTextureBaseColor);
+    vec4 baseTexel = vec4(1.0), mrTexel = vec4(1.0);
+    if (hasTexture(material, kMaterialTextureBaseColor)) baseTexel = sampleSlot(material, si, kMaterialTextureBaseColor);
+    baseColor *= baseTexel;
+    if (hasTexture(material, kMaterialTextureMetallicRoughness))
+        mrTexel = sampleSlot(material, si, kMaterialTextureMetallicRoughness);
     const uint alphaMode = material.flags.x;
     if (feature(kFeatureAlphaMask) && alphaMode == kAlphaMask) {
         if (baseColor.a < material.params2.x) discarded = true;
@@ -139,7 +148,9 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
 #ifdef PRISM_DEBUG_VIEWS
     vec3 tangentNormal = vec3(0.5, 0.5, 1.0);
 #endif
-    if (hasTexture(material, kMaterialTextureNormal)) {
+    if (hasTexture(material, kMaterialTextureNormal) || normalInAlpha(material)) {
+        // Where the map is in the alpha channels, the metallic-roughness slot's transform is the normal's too.
+        const uint normalSlot = normalInAlpha(material) ? kMaterialTextureMetallicRoughness : kMaterialTextureNormal;
         vec3 t, b;
         // Both frames compiled in: the draw's tangents decide; one: the only kind of draw in the pipeline.
         const bool tangentFrame =
@@ -151,7 +162,7 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
             if (!si.frontFacing) b = -b;
         } else {
             // No tangents: the frame from screen-space derivatives of position and uv (Schueler 2006).
-            const vec4 duv = slotUvGradients(material, si, kMaterialTextureNormal);
+            const vec4 duv = slotUvGradients(material, si, normalSlot);
             const vec3 dp1 = si.dpdx, dp2 = si.dpdy;
             const vec2 duv1 = duv.xy, duv2 = duv.zw;
             const vec3 dp2perp = cross(dp2, ng), dp1perp = cross(ng, dp1);
@@ -165,11 +176,16 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
             t = tt * scale;
             b = -bb * scale;
         }
-        const vec3 texel = sampleSlot(material, si, kMaterialTextureNormal).xyz;
+        vec3 tn = vec3(0.0, 0.0, 1.0);
+        if (hasTexture(material, kMaterialTextureNormal)) tn = sampleSlot(material, si, kMaterialTextureNormal).xyz * 2.0 - 1.0;
+        if (normalInAlpha(material)) {
+            // The texture held a unit vector: z >= 0 from x and y, as for a two-channel (BC5) map.
+            tn.xy = vec2(mrTexel.a, baseTexel.a) * 2.0 - 1.0;
+            tn.z = sqrt(max(1.0 - dot(tn.xy, tn.xy), 0.0));
+        }
 #ifdef PRISM_DEBUG_VIEWS
-        tangentNormal = texel;
+        tangentNormal = tn * 0.5 + 0.5;
 #endif
-        vec3 tn = texel * 2.0 - 1.0;
         tn.xy *= material.params.z;
         const vec3 mapped = mat3(t, b, ng) * tn;
         if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
@@ -178,7 +194,7 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
     float metallic = material.params.x, roughness = material.params.y;
     float ao = 1.0;
     if (hasTexture(material, kMaterialTextureMetallicRoughness)) {
-        const vec4 mr = sampleSlot(material, si, kMaterialTextureMetallicRoughness);
+        const vec4 mr = mrTexel;
         roughness *= mr.g;
         metallic *= mr.b;
         if ((material.flags.y & kMaterialOcclusionInMr) != 0u) ao = 1.0 + material.params.w * (mr.r - 1.0);

@@ -29,7 +29,8 @@ PRISM_CONST uint kFeatureShadows = 1u << 14;         // a light with a shadow ma
 // Diffuse image-based lighting: from SH9, or from the irradiance cube.
 PRISM_CONST uint kFeatureShIrradiance = 1u << 15;
 PRISM_CONST uint kFeatureIrradianceCube = 1u << 16;
-PRISM_CONST uint kFeatureAll = 0x1ffffu;
+PRISM_CONST uint kFeatureNormalInAlpha = 1u << 17;  // shared/material.h kMaterialNormalInAlpha
+PRISM_CONST uint kFeatureAll = 0x3ffffu;
 
 PRISM_GPU_END
 

@@ -26,6 +26,10 @@ PRISM_CONST uint kMaterialDoubleSided = 2u;
 // Occlusion is the R channel of the metallic-roughness texture, read once for both (the glTF "ORM" packing: the
 // same texture through the same uv set and transform). The occlusion slot's bit in flags.z is then clear.
 PRISM_CONST uint kMaterialOcclusionInMr = 4u;
+// The normal map is in the alpha channels: x in the metallic-roughness texel's, y in the base colour texel's
+// (an OPAQUE material's, whose alpha is unused); the shader rebuilds z (gpu/texture_packing.h). The normal slot's
+// bit in flags.z is then clear, and its uv transform is the metallic-roughness slot's.
+PRISM_CONST uint kMaterialNormalInAlpha = 8u;
 
 // Material.flags.x: alpha mode (scene::AlphaMode).
 PRISM_CONST uint kAlphaOpaque = 0u;

@@ -464,8 +464,9 @@ TEST(GpuScene, BadIndicesAreErrors) {
 }
 
 // Upload time of a DamagedHelmet-like texture set: five 2048^2 images (base colour and emissive sRGB, the others
-// linear), with full GPU mip chains, one submit. Occlusion and metallic-roughness are packed into one image
-// (gpu/texture_packing.h); the same set with occlusion through another uv set is uploaded as five, for comparison.
+// linear), with full GPU mip chains, one submit. Occlusion and metallic-roughness are packed into one image, and
+// the normal map into its alpha and the base colour's (gpu/texture_packing.h): three images; the same set with
+// occlusion through another uv set is uploaded as four, for comparison.
 TEST(GpuScene, UploadTimeOf2048TextureSet) {
     scene::Model m;
     m.samplers = {scene::Sampler{}};
@@ -496,9 +497,10 @@ TEST(GpuScene, UploadTimeOf2048TextureSet) {
                 s->stats().uploadMs, s->stats().stagingMs, s->stats().gpuCopyMs, s->stats().gpuMipMs, ms,
                 s->stats().textureBytes / 1e6, gpu().deviceInfo().name.c_str());
     RecordProperty("upload_ms", std::to_string(s->stats().uploadMs));
-    EXPECT_EQ(s->stats().textures, 4u) << "occlusion and metallic-roughness packed";
+    EXPECT_EQ(s->stats().textures, 3u) << "occlusion, metallic-roughness and the normal map packed";
     EXPECT_EQ(s->textureImage(4, true)->desc().mipLevels, 12u);
     EXPECT_EQ(s->textureImage(1, false), nullptr) << "the metallic-roughness image alone is not uploaded";
+    EXPECT_EQ(s->textureImage(2, false), nullptr) << "the normal map alone is not uploaded";
 
     m.materials[0].occlusion.texCoord = 1;
     const auto t1 = std::chrono::steady_clock::now();
@@ -507,7 +509,7 @@ TEST(GpuScene, UploadTimeOf2048TextureSet) {
     std::printf("the same, occlusion not packed: upload %.1f ms, create %.1f ms, %.1f MB\n", apart->stats().uploadMs,
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count(),
                 apart->stats().textureBytes / 1e6);
-    EXPECT_EQ(apart->stats().textures, 5u);
+    EXPECT_EQ(apart->stats().textures, 4u);
 }
 
 }  // namespace

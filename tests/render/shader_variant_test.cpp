@@ -214,6 +214,84 @@ TEST(ShaderVariants, OcclusionReadWithMetallicRoughnessEqualsItsOwnFetch) {
     EXPECT_GT(e->maxAbs, 0.05) << "occlusion had no effect";
 }
 
+// A 16x16 normal map of bumps, unit vectors encoded in 8 bits.
+scene::TextureImage bumpImage() {
+    scene::TextureImage im;
+    im.name = "bumps";
+    im.width = im.height = 16;
+    for (uint32_t y = 0; y < 16; ++y)
+        for (uint32_t x = 0; x < 16; ++x) {
+            const glm::vec3 n = glm::normalize(glm::vec3(0.8f * std::sin(float(x) * 0.8f),
+                                                         0.6f * std::cos(float(y) * 1.1f), 1.0f));
+            for (int c = 0; c < 3; ++c) im.rgba8.push_back(uint8_t(std::lround((n[c] * 0.5f + 0.5f) * 255.0f)));
+            im.rgba8.push_back(255);
+        }
+    im.usedAsLinear = true;
+    return im;
+}
+
+// The normal map in the base colour and metallic-roughness texels' alpha (kMaterialNormalInAlpha, packed by the
+// GPU scene) against the map fetched on its own (through an identical sampler of its own, which the packing
+// does not join): the same picture up to the rebuilt z, on both shading paths, with tangents and without.
+TEST(ShaderVariants, NormalMapInTheAlphaChannelsEqualsItsOwnFetch) {
+    auto render = [](bool ownFetch, bool tangents, passes::ShadingPath path, bool withMap, bool* packed) {
+        scene::Scene s = test::blankScene(96, 64);
+        s.environment.source = scene::EnvironmentSource::Procedural;
+        scene::Material m;
+        m.baseColor = pattern();
+        m.metallicRoughness = pattern();
+        m.metallicRoughness.texture = 1;
+        m.roughnessFactor = 0.5f;
+        m.metallicFactor = 0.3f;
+        if (withMap) {
+            m.normal = pattern();
+            m.normal.texture = ownFetch ? 3 : 2;
+            m.normal.scale = 0.8f;
+        }
+        scene::Model sphere = texturedSphere(m, tangents, false);
+        sphere.images.push_back(patternImage());  // image 1: metallic-roughness, apart from the base colour
+        sphere.images.push_back(bumpImage());     // image 2
+        sphere.samplers.push_back(scene::Sampler{});
+        sphere.textures.push_back(scene::Texture{1, 0});
+        sphere.textures.push_back(scene::Texture{2, 0});
+        sphere.textures.push_back(scene::Texture{2, 1});  // the same map through sampler 1
+        scene::Light sun;
+        sun.direction = glm::normalize(glm::vec3(-0.4f, -0.5f, -1.0f));
+        sun.intensity = 2.0f;
+        sphere.lights.push_back(sun);
+        auto gs = gpu::GpuScene::create(test::gpu(), sphere);
+        EXPECT_TRUE(gs.ok()) << gs.error();
+        if (gs.ok()) *packed = ((*gs)->materialRecords()[0].flags.y & gpu::kMaterialNormalInAlpha) != 0u;
+        s.model = std::move(sphere);
+        s.camera = scene::lookAtCamera({0, 0, 1.6f}, {0, 0, 0});
+        passes::RenderOptions o;
+        o.path = path;
+        return test::renderScene(s, true, o);
+    };
+    for (passes::ShadingPath path : {passes::ShadingPath::Forward, passes::ShadingPath::Visibility})
+        for (bool tangents : {true, false}) {
+            const char* what = tangents ? "tangents" : "derived frame";
+            bool packed = false, apart = true, none = true;
+            const test::Rendered inAlpha = render(false, tangents, path, true, &packed);
+            const test::Rendered own = render(true, tangents, path, true, &apart);
+            const test::Rendered flat = render(false, tangents, path, false, &none);
+            ASSERT_FALSE(inAlpha.ldr.empty());
+            ASSERT_FALSE(own.ldr.empty());
+            ASSERT_FALSE(flat.ldr.empty());
+            EXPECT_TRUE(packed) << what << ": the map was not packed";
+            EXPECT_FALSE(apart) << what << ": the map with a sampler of its own was packed";
+            auto d = image::compareImages(inAlpha.ldr, own.ldr);
+            ASSERT_TRUE(d.ok()) << d.error();
+            std::printf("%s: in the alpha channels against its own fetch %.1f dB, max %.4f\n", what, d->psnr,
+                        d->maxAbs);
+            EXPECT_GE(d->psnr, 50.0) << what;
+            // And the map shows: without it the picture is far off.
+            auto e = image::compareImages(inAlpha.ldr, flat.ldr);
+            ASSERT_TRUE(e.ok()) << e.error();
+            EXPECT_LT(e->psnr, 35.0) << what << ": the normal map had no effect";
+        }
+}
+
 // The keys themselves: what each draw of the scene above asks for.
 TEST(ShaderVariants, DrawFeaturesNameWhatTheDrawAndFrameUse) {
     const scene::Scene s = featureScene(1);
