@@ -1,6 +1,7 @@
 #include "passes/surface_features.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "gpu/gpu_scene.h"
 #include "shared/features.h"
@@ -15,6 +16,13 @@ uint32_t frameFeatures(const gpu::Frame& frame) {
         if (l.color.w >= 0.0f) bits |= gpu::kFeatureShadows;
     }
     bits |= (frame.counts.z & gpu::kFrameShIrradiance) ? gpu::kFeatureShIrradiance : gpu::kFeatureIrradianceCube;
+    // The specular mips' roughness: prism-bake's linear table (ibl::mipRoughness) needs no lookup.
+    const uint32_t mips = std::min<uint32_t>(uint32_t(frame.env.w), PRISM_MAX_SPECULAR_MIPS);
+    for (uint32_t m = 0; m < mips; ++m)
+        if (std::abs(frame.mipRoughness[m / 4][m % 4] - (mips > 1 ? float(m) / float(mips - 1) : 0.0f)) > 1e-6f)
+            bits |= gpu::kFeatureMipRoughnessTable;
+    const uint32_t lights = std::min<uint32_t>(frame.counts.x, PRISM_MAX_LIGHTS);  // + 1 fits the field
+    bits |= (lights + 1u) << gpu::kFeatureLightCountShift;
     return bits;
 }
 

@@ -14,7 +14,8 @@ struct DrawItem;
 
 namespace prism::passes {
 
-// What the frame asks of every draw: local lights, shadow maps, and where diffuse environment light comes from.
+// What the frame asks of every draw: local lights, shadow maps, where diffuse environment light comes from, and
+// the number of punctual lights.
 uint32_t frameFeatures(const gpu::Frame& frame);
 
 // The frame's features plus those the draw's material and vertices use.

@@ -27,6 +27,12 @@ layout(constant_id = 0) const uint kSurfaceFeatures = kFeatureAll;
 // The pipeline keeps the feature's code (shared/features.h); a constant after specialization.
 bool feature(uint bit) { return (kSurfaceFeatures & bit) != 0u; }
 
+// The punctual lights: the count the pipeline is specialised to, else the frame's.
+uint frameLightCount() {
+    const uint specialised = (kSurfaceFeatures & kFeatureLightCountMask) >> kFeatureLightCountShift;
+    return specialised != 0u ? specialised - 1u : frame.counts.x;
+}
+
 // What the rasterizer (or the visibility path's triangle fetch) gives one shading point.
 struct SurfaceInput {
     vec3 worldPos;
@@ -80,6 +86,7 @@ vec3 envDirection(vec3 d) { return rotateY(d, frame.env.y, frame.env.z); }
 
 // Specular LOD of a roughness under the manifest's per-mip roughness table (piecewise linear).
 float specularLod(float roughness) {
+    if (!feature(kFeatureMipRoughnessTable)) return roughness * (frame.env.w - 1.0);  // the table is linear
     const uint mips = uint(frame.env.w);
     float prev = 0.0;
     for (uint m = 1u; m < mips; ++m) {
@@ -263,11 +270,11 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
     vec3 color = vec3(0.0);
     // --- punctual lights ---
 #ifdef PRISM_DEBUG_VIEWS
-    const uint lightCount = debugView == kDebugIblOnly ? 0u : frame.counts.x;
+    const uint lightCount = debugView == kDebugIblOnly ? 0u : frameLightCount();
     const bool ibl = (frame.counts.z & kFrameIbl) != 0u && debugView != kDebugDirectOnly;
     const bool emission = debugView == kDebugNone;
 #else
-    const uint lightCount = frame.counts.x;
+    const uint lightCount = frameLightCount();
     const bool ibl = (frame.counts.z & kFrameIbl) != 0u;
     const bool emission = true;
 #endif

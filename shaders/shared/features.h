@@ -30,7 +30,15 @@ PRISM_CONST uint kFeatureShadows = 1u << 14;         // a light with a shadow ma
 PRISM_CONST uint kFeatureShIrradiance = 1u << 15;
 PRISM_CONST uint kFeatureIrradianceCube = 1u << 16;
 PRISM_CONST uint kFeatureNormalInAlpha = 1u << 17;  // shared/material.h kMaterialNormalInAlpha
-PRISM_CONST uint kFeatureAll = 0x3ffffu;
+// The specular LOD from the frame's per-mip roughness table (a loop over it); clear: the table is prism-bake's
+// roughness = mip / (mips - 1), and the LOD is roughness * (mips - 1).
+PRISM_CONST uint kFeatureMipRoughnessTable = 1u << 18;
+PRISM_CONST uint kFeatureAll = 0x7ffffu;
+// Bits 24..28: the frame's punctual light count plus one, so that the light loop has a constant trip count
+// (unrolled: ~2 ms of a 1280x720 DamagedHelmet frame on lavapipe, against a loop over frame.counts.x); 0, as in
+// kFeatureAll: the count is read from the frame.
+PRISM_CONST uint kFeatureLightCountShift = 24u;
+PRISM_CONST uint kFeatureLightCountMask = 0x1fu << 24;
 
 PRISM_GPU_END
 

@@ -306,10 +306,22 @@ TEST(ShaderVariants, DrawFeaturesNameWhatTheDrawAndFrameUse) {
     frame.lights[1].direction.w = float(gpu::kLightSpot);
     frame.lights[1].color.w = 0.0f;  // shadow layer 0
     const uint32_t frameBits = passes::frameFeatures(frame);
-    EXPECT_EQ(frameBits, gpu::kFeatureLocalLights | gpu::kFeatureShadows | gpu::kFeatureIrradianceCube);
+    const auto lights = [](uint32_t n) { return (n + 1u) << gpu::kFeatureLightCountShift; };
+    EXPECT_EQ(frameBits, gpu::kFeatureLocalLights | gpu::kFeatureShadows | gpu::kFeatureIrradianceCube | lights(2));
     frame.counts.x = 1;
     frame.counts.z = gpu::kFrameShIrradiance;
-    EXPECT_EQ(passes::frameFeatures(frame), gpu::kFeatureShIrradiance) << "one unshadowed sun, SH9";
+    EXPECT_EQ(passes::frameFeatures(frame), gpu::kFeatureShIrradiance | lights(1)) << "one unshadowed sun, SH9";
+    frame.counts.x = 0;
+    EXPECT_EQ(passes::frameFeatures(frame), gpu::kFeatureShIrradiance | lights(0)) << "no light";
+    frame.counts.x = PRISM_MAX_LIGHTS;
+    for (uint32_t i = 0; i < PRISM_MAX_LIGHTS; ++i) frame.lights[i].color.w = -1.0f;
+    EXPECT_EQ(passes::frameFeatures(frame) & gpu::kFeatureLightCountMask, lights(PRISM_MAX_LIGHTS)) << "the most";
+    // The specular mips' roughness: prism-bake's table m / (mips - 1) needs no lookup, any other does.
+    frame.env.w = 6.0f;
+    for (uint32_t m = 0; m < 6; ++m) frame.mipRoughness[m / 4][m % 4] = float(m) / 5.0f;
+    EXPECT_EQ(passes::frameFeatures(frame) & gpu::kFeatureMipRoughnessTable, 0u) << "linear table";
+    frame.mipRoughness[0][2] = 0.5f;
+    EXPECT_NE(passes::frameFeatures(frame) & gpu::kFeatureMipRoughnessTable, 0u) << "another table";
 
     const auto& materials = (*gs)->materialRecords();
     const uint32_t all = passes::drawFeatures(0, draws[0], materials[draws[0].material]);
