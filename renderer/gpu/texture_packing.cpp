@@ -17,8 +17,8 @@ bool sameReads(const TextureSet& ts, const scene::TextureRef& a, const scene::Te
     return ta.sampler == tb.sampler && ia.width == ib.width && ia.height == ib.height;
 }
 
-// A new image (and texture, through `like`'s sampler): a copy of `base`'s texels whose channels `to[k]` are
-// taken from channel `from[k]` of `sources[k]`.
+// A new image (and texture, through `like`'s sampler): a copy of `base`'s texels in which, for each
+// (source, from, to) of `channels`, channel `to` is the source's channel `from`.
 int32_t addPacked(TextureSet& ts, const scene::Texture& like, const scene::TextureImage& base, std::string name,
                   std::initializer_list<std::tuple<const scene::TextureImage*, int, int>> channels, bool srgb) {
     scene::TextureImage& p = ts.packed.emplace_back();
