@@ -3,7 +3,6 @@
 // Exit status: 0 success; 1 runtime error (ONE stderr line "prism-render: <file>: <problem>", no output file
 // left behind); 2 usage error.
 #include <malloc.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -11,9 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <future>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "app/devices.h"
@@ -21,6 +18,7 @@
 #include "app/measure.h"
 #include "app/progress.h"
 #include "config.h"
+#include "core/files.h"
 #include "core/log.h"
 #include "core/temp_paths.h"
 #include "gpu/environment.h"
@@ -145,6 +143,8 @@ int runWindow(const Options& o) {
     vo.frames = o.frames;
     if (!o.screenshot.empty() && image::formatFromExtension(o.screenshot) != image::FileFormat::Png)
         return app::printError(kTool, "--screenshot " + o.screenshot + ": must be .png", app::kExitUsage);
+    if (!o.screenshot.empty())  // written after the last frame: a path that cannot be written fails now
+        if (Status st = probeWritable(o.screenshot); !st) return app::printError(kTool, "--screenshot " + st.error());
     vo.screenshot = o.screenshot;
     vo.script = o.script;
     vo.quiet = o.quiet;
@@ -213,8 +213,7 @@ int run(const Options& o, Clock::time_point start) {
         std::error_code ec;
         if (!fs::is_directory(dir, ec)) return app::printError(tool, output.string() + ": no such directory " + dir.string());
         // Before the render, not after it: the temporary is made beside the output.
-        if (::access(dir.c_str(), W_OK) != 0)
-            return app::printError(tool, output.string() + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
+        if (Status st = probeWritable(output); !st) return app::printError(tool, st.error());
     }
 
     auto ctx = contextFuture.get();

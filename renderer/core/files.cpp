@@ -48,6 +48,14 @@ Status AtomicFile::commit() {
     return {};
 }
 
+Status probeWritable(const fs::path& target) {
+    AtomicFile file(target);  // never committed: the temporary goes when it does
+    FILE* f = std::fopen(file.tempPath().c_str(), "wb");
+    if (!f) return fail("%s: cannot write: %s", target.c_str(), osError().c_str());
+    std::fclose(f);
+    return {};
+}
+
 Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes) {
     return writeFileAtomic(path, std::span(&bytes, 1));
 }

@@ -33,6 +33,11 @@ private:
     TempPath temp_;
 };
 
+// Whether `target` can be written the way AtomicFile writes it: makes its temporary beside it and removes it,
+// so that a command fails on a bad output path (too long a name, a read-only or virtual file system) before
+// its work rather than after it, with the message the write would give ("x.png: cannot write: ...").
+Status probeWritable(const fs::path& target);
+
 // Writes bytes to path atomically; or the pieces, one after another.
 Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes);
 Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces);

@@ -168,6 +168,9 @@ expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 7
 expect_error 2 "--camera" out.png -- "$scene" -o out.png --camera 99999999999999999999999
 expect_error 2 "out.jpg" out.jpg -- "$scene" -o out.jpg
 expect_error 1 "no/such/dir" - -- "$scene" -o no/such/dir/x.png
+# An output that cannot be made fails before the work: here before the truncated environment is read.
+long=$(printf 'a%.0s' $(seq 300))
+expect_error 1 "$long.png: cannot write: File name too long" - -- trunc.json -o "$long.png"
 # Images lavapipe cannot hold (its heap is 2 GiB): one line naming the image, no abort, no validation message.
 PRISM_DEVICE=llvmpipe expect_error 1 "out of device memory for 'msaa colour' (8.59 GB): try a smaller --size or --msaa" \
   big.png -- "$scene" -o big.png --size 16384x16384 --msaa 4
@@ -177,6 +180,9 @@ expect_error 2 "need --window" out.png -- "$scene" -o out.png --frames 3
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --screenshot s.png
 # Screenshots are PNGs: another extension had been written as PNG bytes under that name (no display needed).
 expect_error 2 "--screenshot shot.exr: must be .png" shot.exr -- "$scene" --window --screenshot shot.exr
+expect_error 1 "--screenshot $long.png: cannot write: File name too long" - -- "$scene" --window --screenshot "$long.png"
+expect_error 1 "--screenshot no/such/dir/s.png: cannot write: No such file or directory" - -- "$scene" --window \
+  --screenshot no/such/dir/s.png
 expect_error 2 "--exr-float needs an .exr output" out.png -- "$scene" -o out.png --exr-float
 expect_error 2 "--debug" out.png -- "$scene" -o out.png --debug sepia
 # The window's own input errors come before any window opens (no display needed).
