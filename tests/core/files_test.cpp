@@ -49,6 +49,28 @@ TEST(Files, ErrorsNameTheFile) {
     EXPECT_NE(unwritable.error().find("/nonexistent/prism/out.png"), std::string::npos);
 }
 
+// The probe of an output leaves nothing behind, and fails as the write itself would: a name too long for the file
+// system, a missing directory.
+TEST(Files, ProbingAnOutputLeavesNothingAndFailsAsTheWriteWould) {
+    const fs::path ok = scratch("probe.png");
+    ASSERT_TRUE(probeWritable(ok));
+    EXPECT_FALSE(fs::exists(ok));
+    for (auto& e : fs::directory_iterator(ok.parent_path()))
+        EXPECT_EQ(e.path().string().find("probe.png"), std::string::npos) << e.path();
+
+    const fs::path tooLong = scratch((std::string(300, 'a') + ".png").c_str());
+    const Status probe = probeWritable(tooLong);
+    ASSERT_FALSE(probe);
+    EXPECT_NE(probe.error().find("cannot write: File name too long"), std::string::npos) << probe.error();
+    const Status write = writeFileAtomic(tooLong, std::vector<uint8_t>{1});
+    ASSERT_FALSE(write);
+    EXPECT_EQ(probe.error(), write.error());
+
+    const Status missing = probeWritable("/nonexistent/prism/out.png");
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.error().find("/nonexistent/prism/out.png: cannot write"), std::string::npos) << missing.error();
+}
+
 // A device is refused at once (reading /dev/zero had never ended); a pipe is read to its end, as `<(command)`.
 TEST(Files, DevicesAreRefusedAndPipesRead) {
     auto device = readFile("/dev/zero");
