@@ -13,8 +13,8 @@
 layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
 // PRISM_COMPOSITE_SKY: the background alone, for the pixels outside every draw's screen rectangle, where the
 // visibility path's resolved image is transparent black (Renderer::record draws it there, and this file's full
-// composite inside the rectangles): the same pixels without the image fetch, ~2.5 ms of a 1280x720 frame on
-// lavapipe. The image stays declared, so that both variants have one descriptor layout.
+// composite inside the rectangles): the same pixels without the image fetch (~2.5 ms over a whole 1280x720
+// frame on lavapipe; ~1.5 ms of the DamagedHelmet bench frame, whose draw covers a quarter of it). The image stays declared, so that both variants have one descriptor layout.
 #ifdef PRISM_COMPOSITE_MSAA
 // The forward pass's multisampled image, averaged here: what its MSAA resolve would store, without the resolve
 // pass (on lavapipe a full-screen pass of its own: ~8 ms at 1280x720 with 4 samples, against ~5 ms more here).
