@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -31,10 +32,27 @@ Result<std::vector<uint8_t>> readFile(const fs::path& path) {
 }
 
 namespace {
+// The longest file name the target's directory takes (255 on the usual Linux file systems).
+size_t nameMax(const fs::path& target) {
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    const long n = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+    return n > 0 ? size_t(n) : size_t(NAME_MAX);
+}
+
+// NAME.tmp.PID beside the target; for a name too long to take the suffix, its head and a hash of it instead, so
+// that any name the file system takes can be written.
 fs::path tempName(const fs::path& target) {
-    fs::path p = target;
-    p += ".tmp." + std::to_string(::getpid());
-    return p;
+    const std::string suffix = ".tmp." + std::to_string(::getpid());
+    const std::string name = target.filename().string();
+    const size_t limit = nameMax(target);
+    if (name.size() + suffix.size() <= limit) {
+        fs::path p = target;
+        p += suffix;
+        return p;
+    }
+    const std::string hash = "." + hex64(hash64({reinterpret_cast<const uint8_t*>(name.data()), name.size()}));
+    const size_t head = limit > suffix.size() + hash.size() ? limit - suffix.size() - hash.size() : 0;
+    return target.parent_path() / (name.substr(0, head) + hash + suffix);
 }
 }  // namespace
 
@@ -49,6 +67,9 @@ Status AtomicFile::commit() {
 }
 
 Status probeWritable(const fs::path& target) {
+    // The temporary's name fits even where the target's does not: the rename would fail.
+    if (target.filename().string().size() > nameMax(target))
+        return fail("%s: cannot write: %s", target.c_str(), std::strerror(ENAMETOOLONG));
     AtomicFile file(target);  // never committed: the temporary goes when it does
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
     if (!f) return fail("%s: cannot write: %s", target.c_str(), osError().c_str());

@@ -66,6 +66,19 @@ TEST(Files, ProbingAnOutputLeavesNothingAndFailsAsTheWriteWould) {
     ASSERT_FALSE(write);
     EXPECT_EQ(probe.error(), write.error());
 
+    // A name the file system takes, too long to take the temporary's ".tmp.PID" too: written all the same.
+    const fs::path longest = scratch((std::string(251, 'b') + ".png").c_str());
+    ASSERT_TRUE(probeWritable(longest));
+    ASSERT_TRUE(writeFileAtomic(longest, std::vector<uint8_t>{7, 8}));
+    auto back = readFile(longest);
+    ASSERT_TRUE(back);
+    EXPECT_EQ(*back, (std::vector<uint8_t>{7, 8}));
+    size_t files = 0;
+    for (auto& e : fs::directory_iterator(longest.parent_path()))
+        files += e.path().filename().string().find(".tmp.") == std::string::npos ? 0 : 1;
+    EXPECT_EQ(files, 0u) << "a temporary was left";
+    fs::remove(longest);
+
     const Status missing = probeWritable("/nonexistent/prism/out.png");
     ASSERT_FALSE(missing);
     EXPECT_NE(missing.error().find("/nonexistent/prism/out.png: cannot write"), std::string::npos) << missing.error();
