@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gpu/gpu_scene.h"
+#include "ibl/bake.h"
 #include "shared/features.h"
 
 namespace prism::passes {
@@ -19,7 +20,7 @@ uint32_t frameFeatures(const gpu::Frame& frame) {
     // The specular mips' roughness: prism-bake's linear table (ibl::mipRoughness) needs no lookup.
     const uint32_t mips = std::min<uint32_t>(uint32_t(frame.env.w), PRISM_MAX_SPECULAR_MIPS);
     for (uint32_t m = 0; m < mips; ++m)
-        if (std::abs(frame.mipRoughness[m / 4][m % 4] - (mips > 1 ? float(m) / float(mips - 1) : 0.0f)) > 1e-6f)
+        if (std::abs(frame.mipRoughness[m / 4][m % 4] - ibl::mipRoughness(m, mips)) > 1e-6f)
             bits |= gpu::kFeatureMipRoughnessTable;
     const uint32_t lights = std::min<uint32_t>(frame.counts.x, PRISM_MAX_LIGHTS);  // + 1 fits the field
     bits |= (lights + 1u) << gpu::kFeatureLightCountShift;

@@ -201,10 +201,9 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
     float metallic = material.params.x, roughness = material.params.y;
     float ao = 1.0;
     if (hasTexture(material, kMaterialTextureMetallicRoughness)) {
-        const vec4 mr = mrTexel;
-        roughness *= mr.g;
-        metallic *= mr.b;
-        if ((material.flags.y & kMaterialOcclusionInMr) != 0u) ao = 1.0 + material.params.w * (mr.r - 1.0);
+        roughness *= mrTexel.g;
+        metallic *= mrTexel.b;
+        if ((material.flags.y & kMaterialOcclusionInMr) != 0u) ao = 1.0 + material.params.w * (mrTexel.r - 1.0);
     }
     metallic = clamp(metallic, 0.0, 1.0);
     roughness = clamp(roughness, 0.0, 1.0);
