@@ -38,11 +38,12 @@ size_t nameMax(const fs::path& target) {
     const long n = ::pathconf(dir.c_str(), _PC_NAME_MAX);
     return n > 0 ? size_t(n) : size_t(NAME_MAX);
 }
+}  // namespace
 
-// NAME.tmp.PID beside the target; for a name too long to take the suffix, its head and a hash of it instead, so
-// that any name the file system takes can be written.
-fs::path tempName(const fs::path& target) {
-    const std::string suffix = ".tmp." + std::to_string(::getpid());
+bool nameFits(const fs::path& dir, const std::string& name) { return name.size() <= nameMax(dir / name); }
+
+fs::path siblingPath(const fs::path& target, const std::string& tag) {
+    const std::string suffix = tag + std::to_string(::getpid());
     const std::string name = target.filename().string();
     const size_t limit = nameMax(target);
     if (name.size() + suffix.size() <= limit) {
@@ -54,9 +55,8 @@ fs::path tempName(const fs::path& target) {
     const size_t head = limit > suffix.size() + hash.size() ? limit - suffix.size() - hash.size() : 0;
     return target.parent_path() / (name.substr(0, head) + hash + suffix);
 }
-}  // namespace
 
-AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)), temp_(tempName(target_)) {}
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)), temp_(siblingPath(target_, ".tmp.")) {}
 
 Status AtomicFile::commit() {
     std::error_code ec;
@@ -68,7 +68,7 @@ Status AtomicFile::commit() {
 
 Status probeWritable(const fs::path& target) {
     // The temporary's name fits even where the target's does not: the rename would fail.
-    if (target.filename().string().size() > nameMax(target))
+    if (!nameFits(target.has_parent_path() ? target.parent_path() : fs::path("."), target.filename().string()))
         return fail("%s: cannot write: %s", target.c_str(), std::strerror(ENAMETOOLONG));
     AtomicFile file(target);  // never committed: the temporary goes when it does
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");

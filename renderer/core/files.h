@@ -38,6 +38,14 @@ private:
 // its work rather than after it, with the message the write would give ("x.png: cannot write: ...").
 Status probeWritable(const fs::path& target);
 
+// A name beside `target` for a temporary of it: NAME + tag + PID (`x.png.tmp.1234`, `ibl.tmp-1234`). Where
+// NAME is too long to take the suffix, its head and a hash of it instead, so that every name the file system
+// takes has one.
+fs::path siblingPath(const fs::path& target, const std::string& tag);
+
+// Whether `name` fits the longest file name of `dir` (pathconf NAME_MAX: 255 on the usual Linux file systems).
+bool nameFits(const fs::path& dir, const std::string& name);
+
 // Writes bytes to path atomically; or the pieces, one after another.
 Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes);
 Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces);

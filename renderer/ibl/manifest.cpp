@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
 #include <chrono>
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "core/files.h"
 #include "core/json_errors.h"
 #include "core/log.h"
 #include "core/temp_paths.h"
@@ -291,12 +293,6 @@ fs::path withoutTrailingSlash(const fs::path& dir) {
     return d;
 }
 
-fs::path sibling(const fs::path& dir, const char* tag) {
-    fs::path p = dir;
-    p += std::string(tag) + std::to_string(::getpid());
-    return p;
-}
-
 // Swaps two directories in one step where the file system can (Linux renameat2 RENAME_EXCHANGE), so that a
 // reader of `b` sees the old directory or the new one and never neither; false where it cannot.
 bool exchange(const fs::path& a, const fs::path& b) {
@@ -320,6 +316,10 @@ Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
     const auto parentStatus = fs::status(parent, ec);
     if (!fs::exists(parentStatus))
         return fail("%s: parent directory %s does not exist", out.c_str(), parent.c_str());
+    // The temporaries' names fit where DIR's does (core/files.h siblingPath); the last rename needs DIR's own.
+    if (!nameFits(parent, name))
+        return fail("%s: cannot create the output directory in %s: %s", out.c_str(), parent.c_str(),
+                    std::strerror(ENAMETOOLONG));
     if (!fs::is_directory(parentStatus))
         return fail("%s: %s is not a directory", out.c_str(), parent.c_str());
     const auto dirStatus = fs::symlink_status(dir, ec);
@@ -342,7 +342,7 @@ Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
         }
     }
     // access(W_OK) says yes to root everywhere: try what the writer will do.
-    const TempPath probe(sibling(dir, ".tmp-"));
+    const TempPath probe(siblingPath(dir, ".tmp-"));
     fs::remove_all(probe.path(), ec);
     if (!fs::create_directory(probe.path(), ec) || ec)
         return fail("%s: cannot create the output directory in %s: %s", out.c_str(), parent.c_str(),
@@ -375,7 +375,7 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
 
     const fs::path dir = withoutTrailingSlash(out);
     // Removed on every way out but the last rename, Ctrl+C included (core/temp_paths.h).
-    TempPath cleanup(sibling(dir, ".tmp-"));
+    TempPath cleanup(siblingPath(dir, ".tmp-"));
     const fs::path& tmp = cleanup.path();
     std::error_code ec;
     fs::remove_all(tmp, ec);
@@ -452,7 +452,7 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         oldLeft(old);
     } else {
         // Not watched by the signal handler: a Ctrl+C between the two renames leaves the old files as DIR.old-PID.
-        const fs::path old = sibling(dir, ".old-");
+        const fs::path old = siblingPath(dir, ".old-");
         if (hadOld) {
             fs::remove_all(old, ec);
             fs::rename(dir, old, ec);

@@ -218,6 +218,15 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_error 1 "file.txt is not a directory" "file.txt/sub" -- "$studio" --out file.txt/sub --size 32
   expect_error 1 "parent directory nodir does not exist" nodir/out -- "$studio" --out nodir/out --size 32
   expect_error 1 "file.txt: exists and is not a directory" - -- "$studio" --out file.txt --size 32
+  # Any name the file system takes is baked into, and replaced, however long (the temporaries DIR.tmp-PID and
+  # DIR.old-PID get a hashed name that fits); a longer one fails before the bake.
+  long=$(printf 'b%.0s' $(seq 255))
+  expect_ok "$studio" --out "$long" --size 8 -q
+  [ -f "$long/ibl.json" ] || fail "--out with a 255-character name: no ibl.json"
+  expect_ok "$studio" --out "$long" --size 8 -q
+  [ -f "$long/ibl.json" ] || fail "--out with a 255-character name, replaced: no ibl.json"
+  rm -rf "$long"
+  expect_error 1 "cannot create the output directory in .: File name too long" - -- "$studio" --out "${long}b" --size 8
   [ "$(cat file.txt)" = x ] || fail "a failed bake changed file.txt"
   # DIR is replaced whole, so it must be new, empty or an earlier bake, and must not hold the input: a folder of
   # the user's (or `--out .` beside the HDR) had been wiped, the input with it.

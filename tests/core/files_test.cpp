@@ -84,6 +84,28 @@ TEST(Files, ProbingAnOutputLeavesNothingAndFailsAsTheWriteWould) {
     EXPECT_NE(missing.error().find("/nonexistent/prism/out.png: cannot write"), std::string::npos) << missing.error();
 }
 
+// Temporaries' names: the tag and the PID after the name; for a name too long to take them, a hashed head that
+// fits, distinct for names that differ only past the head, and that the file system takes (the bake directory's
+// DIR.tmp-PID and DIR.old-PID had failed for a 250-character DIR).
+TEST(Files, SiblingNamesFitTheFileSystem) {
+    const std::string pid = std::to_string(::getpid());
+    EXPECT_EQ(siblingPath("/x/ibl", ".tmp-"), fs::path("/x/ibl.tmp-" + pid));
+    const fs::path dir = scratch("unused").parent_path();
+    const fs::path a = siblingPath(dir / (std::string(250, 'c') + "1"), ".tmp-");
+    const fs::path b = siblingPath(dir / (std::string(250, 'c') + "2"), ".tmp-");
+    EXPECT_NE(a, b);
+    for (const fs::path& p : {a, b}) {
+        const std::string name = p.filename().string();
+        EXPECT_TRUE(nameFits(dir, name)) << name.size();
+        EXPECT_EQ(name.substr(name.size() - pid.size() - 5), ".tmp-" + pid);
+        EXPECT_EQ(p.parent_path(), dir);
+        ASSERT_TRUE(fs::create_directory(p)) << p;
+        fs::remove(p);
+    }
+    EXPECT_TRUE(nameFits(dir, std::string(255, 'd')));
+    EXPECT_FALSE(nameFits(dir, std::string(256, 'd')));
+}
+
 // A device is refused at once (reading /dev/zero had never ended); a pipe is read to its end, as `<(command)`.
 TEST(Files, DevicesAreRefusedAndPipesRead) {
     auto device = readFile("/dev/zero");
