@@ -26,8 +26,9 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 // Bump when the cache entry's meaning changes in a way the key below does not capture (e.g. a bake algorithm
 // change without a config change): old entries are then simply never looked up again.
-constexpr uint32_t kCacheVersion = 4;  // 2: the equirect is filtered by hand (one source image); 3: LUT from a
-                                       // host sample table (its last bits differ); 4: float radiance pyramid
+constexpr uint32_t kCacheVersion = 5;  // 2: the equirect is filtered by hand (one source image); 3: LUT from a
+                                       // host sample table (its last bits differ); 4: float radiance pyramid;
+                                       // 5: float cubes where the bake exceeds half floats (was clipped)
 constexpr VkFormat kCubeFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
 
 // What a bake's output depends on besides the source pixels: the manifest version, the resolved settings and
@@ -97,37 +98,66 @@ Result<BakeDir> readBakeDir(const fs::path& manifestPath, bool cubes) {
     return out;
 }
 
-// Saturated at the largest half, 65504: brighter texels (a sun) would turn to Inf, and Inf x 0 to NaN.
-uint16_t saturatedHalf(float v) { return image::floatToHalf(std::min(v, 65504.0f)); }
+using image::kHalfMax;
 
-std::vector<uint8_t> toHalfBytes(std::span<const float> values) {
+// Saturated at kHalfMax (brighter texels, a sun, would turn to Inf, and Inf x 0 to NaN), after dividing by
+// `scale` (radianceScale: a power of two, so exact).
+uint16_t saturatedHalf(float v, float scale = 1.0f) { return image::floatToHalf(std::min(v / scale, kHalfMax)); }
+
+std::vector<uint8_t> toHalfBytes(std::span<const float> values, float scale = 1.0f) {
     std::vector<uint8_t> out(values.size() * 2);
-    for (size_t i = 0; i < values.size(); ++i) {
-        const uint16_t h = saturatedHalf(values[i]);
-        std::memcpy(out.data() + 2 * i, &h, 2);
+    if (scale == 1.0f) {
+        image::floatsToHalvesSaturated(values.data(), values.size(), out.data());
+        return out;
     }
+    std::vector<float> scaled(values.begin(), values.end());
+    for (float& v : scaled) v /= scale;
+    image::floatsToHalvesSaturated(scaled.data(), scaled.size(), out.data());
     return out;
 }
 
-// Levels of a stored cube as RGBA16F bytes in KTX2 order (level, face, rows): as stored when already RGBA16F,
-// else decoded and re-packed (rgba32f, rgb9e5 and b10g11r11 bakes).
-std::vector<std::vector<uint8_t>> cubeLevels(image::Ktx2Texture& t) {
-    if (t.format == kCubeFormat) return std::move(t.levels);
-    std::vector<std::vector<uint8_t>> out;
+// The power of two the cubes are divided by so that their largest finite value fits a half float: 1 unless the
+// environment is brighter (an unclipped sun of 1e5-1e9). The shaders multiply it back with the intensity
+// (frame.env.x), so that such a sun keeps its energy; the price is the precision of texels below 6e-5 x scale,
+// which become subnormal halves.
+float radianceScale(float largest) {
+    if (!(largest > kHalfMax) || !std::isfinite(largest)) return 1.0f;
+    return std::exp2(std::ceil(std::log2(largest / kHalfMax)));
+}
+
+// Level l of a stored cube as RGBA floats in KTX2 order (face, rows).
+std::vector<float> floatLevel(const image::Ktx2Texture& t, uint32_t l) {
+    std::vector<float> level;
+    for (uint32_t f = 0; f < t.faces; ++f) {
+        const image::Image rgba = image::convertChannels(image::textureImage(t, l, 0, f), 4);
+        level.insert(level.end(), rgba.pixels.begin(), rgba.pixels.end());
+    }
+    return level;
+}
+
+float largestFinite(const image::Ktx2Texture& t) {
+    if (t.format == kCubeFormat) return kHalfMax;  // stored as half floats: nothing above it
+    ibl::CubeMips cube;
+    float m = 0.0f;
     for (uint32_t l = 0; l < t.levelCount(); ++l) {
-        std::vector<float> level;
-        for (uint32_t f = 0; f < t.faces; ++f) {
-            const image::Image rgba = image::convertChannels(image::textureImage(t, l, 0, f), 4);
-            level.insert(level.end(), rgba.pixels.begin(), rgba.pixels.end());
-        }
-        out.push_back(toHalfBytes(level));
+        cube.levels = {floatLevel(t, l)};
+        m = std::max(m, cube.largestFinite());
     }
+    return m;
+}
+
+// Levels of a stored cube as RGBA16F bytes in KTX2 order (level, face, rows), divided by `scale`: as stored when
+// already RGBA16F (scale 1), else decoded and re-packed (rgba32f, rgb9e5 and b10g11r11 bakes).
+std::vector<std::vector<uint8_t>> cubeLevels(image::Ktx2Texture& t, float scale) {
+    if (t.format == kCubeFormat && scale == 1.0f) return std::move(t.levels);
+    std::vector<std::vector<uint8_t>> out;
+    for (uint32_t l = 0; l < t.levelCount(); ++l) out.push_back(toHalfBytes(floatLevel(t, l), scale));
     return out;
 }
 
-std::vector<std::vector<uint8_t>> cubeLevels(const ibl::CubeMips& cube) {
+std::vector<std::vector<uint8_t>> cubeLevels(const ibl::CubeMips& cube, float scale) {
     std::vector<std::vector<uint8_t>> out;
-    for (const auto& level : cube.levels) out.push_back(toHalfBytes(level));
+    for (const auto& level : cube.levels) out.push_back(toHalfBytes(level, scale));
     return out;
 }
 
@@ -172,9 +202,10 @@ void makeSamplers(vk::Context& ctx, GpuEnvironment& out) {
 }
 
 void uploadDir(vk::Context& ctx, BakeDir& d, GpuEnvironment& out) {
-    const auto spec = cubeLevels(d.specular);
+    out.radianceScale = radianceScale(std::max(largestFinite(d.specular), largestFinite(d.irradiance)));
+    const auto spec = cubeLevels(d.specular, out.radianceScale);
     out.specular = uploadCube(ctx, d.specular.width, spec, "environment specular");
-    const auto irr = cubeLevels(d.irradiance);
+    const auto irr = cubeLevels(d.irradiance, out.radianceScale);
     out.irradiance = uploadCube(ctx, d.irradiance.width, irr, "environment irradiance");
     out.brdfLut = uploadLut(ctx, d.lut.width, std::move(d.lut.levels[0]));
     out.roughness = d.manifest.specular->roughness;
@@ -182,9 +213,10 @@ void uploadDir(vk::Context& ctx, BakeDir& d, GpuEnvironment& out) {
 }
 
 void uploadBake(vk::Context& ctx, const ibl::BakeResult& r, GpuEnvironment& out) {
-    const auto spec = cubeLevels(r.specular);
+    out.radianceScale = radianceScale(std::max(r.specular.largestFinite(), r.irradiance.largestFinite()));
+    const auto spec = cubeLevels(r.specular, out.radianceScale);
     out.specular = uploadCube(ctx, r.specular.size, spec, "environment specular");
-    const auto irr = cubeLevels(r.irradiance);
+    const auto irr = cubeLevels(r.irradiance, out.radianceScale);
     out.irradiance = uploadCube(ctx, r.irradiance.size, irr, "environment irradiance");
     out.brdfLut = uploadLut(ctx, r.lutSize, toHalfBytes(r.lut));
     out.roughness = r.roughness;
@@ -251,7 +283,10 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
         info.irradianceSize = baked->irradiance.size;
         info.lutSize = baked->lutSize;
         info.lutSamples = config::kBrdfLutSamples;
-        info.format = ibl::CubeFormat::Rgba16f;
+        // Half floats unless the bake holds more (a sun past 65504): the entry keeps what the upload keeps.
+        info.format = baked->specular.largestFinite() > kHalfMax || baked->irradiance.largestFinite() > kHalfMax
+                          ? ibl::CubeFormat::Rgba32f
+                          : ibl::CubeFormat::Rgba16f;
         // The cache only saves time: failing to write it is a warning, never an error.
         if (auto written = ibl::writeBakeOutput(entry, *baked, info); !written) {
             PRISM_WARN("%s: cannot write the IBL cache: %s", name.c_str(), written.error().c_str());
@@ -314,8 +349,10 @@ Result<GpuEnvironment> loadUniform(vk::Context& ctx, const glm::vec3& radiance, 
     const uint32_t specSize = config::kUniformSpecularSize;
     const uint32_t mips = ibl::specularMipCount(specSize);
     const uint32_t irrSize = config::kUniformIrradianceSize;
-    const uint16_t texel[4] = {saturatedHalf(radiance.r), saturatedHalf(radiance.g), saturatedHalf(radiance.b),
-                               saturatedHalf(1.0f)};
+    out.radianceScale = radianceScale(std::max({radiance.r, radiance.g, radiance.b}));
+    const float scale = out.radianceScale;
+    const uint16_t texel[4] = {saturatedHalf(radiance.r, scale), saturatedHalf(radiance.g, scale),
+                               saturatedHalf(radiance.b, scale), saturatedHalf(1.0f)};
     auto fill = [&](uint32_t n) {
         std::vector<uint8_t> bytes(size_t(6) * n * n * sizeof texel);
         for (size_t i = 0; i < bytes.size(); i += sizeof texel) std::memcpy(bytes.data() + i, texel, sizeof texel);

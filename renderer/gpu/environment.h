@@ -34,6 +34,10 @@ struct GpuEnvironment {
     vk::Sampler lutSampler;   // bilinear, clamp
     std::vector<float> roughness;  // per specular mip: lod = roughness * (mips - 1)
     std::array<std::array<float, 3>, 9> sh9{};  // E(n)/pi = sum c_i Y_i(n) (README conventions)
+    // The cubes hold radiance / radianceScale, a power of two: 1 unless the environment is brighter than half
+    // floats hold (65504), so that an unclipped sun keeps its energy. The frame multiplies it back (sh9 is not
+    // divided).
+    float radianceScale = 1.0f;
     std::string description;  // for logs: "studio.exr (baked in 812 ms, cached in ~/.cache/prism/ibl/<key>)"
     double loadMs = 0;  // all of loadEnvironment()
     double bakeMs = 0;  // the bake alone (0 when nothing was baked)

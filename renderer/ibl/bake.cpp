@@ -268,6 +268,14 @@ void writesToReads(VkCommandBuffer cmd) {
 
 }  // namespace
 
+float CubeMips::largestFinite() const {
+    float m = 0.0f;
+    for (const auto& level : levels)
+        for (float v : level)
+            if (std::isfinite(v)) m = std::max(m, v);
+    return m;
+}
+
 const char* methodName(MipMethod method) {
     switch (method) {
         case MipMethod::Copy: return "environment";

@@ -45,6 +45,7 @@ struct CubeMips {
     uint32_t size = 0;  // face size of level 0
     std::vector<std::vector<float>> levels;
     uint32_t levelSize(uint32_t m) const { return std::max(1u, size >> m); }
+    float largestFinite() const;  // over every level and channel (0 when empty)
 };
 
 enum class MipMethod { Copy, FilteredImportance, Convolve };

@@ -19,6 +19,7 @@
 #include "core/temp_paths.h"
 #include "ibl/preview.h"
 #include "image/ktx2.h"
+#include "image/pack.h"
 #include "shared/sheen.h"
 
 namespace prism::ibl {
@@ -39,6 +40,16 @@ std::optional<CubeFormat> parseCubeFormat(std::string_view name) {
     for (CubeFormat f : {CubeFormat::Rgba16f, CubeFormat::Rgba32f, CubeFormat::Rgb9e5, CubeFormat::B10g11r11})
         if (name == cubeFormatName(f)) return f;
     return std::nullopt;
+}
+
+float cubeFormatMax(CubeFormat f) {
+    switch (f) {
+        case CubeFormat::Rgba16f: return image::kHalfMax;
+        case CubeFormat::Rgba32f: return std::numeric_limits<float>::max();
+        case CubeFormat::Rgb9e5: return image::kRgb9e5Max;
+        case CubeFormat::B10g11r11: return image::kUf10Max;  // blue's; red and green hold up to kUf11Max
+    }
+    return 0.0f;
 }
 
 VkFormat vkFormat(CubeFormat f) {

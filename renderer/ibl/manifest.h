@@ -45,6 +45,7 @@ enum class CubeFormat { Rgba16f, Rgba32f, Rgb9e5, B10g11r11 };
 const char* cubeFormatName(CubeFormat format);                     // "rgba16f", ...
 std::optional<CubeFormat> parseCubeFormat(std::string_view name);  // the names above
 VkFormat vkFormat(CubeFormat format);                              // R16G16B16A16_SFLOAT, ...
+float cubeFormatMax(CubeFormat format);  // the largest value every channel holds (65504, FLT_MAX, ...); more saturates
 
 struct BakeOutputInfo {
     std::string generator = "prism-bake";  // "prism-bake 0.1.0": manifest "generator" and the KTXwriter key

@@ -12,6 +12,7 @@
 
 namespace prism::image {
 
+inline constexpr float kHalfMax = 65504.0f;  // the largest finite half
 uint16_t floatToHalf(float value);
 float halfToFloat(uint16_t bits);
 // n floats to halves at dst (2 bytes each, host order, no alignment needed), saturating at the largest finite

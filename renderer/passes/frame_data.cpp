@@ -128,9 +128,12 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
     const scene::Environment& e = scene.environment;
     const float rot = e.rotationDegrees * kPi / 180.0f;
     const auto mips = uint32_t(std::min<size_t>(env.roughness.size(), PRISM_MAX_SPECULAR_MIPS));
-    f.env = glm::vec4(env.present ? e.intensity : 0.0f, std::cos(rot), std::sin(rot), float(std::max(mips, 1u)));
+    // The intensity times the cubes' radiance scale (x multiplies every cube fetch); the SH9 coefficients, which
+    // are not scaled, are divided by it (a power of two: exact).
+    f.env = glm::vec4(env.present ? e.intensity * env.radianceScale : 0.0f, std::cos(rot), std::sin(rot),
+                      float(std::max(mips, 1u)));
     for (uint32_t m = 0; m < mips; ++m) f.mipRoughness[m / 4][m % 4] = env.roughness[m];
-    for (int i = 0; i < 9; ++i) f.sh9[i] = glm::vec4(env.sh9[i][0], env.sh9[i][1], env.sh9[i][2], 0);
+    for (int i = 0; i < 9; ++i) f.sh9[i] = glm::vec4(env.sh9[i][0], env.sh9[i][1], env.sh9[i][2], 0) / env.radianceScale;
     // Blur background: the LOD whose roughness is the requested one (same piecewise-linear map as the shader).
     float blurLod = 0;
     if (e.background == scene::BackgroundKind::Blur && mips > 1) {

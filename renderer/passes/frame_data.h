@@ -18,6 +18,7 @@ struct EnvironmentInfo {
     std::vector<float> roughness;  // per specular mip
     std::array<std::array<float, 3>, 9> sh9{};
     bool useSh = false;            // diffuse from SH9 instead of the irradiance cube
+    float radianceScale = 1.0f;    // the cubes hold radiance / this (gpu::GpuEnvironment::radianceScale)
 };
 
 struct ShadowCaster {

@@ -517,6 +517,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     envInfo.present = true;
     envInfo.roughness = env.roughness;
     envInfo.sh9 = env.sh9;
+    envInfo.radianceScale = env.radianceScale;
     envInfo.useSh = scene.environment.irradiance == scene::IrradianceSource::Sh9;
     FrameOptions fo;
     fo.width = width_;

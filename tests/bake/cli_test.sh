@@ -17,12 +17,12 @@ studio=/usr/share/blender/datafiles/studiolights/world/studio.exr
 # py CODE ARGS...: python3 with the arguments; a non-zero exit is a failure reported by the caller.
 py() { python3 -c "$@"; }
 
-# An uncompressed Radiance file of W x H pixels of (1, .5, .25).
+# An uncompressed Radiance file of W x H pixels of (1, .5, .25), or of the RGBE bytes PIXEL (printf escapes).
 write_hdr() {
-  local w=$1 h=$2 file=$3
+  local w=$1 h=$2 file=$3 pixel=${4:-'\x80\x40\x20\x81'}
   {
     printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n' "$h" "$w"
-    for ((i = 0; i < w * h; i++)); do printf '\x80\x40\x20\x81'; done
+    for ((i = 0; i < w * h; i++)); do printf "$pixel"; done
   } >"$file"
 }
 
@@ -240,6 +240,15 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   grep -q "^prism-bake: warning: the 8x8 specular cube has one mip (roughness 0): rough materials reflect it as a mirror" err.txt ||
     fail "--size 8: no one-mip warning: $(cat err.txt)"
   py 'import json,sys; assert any("one mip" in w for w in json.load(open("out.txt"))["warnings"])' || fail "--size 8: --json has no one-mip warning"
+  # Radiance past the format's largest value saturates in the files: said, with the way out; rgba32f keeps it.
+  write_hdr 16 8 bright.hdr '\x80\x80\x80\x95'  # 2^20 in every channel
+  expect_ok bright.hdr --out bright --size 16 --json
+  grep -q "^prism-bake: warning: texels up to 1\.0[0-9]*e+06 saturate at 65504 in rgba16f: --format rgba32f keeps them" err.txt ||
+    fail "a sky of 2^20 in rgba16f: no saturation warning: $(cat err.txt)"
+  py 'import json,sys; assert any("saturate at 65504" in w for w in json.load(open("out.txt"))["warnings"])' ||
+    fail "a sky of 2^20: --json has no saturation warning"
+  expect_ok bright.hdr --out bright --size 16 --format rgba32f -q
+  [ ! -s err.txt ] || fail "a sky of 2^20 in rgba32f: $(cat err.txt)"
   cp small.hdr emptydir/inside.hdr
   expect_error 1 "emptydir: holds the input emptydir/inside.hdr" - -- emptydir/inside.hdr --out emptydir --size 8
   expect_error 1 "emptydir/: holds the input" - -- "$dir/emptydir/sub/../inside.hdr" --out emptydir/ --size 8

@@ -36,11 +36,13 @@ reference::EquirectImage writeSky(const fs::path& path, const std::function<glm:
 
 // The Lambertian sphere (KHR_materials_specular factor 0: no specular lobe) seen by an orthographic camera, lit
 // by the environment alone: the pixel with normal n has radiance albedo * E(n) / pi.
-test::Rendered renderSphere(const fs::path& sky, scene::IrradianceSource source) {
+test::Rendered renderSphere(const fs::path& sky, scene::IrradianceSource source, float exposure = 0.0f) {
     scene::Scene s = test::blankScene(192, 192);
     s.environment.source = scene::EnvironmentSource::Hdr;
     s.environment.file = sky;
     s.environment.irradiance = source;
+    s.environment.background = scene::BackgroundKind::Skybox;
+    s.render.exposure = exposure;
     scene::Material m;
     m.baseColorFactor = glm::vec4(kAlbedo, 1);
     m.metallicFactor = 0;
@@ -98,6 +100,35 @@ TEST(Irradiance, BandLimitedSkyGivesTheClosedFormWithTheCubeAndWithSh9) {
         std::printf("band-limited sky, %s: %zu pixels, worst relative error %.4f\n", name, samples.pixels.size(), worst);
         EXPECT_GT(samples.pixels.size(), 400u);
         EXPECT_LT(worst, 0.01) << name;
+    }
+}
+
+// A sky far brighter than half floats hold (radiance ~1e6, an unclipped sun's order), at -20 EV: the cubes are
+// uploaded divided by a power of two and the frame multiplies it back, so both sources still give the closed
+// form, and the skybox its radiance. The cubes had saturated at 65504 (the cube render came out at 1/20 of it).
+// Rendered twice: the bake, then the cache entry it wrote (float cubes where the bake exceeds half floats).
+TEST(Irradiance, ASkyBrighterThanHalfFloatsKeepsItsEnergy) {
+    const double k = 1e6, ev = -20.0, exposed = k * std::exp2(ev);
+    const glm::dvec3 a(1.0, 0.8, 0.6), b(0.5, 0.3, 0.2), c(0.4, 0.3, 0.3);
+    const fs::path sky = test::scratchDir("irradiance-bright") / "sky.exr";
+    writeSky(sky, [&](const glm::dvec3& d) { return k * (a + b * d.y + c * (d.x * d.x - d.z * d.z)); });
+    const Samples samples = sphereSamples(192);
+    std::vector<glm::dvec3> exact;
+    for (const glm::dvec3& n : samples.normals)
+        exact.push_back(exposed * (a + (2.0 / 3.0) * b * n.y + 0.25 * c * (n.x * n.x - n.z * n.z)));
+    for (scene::IrradianceSource source :
+         {scene::IrradianceSource::Cube, scene::IrradianceSource::Cube, scene::IrradianceSource::Sh9}) {
+        const test::Rendered r = renderSphere(sky, source, float(ev));
+        ASSERT_FALSE(r.hdr.empty());
+        const double worst = worstError(r, samples, exact);
+        const char* name = source == scene::IrradianceSource::Sh9 ? "sh9" : "cube";
+        std::printf("sky of 1e6 at -20 EV, %s: worst relative error %.4f\n", name, worst);
+        EXPECT_LT(worst, 0.01) << name;
+        // The corner sees the sky straight behind the sphere, d = -z: a - c.
+        for (uint32_t ch = 0; ch < 3; ++ch) {
+            const double sky0 = exposed * (a[ch] - c[ch]);
+            EXPECT_NEAR(r.hdr.at(1, 1, ch), sky0, 0.01 * sky0) << name << " channel " << ch;
+        }
     }
 }
 

@@ -229,6 +229,19 @@ int run(const Options& o, Clock::time_point start) {
         env->warnings.push_back(w);
         if (!o.quiet) std::fprintf(stderr, "%s: warning: %s\n", kTool, w.c_str());
     }
+    // Texels past the largest value of the format saturate there (an unclipped sun in rgba16f): said, with the
+    // way out, since the renderer cannot give back what the files lost.
+    if (env && !o.lutOnly) {
+        float largest = std::max(result->specular.largestFinite(), result->irradiance.largestFinite());
+        if (o.sheen) largest = std::max(largest, result->sheen.largestFinite());
+        if (largest > ibl::cubeFormatMax(info.format)) {
+            char w[256];
+            std::snprintf(w, sizeof w, "texels up to %.4g saturate at %.6g in %s: --format rgba32f keeps them", largest,
+                          ibl::cubeFormatMax(info.format), o.format.c_str());
+            env->warnings.push_back(w);
+            if (!o.quiet) std::fprintf(stderr, "%s: warning: %s\n", kTool, w);
+        }
+    }
     progress.update("writing", 0);
     auto files = ibl::writeBakeOutput(o.out, *result, info);
     progress.clear();
