@@ -143,8 +143,12 @@ int runWindow(const Options& o) {
     vo.frames = o.frames;
     if (!o.screenshot.empty() && image::formatFromExtension(o.screenshot) != image::FileFormat::Png)
         return app::printError(kTool, "--screenshot " + o.screenshot + ": must be .png", app::kExitUsage);
-    if (!o.screenshot.empty())  // written after the last frame: a path that cannot be written fails now
+    if (!o.screenshot.empty()) {  // written after the last frame: a path that cannot be written fails now
         if (Status st = probeWritable(o.screenshot); !st) return app::printError(kTool, "--screenshot " + st.error());
+        if (const fs::path in = scene::inputAt(s, o.screenshot); !in.empty())
+            return app::printError(kTool, "--screenshot " + o.screenshot + ": is the input " + in.string() +
+                                              ", which writing the screenshot would replace");
+    }
     vo.screenshot = o.screenshot;
     vo.script = o.script;
     vo.quiet = o.quiet;
@@ -214,6 +218,9 @@ int run(const Options& o, Clock::time_point start) {
         if (!fs::is_directory(dir, ec)) return app::printError(tool, output.string() + ": no such directory " + dir.string());
         // Before the render, not after it: the temporary is made beside the output.
         if (Status st = probeWritable(output); !st) return app::printError(tool, st.error());
+        if (const fs::path in = scene::inputAt(s, output); !in.empty())
+            return app::printError(tool, output.string() + ": is the input " + in.string() +
+                                             ", which writing the render would replace");
     }
 
     auto ctx = contextFuture.get();

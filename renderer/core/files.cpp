@@ -70,6 +70,8 @@ Status probeWritable(const fs::path& target) {
     // The temporary's name fits even where the target's does not: the rename would fail.
     if (!nameFits(target.has_parent_path() ? target.parent_path() : fs::path("."), target.filename().string()))
         return fail("%s: cannot write: %s", target.c_str(), std::strerror(ENAMETOOLONG));
+    std::error_code ec;  // the rename would fail over a directory, after the work
+    if (fs::is_directory(target, ec)) return fail("%s: cannot write: %s", target.c_str(), std::strerror(EISDIR));
     AtomicFile file(target);  // never committed: the temporary goes when it does
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
     if (!f) return fail("%s: cannot write: %s", target.c_str(), osError().c_str());

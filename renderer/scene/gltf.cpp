@@ -235,6 +235,8 @@ Result<Model> import(const std::filesystem::path& path, const GltfOptions& optio
     warnUnsupportedExtensions(gltf, file);
 
     Model model;
+    model.sourceFiles.push_back(path);
+    model.sourceFiles.insert(model.sourceFiles.end(), loaded->files.begin(), loaded->files.end());
     std::vector<int> imageSources;
     MaterialNotes materialNotes;
     PRISM_TRY(convertMaterials(gltf, model, imageSources, materialNotes));

@@ -24,6 +24,7 @@ struct Loaded {
     // Encoded bytes of each image given by URI (data or file), by glTF image index; images stored in a
     // bufferView are empty here and read from the view (after its bounds are checked).
     std::vector<std::vector<uint8_t>> encoded;
+    std::vector<std::filesystem::path> files;  // the external files read (buffers, images)
 };
 
 // The extensions this importer implements beyond the core spec (gltf.cpp).

@@ -57,13 +57,21 @@ bool keepEncoded(tinygltf::Image* image, const int index, std::string*, std::str
     return true;
 }
 
+// What tinygltf's file callbacks get: the model's directory, and the list of the files they let it read.
+struct FileAccess {
+    std::string base;
+    std::vector<std::filesystem::path>* found;
+};
+
 // External files: only paths under the model's directory (the URI is joined to it), never the current
-// directory that tinygltf tries second.
+// directory that tinygltf tries second. Each file found is one tinygltf reads next.
 bool fileExistsUnderBase(const std::string& path, void* user) {
-    const std::string& base = *static_cast<const std::string*>(user);
-    if (path.compare(0, base.size(), base) != 0) return false;
+    const FileAccess& access = *static_cast<const FileAccess*>(user);
+    if (path.compare(0, access.base.size(), access.base) != 0) return false;
     std::error_code ec;
-    return std::filesystem::is_regular_file(path, ec);
+    if (!std::filesystem::is_regular_file(path, ec)) return false;
+    access.found->push_back(path);
+    return true;
 }
 
 std::string firstLine(const std::string& text) {
@@ -153,8 +161,9 @@ Result<Loaded> load(const std::filesystem::path& path) {
     Loaded out;
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(&keepEncoded, &out.encoded);
+    FileAccess access{base, &out.files};
     tinygltf::FsCallbacks fsCallbacks{&fileExistsUnderBase, &tinygltf::ExpandFilePath, &tinygltf::ReadWholeFile,
-                                      &tinygltf::WriteWholeFile, &base};
+                                      &tinygltf::WriteWholeFile, &access};
     parser.SetFsCallbacks(fsCallbacks);
 
     std::string err, warn;

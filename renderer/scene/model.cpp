@@ -49,6 +49,7 @@ void appendModel(Model& dst, Model&& src, const glm::mat4& transform) {
     }
     for (TextureImage& i : src.images) dst.images.push_back(std::move(i));
     for (Sampler& s : src.samplers) dst.samplers.push_back(s);
+    for (auto& f : src.sourceFiles) dst.sourceFiles.push_back(std::move(f));
     for (Instance& i : src.instances) {
         i.mesh += meshBase;
         i.world = transform * i.world;

@@ -7,6 +7,7 @@
 // coordinates as glTF: (0,0) is the top-left of the image (row 0), no flip anywhere.
 #pragma once
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
@@ -159,6 +160,8 @@ struct Model {
     std::vector<Instance> instances;
     std::vector<Light> lights;
     std::vector<Camera> cameras;
+    // The files read to make it (each glTF, its buffer and image files): what an output must not overwrite.
+    std::vector<std::filesystem::path> sourceFiles;
 
     // World-space bounds of every instance.
     Bounds bounds() const;

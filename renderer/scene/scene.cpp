@@ -27,4 +27,20 @@ bool parseToneMapper(const std::string& name, ToneMapper& out) {
     return false;
 }
 
+std::vector<fs::path> Scene::inputs() const {
+    std::vector<fs::path> out;
+    if (!file.empty()) out.push_back(file);
+    out.insert(out.end(), model.sourceFiles.begin(), model.sourceFiles.end());
+    if (environment.source == EnvironmentSource::Hdr) out.push_back(environment.file);
+    return out;
+}
+
+fs::path inputAt(const Scene& scene, const fs::path& output) {
+    for (const fs::path& in : scene.inputs()) {
+        std::error_code ec;  // a missing output is no input
+        if (fs::equivalent(output, in, ec) && !ec) return in;
+    }
+    return {};
+}
+
 }  // namespace prism::scene

@@ -60,6 +60,12 @@ struct Scene {
     // For the writer (scene/scene_writer.h), which saves a scene back into the document it came from:
     std::string sourceText;      // the scene file's JSON text; empty for a .gltf/.glb opened directly
     size_t fileLightsBegin = 0;  // model.lights[fileLightsBegin..] are the scene file's (after the models' own)
+
+    // The files rendering it reads: the scene file, the models' files, the environment's image.
+    std::vector<fs::path> inputs() const;
 };
+
+// The input of `scene` that writing `output` would replace (the same file, through any link), or empty.
+fs::path inputAt(const Scene& scene, const fs::path& output);
 
 }  // namespace prism::scene

@@ -79,6 +79,14 @@ TEST(Files, ProbingAnOutputLeavesNothingAndFailsAsTheWriteWould) {
     EXPECT_EQ(files, 0u) << "a temporary was left";
     fs::remove(longest);
 
+    // A directory of the target's name: refused by the probe, as the rename over it would be after the work.
+    const fs::path dir = scratch("dir.png");
+    fs::create_directories(dir);
+    const Status directory = probeWritable(dir);
+    ASSERT_FALSE(directory);
+    EXPECT_NE(directory.error().find("dir.png: cannot write: Is a directory"), std::string::npos) << directory.error();
+    fs::remove(dir);
+
     const Status missing = probeWritable("/nonexistent/prism/out.png");
     ASSERT_FALSE(missing);
     EXPECT_NE(missing.error().find("/nonexistent/prism/out.png: cannot write"), std::string::npos) << missing.error();

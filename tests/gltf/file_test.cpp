@@ -42,6 +42,25 @@ TEST(GltfFiles, DataUriExternalBinAndGlbGiveTheSameModel) {
     expectQuad(importGltf(b.write(dir, "bin", GltfBuilder::Buffers::Glb)));
 }
 
+// The model lists the files it was made from (an output must not replace them): the glTF and its external
+// buffer; a GLB or a data URI is the one file.
+TEST(GltfFiles, TheModelListsTheFilesItWasReadFrom) {
+    const fs::path dir = testDir();
+    GltfBuilder b = quad();
+    const fs::path ext = b.write(dir, "files-ext", GltfBuilder::Buffers::External);
+    auto model = importGltf(ext);
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->sourceFiles.size(), 2u);
+    EXPECT_EQ(model->sourceFiles[0], ext);
+    EXPECT_TRUE(fs::equivalent(model->sourceFiles[1], dir / "files-ext.bin")) << model->sourceFiles[1];
+    for (auto buffers : {GltfBuilder::Buffers::Glb, GltfBuilder::Buffers::DataUri}) {
+        const fs::path one = b.write(dir, "files-one", buffers);
+        auto m = importGltf(one);
+        ASSERT_TRUE(m.ok()) << m.error();
+        EXPECT_EQ(m->sourceFiles, std::vector<fs::path>{one});
+    }
+}
+
 TEST(GltfFiles, ExternalBufferWithUrlEncodedName) {
     const fs::path dir = testDir();
     GltfBuilder b = quad();

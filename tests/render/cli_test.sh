@@ -171,6 +171,23 @@ expect_error 1 "no/such/dir" - -- "$scene" -o no/such/dir/x.png
 # An output that cannot be made fails before the work: here before the truncated environment is read.
 long=$(printf 'a%.0s' $(seq 300))
 expect_error 1 "$long.png: cannot write: File name too long" - -- trunc.json -o "$long.png"
+# An output that is an input of the render (the model, one of its images, the environment, through a link
+# too) is refused before the work, and left as it was; so is a directory, before the render rather than after.
+cp -r "$assimp/BoxTextured-glTF" inputs && cp "$assimp/BoxTextured-glTF-Binary/BoxTextured.glb" inputs/box.png
+ln -sf BoxTextured0.bin inputs/bin.exr
+printf '{"models": [{"gltf": "box.png"}], "environment": {"hdr": "env.exr"}}' > inputs/env.json
+cp /usr/share/blender/datafiles/studiolights/world/studio.exr inputs/env.exr
+sums=$(md5sum inputs/* 2>/dev/null)
+expect_error 1 "inputs/CesiumLogoFlat.png: is the input" - -- inputs/BoxTextured.gltf -o inputs/CesiumLogoFlat.png
+expect_error 1 "inputs/box.png: is the input inputs/box.png, which writing the render would replace" - -- \
+  inputs/box.png -o inputs/box.png
+expect_error 1 "inputs/bin.exr: is the input" - -- inputs/BoxTextured.gltf -o inputs/bin.exr
+expect_error 1 "inputs/env.exr: is the input" - -- inputs/env.json -o inputs/env.exr
+expect_error 2 "inputs/env.json: output must be .png or .exr" - -- inputs/env.json -o inputs/env.json
+expect_error 1 "--screenshot inputs/box.png: is the input" - -- inputs/box.png --window --screenshot inputs/box.png
+[ "$(md5sum inputs/* 2>/dev/null)" = "$sums" ] || fail "a refused render changed its inputs"
+mkdir -p dir.png
+expect_error 1 "dir.png: cannot write: Is a directory" - -- trunc.json -o dir.png
 # Images lavapipe cannot hold (its heap is 2 GiB): one line naming the image, no abort, no validation message.
 PRISM_DEVICE=llvmpipe expect_error 1 "out of device memory for 'msaa colour' (8.59 GB): try a smaller --size or --msaa" \
   big.png -- "$scene" -o big.png --size 16384x16384 --msaa 4
