@@ -387,8 +387,8 @@ int main(int argc, char** argv) {
     CLI::App app{"Renders a scene file (.json) or a glTF 2.0 model (.gltf/.glb) to PNG or EXR with the forward PBR "
                  "renderer.",
                  kTool};
-    app.add_option("scene", o.scene, "Scene file (.json, see README) or glTF model (.gltf/.glb)")
-        ->required()
+    // Required unless --list-devices (checked after parsing, as prism-bake's ENV).
+    app.add_option("scene", o.scene, "Scene file (.json, see README) or glTF model (.gltf/.glb); required")
         ->check(app::nonEmpty());
     app.add_option("-o,--output", o.output,
                    "Output image, .png (tone-mapped sRGB, 8-bit) or .exr (linear radiance x exposure, half); "
@@ -439,6 +439,7 @@ int main(int argc, char** argv) {
         Status st = app::printDeviceList(stdout, o.json);
         return st ? 0 : app::printError(kTool, st.error());
     }
+    if (o.scene.empty()) return app::printError(kTool, "scene is required (see --help)", app::kExitUsage);
     try {
         return run(o, start);
     } catch (const vk::OutOfMemory& e) {  // an image the device cannot hold, a system out of RAM (vk/check.h)

@@ -23,7 +23,8 @@ if [ "$mode" = usage ]; then
              --script --shader-dir --no-vsync --wireframe --debug; do
     grep -qF -- "$opt" out.txt || fail "--help does not document $opt"
   done
-  expect_error 2 "scene" - -- 
+  expect_error 2 "scene is required (see --help)" - --
+  expect_error 2 "scene is required (see --help)" - -- --json
   expect_error 2 "--nope" - -- --nope x.json
   expect_error 2 "--bench" - -- x.json --bench 0
   # An empty value (an unset shell variable) is an error, not the option left out.
@@ -66,6 +67,12 @@ done
 expect_error 2 "--exr-layers" x.png -- "$scene" -o x.png --exr-layers depth
 expect_error 2 "speed" x.exr -- "$scene" -o x.exr --exr-layers depth,speed
 expect_ok "$scene" -o m2.png --size 32x32 --msaa 2 -q
+# --list-devices needs no scene (it had said "scene is required"), as prism-bake's needs no ENV.
+expect_ok --list-devices
+grep -q '^0: .*llvmpipe.*\[CPU\]' out.txt || fail "--list-devices: $(cat out.txt)"
+expect_ok --list-devices --json
+python3 -c 'import json,sys; assert any("llvmpipe" in d["name"] for d in json.load(open(sys.argv[1])))' out.txt ||
+  fail "--list-devices --json: $(cat out.txt)"
 expect_ok "$assimp/BoxTextured-glTF/BoxTextured.gltf" -o box.png --size 64x64 --tonemap aces --exposure 1 -q
 [ "$(png_size box.png 2>/dev/null)" = 64x64 ] || fail "box.png: expected 64x64"
 expect_ok "$assimp/cameras/Cameras.gltf" -o cam.png --size 64x48 --camera 1 -q
