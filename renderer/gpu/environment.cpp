@@ -260,6 +260,7 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
                 return out;
             }
             PRISM_WARN("%s: broken IBL cache entry (%s): baking again", name.c_str(), cached.error().c_str());
+            fs::remove_all(entry, ec);  // the cache's own directory: rewritten whole below, whatever it held
         }
     }
 
@@ -316,6 +317,7 @@ Result<vk::Image> brdfLut(vk::Context& ctx, const EnvironmentOptions& options, d
             }
             PRISM_WARN("%s: broken BRDF LUT cache entry (%s): baking again", entry.c_str(),
                        cached ? "not a --lut-only bake" : cached.error().c_str());
+            fs::remove_all(entry, ec);  // the cache's own directory: rewritten whole below
         }
     }
     ibl::BakeSettings s = bakeSettings(options);

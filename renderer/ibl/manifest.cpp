@@ -315,6 +315,40 @@ bool samePlace(const fs::path& a, const fs::path& b) {
     return withoutTrailingSlash(fs::absolute(a, ec)) == withoutTrailingSlash(fs::absolute(b, ec));
 }
 
+// Whether `manifest` reads as a manifest this project writes (prism-bake's or the renderer's cache): a JSON
+// object with a numeric "version" and a "generator" that names prism. Only such a directory is replaced whole.
+bool isPrismManifest(const fs::path& manifest) {
+    auto bytes = readFile(manifest);
+    if (!bytes) return false;
+    const Json j = Json::parse(bytes->begin(), bytes->end(), nullptr, false);
+    if (!j.is_object()) return false;
+    const auto v = j.find("version"), g = j.find("generator");
+    return v != j.end() && v->is_number_integer() && g != j.end() && g->is_string() &&
+           g->get<std::string>().find("prism") != std::string::npos;
+}
+
+// The first entry of an earlier bake directory that no bake writes (a user's notes.txt, a sub-folder), or empty:
+// replacing the directory whole would delete it. A bake writes the manifest, the KTX2 products, exr/ with its
+// EXRs and a preview PNG of any name.
+std::string foreignEntry(const fs::path& dir) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        const std::string name = e.path().filename().string();
+        const bool file = e.is_regular_file(ec) && !e.is_symlink(ec);
+        if (file && (name == kManifestFile || name == kSpecularFile || name == kIrradianceFile ||
+                     name == kBrdfLutFile || name == kSheenFile || name == kSheenLutFile || e.path().extension() == ".png"))
+            continue;
+        if (name == "exr" && e.is_directory(ec) && !e.is_symlink(ec)) {
+            for (const auto& x : fs::directory_iterator(e.path(), ec))
+                if (!x.is_regular_file(ec) || x.is_symlink(ec) || x.path().extension() != ".exr")
+                    return "exr/" + x.path().filename().string();
+            continue;
+        }
+        return name;
+    }
+    return {};
+}
+
 }  // namespace
 
 Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
@@ -340,10 +374,13 @@ Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
         return fail("%s: exists and is not a directory", out.c_str());
     // DIR is replaced whole: only an empty directory or an earlier bake (it has an ibl.json), and never one that
     // holds the input (`--out .` next to the HDR, or a home directory, had been wiped).
-    if (fs::is_directory(dirStatus)) {
-        if (!fs::is_empty(dir, ec) && !fs::exists(dir / kManifestFile, ec))
+    if (fs::is_directory(dirStatus) && !fs::is_empty(dir, ec)) {
+        if (!fs::exists(dir / kManifestFile, ec))
             return fail("%s: exists and is not a bake directory (no %s; give a new directory or an earlier bake's)",
                         out.c_str(), kManifestFile);
+        if (!isPrismManifest(dir / kManifestFile))
+            return fail("%s: exists and is not a bake directory (its %s is not a prism manifest; give a new directory "
+                        "or an earlier bake's)", out.c_str(), kManifestFile);
         if (!input.empty()) {
             const fs::path in = fs::weakly_canonical(fs::absolute(input, ec), ec);
             const fs::path d = fs::weakly_canonical(fs::absolute(dir, ec), ec);
@@ -351,6 +388,9 @@ Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
             if (!d.empty() && end == d.end())
                 return fail("%s: holds the input %s, which replacing it would delete", out.c_str(), input.c_str());
         }
+        if (const std::string other = foreignEntry(dir); !other.empty())
+            return fail("%s: holds %s, which no bake writes and replacing the directory would delete (remove it, or "
+                        "give a new directory)", out.c_str(), other.c_str());
     }
     // access(W_OK) says yes to root everywhere: try what the writer will do.
     const TempPath probe(siblingPath(dir, ".tmp-"));

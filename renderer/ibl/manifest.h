@@ -68,8 +68,9 @@ struct BakeOutputInfo {
 };
 
 // Checks, before any GPU work, that DIR can be produced: its parent is an existing writable directory and DIR
-// is new, empty or an earlier bake (it has an ibl.json), neither a symbolic link nor a non-directory, and does not
-// hold `input` (the environment baked). Probes by creating and removing DIR.tmp-PID. Messages name DIR.
+// is new, empty or an earlier bake (an ibl.json that prism wrote, beside only files bakes write), neither a
+// symbolic link nor a non-directory, and does not hold `input` (the environment baked). Probes by creating and
+// removing DIR.tmp-PID. Messages name DIR.
 Status checkOutputDirectory(const fs::path& dir, const fs::path& input = {});
 
 // Writes the whole directory atomically (see above). Returns the files written, relative to DIR, sorted

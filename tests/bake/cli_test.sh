@@ -74,8 +74,9 @@ all_checks() {
     fail "--list-devices --json: $(cat out.txt)"
 
   # (a) a full bake with every output
-  # (b) below replaces an earlier bake (a LUT-only one, with a file added), whole
-  expect_ok --lut-only --out o2 -q && echo stale >o2/stale.txt
+  # (b) below replaces an earlier bake (a LUT-only one with --sheen, and its preview), whole
+  expect_ok --lut-only --sheen --out o2 --preview o2/old.png -q
+  [ -f o2/sheen_lut.ktx2 ] && [ -f o2/old.png ] || fail "--lut-only --sheen: $(ls o2)"
   expect_ok "$studio" --out o1 --size 64 --preview p1.png --exr --json
   cp out.txt o1.json
   for f in ibl.json specular.ktx2 irradiance.ktx2 brdf_lut.ktx2; do [ -s "o1/$f" ] || fail "o1/$f missing"; done
@@ -117,7 +118,7 @@ assert (w, h) == (6 * 64 + 7 * 2, 6 * 64 + 7 * 2), (w, h)
 
   # (b) determinism: the same bake again, into an existing directory, gives the same bytes (bar timings).
   expect_ok "$studio" --out o2 --size 64 --preview p2.png --exr --json --quiet
-  [ ! -e o2/stale.txt ] || fail "the old contents of o2 survived the replacement"
+  [ ! -e o2/sheen_lut.ktx2 ] && [ ! -e o2/old.png ] || fail "the old contents of o2 survived the replacement: $(ls o2)"
   [ ! -s err.txt ] || fail "--quiet printed: $(cat err.txt)"
   for f in specular.ktx2 irradiance.ktx2 brdf_lut.ktx2; do cmp -s "o1/$f" "o2/$f" || fail "$f differs between runs"; done
   diff -r o1/exr o2/exr >/dev/null || fail "EXR files differ between runs"
@@ -235,6 +236,18 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_error 1 "userdir: exists and is not a bake directory" - -- small.hdr --out userdir --size 8
   [ "$(cat userdir/sub/notes.txt)" = keep ] && [ -f userdir/my.hdr ] || fail "a refused bake changed userdir: $(ls -R userdir)"
   mkdir -p emptydir && expect_ok small.hdr --out emptydir --size 8 -q
+  # Only a bake directory of this project's, holding only what bakes write, is replaced whole: any ibl.json
+  # (even "{}") had let a folder of the user's be wiped, and a note put in an earlier bake went with it.
+  mkdir -p fake && echo '{}' >fake/ibl.json && echo precious >fake/data.bin
+  expect_error 1 "fake: exists and is not a bake directory (its ibl.json is not a prism manifest" - -- \
+    small.hdr --out fake --size 8
+  cp -r emptydir noted && echo keep >noted/notes.txt
+  expect_error 1 "noted: holds notes.txt, which no bake writes and replacing the directory would delete" - -- \
+    small.hdr --out noted --size 8
+  rm noted/notes.txt && mkdir -p noted/exr && echo keep >noted/exr/notes.txt
+  expect_error 1 "noted: holds exr/notes.txt, which no bake writes" - -- small.hdr --out noted --size 8
+  [ "$(cat fake/data.bin)" = precious ] && [ "$(cat noted/exr/notes.txt)" = keep ] ||
+    fail "a refused bake changed fake/ or noted/: $(ls -R fake noted)"
   # An 8x8 cube has one mip, roughness 0 only: said, on stderr and in --json's warnings.
   expect_ok small.hdr --out onemip --size 8 --json
   grep -q "^prism-bake: warning: the 8x8 specular cube has one mip (roughness 0): rough materials reflect it as a mirror" err.txt ||

@@ -346,11 +346,13 @@ TEST(LoadBakeOutput, TextureThatDisagreesWithTheManifestIsAnError) {
 TEST(BakeOutput, ReplacesAnExistingDirectoryWholesale) {
     const fs::path dir = scratch("replace") / "out";
     fs::create_directories(dir);
-    spit(dir / "ibl.json", "{}");  // an earlier bake, with a file of someone else's in it
-    spit(dir / "stale.txt", "old");
+    ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));  // an earlier bake, and what another
+    spit(dir / "sheen_lut.ktx2", "old");                                     // (a --sheen one) left beside it
+    spit(dir / "old.png", "old");
     auto files = writeBakeOutput(dir, syntheticResult(), syntheticInfo());
     ASSERT_TRUE(files) << files.error();
-    EXPECT_FALSE(fs::exists(dir / "stale.txt"));
+    EXPECT_FALSE(fs::exists(dir / "sheen_lut.ktx2"));
+    EXPECT_FALSE(fs::exists(dir / "old.png"));
     EXPECT_TRUE(fs::exists(dir / "ibl.json"));
     EXPECT_TRUE(leftovers(dir).empty());
     // A trailing slash names the same directory.
@@ -374,15 +376,14 @@ TEST(BakeOutput, FailuresLeaveNoOutputAndNoTemporaries) {
     EXPECT_EQ(slurp(root / "file.txt"), "x");
     // A failure late in the write (the preview's directory is missing): the new directory is not left behind
     // and an existing one is kept.
-    fs::create_directories(root / "out");
-    spit(root / "out" / "ibl.json", "{}");
-    spit(root / "out" / "keep.txt", "keep");
+    ASSERT_TRUE(writeBakeOutput(root / "out", syntheticResult(), syntheticInfo()));
+    spit(root / "out" / "keep.png", "keep");
     BakeOutputInfo info = syntheticInfo();
     info.preview = root / "missing" / "p.png";
     r = writeBakeOutput(root / "out", syntheticResult(), info);
     ASSERT_FALSE(r);
     EXPECT_NE(r.error().find("p.png"), std::string::npos) << r.error();
-    EXPECT_EQ(slurp(root / "out" / "keep.txt"), "keep");
+    EXPECT_EQ(slurp(root / "out" / "keep.png"), "keep");
     EXPECT_TRUE(leftovers(root / "out").empty());
     // A result without a LUT is refused before anything is made.
     BakeResult empty;
@@ -409,7 +410,27 @@ TEST(CheckOutputDirectory, AcceptsNewEmptyOrBakeDirectoriesOnly) {
     EXPECT_EQ(user.error(), (root / "user").string() +
                                 ": exists and is not a bake directory (no ibl.json; give a new directory or an "
                                 "earlier bake's)");
+    // Only a manifest of this project's counts ("{}" had let the folder be wiped), beside only what bakes write.
     spit(root / "user" / "ibl.json", "{}");
+    auto fake = checkOutputDirectory(root / "user");
+    ASSERT_FALSE(fake);
+    EXPECT_NE(fake.error().find(": exists and is not a bake directory (its ibl.json is not a prism manifest"),
+              std::string::npos) << fake.error();
+    spit(root / "user" / "ibl.json", R"({"version": 1, "generator": "prism-bake 0.1.0"})");
+    auto noted = checkOutputDirectory(root / "user");
+    ASSERT_FALSE(noted);
+    EXPECT_NE(noted.error().find(": holds notes.txt, which no bake writes"), std::string::npos) << noted.error();
+    fs::rename(root / "user" / "notes.txt", root / "notes.txt");
+    fs::create_directories(root / "user" / "exr");
+    spit(root / "user" / "exr" / "x.exr", "");
+    spit(root / "user" / "preview.png", "");
+    spit(root / "user" / "specular.ktx2", "");
+    EXPECT_TRUE(checkOutputDirectory(root / "user"));
+    fs::create_directories(root / "user" / "exr" / "sub");
+    auto deep = checkOutputDirectory(root / "user");
+    ASSERT_FALSE(deep);
+    EXPECT_NE(deep.error().find(": holds exr/sub, which no bake writes"), std::string::npos) << deep.error();
+    fs::remove(root / "user" / "exr" / "sub");
     EXPECT_TRUE(checkOutputDirectory(root / "user"));
     EXPECT_TRUE(checkOutputDirectory(root / "user", root / "elsewhere.hdr"));
     EXPECT_TRUE(checkOutputDirectory(root / "user", root / "user-2" / "env.hdr"));  // a prefix of the name only
@@ -420,7 +441,7 @@ TEST(CheckOutputDirectory, AcceptsNewEmptyOrBakeDirectoriesOnly) {
     auto link = checkOutputDirectory(root / "link");
     ASSERT_FALSE(link);
     EXPECT_EQ(link.error(), (root / "link").string() + ": is a symbolic link (give the directory it points to)");
-    EXPECT_TRUE(fs::exists(root / "user" / "notes.txt"));
+    EXPECT_TRUE(fs::exists(root / "notes.txt"));
 }
 
 // --- Preview ---

@@ -269,8 +269,9 @@ int main(int argc, char** argv) {
         "images smaller than 8x4 are refused. Or a KTX2 cube map: resampled on the CPU into a 4N x 2N equirect "
         "(bilinear inside each face, N = face size), then baked.\n"
         "Output: DIR/ibl.json (manifest), specular.ktx2, irradiance.ktx2, brdf_lut.ktx2 (with --sheen also "
-        "sheen.ktx2 and sheen_lut.ktx2), written as DIR.tmp-PID and renamed to DIR (an existing DIR is replaced in "
-        "one step where the file system can; on an error, Ctrl+C, SIGTERM or SIGHUP nothing is left).\n"
+        "sheen.ktx2 and sheen_lut.ktx2), written as DIR.tmp-PID and renamed to DIR (an existing DIR, empty or an earlier "
+        "bake holding only what bakes write, is replaced in one step where the file system can; on an error, Ctrl+C, "
+        "SIGTERM or SIGHUP nothing is left).\n"
         "Device: --device, else $PRISM_DEVICE; PRISM_VALIDATION=1 turns on the Khronos validation layer.\n"
         "Exit status: 0 ok, 1 error (one line on stderr), 2 usage error.");
     app.set_version_flag("--version", std::string(kTool) + " " + PRISM_VERSION);
