@@ -24,6 +24,15 @@ size_t Model::triangleCount() const {
     return n;
 }
 
+std::string checkWorldReach(const Bounds& bounds) {
+    const float reach = bounds.reach();
+    if (std::isfinite(reach) && reach <= kMaxWorldCoordinate) return {};
+    char msg[160];
+    std::snprintf(msg, sizeof msg, "reaches %g in world space, beyond the %g that float positions and distances hold",
+                  double(reach), double(kMaxWorldCoordinate));
+    return msg;
+}
+
 void appendModel(Model& dst, Model&& src, const glm::mat4& transform) {
     const auto meshBase = uint32_t(dst.meshes.size());
     const auto materialBase = int32_t(dst.materials.size());

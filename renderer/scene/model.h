@@ -6,6 +6,7 @@
 // Conventions: right-handed, +Y up, metres; a camera looks down its local -Z with +Y up (glTF). Texture
 // coordinates as glTF: (0,0) is the top-left of the image (row 0), no flip anywhere.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -35,6 +36,12 @@ struct Bounds {
     // The box of the 8 corners of `b` transformed by `m`.
     void extend(const Bounds& b, const glm::mat4& m);
     glm::vec3 center() const { return (min + max) * 0.5f; }
+    // The largest |coordinate| of the box (0 when empty; NaN or Inf when a transform overflowed).
+    float reach() const {
+        if (empty()) return 0.0f;
+        const glm::vec3 m = glm::max(glm::abs(min), glm::abs(max));
+        return std::max(m.x, std::max(m.y, m.z));
+    }
     float radius() const { return empty() ? 0.0f : glm::length(max - min) * 0.5f; }  // bounding-sphere radius
 };
 
@@ -171,6 +178,13 @@ struct Model {
 // The index in model.cameras (node order, the order glTF viewers list them) of the first camera called `name`,
 // or -1; `count`, when given, gets how many are called so (names need not be unique in glTF).
 int64_t findCamera(const Model& model, const std::string& name, size_t* count = nullptr);
+
+// The largest world coordinate a model may reach: squared distances (lighting, camera framing, depth) stay
+// finite in float below ~1.8e19, and a sphere of radius 1e19 had rendered as one flat colour with exit 0.
+inline constexpr float kMaxWorldCoordinate = 1e18f;
+
+// Empty when `bounds` is within kMaxWorldCoordinate, else the problem ("reaches 1e+20 in world space, ...").
+std::string checkWorldReach(const Bounds& bounds);
 
 // Moves `src` into `dst` with every index offset and every world transform (instances, lights, cameras)
 // premultiplied by `transform`.

@@ -343,6 +343,13 @@ Model parseShape(Reader& r, const Json& j, const std::string& ptr, const std::st
     return makeSphereGrid(rows, columns, spacing, radius, color, segments);
 }
 
+// A model placed beyond what float positions hold is an error at its entry, not a wrong picture.
+void checkReach(const Model& part, const glm::mat4& transform, const std::string& ptr) {
+    Bounds placed;
+    placed.extend(part.bounds(), transform);
+    if (std::string why = checkWorldReach(placed); !why.empty()) bad(ptr, "the model " + why);
+}
+
 // Each entry is imported or generated and appended to `model` with its transform.
 Status parseModels(Reader& r, const Json& j, const std::string& ptr, const std::string& file, Model& model) {
     if (!j.is_array()) bad(ptr, "expected array");
@@ -360,12 +367,15 @@ Status parseModels(Reader& r, const Json& j, const std::string& ptr, const std::
             const glm::mat4 transform = parseTransform(e, p);  // checked before the (slow) import
             auto imported = r.importModel(path);
             if (!imported) return fail("%s: %s/gltf: %s", file.c_str(), p.c_str(), imported.error().c_str());
+            checkReach(*imported, transform, p);
             appendModel(model, std::move(*imported), transform);
             continue;
         }
         const std::string name = Reader::choice(*shape, p + "/shape", {"sphere", "cube", "plane", "sphereGrid"});
         Model part = parseShape(r, e, p, name);
-        appendModel(model, std::move(part), parseTransform(e, p));
+        const glm::mat4 transform = parseTransform(e, p);
+        checkReach(part, transform, p);
+        appendModel(model, std::move(part), transform);
     }
     return {};
 }
@@ -626,6 +636,8 @@ Result<Scene> loadScene(const fs::path& path, const LoadOptions& options) {
     if (isGltfPath(path) || (fs::is_regular_file(path, ec) && startsWithGlbMagic(path))) {
         Result<Model> model = options.importModel ? options.importModel(path) : importGltf(path);
         if (!model) return std::move(model).takeError();
+        if (std::string why = checkWorldReach(model->bounds()); !why.empty())
+            return fail("%s: the model %s", path.c_str(), why.c_str());
         Scene scene;
         scene.file = path;
         scene.model = std::move(*model);

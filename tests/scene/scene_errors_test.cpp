@@ -58,6 +58,16 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
          "scene.json: /models/1: has both gltf and shape (give one)"},
         {R"({"models": [{"translation": [0, 0, 0]}]})",
          "scene.json: /models/0: needs gltf (a file) or shape (sphere, cube, plane, sphereGrid)"},
+        // Beyond float's reach (a sphere of scale 1e20 had rendered as one flat colour, with exit 0).
+        {R"({"models": [{"shape": "cube"}, {"shape": "sphere", "scale": 1e20}]})",
+         "scene.json: /models/1: the model reaches 5e+19 in world space, beyond the 1e+18 that float positions and "
+         "distances hold"},
+        {R"({"models": [{"shape": "cube", "translation": [0, -1e20, 0]}]})",
+         "scene.json: /models/0: the model reaches 1e+20 in world space, beyond the 1e+18 that float positions and "
+         "distances hold"},
+        {R"({"models": [{"shape": "cube", "matrix": [1e30, 0, 0, 0, 0, 1e30, 0, 0, 0, 0, 1e30, 0, 0, 0, 0, 1]}]})",
+         "scene.json: /models/0: the model reaches 5e+29 in world space, beyond the 1e+18 that float positions and "
+         "distances hold"},
         {R"({"models": [{"shape": "torus"}]})",
          "scene.json: /models/0/shape: unknown value 'torus' (allowed: sphere, cube, plane, sphereGrid)"},
         {R"({"models": [{"gltf": 3}]})", "scene.json: /models/0/gltf: expected string"},
