@@ -19,7 +19,8 @@ Sink setSink(Sink sink);
 void write(Level level, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
 
 // `text` as one printable line: newlines, carriage returns and tabs become spaces, other control bytes (an
-// escape sequence from a file name or a JSON key) "\xNN"; UTF-8 is kept. What reaches stderr goes through it.
+// escape sequence from a file name or a JSON key) "\xNN"; UTF-8 is kept, and bytes that are not UTF-8 (a
+// Latin-1 file name, a damaged file's text) are "\xNN" too. What reaches stderr goes through it.
 std::string printable(std::string_view text);
 
 }  // namespace prism::log
