@@ -379,6 +379,7 @@ int run(const Options& o, Clock::time_point start) {
 int main(int argc, char** argv) {
     const auto start = Clock::now();
     removeTemporariesOnSignal();  // Ctrl+C leaves no half-written output behind
+    log::setProgram(kTool);       // warnings start with the tool's name, as its errors do
     // lavapipe's per-draw scratch memory is returned to the OS and re-faulted every draw without this
     // (shared/lavapipe.md measured ~27% of a large draw in page faults).
     mallopt(M_TOP_PAD, 256 << 20);

@@ -24,6 +24,7 @@ Level levelFromEnv() {
 std::atomic<Level> g_level{levelFromEnv()};
 std::mutex g_mutex;
 Sink g_sink;
+std::string g_program;  // with ": " appended when set
 
 const char* prefix(Level l) {
     switch (l) {
@@ -93,6 +94,11 @@ std::string printable(std::string_view text) {
     return out;
 }
 
+void setProgram(std::string name) {
+    std::lock_guard lock(g_mutex);
+    g_program = name.empty() ? std::string() : name + ": ";
+}
+
 void setLevel(Level l) { g_level = l; }
 Level level() { return g_level; }
 
@@ -125,7 +131,7 @@ void write(Level l, const char* fmt, ...) {
     if (g_sink) {
         g_sink(l, text);
     } else {
-        std::fprintf(stderr, "%s%s\n", prefix(l), printable(text).c_str());
+        std::fprintf(stderr, "%s%s%s\n", g_program.c_str(), prefix(l), printable(text).c_str());
     }
 }
 

@@ -16,6 +16,10 @@ Level level();
 using Sink = std::function<void(Level, std::string_view)>;
 Sink setSink(Sink sink);
 
+// The tool whose name starts each stderr line ("prism-bake: warning: ..."), as its own messages do; set once at
+// the start of main. Empty (the default): no name.
+void setProgram(std::string name);
+
 void write(Level level, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
 
 // `text` as one printable line: newlines, carriage returns and tabs become spaces, other control bytes (an

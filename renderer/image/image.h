@@ -52,6 +52,7 @@ struct ReadOptions {
     bool srgbToLinear = false;  // PNG/JPEG: decode colour channels from sRGB to linear (alpha stays)
     uint32_t channels = 0;      // 0: as the file has them (EXR: always RGBA); 1..4: converted (convertChannels)
     uint32_t level = 0, layer = 0, face = 0;  // KTX2: which image of the texture (out of range: an error)
+    bool warnBadPixels = true;  // log the bad-pixel warning (false: the caller reports LoadedImage::badPixels)
 };
 
 struct LoadedImage {

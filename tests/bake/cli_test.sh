@@ -79,6 +79,9 @@ all_checks() {
   [ -f o2/sheen_lut.ktx2 ] && [ -f o2/old.png ] || fail "--lut-only --sheen: $(ls o2)"
   expect_ok "$studio" --out o1 --size 64 --preview p1.png --exr --json
   cp out.txt o1.json
+  # Every warning line starts with the tool's name (the bad-pixel one had started with "warning:").
+  ! grep 'warning' err.txt | grep -v '^prism-bake: warning: ' | grep -q . || fail "a warning without the tool's name: $(cat err.txt)"
+  grep -q '^prism-bake: warning: .*studio.exr: [0-9]* bad pixels' err.txt || fail "no bad-pixel warning: $(cat err.txt)"
   for f in ibl.json specular.ktx2 irradiance.ktx2 brdf_lut.ktx2; do [ -s "o1/$f" ] || fail "o1/$f missing"; done
   [ "$(ls o1/exr | wc -l)" -eq $((4 * 6 + 6 + 1)) ] || fail "expected 31 EXR files, got: $(ls o1/exr | wc -l)"
   [ -s o1/exr/specular_m3_f5.exr ] && [ -s o1/exr/irradiance_f0.exr ] && [ -s o1/exr/brdf_lut.exr ] ||
@@ -105,6 +108,8 @@ assert m["settings"]["format"] == "rgba16f" and m["settings"]["specularSize"] ==
 assert m["timings"]["wallMs"] > 0 and "brdf lut" in m["timings"]["gpuMs"]
 j = json.load(open("o1.json"))  # the --json summary on stdout
 assert j["size"] == 64 and j["mips"] == 4 and j["out"] == "o1" and j["badPixels"] >= 0, j
+# studio.exr has a few bad pixels: the warning is in the --json warnings too (it had been on stderr alone).
+assert j["badPixels"] == 0 or any("bad pixels" in w for w in j["warnings"]), j["warnings"]
 assert len(j["roughness"]) == 4 and len(j["sh9"]) == 9 and j["wallMs"] > 0 and j["peakRssMb"] > 1
 assert j["gpuMs"] and all(v >= 0 for v in j["gpuMs"].values()), j["gpuMs"]
 assert "o1/ibl.json" in j["files"] and "o1/specular.ktx2" in j["files"] and "p1.png" in j["files"], j["files"]

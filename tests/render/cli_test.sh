@@ -53,7 +53,8 @@ expect_ok "$scene" -o a.png --size 160x90 --msaa 4 -q
 # -q hides warnings too (as prism-bake -q), not errors: an unknown key warns without it.
 printf '{"models": [], "render": {"width": 16, "height": 16}, "colour": 1}\n' >warn.json
 expect_ok warn.json -o w.png
-grep -q "warning: .*colour" err.txt || fail "no warning for an unknown key: $(cat err.txt)"
+# It starts with the tool's name, as errors do (it had started with "warning:").
+grep -q "^prism-render: warning: .*colour" err.txt || fail "no warning for an unknown key: $(cat err.txt)"
 expect_ok warn.json -o w.png -q
 [ ! -s err.txt ] || fail "-q printed a warning: $(cat err.txt)"
 expect_ok "$scene" -o b.exr --size 96x64 --msaa 1 -q

@@ -99,10 +99,15 @@ Result<Environment> loadEnvironment(const std::string& path) {
             return fail("%s: a KTX2 array (%u layers); give an equirect or a cube", path.c_str(), texture->layers);
     }
 
-    auto loaded = image::decodeImage(*bytes, path);
+    image::ReadOptions read;
+    read.warnBadPixels = false;  // a warning of the bake's own, below: with the others on stderr and in --json
+    auto loaded = image::decodeImage(*bytes, path, read);
     if (!loaded) return std::move(loaded).takeError();
     env.kind = "equirect";
-    env.badPixels = loaded->badPixels;  // decodeImage has logged its own warning
+    env.badPixels = loaded->badPixels;
+    if (env.badPixels)
+        env.warnings.push_back(path + ": " + std::to_string(env.badPixels) + " bad pixels (" + image::kBadPixelRule +
+                               ")");
     image::Image& img = loaded->image;
     env.width = img.width, env.height = img.height;
     if (img.width < kMinEquirectWidth || img.height < kMinEquirectHeight)

@@ -258,6 +258,7 @@ int run(const Options& o, Clock::time_point start) {
 int main(int argc, char** argv) {
     const auto start = Clock::now();
     removeTemporariesOnSignal();  // Ctrl+C leaves no half-written output behind
+    log::setProgram(kTool);       // warnings start with the tool's name, as its errors do
     Options o;
     CLI::App app{
         "prism-bake: image-based-lighting assets (GGX specular cube with mips, irradiance cube + SH9, split-sum "

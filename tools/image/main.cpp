@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "app/errors.h"
+#include "core/log.h"
 #include "core/temp_paths.h"
 #include "image/compare.h"
 #include "image/image.h"
@@ -216,6 +217,7 @@ int compare(const std::string& pathA, const std::string& pathB, const CompareOpt
 
 int main(int argc, char** argv) {
     removeTemporariesOnSignal();  // Ctrl+C leaves no half-written output behind
+    log::setProgram("prism-image");  // warnings start with the tool's name, as its errors do
     CLI::App app{"prism-image: inspect, convert and compare HDR, PNG, JPEG, EXR and KTX2 images"};
     app.require_subcommand(1);
 
