@@ -84,7 +84,12 @@ std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv, std::s
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        return printError(tool, e.what(), kExitUsage);
+        // CLI11's wording for an option given twice, in this project's.
+        std::string what = e.what();
+        const std::string twice = "At Most 1 required but received ";
+        if (const size_t at = what.find(twice); at != std::string::npos)
+            what = what.substr(0, at) + "given " + what.substr(at + twice.size()) + " times (once at most)";
+        return printError(tool, what, kExitUsage);
     }
     return std::nullopt;
 }

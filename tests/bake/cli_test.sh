@@ -219,7 +219,9 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   expect_error 2 "--irradiance-size 0" bad -- "$studio" --out bad --irradiance-size 0
   expect_error 2 "--lut-size 1:" bad -- --lut-only --out bad --lut-size 1
   expect_error 2 "--lut-samples 0:" bad -- --lut-only --out bad --lut-samples 0
-  expect_error 2 "--rotate: not a finite number" bad -- "$studio" --out bad --size 32 --rotate nan
+  expect_error 2 "--rotate: not a number of degrees" bad -- "$studio" --out bad --size 32 --rotate nan
+  expect_error 2 "--rotate: out of range (a float holds up to 3.4e38 degrees)" bad -- "$studio" --out bad --size 32 \
+    --rotate 1e300
   expect_error 1 "tiny.hdr: 1x1 is too small for an environment" bad -- tiny.hdr --out bad --size 32
   expect_error 1 "file.txt is not a directory" "file.txt/sub" -- "$studio" --out file.txt/sub --size 32
   expect_error 1 "parent directory nodir does not exist" nodir/out -- "$studio" --out nodir/out --size 32

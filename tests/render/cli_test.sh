@@ -26,6 +26,7 @@ if [ "$mode" = usage ]; then
   expect_error 2 "scene is required (see --help)" - --
   expect_error 2 "scene is required (see --help)" - -- --json
   expect_error 2 "--nope" - -- --nope x.json
+  expect_error 2 "--output: given 2 times (once at most)" - -- x.json -o a.png -o b.png
   expect_error 2 "--bench" - -- x.json --bench 0
   # An empty value (an unset shell variable) is an error, not the option left out.
   expect_error 2 "scene: empty value" - -- ""

@@ -63,7 +63,9 @@ Status checkSizes(const Options& o) {
     if (o.lutSize < 2 || o.lutSize > 4096) return fail("--lut-size %lld: must be from 2 to 4096", (long long)o.lutSize);
     if (o.lutSamples < 1 || o.lutSamples > (1 << 20))
         return fail("--lut-samples %lld: must be from 1 to %d", (long long)o.lutSamples, 1 << 20);
-    if (!std::isfinite(o.rotate)) return fail("--rotate: not a finite number of degrees");
+    if (std::isnan(o.rotate)) return fail("--rotate: not a number of degrees");
+    // 1e300 parses, but no float holds it ("not a finite number" had been said of it).
+    if (!std::isfinite(o.rotate)) return fail("--rotate: out of range (a float holds up to 3.4e38 degrees)");
     return {};
 }
 
