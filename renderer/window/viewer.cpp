@@ -6,6 +6,7 @@ Viewer::~Viewer() {
     if (ctx_) {
         vkDeviceWaitIdle(ctx_->device());
         ui_.reset();
+        for (auto& t : presentTimers_) t.reset();
         for (uint32_t i = 0; i < kSlots; ++i) {
             if (fences_[i]) vkDestroyFence(ctx_->device(), fences_[i], nullptr);
             if (acquired_[i]) vkDestroySemaphore(ctx_->device(), acquired_[i], nullptr);
@@ -102,6 +103,7 @@ Status Viewer::init() {
         VK_CHECK(vkCreateFence(ctx_->device(), &fi, nullptr, &fences_[i]));
         VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
         VK_CHECK(vkCreateSemaphore(ctx_->device(), &si, nullptr, &acquired_[i]));
+        presentTimers_[i] = std::make_unique<vk::GpuTimer>(*ctx_);
     }
 
     const VkExtent2D e = swapchain_->valid() ? swapchain_->extent() : VkExtent2D{st_.scene.render.width, st_.scene.render.height};

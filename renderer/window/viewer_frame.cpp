@@ -24,6 +24,8 @@ bool Viewer::drawFrame(bool renderScene) {
     VK_CHECK(vkWaitForFences(dev, 1, &fences_[slot], VK_TRUE, UINT64_MAX));
     if (slotUsed_[slot]) {
         auto passes = renderer_->passTimes(slot);
+        if (presentTimed_[slot])
+            for (vk::PassTime& t : presentTimers_[slot]->results()) passes.push_back(std::move(t));
         if (!passes.empty()) {
             st_.stats.passes = passes;
             st_.stats.shadowsCached = slotShadowsCached_[slot];
@@ -65,6 +67,12 @@ bool Viewer::drawFrame(bool renderScene) {
         slotUsed_[slot] = true;
         haveImage_ = true;
     }
+    vk::GpuTimer& presentTimer = *presentTimers_[slot];
+    presentTimed_[slot] = presentTimer.supported();
+    if (presentTimed_[slot]) {
+        presentTimer.reset(cmd);
+        presentTimer.begin(cmd, "blit + panel");
+    }
     const VkImage target = swapchain_->image(image);
     const VkExtent2D e = swapchain_->extent();
     const VkImageSubresourceRange colour{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
@@ -94,6 +102,7 @@ bool Viewer::drawFrame(bool renderScene) {
             VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
             VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     ui_->render(cmd, image);  // ends in PRESENT_SRC_KHR
+    if (presentTimed_[slot]) presentTimer.end(cmd);
     // A capture: the presented pixels (scene and panel) copied out before the present.
     vk::Buffer captured;
     const bool capture = !pendingCaptures_.empty() && swapchain_->canCapture();

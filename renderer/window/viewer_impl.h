@@ -26,6 +26,7 @@
 #include "scene/scene_file.h"
 #include "scene/scene_writer.h"
 #include "vk/check.h"
+#include "vk/timing.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "window/file_watcher.h"
@@ -110,6 +111,9 @@ private:
     VkSemaphore acquired_[kSlots]{};
     bool slotUsed_[kSlots]{};
     bool slotShadowsCached_[kSlots]{};  // the frame recorded in the slot kept the shadow maps
+    // The window's own GPU work after the renderer's passes: the blit into the swapchain image and the panel.
+    std::unique_ptr<vk::GpuTimer> presentTimers_[kSlots];
+    bool presentTimed_[kSlots]{};
     bool haveImage_ = false;  // the renderer's image holds a frame (progress frames can show it again)
 
     // Input.

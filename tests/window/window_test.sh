@@ -96,8 +96,13 @@ JSON
   python3 -c '
 import json, sys
 t = open(sys.argv[1]).read()
-f = json.loads(t[t.index("{"):t.rindex("}") + 1])["frameMs"]
-assert 0 < f["min"] <= f["median"] <= f["max"], f' out.txt || fail "scripted run: --json frameMs is not min <= median <= max: $(cat out.txt)"
+j = json.loads(t[t.index("{"):t.rindex("}") + 1])
+f = j["frameMs"]
+assert 0 < f["min"] <= f["median"] <= f["max"], f
+p = j["passes"]
+assert "blit + panel" in p and "composite" in p and all(v >= 0 for v in p.values()), p
+assert abs(j["gpuMs"] - sum(p.values())) < 1e-6 * max(1.0, j["gpuMs"]), j' out.txt ||
+    fail "scripted run: --json frameMs is not min <= median <= max, or passes lack the window's blit + panel, or gpuMs is not their sum: $(cat out.txt)"
   [ "$(size_of a.png)" = 320x180 ] || fail "a.png is $(size_of a.png), expected 320x180"
   [ "$(size_of b.png)" = 256x144 ] || fail "b.png is $(size_of b.png), expected 256x144 (after the resize)"
   [ "$(size_of c.png)" = 320x180 ] || fail "c.png is $(size_of c.png), expected 320x180 (after 1x1 and back)"
