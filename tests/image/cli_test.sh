@@ -49,6 +49,7 @@ expect_error 2 "prism-image" - -- convert good.hdr out.png --bits 12
 "$tool" --help >out.txt 2>err.txt || fail "--help: exit $?"
 grep -q convert out.txt || fail "--help does not mention convert"
 grep -q compare out.txt || fail "--help does not mention compare"
+grep -q "^Usage: prism-image \[OPTIONS\] SUBCOMMAND" out.txt || fail "--help names the tool by the path it was run as: $(cat out.txt)"
 "$tool" compare --help >out.txt 2>err.txt || fail "compare --help: exit $?"
 grep -q "default 40" out.txt || fail "compare --help does not document the default --min-psnr: $(cat out.txt)"
 expect_error 2 "prism-image" - -- compare good.hdr
@@ -82,7 +83,7 @@ expect_ok info good.ktx2 --json
 grep -q '"levels": 2' out.txt || fail "info good.ktx2: expected 2 levels: $(cat out.txt)"
 grep -q '"vkFormat": "E5B9G9R9_UFLOAT_PACK32"' out.txt || fail "info good.ktx2: format missing: $(cat out.txt)"
 expect_ok convert good.ktx2 back.hdr
-grep -q "warning: good.ktx2 holds 2 level(s), 1 layer(s) and 1 face(s): converting level 0" err.txt ||
+grep -q "^prism-image: warning: good.ktx2 holds 2 level(s), 1 layer(s) and 1 face(s): converting level 0" err.txt ||
   fail "convert of a mip chain did not say which level it wrote: $(cat err.txt)"
 # --level / --layer / --face pick an image of a KTX2 input; level 1 of the 2x2 is its 1x1 box average.
 expect_ok convert good.ktx2 level1.exr --level 1

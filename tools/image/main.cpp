@@ -21,6 +21,8 @@
 
 namespace {
 
+constexpr const char* kTool = "prism-image";
+
 using namespace prism;
 using namespace prism::image;
 
@@ -47,7 +49,7 @@ std::vector<ChannelStats> statistics(const Image& img) {
 
 // `code`: kExitError, or kExitUsage for an output type or option value it cannot take (as in prism-render).
 int error(const std::string& message, int code = app::kExitError) {
-    return app::printError("prism-image", message, code);
+    return app::printError(kTool, message, code);
 }
 
 int info(const std::string& path, bool json) {
@@ -125,10 +127,9 @@ int convert(const std::string& in, const std::string& out, const ConvertOptions&
         return error(std::string(opt.level ? "--level" : opt.layer ? "--layer" : "--face") + " is for KTX2 inputs, not " + in,
                      app::kExitUsage);
     if (!picked && loaded->levels * loaded->layers * loaded->faces > 1)
-        std::fprintf(stderr,
-                     "prism-image: warning: %s holds %u level(s), %u layer(s) and %u face(s): converting level 0, "
-                     "layer 0, face 0 (--level, --layer and --face pick another)\n",
-                     in.c_str(), loaded->levels, loaded->layers, loaded->faces);
+        PRISM_WARN("%s holds %u level(s), %u layer(s) and %u face(s): converting level 0, layer 0, face 0 (--level, "
+                   "--layer and --face pick another)",
+                   in.c_str(), loaded->levels, loaded->layers, loaded->faces);
     Image img = std::move(loaded->image);
     // A KTX2 RG texture decodes to 2 channels holding R and G, not grey + alpha: spell it out as RGB.
     if (loaded->format == FileFormat::Ktx2 && img.channels == 2) {
@@ -202,8 +203,8 @@ int compare(const std::string& pathA, const std::string& pathB, const CompareOpt
     std::snprintf(details, sizeof details, "max diff %.4f, %zu of %zu pixels differ", diff->maxAbs,
                   diff->differingPixels, pixels);
     if (!pass) {
-        std::fprintf(stderr, "prism-image: %s: PSNR %.1f dB < %.1f dB (%s)\n", names.c_str(), diff->psnr,
-                     opt.minPsnr, details);
+        std::fprintf(stderr, "%s: %s: PSNR %.1f dB < %.1f dB (%s)\n", kTool, names.c_str(),
+                     diff->psnr, opt.minPsnr, details);
         return 1;
     }
     if (!opt.json) {
@@ -217,8 +218,8 @@ int compare(const std::string& pathA, const std::string& pathB, const CompareOpt
 
 int main(int argc, char** argv) {
     removeTemporariesOnSignal();  // Ctrl+C leaves no half-written output behind
-    log::setProgram("prism-image");  // warnings start with the tool's name, as its errors do
-    CLI::App app{"prism-image: inspect, convert and compare HDR, PNG, JPEG, EXR and KTX2 images"};
+    log::setProgram(kTool);  // warnings start with the tool's name, as its errors do
+    CLI::App app{"prism-image: inspect, convert and compare HDR, PNG, JPEG, EXR and KTX2 images", kTool};
     app.require_subcommand(1);
 
     std::string infoFile;
@@ -270,7 +271,7 @@ int main(int argc, char** argv) {
     compareCmd->add_flag("--json", cmp.json, "Print JSON on stdout (also when the check fails); psnr is null "
                                              "when the images are identical");
 
-    if (auto exitCode = prism::app::parseCommandLine(app, argc, argv, "prism-image")) return *exitCode;
+    if (auto exitCode = prism::app::parseCommandLine(app, argc, argv, kTool)) return *exitCode;
     if (infoCmd->parsed()) return info(infoFile, json);
     if (compareCmd->parsed()) return compare(compareA, compareB, cmp);
     // An option of another output type would be dropped without a word (--bits with an .exr output).
