@@ -56,11 +56,41 @@ fs::path siblingPath(const fs::path& target, const std::string& tag) {
     return target.parent_path() / (name.substr(0, head) + hash + suffix);
 }
 
-AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)), temp_(siblingPath(target_, ".tmp.")) {}
+fs::path followLinks(const fs::path& path) {
+    fs::path p = path;
+    for (int hops = 0; hops < 40; ++hops) {
+        std::error_code ec;
+        if (!fs::is_symlink(p, ec)) return p;
+        const fs::path next = fs::read_symlink(p, ec);
+        if (ec) return p;
+        p = next.is_absolute() ? next : p.parent_path() / next;
+    }
+    return path;
+}
+
+namespace {
+// Why the file at `file` may not be replaced by this process ("Permission denied"), or "" when it may (or does
+// not exist). access() answers as the kernel would for an open for writing: root may write a read-only file.
+std::string whyNotWritable(const fs::path& file) {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) return "";
+    if (::access(file.c_str(), W_OK) != 0 && (errno == EACCES || errno == EROFS)) return osError();
+    return "";
+}
+}  // namespace
+
+AtomicFile::AtomicFile(fs::path target)
+    : target_(std::move(target)), file_(followLinks(target_)), temp_(siblingPath(file_, ".tmp.")) {}
 
 Status AtomicFile::commit() {
+    if (const std::string why = whyNotWritable(file_); !why.empty())
+        return fail("%s: cannot write: %s", target_.c_str(), why.c_str());
     std::error_code ec;
-    fs::rename(temp_.path(), target_, ec);
+    // The replacement keeps the replaced file's permissions (a private 0600 file stays private).
+    const fs::file_status old = fs::status(file_, ec);
+    if (!ec && fs::is_regular_file(old)) fs::permissions(temp_.path(), old.permissions(), ec);
+    ec.clear();
+    fs::rename(temp_.path(), file_, ec);
     if (ec) return fail("%s: cannot write: %s", target_.c_str(), ec.message().c_str());
     temp_.release();
     return {};
@@ -72,6 +102,8 @@ Status probeWritable(const fs::path& target) {
         return fail("%s: cannot write: %s", target.c_str(), std::strerror(ENAMETOOLONG));
     std::error_code ec;  // the rename would fail over a directory, after the work
     if (fs::is_directory(target, ec)) return fail("%s: cannot write: %s", target.c_str(), std::strerror(EISDIR));
+    if (const std::string why = whyNotWritable(followLinks(target)); !why.empty())
+        return fail("%s: cannot write: %s", target.c_str(), why.c_str());
     AtomicFile file(target);  // never committed: the temporary goes when it does
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
     if (!f) return fail("%s: cannot write: %s", target.c_str(), osError().c_str());

@@ -19,7 +19,9 @@ Result<std::vector<uint8_t>> readFile(const fs::path& path);
 
 // A temporary file that becomes `target` on commit(); removed if never committed (error, exception, early
 // return, SIGINT/SIGTERM/SIGHUP: core/temp_paths.h). The temporary lives in the target's directory so that the
-// rename is atomic.
+// rename is atomic. Replacing a file behaves like writing it in place, as `>` in a shell would: a symbolic link
+// is written through (the file it names is replaced, the link stays), the file's permission bits are kept, and
+// a file this process may not write (a read-only one) is refused rather than renamed over.
 class AtomicFile {
 public:
     explicit AtomicFile(fs::path target);
@@ -29,9 +31,14 @@ public:
     Status commit();  // fsync-free rename; fails with a message naming the target
 
 private:
-    fs::path target_;
+    fs::path target_;  // as given, for messages
+    fs::path file_;    // what the rename replaces: the target with its symbolic links followed
     TempPath temp_;
 };
+
+// `path` with its symbolic links followed to the file they name (which need not exist yet): a link's target
+// relative to the link's directory; the path itself when it is no link, or after 40 links (a loop).
+fs::path followLinks(const fs::path& path);
 
 // Whether `target` can be written the way AtomicFile writes it: makes its temporary beside it and removes it,
 // so that a command fails on a bad output path (too long a name, a read-only or virtual file system) before

@@ -174,6 +174,25 @@ Json renderJson(const RenderSettings& r, const fs::path& dir) {
     return j;
 }
 
+// The keys of `source` (the section as the file had it) that the loader does not know, an editor's or a
+// pipeline's own, appended to the section the writer made: saving keeps them, as it keeps the top level's. A key
+// the loader knows is the writer's to write or to leave out ("range" absent: infinite), so it is never copied.
+void keepUnknownKeys(Json& written, const Json* source, std::string_view object) {
+    if (!source || !source->is_object()) return;
+    const auto& all = knownKeys();
+    const auto known = std::find_if(all.begin(), all.end(), [&](const KnownKeys& k) { return k.object == object; });
+    if (known == all.end()) return;
+    for (auto it = source->begin(); it != source->end(); ++it)
+        if (std::find(known->keys.begin(), known->keys.end(), it.key()) == known->keys.end() &&
+            !written.contains(it.key()))
+            written[it.key()] = it.value();
+}
+
+const Json* member(const Json& doc, const char* key) {
+    const auto it = doc.find(key);
+    return it == doc.end() ? nullptr : &*it;
+}
+
 // --- Text ---
 
 std::string oneLine(const Json& j) {
@@ -240,15 +259,26 @@ Result<Json> sceneToJson(const Scene& scene, const fs::path& outputPath, const s
             doc["models"] = std::move(models);
         }
     }
+    const Json source = doc;  // the sections as the file had them, for their unknown keys
     const float aspect = float(scene.render.width) / float(std::max(1u, scene.render.height));
     doc["camera"] = cameraJson(scene.camera, scene.model.bounds(), aspect, outputPath);
+    keepUnknownKeys(doc["camera"], member(source, "camera"), "/camera");
     doc["environment"] = environmentJson(scene.environment, dir);
+    keepUnknownKeys(doc["environment"], member(source, "environment"), "/environment");
     Json lights = Json::array();
-    for (size_t i = scene.fileLightsBegin; i < scene.model.lights.size(); ++i)
-        lights.push_back(lightJson(scene.model.lights[i]));
+    const Json* sourceLights = member(source, "lights");
+    for (size_t i = scene.fileLightsBegin; i < scene.model.lights.size(); ++i) {
+        Json light = lightJson(scene.model.lights[i]);
+        // The file's lights are the model's from fileLightsBegin on, in order (the window edits, never adds).
+        const size_t k = i - scene.fileLightsBegin;
+        if (sourceLights && sourceLights->is_array() && k < sourceLights->size())
+            keepUnknownKeys(light, &(*sourceLights)[k], "/lights/*");
+        lights.push_back(std::move(light));
+    }
     if (lights.empty()) doc.erase("lights");
     else doc["lights"] = std::move(lights);
     doc["render"] = renderJson(scene.render, dir);
+    keepUnknownKeys(doc["render"], member(source, "render"), "/render");
     return doc;
 }
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -38,6 +40,82 @@ TEST(Files, UncommittedAtomicFileLeavesNothing) {
     }
     EXPECT_FALSE(fs::exists(temp));
     EXPECT_FALSE(fs::exists(p));
+}
+
+std::string textOf(const fs::path& p) {
+    auto bytes = readFile(p);
+    return bytes ? std::string(bytes->begin(), bytes->end()) : "<" + bytes.error() + ">";
+}
+
+Status writeText(const fs::path& p, const std::string& text) {
+    return writeFileAtomic(p, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+}
+
+// Replacing a file through a symbolic link writes the file it names (a scene file kept as a link into a
+// repository stays a link), also through a chain of relative links.
+TEST(Files, ReplacingALinkWritesTheFileItNames) {
+    const fs::path dir = scratch("links");
+    fs::remove_all(dir);
+    fs::create_directories(dir / "real");
+    ASSERT_TRUE(writeText(dir / "real" / "scene.json", "old"));
+    fs::create_symlink("real/scene.json", dir / "link.json");
+    fs::create_symlink("link.json", dir / "link2.json");
+    ASSERT_TRUE(writeText(dir / "link2.json", "new"));
+    EXPECT_TRUE(fs::is_symlink(dir / "link2.json"));
+    EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
+    EXPECT_EQ(textOf(dir / "real" / "scene.json"), "new");
+    // A dangling link: the file it names is created.
+    fs::create_symlink("real/later.json", dir / "dangling.json");
+    ASSERT_TRUE(writeText(dir / "dangling.json", "made"));
+    EXPECT_TRUE(fs::is_symlink(dir / "dangling.json"));
+    EXPECT_EQ(textOf(dir / "real" / "later.json"), "made");
+    EXPECT_EQ(followLinks(dir / "link2.json"), dir / "real/scene.json");
+    // A loop is no file to follow: the write replaces the link itself, as rename does.
+    fs::create_symlink("loop-b", dir / "loop-a");
+    fs::create_symlink("loop-a", dir / "loop-b");
+    EXPECT_EQ(followLinks(dir / "loop-a"), dir / "loop-a");
+    fs::remove_all(dir);
+}
+
+// The replacement keeps the permission bits of the file it replaces.
+TEST(Files, ReplacingAFileKeepsItsPermissions) {
+    const fs::path p = scratch("private.json");
+    ASSERT_TRUE(writeText(p, "secret"));
+    fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write);
+    ASSERT_TRUE(writeText(p, "still secret"));
+    EXPECT_EQ(fs::status(p).permissions() & fs::perms::mask, fs::perms::owner_read | fs::perms::owner_write);
+    EXPECT_EQ(textOf(p), "still secret");
+    fs::remove(p);
+}
+
+// A read-only file is refused, by the probe and the write, as `>` would refuse it; the file stays. The rename
+// itself would succeed (the directory is writable), so this is the writer's own check. Run as an unprivileged
+// user in a child process, since root may write a read-only file.
+TEST(Files, AReadOnlyFileIsRefusedNotReplaced) {
+    const fs::path dir = scratch("shared-dir");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    fs::permissions(dir, fs::perms::all);  // 0777: anyone may rename into it
+    const fs::path p = dir / "readonly.json";
+    ASSERT_TRUE(writeText(p, "keep me"));
+    fs::permissions(p, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        if (::geteuid() == 0 && ::setuid(65534) != 0) ::_exit(3);  // nobody
+        const Status probe = probeWritable(p);
+        const Status write = writeText(p, "replaced");
+        const bool named = !write && write.error() == p.string() + ": cannot write: Permission denied";
+        ::_exit(!probe && named ? 0 : write ? 1 : 2);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the read-only file was replaced; 2: refused with another message or "
+                                         "the probe passed; 3: could not become an unprivileged user";
+    EXPECT_EQ(textOf(p), "keep me");
+    for (auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path(), p) << "left behind";
+    fs::remove_all(dir);
 }
 
 TEST(Files, ErrorsNameTheFile) {

@@ -328,6 +328,36 @@ TEST(SceneWriter, KeysTheWriterDoesNotOwnSurviveUnchanged) {
     expectSameCamera(scene.camera, loaded->camera, 640.0f / 480.0f);
 }
 
+// Inside the sections the writer rewrites (camera, environment, each light, render), the keys the loader does
+// not know stay too, after the written ones; a known key the writer leaves out is not brought back from the file.
+TEST(SceneWriter, UnknownKeysInsideTheWrittenSectionsSurvive) {
+    Bench b;
+    const std::string source = R"({
+      "camera": {"type": "perspective", "fovY": 45, "x-rig": "crane", "lookAt": {"eye": [0, 0, 5], "target": [0, 0, 0]}},
+      "environment": {"uniform": 0.5, "x-note": {"from": "studio"}},
+      "lights": [{"type": "point", "position": [0, 2, 0], "range": 4, "x-id": 7},
+                 {"type": "directional", "direction": [0, -1, 0], "x-id": 8}],
+      "render": {"width": 320, "height": 180, "x-farm": [1, 2]}
+    })";
+    LogCapture log;  // the x- keys are unknown: one warning per load
+    Scene scene = b.parse(source);
+    scene.model.lights[scene.fileLightsBegin].range = 0;  // edited to infinite: "range" is left out
+    const fs::path file = b.dir.path() / "saved.json";
+    ASSERT_TRUE(saveScene(scene, file).ok());
+    const Json saved = readJson(file);
+    EXPECT_EQ(saved.at("camera").at("x-rig"), "crane");
+    EXPECT_EQ(saved.at("environment").at("x-note"), Json::parse(R"({"from": "studio"})"));
+    EXPECT_EQ(saved.at("lights").at(0).at("x-id"), 7);
+    EXPECT_EQ(saved.at("lights").at(1).at("x-id"), 8);
+    EXPECT_FALSE(saved.at("lights").at(0).contains("range"));
+    EXPECT_EQ(saved.at("render").at("x-farm"), Json::parse("[1, 2]"));
+    // After the written keys.
+    EXPECT_EQ(std::prev(saved.at("render").end()).key(), "x-farm");
+    auto loaded = loadScene(file, b.fake.options());
+    ASSERT_TRUE(loaded.ok()) << loaded.error();
+    EXPECT_EQ(loaded->model.lights.size(), scene.model.lights.size());
+}
+
 TEST(SceneWriter, SavingElsewhereRebasesTheModelsPaths) {
     Bench b;
     b.dir.write("assets/m.glb", "x");
