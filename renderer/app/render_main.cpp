@@ -11,6 +11,7 @@
 #include <cmath>
 #include <future>
 #include <cstdio>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "app/devices.h"
@@ -121,9 +122,37 @@ nlohmann::ordered_json passesJson(const std::vector<vk::PassTime>& passes) {
     return j;
 }
 
+// The scene argument loaded; an image given in its place (`prism-render sky.hdr`) is named as such instead of
+// failing as JSON ("syntax error ... last read: '#'"). A binary glTF stays a model whatever its name.
+Result<scene::Scene> loadSceneArgument(const std::string& path) {
+    const image::FileFormat f = image::formatFromExtension(path);
+    if (f != image::FileFormat::Unknown) {
+        char magic[4] = {};
+        if (FILE* file = std::fopen(path.c_str(), "rb")) {
+            const size_t n = std::fread(magic, 1, sizeof magic, file);
+            std::fclose(file);
+            if (n < sizeof magic || std::memcmp(magic, "glTF", 4) != 0)
+                return fail("%s: is a%s %s image, not a scene file (.json) or a glTF model (.gltf/.glb); an "
+                            "environment goes in a scene's \"environment\" (or drop it on the --window)",
+                            path.c_str(), f == image::FileFormat::Hdr || f == image::FileFormat::Exr ? "n" : "",
+                            image::formatName(f));
+        }
+    }
+    return scene::loadScene(path);
+}
+
 // --window: the interactive viewer over the same scene, overrides and renderer.
 int runWindow(const Options& o) {
-    auto loaded = scene::loadScene(o.scene);
+    // The headless image's options: the window writes screenshots (PNG) and saves scenes instead.
+    for (const auto& [given, name] : {std::pair{!o.output.empty(), "-o/--output"}, {o.bench > 0, "--bench"},
+                                      {!o.layers.empty(), "--exr-layers"}, {o.exrFloat, "--exr-float"},
+                                      {o.stats, "--stats"}})
+        if (given)
+            return app::printError(kTool,
+                                   std::string(name) + " is for headless rendering, not --window (the window "
+                                                       "writes --screenshot, F12 and Ctrl+S; --json prints its statistics)",
+                                   app::kExitUsage);
+    auto loaded = loadSceneArgument(o.scene);
     if (!loaded) return app::printError(kTool, loaded.error());
     scene::Scene s = std::move(*loaded);
     if (Status st = applyOverrides(o, s); !st) return app::printError(kTool, st.error(), app::kExitUsage);
@@ -133,6 +162,7 @@ int runWindow(const Options& o) {
         return app::printError(kTool, st.error(), app::kExitUsage);
     // Hot reload compiles the GLSL of --shader-dir, else $PRISM_SHADER_DIR, else this build's source tree.
     vo.shaderDir = o.shaderDir;
+    vo.compileShaderDirAtStart = !o.shaderDir.empty();  // $PRISM_SHADER_DIR is the embedded registry's own
     if (vo.shaderDir.empty())
         if (const char* env = std::getenv("PRISM_SHADER_DIR"); env && *env) vo.shaderDir = env;
     if (vo.shaderDir.empty() && fs::is_directory(PRISM_SOURCE_SHADER_DIR)) vo.shaderDir = PRISM_SOURCE_SHADER_DIR;
@@ -154,6 +184,10 @@ int runWindow(const Options& o) {
     vo.quiet = o.quiet;
     vo.json = o.json;
     vo.useCache = !o.noCache;
+    vo.cacheShadows = !o.noShadowCache;
+    vo.path = o.path == "forward" ? passes::ShadingPath::Forward
+            : o.path == "visibility" ? passes::ShadingPath::Visibility
+                                     : passes::ShadingPath::Auto;
     vo.device = o.device;
     return window::runViewer(vo, std::move(s));
 }
@@ -176,7 +210,7 @@ int run(const Options& o, Clock::time_point start) {
         return c;
     });
     const auto sceneStart = Clock::now();
-    auto loaded = scene::loadScene(o.scene);
+    auto loaded = loadSceneArgument(o.scene);
     const double sceneMs = msSince(sceneStart);
     if (!loaded) return app::printError(tool, loaded.error());
     scene::Scene s = std::move(*loaded);

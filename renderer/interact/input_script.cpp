@@ -1,6 +1,7 @@
 #include "interact/input_script.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -69,6 +70,16 @@ fs::path file(const Json& j, const std::string& pointer, const fs::path& dir) {
     return p.is_relative() ? dir / p : p;
 }
 
+// An output file of the script, which must have the extension its writer writes (a screenshot named .exr would
+// hold PNG bytes).
+fs::path output(const Json& j, const std::string& pointer, const fs::path& dir, const char* extension) {
+    const fs::path p = file(j, pointer, dir);
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (e != extension) bad(pointer, "'" + p.filename().string() + "' must be a " + extension + " file");
+    return p;
+}
+
 // The action `key` of the event at `event` (its JSON pointer `eventPointer`).
 Action parseAction(const std::string& key, const Json& event, const std::string& eventPointer, const fs::path& dir) {
     const Json& j = event.at(key);
@@ -91,9 +102,15 @@ Action parseAction(const std::string& key, const Json& event, const std::string&
                               uint32_t(integer(j[1], pointer + "/1", 1, kMaxWindowSide))};
     }
     if (key == "debug") return action::Debug{name(j, pointer)};
-    if (key == "key") return action::Key{name(j, pointer)};
-    if (key == "screenshot") return action::Screenshot{file(j, pointer, dir)};
-    if (key == "capture") return action::Capture{file(j, pointer, dir)};
+    if (key == "key") {
+        const std::string k = name(j, pointer);
+        std::vector<std::string_view> keys(std::begin(kScriptKeys), std::end(kScriptKeys));
+        if (std::find(keys.begin(), keys.end(), k) == keys.end())
+            bad(pointer, "'" + k + "' is no key of the window (keys: " + joined(keys) + ")");
+        return action::Key{k};
+    }
+    if (key == "screenshot") return action::Screenshot{output(j, pointer, dir, ".png")};
+    if (key == "capture") return action::Capture{output(j, pointer, dir, ".png")};
     if (key == "click") return action::Click{name(j, pointer)};
     if (key == "drag" || key == "fly") {
         if (!j.is_object()) bad(pointer, key == "drag" ? "expected {\"widget\", \"delta\"[, \"at\"]}"
@@ -126,7 +143,7 @@ Action parseAction(const std::string& key, const Json& event, const std::string&
         if (f.seconds <= 0 || f.seconds > 60) bad(pointer + "/seconds", "expected seconds in (0, 60]");
         return f;
     }
-    if (key == "save") return action::Save{file(j, pointer, dir)};
+    if (key == "save") return action::Save{output(j, pointer, dir, ".json")};
     if (key == "exposure") {
         const float ev = number(j, pointer);
         if (std::abs(ev) > config::kMaxExposureEv) {

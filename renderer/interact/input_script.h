@@ -59,6 +59,9 @@ namespace prism::interact {
 
 namespace fs = std::filesystem;
 
+// The keys a script may press (the window's key bindings, by the names its README table gives them).
+inline constexpr const char* kScriptKeys[] = {"F", "R", "C", "P", "T", "H", "L", "F5", "F12", "Ctrl+S", "Escape"};
+
 namespace action {
 struct Orbit { glm::vec2 delta{0}; };
 struct Arcball { glm::vec2 from{0}, to{0}; };
@@ -69,7 +72,7 @@ struct Zoom {
 };
 struct Resize { uint32_t width = 0, height = 0; };
 struct Debug { std::string view; };
-struct Key { std::string name; };
+struct Key { std::string name; };  // one of kScriptKeys
 struct Screenshot { fs::path file; };  // resolved
 struct Capture { fs::path file; };     // resolved
 struct Click { std::string widget; };  // a panel widget's label

@@ -378,9 +378,19 @@ void Renderer::createTargets() {
 Status Renderer::resize(uint32_t width, uint32_t height) {
     PRISM_TRY(checkSize(width, height));
     if (width == width_ && height == height_) return {};
+    const uint32_t oldWidth = width_, oldHeight = height_;
     width_ = width;
     height_ = height;
-    createTargets();
+    try {
+        createTargets();
+    } catch (const vk::OutOfMemory& e) {
+        // Targets the device cannot hold (a window dragged huge): the old size again, which it held, so that the
+        // caller can go on with it.
+        width_ = oldWidth;
+        height_ = oldHeight;
+        createTargets();
+        return fail("%ux%u: %s; keeping %ux%u", width, height, e.what(), oldWidth, oldHeight);
+    }
     return {};
 }
 

@@ -123,7 +123,8 @@ public:
     // Reads the last frame's tone-mapped image (RGBA, the sRGB codes / 255), after its submission completed.
     image::Image readLdr();
 
-    // New render-target size; the device must be idle (no frame in flight uses the old targets).
+    // New render-target size; the device must be idle (no frame in flight uses the old targets). Targets the
+    // device cannot hold fail with a message and leave the renderer at its old size, still usable.
     Status resize(uint32_t width, uint32_t height);
     // Recompiles every shader from `shaderDir` and swaps the pipelines in; on a compile error the old pipelines
     // stay and the error ("FILE:LINE: error: ...") is returned. The device must be idle.

@@ -152,6 +152,11 @@ void Ui::render(VkCommandBuffer cmd, uint32_t image) {
     vkCmdEndRenderPass(cmd);
 }
 
+glm::vec2 Ui::displaySize() const {
+    const ImVec2 d = ImGui::GetIO().DisplaySize;
+    return {d.x, d.y};
+}
+
 bool Ui::wantsMouse() const { return ImGui::GetIO().WantCaptureMouse; }
 bool Ui::wantsKeyboard() const { return ImGui::GetIO().WantCaptureKeyboard; }
 

@@ -3,6 +3,7 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
+#include <glm/vec2.hpp>
 #include <vector>
 
 struct GLFWwindow;
@@ -35,6 +36,7 @@ public:
     // Draws the UI into swapchain image `image` (in COLOR_ATTACHMENT_OPTIMAL; left in PRESENT_SRC_KHR).
     void render(VkCommandBuffer cmd, uint32_t image);
     bool wantsMouse() const;
+    glm::vec2 displaySize() const;  // the last frame's, in ImGui coordinates (the widgets' rectangles)
     bool wantsKeyboard() const;
 
 private:

@@ -107,7 +107,9 @@ Status Viewer::init() {
     }
 
     const VkExtent2D e = swapchain_->valid() ? swapchain_->extent() : VkExtent2D{st_.scene.render.width, st_.scene.render.height};
-    auto renderer = passes::Renderer::create(*ctx_, e.width, e.height, st_.scene.render.msaa);
+    shadersFromDir_ = o_.compileShaderDirAtStart;
+    auto renderer = passes::Renderer::create(*ctx_, e.width, e.height, st_.scene.render.msaa,
+                                             shadersFromDir_ ? o_.shaderDir : fs::path{});
     if (!renderer) return std::move(renderer).takeError();
     renderer_ = std::move(*renderer);
     auto gs = uploadModel(st_.scene.model);
@@ -181,14 +183,28 @@ int Viewer::run() {
             message(text);
             reloadPending_.reset();
         }
-        for (const fs::path& p : pendingScreenshots_)
-            if (Status s = screenshot(p); !s) message(s.error());
+        for (const fs::path& p : pendingScreenshots_)  // a script's
+            if (Status s = screenshot(p); !s) scriptWriteFailed("screenshot: " + s.error());
             else message("wrote " + p.string());
         pendingScreenshots_.clear();
         ++frame_;
         if (!waiting_) ++scriptFrame_;
         if (quitAfterFrame_ || (o_.frames > 0 && frame_ >= o_.frames)) break;
     }
+    if (!fatal_.empty()) return app::printError(kTool, fatal_);
+    // An automated run cut short by --frames (or a closed window) says what of its script did not run.
+    if (script_ && !quitAfterFrame_ && !quit_) {
+        const size_t left = script_->events.size() - nextEvent_;
+        if (left > 0)
+            PRISM_WARN("%s: the run ended before the script did: %zu of its %zu events not played (--frames %llu)",
+                       o_.script.string().c_str(), left, script_->events.size(), (unsigned long long)o_.frames);
+        else if (waiting_ || !gesture_.empty())
+            PRISM_WARN("%s: the run ended during the script's last %s (--frames %llu)", o_.script.string().c_str(),
+                       waiting_ ? "waitReload" : "click or drag", (unsigned long long)o_.frames);
+    }
+    // The last frames' GPU timings (a short run has not waited for any of them yet).
+    VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
+    if (frame_ > 0) takeTimings(uint32_t((frame_ - 1) % kSlots));
     if (!o_.screenshot.empty()) {
         if (Status s = screenshot(o_.screenshot); !s) return app::printError(kTool, s.error());
         message("wrote " + o_.screenshot.string());

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "app/devices.h"
+#include "passes/renderer.h"
 #include "scene/scene.h"
 
 namespace prism::window {
@@ -20,6 +21,7 @@ namespace prism::window {
 struct ViewerOptions {
     std::filesystem::path scenePath;    // what was opened (.json / .gltf / .glb), watched for hot reload
     std::filesystem::path shaderDir;    // GLSL sources for hot reload; empty: none (embedded SPIR-V only)
+    bool compileShaderDirAtStart = false;  // the first pipelines too come from shaderDir (--shader-dir given)
     bool vsync = true;
     uint64_t frames = 0;                // render this many frames, then exit (0: until the window is closed)
     std::filesystem::path screenshot;   // written after the last frame
@@ -29,6 +31,8 @@ struct ViewerOptions {
     bool quiet = false;
     bool json = false;                  // print frame statistics at exit as one JSON object on stdout
     bool useCache = true;               // environment bake cache
+    bool cacheShadows = true;           // --no-shadow-cache: false
+    passes::ShadingPath path = passes::ShadingPath::Auto;  // --path
     app::DeviceOptions device;
 };
 

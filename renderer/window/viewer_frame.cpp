@@ -10,11 +10,27 @@ Status Viewer::recreateSwapchain() {
     PRISM_TRY(swapchain_->recreate(uint32_t(std::max(w, 0)), uint32_t(std::max(h, 0)), st_.vsync));
     ui_->onSwapchainRecreated(*swapchain_);
     if (swapchain_->valid()) {
-        PRISM_TRY(renderer_->resize(swapchain_->extent().width, swapchain_->extent().height));
+        // Too big for the device: the old size goes on, scaled by the blit into the window.
+        if (Status s = renderer_->resize(swapchain_->extent().width, swapchain_->extent().height); !s)
+            message("resize: " + s.error());
         haveImage_ = false;
     }
     framebufferResized_ = false;
     return {};
+}
+
+void Viewer::takeTimings(uint32_t slot) {
+    if (!slotUsed_[slot]) return;
+    auto passes = renderer_->passTimes(slot);
+    if (presentTimed_[slot])
+        for (vk::PassTime& t : presentTimers_[slot]->results()) passes.push_back(std::move(t));
+    if (!passes.empty()) {
+        st_.stats.passes = passes;
+        st_.stats.shadowsCached = slotShadowsCached_[slot];
+        st_.stats.gpuMs = 0;
+        for (const auto& p : passes) st_.stats.gpuMs += p.ms;
+    }
+    slotUsed_[slot] = false;
 }
 
 bool Viewer::drawFrame(bool renderScene) {
@@ -22,18 +38,7 @@ bool Viewer::drawFrame(bool renderScene) {
     const uint32_t slot = uint32_t(frame_ % kSlots);
     VkDevice dev = ctx_->device();
     VK_CHECK(vkWaitForFences(dev, 1, &fences_[slot], VK_TRUE, UINT64_MAX));
-    if (slotUsed_[slot]) {
-        auto passes = renderer_->passTimes(slot);
-        if (presentTimed_[slot])
-            for (vk::PassTime& t : presentTimers_[slot]->results()) passes.push_back(std::move(t));
-        if (!passes.empty()) {
-            st_.stats.passes = passes;
-            st_.stats.shadowsCached = slotShadowsCached_[slot];
-            st_.stats.gpuMs = 0;
-            for (const auto& p : passes) st_.stats.gpuMs += p.ms;
-        }
-        slotUsed_[slot] = false;
-    }
+    takeTimings(slot);
     uint32_t image = 0;
     VkResult r = vkAcquireNextImageKHR(dev, swapchain_->handle(), UINT64_MAX, acquired_[slot], VK_NULL_HANDLE, &image);
     if (r == VK_ERROR_OUT_OF_DATE_KHR) {
@@ -58,6 +63,8 @@ bool Viewer::drawFrame(bool renderScene) {
         ro.debugView = st_.debugView;
         ro.wireframe = st_.wireframe;
         ro.readLdr = false;
+        ro.cacheShadows = o_.cacheShadows;
+        ro.path = o_.path;
         const passes::FrameStats fs = renderer_->record(cmd, slot, s, *gpuScene_, *env_, ro);
         if (frame_ == 0)
             for (const auto& w : fs.warnings) PRISM_WARN("%s: %s", o_.scenePath.string().c_str(), w.c_str());
@@ -153,7 +160,7 @@ bool Viewer::drawFrame(bool renderScene) {
         std::vector<fs::path> files;
         files.swap(pendingCaptures_);
         if (!capture) {
-            message("capture: this window's surface cannot be read back");
+            scriptWriteFailed("capture: this window's surface cannot be read back");
         } else {
             VK_CHECK(vkDeviceWaitIdle(dev));
             const auto* bytes = static_cast<const uint8_t*>(captured.mapped());
@@ -163,9 +170,12 @@ bool Viewer::drawFrame(bool renderScene) {
             for (size_t i = 0; i < size_t(e.width) * e.height; ++i)
                 for (int c = 0; c < 4; ++c)
                     shot.pixels[i * 4 + c] = float(bytes[i * 4 + (bgra && c < 3 ? 2 - c : c)]) / 255.0f;
-            for (const fs::path& f : files)
-                if (Status s = image::writePng(f, shot); !s) message(s.error());
+            for (const fs::path& f : files) {
+                Status s = refuseInput(f, false);
+                if (s) s = image::writePng(f, shot);
+                if (!s) scriptWriteFailed("capture: " + s.error());
                 else message("captured " + f.string());
+            }
         }
     }
     return renderScene;
@@ -173,6 +183,7 @@ bool Viewer::drawFrame(bool renderScene) {
 
 Status Viewer::screenshot(const fs::path& path) {
     if (!haveImage_) return fail("%s: no frame rendered yet", path.string().c_str());
+    PRISM_TRY(refuseInput(path, false));
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
     return image::writePng(path, renderer_->readLdr());
 }

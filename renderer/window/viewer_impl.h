@@ -75,24 +75,33 @@ private:
     Result<std::unique_ptr<gpu::GpuScene>> uploadModel(const scene::Model& model);
     void useGpuScene(std::unique_ptr<gpu::GpuScene> gpuScene);
     void watchSceneFiles();  // the scene file and its environment file
-    void resetCameraFromScene();
+    void resetCameraFromScene();  // the camera controller from the scene's camera, also kept as fileCamera_
     Status recreateSwapchain();
     // One frame: acquire, record (scene unless renderScene is false: the last image is shown again, for
     // progress frames during a bake), blit, UI, submit, present. False when the window cannot present now.
     bool drawFrame(bool renderScene);
+    // The GPU timings of the frame recorded in `slot` into the stats, once its submission has completed.
+    void takeTimings(uint32_t slot);
     void handleInput(float dt);
     void pressKey(const std::string& name);
     void applyScript();
     void handleRequests();
     void checkReloads();
     void reloadShaders(Clock::time_point detected);
-    void reloadScene();
+    void reloadScene(bool environmentFileChanged);
     void dropFiles();
     Status screenshot(const fs::path& path);
     Status saveScene(const fs::path& path);
+    // One printable line (file names from a script or a drop may hold control bytes).
     void message(const std::string& text) const {
-        if (!o_.quiet) std::fprintf(stderr, "%s: %s\n", kTool, text.c_str());
+        if (!o_.quiet) std::fprintf(stderr, "%s: %s\n", kTool, log::printable(text).c_str());
     }
+    // Whether writing `path` would replace an input of the scene shown (a texture, a buffer, the environment);
+    // `scene` is the scene file itself, which saving may replace. Fails naming both.
+    Status refuseInput(const fs::path& path, bool saving) const;
+    // A script's write failed: the run ends with the error (exit 1), as an automated run must not pass without
+    // the files it was asked for.
+    void scriptWriteFailed(const std::string& error) { if (fatal_.empty()) fatal_ = o_.script.string() + ": " + error; }
     glm::vec2 viewport() const { return {float(renderer_->width()), float(renderer_->height())}; }
 
     ViewerOptions o_;
@@ -145,11 +154,14 @@ private:
         bool down = false;
     };
     std::deque<GestureStep> gesture_;
-    bool nextGestureStep();  // sets scriptedMouse_ from the next step; false (and fatal_) if its widget is gone  // frames of the click still to draw  // the window as presented, panel included (after the next frame)
+    bool nextGestureStep();  // sets scriptedMouse_ from the next step; false (and fatal_) if its widget is gone
     FileWatcher shaderWatcher_, sceneWatcher_;
     std::vector<fs::path> droppedModels_;  // the models now shown when they came from a drop (for saving)
     fs::path savePath_;
     size_t nextCamera_ = 0;  // C cycles through the glTF cameras
+    // The camera as the scene file gave it (st_.scene.camera follows the controller each frame): a reload
+    // resets the view only when the file's camera changed.
+    scene::Camera fileCamera_;
     std::vector<double> frameTimes_, hotReloadMs_;
     Clock::time_point lastFrame_{};
     std::optional<Clock::time_point> reloadPending_;  // a reload's detection time until its frame is presented

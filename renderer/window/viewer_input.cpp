@@ -126,11 +126,26 @@ void Viewer::applyScript() {
         else if (const auto* shot = std::get_if<ac::Screenshot>(&a)) pendingScreenshots_.push_back(shot->file);
         else if (const auto* cap = std::get_if<ac::Capture>(&a)) pendingCaptures_.push_back(cap->file);
         else if (std::holds_alternative<ac::Click>(a) || std::holds_alternative<ac::Drag>(a)) {
+            // Not before the third frame: a click started in the second was lost (measured: ImGui 1.86's
+            // auto-sized panel takes its place over its first frames), so it waits, as a person would.
+            if (frame_ < 2) return;
             const auto* drag = std::get_if<ac::Drag>(&a);
             const std::string& widget = drag ? drag->widget : std::get<ac::Click>(a).widget;
+            const char* what = drag ? "drag" : "click";
             const auto it = st_.widgets.find(widget);
             if (it == st_.widgets.end()) {
-                fatal_ = o_.script.string() + ": " + (drag ? "drag" : "click") + ": no widget '" + widget + "' in the panel";
+                fatal_ = o_.script.string() + ": " + what + ": no widget '" + widget + "' in the panel";
+                return;
+            }
+            // A widget below the window's edge (a small window, a long panel) cannot be clicked: say so rather
+            // than click nothing.
+            const glm::vec2 centre = glm::mix(it->second.first, it->second.second, drag ? drag->at : glm::vec2(0.5f));
+            const glm::vec2 window = ui_->displaySize();
+            if (centre.x < 0 || centre.y < 0 || centre.x >= window.x || centre.y >= window.y) {
+                char where[96];
+                std::snprintf(where, sizeof where, " is at (%.0f, %.0f), outside the %.0fx%.0f window", centre.x,
+                              centre.y, window.x, window.y);
+                fatal_ = o_.script.string() + ": " + what + ": the widget '" + widget + "'" + where;
                 return;
             }
             const glm::vec2 at = drag ? drag->at : glm::vec2(0.5f);
@@ -147,7 +162,8 @@ void Viewer::applyScript() {
             return;
         } else if (const auto* fly = std::get_if<ac::Fly>(&a)) cam.fly(fly->seconds, fly->move, fly->look, st_.flySpeed);
         else if (const auto* save = std::get_if<ac::Save>(&a)) {
-            if (Status s = saveScene(save->file); !s) message(s.error());
+            if (Status s = saveScene(save->file); !s) scriptWriteFailed("save: " + s.error());
+            else message("saved " + save->file.string());
         } else if (const auto* ev = std::get_if<ac::Exposure>(&a)) st_.scene.render.exposure = ev->ev;
         else if (const auto* tm = std::get_if<ac::Tonemap>(&a)) st_.scene.render.tonemap = tm->tonemap;
         else if (std::get_if<ac::Quit>(&a)) quitAfterFrame_ = true;

@@ -44,6 +44,7 @@ Status Viewer::loadEnvironment() {
 }
 
 void Viewer::resetCameraFromScene() {
+    fileCamera_ = st_.scene.camera;
     st_.camera = interact::CameraController::fromCamera(st_.scene.camera, st_.scene.model.bounds());
 }
 
@@ -66,7 +67,7 @@ void Viewer::reloadShaders(Clock::time_point detected) {
     reloadPending_ = detected;
 }
 
-void Viewer::reloadScene() {
+void Viewer::reloadScene(bool environmentFileChanged) {
     ++reloadAttempts_;
     auto loaded = scene::loadScene(o_.scenePath);
     if (!loaded) {
@@ -82,11 +83,12 @@ void Viewer::reloadScene() {
         return;
     }
     const scene::Scene& cur = st_.scene;
-    const bool newCamera = !sameCamera(next.camera, cur.camera);
-    const bool newEnv = !sameEnvironmentSource(next.environment, cur.environment);
+    const bool newCamera = !sameCamera(next.camera, fileCamera_);
+    // The same file, rewritten in the same poll as the scene file, is a new environment too.
+    const bool newEnv = !sameEnvironmentSource(next.environment, cur.environment) || environmentFileChanged;
     next.render.width = cur.render.width;  // the window owns the size
     next.render.height = cur.render.height;
-    if (!newCamera) next.camera = cur.camera;
+    const scene::Camera shown = cur.camera;
     const scene::Environment oldEnv = cur.environment;
     st_.scene = std::move(next);
     droppedModels_.clear();
@@ -97,6 +99,7 @@ void Viewer::reloadScene() {
             st_.scene.environment = oldEnv;
         }
     if (newCamera) resetCameraFromScene();
+    else st_.scene.camera = shown;  // the view the user has moved to stays
     if (st_.scene.render.msaa != renderer_->samples()) st_.requests.msaa = st_.scene.render.msaa;
     watchSceneFiles();
     st_.sceneStatus = "reloaded " + o_.scenePath.string();
@@ -110,7 +113,9 @@ void Viewer::checkReloads() {
     if (sceneChanges.empty()) return;
     const bool sceneFile = std::find(sceneChanges.begin(), sceneChanges.end(), o_.scenePath) != sceneChanges.end();
     if (sceneFile) {
-        reloadScene();
+        const bool envFile = std::any_of(sceneChanges.begin(), sceneChanges.end(),
+                                         [&](const fs::path& f) { return f != o_.scenePath; });
+        reloadScene(envFile);
     } else {  // the environment file alone
         ++reloadAttempts_;
         if (Status s = loadEnvironment(); !s) message("environment reload failed: " + s.error());
@@ -146,7 +151,16 @@ void Viewer::dropFiles() {
     }
 }
 
+Status Viewer::refuseInput(const fs::path& path, bool saving) const {
+    const fs::path in = scene::inputAt(st_.scene, path);
+    if (in.empty()) return {};
+    if (saving && scene::inputAt(st_.scene, o_.scenePath) == in && !scene::isGltfPath(o_.scenePath))
+        return {};  // the scene file: what saving is for
+    return fail("%s: is the input %s, which writing it would replace", path.string().c_str(), in.string().c_str());
+}
+
 Status Viewer::saveScene(const fs::path& path) {
+    PRISM_TRY(refuseInput(path, true));
     scene::Scene s = st_.scene;
     s.camera = st_.camera.camera();
     s.render.width = renderer_->width();

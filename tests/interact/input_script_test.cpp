@@ -107,7 +107,7 @@ struct Malformed {
 
 TEST(InputScript, MalformedEventsNameTheirPointer) {
     const Malformed cases[] = {
-        {R"({"frame": 0, "key": "A"}, {"frame": 1, "orbit": [1]})", "/events/1/orbit: expected [dx, dy]"},
+        {R"({"frame": 0, "key": "F"}, {"frame": 1, "orbit": [1]})", "/events/1/orbit: expected [dx, dy]"},
         {R"({"frame": 0, "orbit": [1, "2"]})", "/events/0/orbit: expected [dx, dy]"},
         {R"({"frame": 0, "orbit": {"dx": 1}})", "/events/0/orbit: expected [dx, dy]"},
         {R"({"frame": 0, "pan": [1, 2, 3]})", "/events/0/pan: expected [dx, dy]"},
@@ -124,6 +124,13 @@ TEST(InputScript, MalformedEventsNameTheirPointer) {
         {R"({"frame": 0, "key": ""})", "/events/0/key: expected non-empty string"},
         {R"({"frame": 0, "screenshot": null})", "/events/0/screenshot: expected non-empty string"},
         {R"({"frame": 0, "save": ["a.json"]})", "/events/0/save: expected non-empty string"},
+        {R"({"frame": 0, "key": "f"})", "/events/0/key: 'f' is no key of the window (keys: F, R, C, P, T, H, L, "
+                                        "F5, F12, Ctrl+S, Escape)"},
+        {R"({"frame": 0, "key": "NoSuchKey"})", "/events/0/key: 'NoSuchKey' is no key of the window (keys: F, R, "
+                                                "C, P, T, H, L, F5, F12, Ctrl+S, Escape)"},
+        {R"({"frame": 0, "screenshot": "shots/a.exr"})", "/events/0/screenshot: 'a.exr' must be a .png file"},
+        {R"({"frame": 0, "capture": "a.jpg"})", "/events/0/capture: 'a.jpg' must be a .png file"},
+        {R"({"frame": 0, "save": "scene.png"})", "/events/0/save: 'scene.png' must be a .json file"},
         {R"({"frame": 0, "exposure": "1"})", "/events/0/exposure: expected number"},
         {R"({"frame": 0, "exposure": -65})", "/events/0/exposure: expected EV in [-64, 64]"},
         {R"({"frame": 0, "tonemap": "filmic"})",

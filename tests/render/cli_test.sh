@@ -148,6 +148,12 @@ expect_error 1 "broken.json" out.png -- broken.json -o out.png
 printf '{"lights": [{"type": "directional", "intensity": "bright"}]}' > badtype.json
 expect_error 1 "/lights/0/intensity" out.png -- badtype.json -o out.png
 expect_error 1 "missing.json" out.png -- missing.json -o out.png
+# An image in the scene's place is named as one (it had failed as JSON: "syntax error ... last read: '#'").
+world=/usr/share/blender/datafiles/studiolights/world
+expect_error 1 "$world/studio.exr: is an EXR image, not a scene file (.json) or a glTF model (.gltf/.glb)" out.png -- \
+  "$world/studio.exr" -o out.png
+printf '#?RADIANCE\n' >sky.hdr
+expect_error 1 "sky.hdr: is an HDR image, not a scene file" out.png -- sky.hdr -o out.png
 expect_error 1 "IndexOutOfRange" out.png -- "$assimp/IndexOutOfRange/IndexOutOfRange.gltf" -o out.png
 expect_error 1 "BoxTextured.gltf" out.png -- "$assimp/MissingBin/BoxTextured.gltf" -o out.png
 printf '{"environment": {"hdr": "nope.hdr"}}' > nohdr.json

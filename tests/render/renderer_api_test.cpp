@@ -72,6 +72,26 @@ TEST(RendererApi, ResizeGivesTheImageOfARendererMadeAtThatSize) {
     EXPECT_FALSE((*r)->resize(0, 30).ok());
 }
 
+// A size whose targets the device cannot hold (lavapipe: one allocation at most 2 GiB; the MSAA colour image
+// at 16384x16384 x4 is 8.6 GB) fails with the reason and leaves the renderer at its old size, rendering as before.
+TEST(RendererApi, AResizeTheDeviceCannotHoldKeepsTheOldSize) {
+    scene::Scene s = sphereScene(96, 64);
+    const Gpu g = upload(s);
+    ASSERT_TRUE(g.scene && g.env);
+    auto r = passes::Renderer::create(test::gpu(), 96, 64, 4);
+    ASSERT_TRUE(r.ok()) << r.error();
+    const image::Image before = renderLdr(**r, s, g);
+    const Status huge = (*r)->resize(16384, 16384);
+    ASSERT_FALSE(huge.ok());
+    EXPECT_NE(huge.error().find("16384x16384: out of device memory for"), std::string::npos) << huge.error();
+    EXPECT_NE(huge.error().find("keeping 96x64"), std::string::npos) << huge.error();
+    EXPECT_EQ((*r)->width(), 96u);
+    EXPECT_EQ((*r)->height(), 64u);
+    const image::Image after = renderLdr(**r, s, g);
+    ASSERT_EQ(after.width, 96u);
+    EXPECT_EQ(after.pixels, before.pixels);
+}
+
 // A sphere over a floor with one shadow-casting sun: the shadow maps are cached across frames.
 scene::Scene shadowScene() {
     scene::Scene s = sphereScene(96, 64);

@@ -1,12 +1,12 @@
-# prism-render --window under Xvfb (xvfb-run from Debian's xvfb) with lavapipe and the validation layer on: scripted
+# prism-render --window under Xvfb (Debian's xvfb) with lavapipe and the validation layer on: scripted
 # input against headless renders, hot reload, drag and drop, and the no-display error. Not registered without
-# xvfb-run (tools/setup.sh installs it).
-find_program(XVFB_RUN xvfb-run)
-if(NOT XVFB_RUN)
-  message(STATUS "Window tests: skipped (no xvfb-run)")
+# Xvfb (tools/setup.sh installs it).
+find_program(XVFB Xvfb)
+if(NOT XVFB)
+  message(STATUS "Window tests: skipped (no Xvfb)")
   return()
 endif()
-set(cases scripted hot-reload scene-reload panel cameras drop no-display)
+set(cases scripted hot-reload scene-reload panel cameras drop no-display script-outputs reload-camera)
 find_program(TWM twm)  # a window manager for the minimise case (tools/packages.txt)
 if(TWM)
   list(APPEND cases minimize)

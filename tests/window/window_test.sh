@@ -23,7 +23,14 @@
 #               matches the headless render of the saved scene
 #   minimize    under a window manager (twm) the window is iconified and restored: nothing is drawn meanwhile,
 #               and the frames after it are the frames before it
-#   no-display  without DISPLAY/WAYLAND_DISPLAY --window fails with one clear line; headless still works
+#   no-display  without DISPLAY/WAYLAND_DISPLAY --window fails with one clear line; headless still works; the
+#               headless image's options (-o, --bench, --exr-layers, --exr-float, --stats) are refused with it
+#   script-outputs  a script's writes that cannot be made (onto the scene's own inputs, into a missing folder,
+#               a widget outside the window) fail the run with exit 1 and leave the inputs as they were; file
+#               names with control bytes are escaped; --frames ending a script early is reported; a two-frame
+#               --json run has its passes timed
+#   reload-camera  editing the scene file (its exposure) keeps the view the user moved to; the scene file and its
+#               HDR rewritten in the same poll reload both, and a broken HDR is reported
 set -u
 case_name=$1
 tool=$2
@@ -34,7 +41,33 @@ source "$(dirname "$0")/../support/cli_lib.sh"
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 src=$(cd "$(dirname "$0")/../.." && pwd)
 scene=$src/renderer/scene/default/default.json
-xvfb() { xvfb-run -a -s "-screen 0 1280x1024x24" "$@"; }
+# xvfb COMMAND...: COMMAND with a display of its own, an Xvfb server started for it and stopped after it; its
+# exit status is COMMAND's. Not xvfb-run: two of those started together (ctest -j2) failed now and then in
+# their own clean-up (exit 5, "problem while cleaning up temporary directory") after a client that exited 1.
+# -displayfd has the server pick a free display and say which once it accepts connections.
+xvfb() {
+  local numfile server display rc
+  numfile=$(mktemp "$work/xvfb.XXXXXX")
+  Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$numfile" 2>"$numfile.log" &
+  server=$!
+  for _ in $(seq 200); do
+    [ -s "$numfile" ] && break
+    sleep 0.05
+  done
+  display=$(head -n 1 "$numfile")
+  if [ -z "$display" ]; then
+    echo "Xvfb did not start: $(cat "$numfile.log")" >&2
+    kill "$server" 2>/dev/null
+    rm -f "$numfile" "$numfile.log"
+    return 125
+  fi
+  DISPLAY=:$display "$@"
+  rc=$?
+  kill "$server" 2>/dev/null
+  wait "$server" 2>/dev/null
+  rm -f "$numfile" "$numfile.log"
+  return $rc
+}
 
 # window_run WHAT ARGS...: prism-render ARGS under Xvfb (stdout in out.txt, stderr in err.txt); it must exit 0
 # without validation messages.
@@ -150,6 +183,16 @@ JSON
   info_line s2.png >info.txt
   grep -qE '"stats":\[\{"max":0(\.0)?,' info.txt || fail "hot reload: red is not zero after the fix: $(cat info.txt)"
   if "$image_tool" compare s0.png s2.png --min-psnr 40 >/dev/null 2>&1; then fail "hot reload: the fix is not visible"; fi
+  # --shader-dir is used from the first frame, not only for later edits: a new run starts red-free, and one
+  # started with the broken shader fails as PRISM_SHADER_DIR would.
+  window_run "start from --shader-dir" "$scene" --window --size 320x180 --frames 3 --screenshot s3.png --shader-dir sh
+  info_line s3.png >info.txt
+  grep -qE '"stats":\[\{"max":0(\.0)?,' info.txt || fail "--shader-dir: the first frames used other shaders: $(cat info.txt)"
+  { cat orig.glsl; echo "this is not GLSL"; } >$comp
+  xvfb "$tool" "$scene" --window --size 320x180 --frames 3 --shader-dir sh >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "a broken shader in --shader-dir at start: exit $rc, expected 1"
+  grep -q "composite.glsl:[0-9]*: error" err.txt || fail "a broken shader at start: no file:line error: $(cat err.txt)"
   ;;
 scene-reload)
   world=/usr/share/blender/datafiles/studiolights/world
@@ -307,8 +350,104 @@ JSON
 no-display)
   unset DISPLAY WAYLAND_DISPLAY
   expect_error 1 "cannot open a display" - -- "$scene" --window --frames 1
+  for opt in "-o/--output:-o x.png" "--bench:--bench 3" "--exr-layers:--exr-layers depth" "--exr-float:--exr-float" \
+             "--stats:--stats"; do
+    # shellcheck disable=SC2086
+    expect_error 2 "${opt%%:*} is for headless rendering, not --window" - -- "$scene" --window --frames 1 ${opt#*:}
+  done
+  [ ! -e x.png ] || fail "--window -o wrote x.png"
   expect_ok "$scene" -o h.png --size 64x36 -q
   [ -s h.png ] || fail "headless without a display wrote no image"
+  ;;
+script-outputs)
+  cp -r /usr/share/assimp/models/glTF2/BoxTextured-glTF box
+  model=box/BoxTextured.gltf
+  md5sum box/* >inputs.md5
+  # script_fails NAME SCRIPT-JSON EXPECTED-STDERR: the run exits 1 with that line, the inputs unchanged.
+  script_fails() {
+    printf '%s' "$2" >"$1.json"
+    xvfb "$tool" "$model" --window --size 320x180 --script "$1.json" >out.txt 2>err.txt
+    rc=$?
+    [ "$rc" -eq 1 ] || fail "$1: exit $rc, expected 1: $(cat err.txt)"
+    no_validation "$1"
+    grep -qF -- "$3" err.txt || fail "$1: expected '$3' in: $(cat err.txt)"
+    md5sum -c --quiet inputs.md5 >/dev/null 2>&1 || fail "$1: the model's files were changed"
+  }
+  # A save must name a .json file (the script's own check), so the model is reached through a link.
+  ln -s BoxTextured.gltf box/link.json
+  md5sum box/BoxTextured.gltf box/BoxTextured0.bin box/CesiumLogoFlat.png >inputs.md5
+  script_fails save-input '[{"frame": 1, "save": "box/link.json"}, {"frame": 2, "quit": true}]' \
+    "save: box/link.json: is the input box/BoxTextured.gltf, which writing it would replace"
+  ln -s CesiumLogoFlat.png box/tex-link.png
+  script_fails shot-input '[{"frame": 2, "screenshot": "box/tex-link.png"}, {"frame": 3, "quit": true}]' \
+    "screenshot: box/tex-link.png: is the input"
+  script_fails capture-input '[{"frame": 2, "capture": "box/tex-link.png"}, {"frame": 3, "quit": true}]' \
+    "capture: box/tex-link.png: is the input"
+  script_fails shot-nodir '[{"frame": 2, "screenshot": "nodir/a.png"}, {"frame": 3, "quit": true}]' \
+    "screenshot: nodir/a.png: cannot write: No such file or directory"
+  script_fails save-nodir '[{"frame": 2, "save": "nodir/a.json"}, {"frame": 3, "quit": true}]' \
+    "save: nodir/a.json: cannot write: No such file or directory"
+  # The panel is taller than a 320x180 window: its lower buttons are outside it.
+  script_fails click-outside '[{"frame": 1, "click": "screenshot (F12)"}, {"frame": 20, "quit": true}]' \
+    "click: the widget 'screenshot (F12)' is at"
+  # A click in the second frame is not lost (it waits for the panel's layout).
+  printf '[{"frame": 1, "click": "screenshot (F12)"}, {"frame": 20, "quit": true}]' >click1.json
+  window_run "click at frame 1" "$model" --window --size 1280x720 --script click1.json
+  ls BoxTextured-*.png >/dev/null 2>&1 || fail "a click at frame 1 was lost: $(cat err.txt)"
+  # Control bytes of a dropped file's name are escaped in the message, not written raw.
+  printf '[{"frame": 1, "drop": ["no\\u001bfile.glb"]}, {"frame": 2, "quit": true}]' >esc.json
+  window_run "escaped drop" "$model" --window --size 320x180 --script esc.json
+  grep -qF 'no\x1bfile.glb' err.txt || fail "the dropped name is not escaped: $(cat -v err.txt)"
+  if grep -q $'\x1b' err.txt; then fail "a raw ESC reached stderr: $(cat -v err.txt)"; fi
+  # --frames ending the script early is said; two frames have timed passes in --json.
+  printf '[{"frame": 1, "orbit": [5, 0]}, {"frame": 8, "screenshot": "late.png"}, {"frame": 9, "quit": true}]' >long.json
+  window_run "short --frames" "$model" --window --size 320x180 --script long.json --frames 2 --json
+  grep -q "warning: .*long.json: the run ended before the script did: 2 of its 3 events not played" err.txt ||
+    fail "--frames cutting the script short is not reported: $(cat err.txt)"
+  python3 -c '
+import json, sys
+j = json.loads(open(sys.argv[1]).read())
+assert j["frames"] == 2 and "blit + panel" in j["passes"] and j["gpuMs"] > 0, j' out.txt ||
+    fail "a two-frame --json run has no timed passes: $(cat out.txt)"
+  ;;
+reload-camera)
+  world=/usr/share/blender/datafiles/studiolights/world
+  cp $world/studio.exr env.exr
+  write_scene() {  # EV: the scene file, replaced in one rename
+    cat >scene.tmp <<JSON
+{"models": [{"shape": "sphereGrid", "rows": 2, "columns": 3}],
+ "camera": {"orbit": {"target": [0, 0, 0], "theta": 0, "phi": 80, "radius": 12}},
+ "environment": {"hdr": "env.exr"},
+ "render": {"width": 320, "height": 180, "exposure": $1}}
+JSON
+    mv scene.tmp scene.json
+  }
+  write_scene 0
+  cat >script.json <<'JSON'
+[{"frame": 2, "orbit": [120, 30]}, {"frame": 3, "save": "moved.json"},
+ {"frame": 4, "waitReload": 120}, {"frame": 5, "save": "edited.json"},
+ {"frame": 6, "waitReload": 120}, {"frame": 7, "save": "both.json"},
+ {"frame": 8, "quit": true}]
+JSON
+  xvfb "$tool" scene.json --window --script script.json >out.txt 2>err.txt &
+  pid=$!
+  wait_for moved.json || fail "reload-camera: moved.json never written: $(tail -3 err.txt)"
+  write_scene 1
+  wait_for edited.json || fail "reload-camera: edited.json never written: $(tail -3 err.txt)"
+  # The HDR broken and the scene edited in one go: both are reloaded, the HDR's failure reported.
+  echo "not an hdr" >env.tmp && mv env.tmp env.exr && write_scene 2
+  wait $pid
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "reload-camera run: exit $rc: $(tail -5 err.txt)"
+  no_validation reload-camera run
+  python3 - moved.json edited.json both.json <<'PY' || fail "the view after a reload: $(cat moved.json edited.json both.json)"
+import json, sys
+m, e, b = (json.load(open(f)) for f in sys.argv[1:])
+assert m["camera"]["lookAt"] == e["camera"]["lookAt"] == b["camera"]["lookAt"], "the moved view was reset"
+assert e["render"]["exposure"] == 1 and b["render"]["exposure"] == 2, "the edits were not loaded"
+PY
+  grep -q "environment reload failed, keeping the last one: .*env.exr" err.txt ||
+    fail "the broken HDR rewritten with the scene file was not reported: $(cat err.txt)"
   ;;
 *)
   echo "unknown case $case_name"
