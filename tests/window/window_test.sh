@@ -79,6 +79,14 @@ window_run() {
   [ "$rc" -eq 0 ] || fail "$what: exit $rc: $(tail -5 err.txt)"
   no_validation "$what"
 }
+# background_done WHAT: waits for the window run in the background ($pid), which must have exited 0 without
+# validation messages.
+background_done() {
+  wait "$pid"
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "$1: exit $rc: $(tail -5 err.txt)"
+  no_validation "$1"
+}
 # wait_for FILE: until the window run in the background ($pid) has written FILE (at most 2 minutes); fails when
 # the run ended without it.
 wait_for() {
@@ -171,10 +179,7 @@ JSON
     orig.glsl >edit.tmp
   grep -q 'vec4(0.0, toneMap' edit.tmp || fail "hot reload: the test's edit no longer matches composite.glsl"
   mv edit.tmp $comp
-  wait $pid
-  rc=$?
-  [ "$rc" -eq 0 ] || fail "hot reload run: exit $rc: $(tail -5 err.txt)"
-  no_validation hot reload run
+  background_done "hot reload run"
   grep -q "composite.glsl:[0-9]*: error" err.txt || fail "hot reload: no file:line compile error reported: $(cat err.txt)"
   grep -q "shaders reloaded in" err.txt || fail "hot reload: no successful reload reported: $(cat err.txt)"
   grep -q '"hotReloadMs":\[[0-9.]*\]' out.txt || fail "hot reload: --json hotReloadMs: $(cat out.txt)"
@@ -224,10 +229,7 @@ JSON
   wait_for r1.png || fail "scene reload: r1.png never written after the scene edit: $(tail -3 err.txt)"
   headless scene.json h1.png
   cp $world/forest.exr env.tmp && mv env.tmp env.exr
-  wait $pid
-  rc=$?
-  [ "$rc" -eq 0 ] || fail "scene reload run: exit $rc: $(tail -5 err.txt)"
-  no_validation scene reload run
+  background_done "scene reload run"
   headless scene.json h2.png
   same r0.png h0.png
   "$image_tool" compare rb.png r0.png --min-psnr inf >/dev/null 2>&1 || fail "a broken scene file changed the image"
@@ -436,10 +438,7 @@ JSON
   wait_for edited.json || fail "reload-camera: edited.json never written: $(tail -3 err.txt)"
   # The HDR broken and the scene edited in one go: both are reloaded, the HDR's failure reported.
   echo "not an hdr" >env.tmp && mv env.tmp env.exr && write_scene 2
-  wait $pid
-  rc=$?
-  [ "$rc" -eq 0 ] || fail "reload-camera run: exit $rc: $(tail -5 err.txt)"
-  no_validation reload-camera run
+  background_done "reload-camera run"
   python3 - moved.json edited.json both.json <<'PY' || fail "the view after a reload: $(cat moved.json edited.json both.json)"
 import json, sys
 m, e, b = (json.load(open(f)) for f in sys.argv[1:])
