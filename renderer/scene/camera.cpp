@@ -77,9 +77,11 @@ glm::mat4 projectionMatrix(const Camera& camera, float imageAspect) {
 Camera lookAtCamera(glm::vec3 eye, glm::vec3 target, glm::vec3 up) {
     Camera c;
     c.name = "look-at";
-    glm::vec3 forward = target - eye;
-    forward = glm::length(forward) > 0 ? glm::normalize(forward) : glm::vec3(0, 0, -1);
-    glm::vec3 hint = glm::length(up) > 0 ? glm::normalize(up) : glm::vec3(0, 1, 0);
+    // robustNormalize: a target 1e30 away, or an up of 1e-30, is still a direction (|v|^2 leaves float's range).
+    glm::vec3 forward = robustNormalize(target - eye);
+    if (forward == glm::vec3(0)) forward = glm::vec3(0, 0, -1);
+    glm::vec3 hint = robustNormalize(up);
+    if (hint == glm::vec3(0)) hint = glm::vec3(0, 1, 0);
     const float along = glm::dot(forward, hint);
     if (std::abs(along) > 0.9999f) {
         // Looking along the up vector: continue the roll an orbit has just before the pole (theta 0 = from +Z):

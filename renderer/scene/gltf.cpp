@@ -50,10 +50,11 @@ Result<glm::mat4> localMatrix(const tinygltf::Node& n, size_t index) {
     }
     if (!n.rotation.empty()) {
         if (n.rotation.size() != 4) return fail("node %zu: rotation must have 4 numbers", index);
-        glm::quat q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
-        const float len = glm::length(q);
-        if (!(len > 0) || !std::isfinite(len)) return fail("node %zu: rotation is not a unit quaternion", index);
-        m *= glm::mat4_cast(q / len);  // exporters round; a slightly off quaternion must not scale
+        // Exporters round, so a slightly off quaternion is normalised (it must not scale), robustly: one of
+        // length 1e20 or 1e-30 had overflowed or underflowed float to a refusal.
+        const glm::dvec4 q = robustNormalize(glm::dvec4(n.rotation[0], n.rotation[1], n.rotation[2], n.rotation[3]));
+        if (q == glm::dvec4(0)) return fail("node %zu: rotation is not a unit quaternion", index);
+        m *= glm::mat4_cast(glm::quat(float(q.w), float(q.x), float(q.y), float(q.z)));
     }
     if (!n.scale.empty()) {
         if (n.scale.size() != 3) return fail("node %zu: scale must have 3 numbers", index);
@@ -135,8 +136,9 @@ Result<Light> convertLight(const tinygltf::Light& l, size_t index, const glm::ma
             return fail("light %zu: need 0 <= innerConeAngle < outerConeAngle <= pi/2", index);
     }
     out.position = glm::vec3(world[3]);
-    const glm::vec3 d = glm::mat3(world) * glm::vec3(0, 0, -1);  // lights shine down their local -Z
-    if (glm::length(d) > 0) out.direction = glm::normalize(d);
+    // Lights shine down their local -Z; robustNormalize keeps it under a node scale of 1e20 (|d|^2 = Inf).
+    const glm::vec3 d = robustNormalize(glm::mat3(world) * glm::vec3(0, 0, -1));
+    if (d != glm::vec3(0)) out.direction = d;
     return out;
 }
 

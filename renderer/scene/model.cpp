@@ -67,8 +67,8 @@ void appendModel(Model& dst, Model&& src, const glm::mat4& transform) {
     const glm::mat3 linear(transform);
     for (Light& l : src.lights) {
         l.position = glm::vec3(transform * glm::vec4(l.position, 1.0f));
-        glm::vec3 d = linear * l.direction;
-        if (glm::length(d) > 0) l.direction = glm::normalize(d);
+        const glm::vec3 d = robustNormalize(linear * l.direction);  // a scale of 1e20 must not lose it
+        if (d != glm::vec3(0)) l.direction = d;
         dst.lights.push_back(std::move(l));
     }
     for (Camera& c : src.cameras) {

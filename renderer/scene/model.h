@@ -7,6 +7,7 @@
 // coordinates as glTF: (0,0) is the top-left of the image (row 0), no flip anywhere.
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -178,6 +179,19 @@ struct Model {
 // The index in model.cameras (node order, the order glTF viewers list them) of the first camera called `name`,
 // or -1; `count`, when given, gets how many are called so (names need not be unique in glTF).
 int64_t findCamera(const Model& model, const std::string& name, size_t* count = nullptr);
+
+// v / |v| without overflow or underflow: scaled by its largest |component| first, so [1e20, -1e20, 0] (whose
+// squared length is Inf in float) and [1e-30, -1e-30, 0] (whose squared length is 0) keep their direction;
+// plain normalisation gave a NaN or zero vector, e.g. a light that lit nothing. Zero (or non-finite) input
+// gives the zero vector, for the caller to refuse or replace.
+template <glm::length_t N, class T, glm::qualifier Q>
+glm::vec<N, T, Q> robustNormalize(const glm::vec<N, T, Q>& v) {
+    T largest = 0;
+    for (glm::length_t i = 0; i < N; ++i) largest = std::max(largest, std::abs(v[i]));
+    if (!(largest > 0) || !std::isfinite(largest)) return glm::vec<N, T, Q>(0);
+    const glm::vec<N, T, Q> scaled = v / largest;  // largest component +-1: the length is in [1, sqrt(N)]
+    return scaled / glm::length(scaled);
+}
 
 // The largest world coordinate a model may reach: squared distances (lighting, camera framing, depth) stay
 // finite in float below ~1.8e19, and a sphere of radius 1e19 had rendered as one flat colour with exit 0.

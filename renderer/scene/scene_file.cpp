@@ -207,10 +207,25 @@ public:
         const Json* j = find(object, key);
         return j ? vec3(*j, pointer + "/" + key, r) : def;
     }
+    // An array of n numbers as doubles, for values whose size does not matter (directions, quaternions).
+    static std::vector<double> doubles(const Json& j, const std::string& pointer, size_t n) {
+        if (!j.is_array() || j.size() != n ||
+            !std::all_of(j.begin(), j.end(), [](const Json& e) { return e.is_number(); }))
+            bad(pointer, "expected array of " + std::to_string(n) + " numbers");
+        std::vector<double> v;
+        for (const Json& e : j) v.push_back(e.get<double>());
+        return v;
+    }
+    // Any non-zero vector, as its direction. Normalised in double after scaling by the largest component
+    // (robustNormalize), so [1e20, -1e20, 0] and [1e-30, -1e-30, 0] are the direction of [1, -1, 0]: the first
+    // had overflowed in float (a light that lit nothing), the second been refused as the zero vector.
     static glm::vec3 direction(const Json& object, const std::string& pointer, const char* key, glm::vec3 def) {
-        const glm::vec3 d = vec3(object, pointer, key, def);
-        if (glm::length(d) < 1e-20f) bad(pointer + "/" + key, "must not be the zero vector");
-        return glm::normalize(d);
+        const Json* j = find(object, key);
+        if (!j) return def;
+        const auto v = doubles(*j, pointer + "/" + key, 3);
+        const glm::dvec3 d = robustNormalize(glm::dvec3(v[0], v[1], v[2]));
+        if (d == glm::dvec3(0)) bad(pointer + "/" + key, "must not be the zero vector");
+        return glm::vec3(d);
     }
 
     // A path relative to the scene file's directory (absolute paths stay), which must name an existing file.
@@ -296,10 +311,12 @@ glm::mat4 parseTransform(const Json& j, const std::string& ptr) {
     const glm::vec3 t = Reader::vec3(j, ptr, "translation", glm::vec3(0));
     glm::quat q(1, 0, 0, 0);
     if (const Json* rot = Reader::find(j, "rotation")) {
-        const auto v = Reader::numbers(*rot, ptr + "/rotation", 4, 4);
-        q = glm::quat(v[3], v[0], v[1], v[2]);  // the file is xyzw (glTF), glm's constructor wxyz
-        if (glm::length(q) < 1e-20f) bad(ptr + "/rotation", "must not be the zero quaternion");
-        q = glm::normalize(q);
+        // Any non-zero quaternion, normalised as a direction is (Reader::direction): [0, 1e20, 0, 1e20] had
+        // become the zero matrix, and [0, 1e-30, 0, 1e-30] been refused as zero.
+        const auto v = Reader::doubles(*rot, ptr + "/rotation", 4);
+        const glm::dvec4 n = robustNormalize(glm::dvec4(v[0], v[1], v[2], v[3]));
+        if (n == glm::dvec4(0)) bad(ptr + "/rotation", "must not be the zero quaternion");
+        q = glm::quat(float(n.w), float(n.x), float(n.y), float(n.z));  // the file is xyzw (glTF), glm's constructor wxyz
     }
     glm::vec3 s(1);
     if (const Json* sc = Reader::find(j, "scale")) s = sc->is_number() ? glm::vec3(Reader::number(*sc, ptr + "/scale"))
@@ -521,7 +538,7 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
             const glm::vec3 eye = Reader::vec3(Reader::require(*l, lp, "eye"), lp + "/eye");
             const glm::vec3 target = Reader::vec3(*l, lp, "target", centre);
             const glm::vec3 up = Reader::direction(*l, lp, "up", glm::vec3(0, 1, 0));
-            if (glm::length(target - eye) < 1e-20f) bad(lp + "/target", "must differ from eye");
+            if (target == eye) bad(lp + "/target", "must differ from eye");  // any other difference is a direction
             c = lookAtCamera(eye, target, up);
         } else if (const Json* o = Reader::find(j, "orbit")) {
             const std::string op = ptr + "/orbit";

@@ -178,6 +178,28 @@ TEST(GltfScene, PunctualLightsWithNodeTransforms) {
     EXPECT_EQ(model->lights[2].intensity, 3.0f);
 }
 
+// A node scaled by 1e20 (the squared length of its -Z axis is Inf in float) and a quaternion of length 1e20 keep
+// their direction: the light had lost its direction (it lit nothing) and the quaternion had been refused.
+TEST(GltfScene, HugeNodeScalesAndQuaternionsKeepTheirDirection) {
+    GltfBuilder b = withTriangle();
+    b.j["extensionsUsed"] = {"KHR_lights_punctual"};
+    b.j["extensions"]["KHR_lights_punctual"]["lights"] = json::array({{{"type", "directional"}}});
+    b.j["nodes"].push_back({{"scale", {1e20, 1e20, 1e20}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    b.j["nodes"].push_back({{"rotation", {0, 1e20, 0, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    b.j["nodes"].push_back({{"rotation", {0, 1e-30, 0, 0}}, {"mesh", 0}});
+    auto model = importGltf(b.write(testDir(), "huge"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->lights.size(), 2u);
+    const glm::vec3 down = model->lights[0].direction, turned = model->lights[1].direction;
+    EXPECT_NEAR(down.x, 0.0f, 1e-6f);
+    EXPECT_NEAR(down.z, -1.0f, 1e-6f);
+    EXPECT_NEAR(turned.x, 0.0f, 1e-6f);
+    EXPECT_NEAR(turned.z, 1.0f, 1e-6f);  // a half turn about +Y
+    ASSERT_EQ(model->instances.size(), 1u);
+    expectMat(model->instances[0].world, glm::mat4(glm::vec4(-1, 0, 0, 0), glm::vec4(0, 1, 0, 0),
+                                                   glm::vec4(0, 0, -1, 0), glm::vec4(0, 0, 0, 1)));
+}
+
 // Lights the KHR_lights_punctual schema does not allow: negative or beyond a float (1e39 is valid JSON, Inf as a
 // float), a colour outside 0..1. Each is an error naming the light and the value (they had rendered Inf and
 // negative pixels).

@@ -142,6 +142,15 @@ expect_ok "$scene" -o s.png --size 64x36 --stats
 grep -q "shade" err.txt || fail "--stats does not list the shade pass: $(cat err.txt)"
 grep -q "visibility path" err.txt || fail "--stats does not name the path: $(cat err.txt)"
 
+# A light direction of any length lights as its direction does ([1e20, -1e20, 0] had overflowed: no light).
+printf '{"models": [{"shape": "sphere"}], "environment": {"uniform": 0}, "render": {"width": 32, "height": 32, "msaa": 1},
+  "lights": [{"type": "directional", "direction": [1, -1, 0], "intensity": 3}, {"type": "spot", "position": [0, 0, 2],
+  "direction": [0, 0, -1], "intensity": 5}]}' > unit-dir.json
+sed 's/\[1, -1, 0\]/[1e20, -1e20, 0]/; s/\[0, 0, -1\]/[0, 0, -1e20]/' unit-dir.json > huge-dir.json
+expect_ok unit-dir.json -o unit-dir.png -q
+expect_ok huge-dir.json -o huge-dir.png -q
+cmp -s unit-dir.png huge-dir.png || fail "light directions [1e20, -1e20, 0] and [0, 0, -1e20] do not light as unit ones"
+
 # --- bad input: one line naming the file and the problem, exit 1, no output ---
 printf '{"models": [' > broken.json
 expect_error 1 "broken.json" out.png -- broken.json -o out.png

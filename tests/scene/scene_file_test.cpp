@@ -398,6 +398,42 @@ TEST(SceneFile, GltfFileAsTheScene) {
     }
 }
 
+// Directions, up vectors and quaternions of any non-zero size keep their direction. [1e20, -1e20, 0] had
+// overflowed (its squared length is Inf in float): the light lit nothing and the quaternion erased the model;
+// [1e-30, -1e-30, 0] had been refused as "the zero vector".
+TEST(SceneFile, HugeAndTinyVectorsKeepTheirDirection) {
+    const glm::vec3 diagonal = glm::normalize(glm::vec3(1, -1, 0));
+    for (const std::string d : {"[1, -1, 0]", "[1e20, -1e20, 0]", "[1e-30, -1e-30, 0]", "[1e-300, -1e-300, 0]",
+                                "[1e300, -1e300, 0]"}) {
+        SCOPED_TRACE(d);
+        const Scene s = mustParse(R"({"lights": [{"type": "directional", "direction": )" + d +
+                                  R"(}, {"type": "spot", "direction": )" + d + "}]}");
+        ASSERT_EQ(s.model.lights.size(), 2u);
+        for (const Light& l : s.model.lights) expectNear(l.direction, diagonal);
+    }
+    // The up vector: only its direction counts.
+    const Scene plain = mustParse(R"({"camera": {"lookAt": {"eye": [3, 1, 5], "target": [0, 0, 0]}}})");
+    for (const std::string up : {"[0, 1e-30, 0]", "[0, 1e20, 0]", "[0, 1e300, 0]"}) {
+        SCOPED_TRACE(up);
+        const Scene s = mustParse(R"({"camera": {"lookAt": {"eye": [3, 1, 5], "target": [0, 0, 0], "up": )" + up + "}}}");
+        for (int c = 0; c < 4; ++c) expectNear(glm::vec3(s.camera.world[c]), glm::vec3(plain.camera.world[c]));
+    }
+    // A target far away: the view direction is towards it (|target - eye|^2 had been Inf).
+    const Scene far = mustParse(R"({"camera": {"lookAt": {"eye": [0, 0, 0], "target": [0, 0, -1e30]}}})");
+    expectNear(forwardOf(far.camera), {0, 0, -1});
+    expectNear(glm::vec3(far.camera.world[1]), {0, 1, 0});
+    // Quaternions: [0, k, 0, k] is a quarter turn about +Y for every k > 0.
+    const Scene q = mustParse(R"({"models": [{"shape": "cube", "rotation": [0, 1, 0, 1]},
+                                             {"shape": "cube", "rotation": [0, 1e-30, 0, 1e-30]},
+                                             {"shape": "cube", "rotation": [0, 1e20, 0, 1e20]},
+                                             {"shape": "cube", "rotation": [0, 1e300, 0, 1e300]}]})");
+    ASSERT_EQ(q.model.instances.size(), 4u);
+    expectNear(glm::vec3(q.model.instances[0].world * glm::vec4(1, 0, 0, 0)), {0, 0, -1});
+    for (size_t i = 1; i < 4; ++i)
+        for (int c = 0; c < 4; ++c)
+            expectNear(glm::vec3(q.model.instances[i].world[c]), glm::vec3(q.model.instances[0].world[c]));
+}
+
 TEST(SceneFile, TheBundledDefaultSceneLoadsWithoutWarnings) {
     LogCapture log;
     auto s = loadScene(fs::path(PRISM_SOURCE_DIR) / kDefaultSceneRelativePath);
