@@ -89,7 +89,16 @@ constexpr Range kPositive{0, INFINITY, true, false};
 constexpr Range kNonNegative{0, INFINITY, false, false};
 constexpr Range kUnit{0, 1, false, false};
 
-void checkRange(const std::string& pointer, double v, const Range& r) {
+// The number as the file writes it (nlohmann prints the double it read, shortest round trip), and the float it
+// became where that reads differently: "1e-300 (0 in single precision)" (messages had said "got 0").
+std::string written(const Json& j, float v) {
+    std::string s = j.dump();
+    if (j.is_number_float() && number(double(v)) != number(j.get<double>())) s += " (" + number(v) + " in single precision)";
+    return s;
+}
+
+// `v` is the float the scene uses; `j` is what the file wrote, for the message.
+void checkRange(const std::string& pointer, const Json& j, float v, const Range& r) {
     const bool lowOk = r.loOpen ? v > r.lo : v >= r.lo;
     const bool highOk = r.hiOpen ? v < r.hi : v <= r.hi;
     if (lowOk && highOk) return;
@@ -97,7 +106,7 @@ void checkRange(const std::string& pointer, double v, const Range& r) {
     if (std::isinf(r.hi)) rule = std::string(r.loOpen ? "> " : ">= ") + number(r.lo);
     else if (std::isinf(r.lo)) rule = std::string(r.hiOpen ? "< " : "<= ") + number(r.hi);
     else rule = std::string("in ") + (r.loOpen ? "(" : "[") + number(r.lo) + ", " + number(r.hi) + (r.hiOpen ? ")" : "]");
-    bad(pointer, "must be " + rule + ", got " + number(v));
+    bad(pointer, "must be " + rule + ", got " + written(j, v));
 }
 
 class Reader {
@@ -137,7 +146,7 @@ public:
     }
     static float number(const Json& j, const std::string& pointer, const Range& r = kAny) {
         const float v = toFloat(j, pointer);
-        checkRange(pointer, v, r);
+        checkRange(pointer, j, v, r);
         return v;
     }
     static float number(const Json& object, const std::string& pointer, const char* key, float def,
@@ -162,7 +171,8 @@ public:
         if (!isInteger(j)) bad(pointer, "expected integer");
         const int64_t v = asInteger(j);
         if (v < lo || v > hi)
-            bad(pointer, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
+            // As written: v saturates at int64's ends (1e300 had been printed as 9223372036854775807).
+            bad(pointer, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + j.dump());
         return v;
     }
     static uint32_t count(const Json& object, const std::string& pointer, const char* key, uint32_t def, uint32_t lo,

@@ -171,6 +171,16 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         {R"({"lights": [{"type": "spot", "innerConeAngle": -5}]})",
          "scene.json: /lights/0/innerConeAngle: must be in [0, 90), got -5"},
         {R"({"lights": [{"type": "spot", "shadows": "yes"}]})", "scene.json: /lights/0/shadows: expected boolean"},
+        // Values are printed as the file writes them, with the float they became where that differs ("got 0"
+        // for 1e-300, and int64's end for 1e300, had been printed).
+        {R"({"lights": [{"type": "spot", "outerConeAngle": 1e-300}]})",
+         "scene.json: /lights/0/outerConeAngle: must be in (0, 90], got 1e-300 (0 in single precision)"},
+        {R"({"lights": [{"type": "point", "range": 1e-50}]})",
+         "scene.json: /lights/0/range: must be > 0, got 1e-50 (0 in single precision)"},
+        {R"({"models": [{"shape": "sphereGrid", "rows": 1e300}]})", "scene.json: /models/0/rows: must be in 1..64, got 1e+300"},
+        {R"({"models": [{"shape": "sphereGrid", "columns": 18446744073709551615}]})",
+         "scene.json: /models/0/columns: must be in 1..64, got 18446744073709551615"},
+        {R"({"render": {"width": -1e30}})", "scene.json: /render/width: must be in 1..16384, got -1e+30"},
     };
     LogCapture log;
     for (const Case& c : cases) EXPECT_EQ(errorOf(c.document), c.message) << c.document;
