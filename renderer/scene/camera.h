@@ -46,6 +46,17 @@ inline constexpr float kFramePhiDeg = 75.0f;
 inline constexpr float kFrameMargin = 1.05f;
 inline constexpr float kDefaultFovYDeg = 45.0f;
 
+// The limits of a camera's numbers, for scene files and glTF cameras alike (the largest is kMaxWorldCoordinate,
+// for the eye, near and far, and magnifications: squared distances beyond it leave float's range and a near or
+// far of 1e20 rendered flat grey).
+//   near >= kMinCameraNear: the composite pass reconstructs the sky's view rays at 1000 x near in front of the
+//     eye (clip depth 1e-3); a near of 1e-10 put that point within float rounding of the eye (a wrong sky) and
+//     geometry was clipped. At 1e-6 the point lies 1e-3 away, far above the rounding of eye coordinates.
+//   ymag, xmag >= kMinCameraMagnification: an ymag of 1e-9 rendered a broken image (a view 1e-9 high is below
+//     float's resolution of positions of order 1).
+inline constexpr float kMinCameraNear = 1e-6f;
+inline constexpr float kMinCameraMagnification = 1e-6f;
+
 // Distance from the centre at which a sphere of `radius` just fits (times kFrameMargin) both the vertical field
 // yfov (radians) and the horizontal field that yfov and `aspect` give.
 float frameDistance(float radius, float yfov, float aspect);

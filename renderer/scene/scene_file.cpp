@@ -88,6 +88,7 @@ constexpr Range kAny{};
 constexpr Range kPositive{0, INFINITY, true, false};
 constexpr Range kNonNegative{0, INFINITY, false, false};
 constexpr Range kUnit{0, 1, false, false};
+constexpr Range kWorldReach{-kMaxWorldCoordinate, kMaxWorldCoordinate};  // a position (model.h)
 
 // The number as the file writes it (nlohmann prints the double it read, shortest round trip), and the float it
 // became where that reads differently: "1e-300 (0 in single precision)" (messages had said "got 0").
@@ -545,7 +546,7 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
             const std::string lp = ptr + "/lookAt";
             Reader::expectObject(*l, lp);
             r.checkKeys(*l, lp, kLookAtKeys);
-            const glm::vec3 eye = Reader::vec3(Reader::require(*l, lp, "eye"), lp + "/eye");
+            const glm::vec3 eye = Reader::vec3(Reader::require(*l, lp, "eye"), lp + "/eye", kWorldReach);
             const glm::vec3 target = Reader::vec3(*l, lp, "target", centre);
             const glm::vec3 up = Reader::direction(*l, lp, "up", glm::vec3(0, 1, 0));
             if (target == eye) bad(lp + "/target", "must differ from eye");  // any other difference is a direction
@@ -557,7 +558,8 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
             const glm::vec3 target = Reader::vec3(*o, op, "target", centre);
             const float theta = Reader::number(*o, op, "theta", 0.0f);
             const float phi = Reader::number(*o, op, "phi", 90.0f, Range{0, 180, false, false});
-            const float dist = Reader::number(*o, op, "radius", frameDistance(radius, yfov, aspect), kPositive);
+            const float dist = Reader::number(*o, op, "radius", frameDistance(radius, yfov, aspect),
+                                              Range{0, kMaxWorldCoordinate, true, false});
             c = orbitCamera(target, theta, phi, dist);
         } else {
             c = frameBounds(bounds, aspect, yfov);
@@ -572,13 +574,22 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
         c.xmag = c.ymag * aspect;
         c.zfar = ortho ? distance + 2 * radius : 0.0f;
     }
+    // A user's placement must keep the eye within float's reach (an orbit of radius 2e19 rendered flat grey).
+    // The framing of the bounds is not checked: the models already are.
+    if (!placements.empty()) {
+        Bounds eye;
+        eye.extend(glm::vec3(c.world[3]));
+        const std::string at = placements[0] == "lookAt" ? ptr + "/lookAt/eye" : ptr + "/" + std::string(placements[0]);
+        if (std::string why = checkWorldReach(eye); !why.empty()) bad(at, "the eye " + why);
+    }
+    // The limits of camera.h (kMinCameraNear, kMinCameraMagnification).
     if (const Json* y = Reader::find(j, "ymag"); y && ortho) {
-        c.ymag = Reader::number(*y, ptr + "/ymag", kPositive);
+        c.ymag = Reader::number(*y, ptr + "/ymag", Range{kMinCameraMagnification, kMaxWorldCoordinate});
         c.xmag = c.ymag * aspect;
     }
-    c.znear = Reader::number(j, ptr, "near", c.znear, kPositive);
+    c.znear = Reader::number(j, ptr, "near", c.znear, Range{kMinCameraNear, kMaxWorldCoordinate});
     if (const Json* f = Reader::find(j, "far")) {
-        const float far = Reader::number(*f, ptr + "/far", kPositive);
+        const float far = Reader::number(*f, ptr + "/far", Range{0, kMaxWorldCoordinate, true, false});
         if (far <= c.znear) bad(ptr + "/far", "must be greater than near (" + number(c.znear) + "), got " + number(far));
         c.zfar = far;
     } else if (c.zfar != 0 && c.zfar <= c.znear) {

@@ -114,8 +114,23 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
          "scene.json: /camera/type: unknown value 'fisheye' (allowed: perspective, orthographic)"},
         {R"({"camera": {"fovY": 180}})", "scene.json: /camera/fovY: must be in (0, 180), got 180"},
         {R"({"camera": {"fovY": 0}})", "scene.json: /camera/fovY: must be in (0, 180), got 0"},
-        {R"({"camera": {"type": "orthographic", "ymag": 0}})", "scene.json: /camera/ymag: must be > 0, got 0"},
-        {R"({"camera": {"near": 0}})", "scene.json: /camera/near: must be > 0, got 0"},
+        {R"({"camera": {"type": "orthographic", "ymag": 0}})", "scene.json: /camera/ymag: must be in [1e-06, 1e+18], got 0"},
+        {R"({"camera": {"near": 0}})", "scene.json: /camera/near: must be in [1e-06, 1e+18], got 0"},
+        // Limits where float maths breaks: a near of 1e-10 rendered a wrong sky and clipped geometry, an ymag of
+        // 1e-9 a broken image, an eye, near or far of 1e20 flat grey (squared distances leave float's range).
+        {R"({"camera": {"near": 1e-10}})", "scene.json: /camera/near: must be in [1e-06, 1e+18], got 1e-10"},
+        {R"({"camera": {"near": 1e20}})", "scene.json: /camera/near: must be in [1e-06, 1e+18], got 1e+20"},
+        {R"({"camera": {"far": 1e20}})", "scene.json: /camera/far: must be in (0, 1e+18], got 1e+20"},
+        {R"({"camera": {"type": "orthographic", "ymag": 1e-9}})",
+         "scene.json: /camera/ymag: must be in [1e-06, 1e+18], got 1e-09"},
+        {R"({"camera": {"type": "orthographic", "ymag": 1e20}})",
+         "scene.json: /camera/ymag: must be in [1e-06, 1e+18], got 1e+20"},
+        {R"({"camera": {"lookAt": {"eye": [0, 0, 1e20]}}})",
+         "scene.json: /camera/lookAt/eye/2: must be in [-1e+18, 1e+18], got 1e+20"},
+        {R"({"camera": {"orbit": {"radius": 2e19}}})", "scene.json: /camera/orbit/radius: must be in (0, 1e+18], got 2e+19"},
+        {R"({"camera": {"orbit": {"target": [0, 0, 9e17], "radius": 9e17}}})",
+         "scene.json: /camera/orbit: the eye reaches 1.8e+18 in world space, beyond the 1e+18 that float positions and "
+         "distances hold"},
         {R"({"camera": {"near": 1, "far": 0.5}})", "scene.json: /camera/far: must be greater than near (1), got 0.5"},
         {R"({"camera": {"lookAt": {"eye": [0, 0, 1]}, "orbit": {}}})",
          "scene.json: /camera: give one of lookAt, orbit or gltf, not lookAt and orbit"},
@@ -124,7 +139,7 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
          "scene.json: /camera/lookAt/target: must differ from eye"},
         {R"({"camera": {"lookAt": {"eye": [0, 0, 1], "up": [0, 0, 0]}}})",
          "scene.json: /camera/lookAt/up: must not be the zero vector"},
-        {R"({"camera": {"orbit": {"radius": 0}}})", "scene.json: /camera/orbit/radius: must be > 0, got 0"},
+        {R"({"camera": {"orbit": {"radius": 0}}})", "scene.json: /camera/orbit/radius: must be in (0, 1e+18], got 0"},
         {R"({"camera": {"orbit": {"phi": 190}}})", "scene.json: /camera/orbit/phi: must be in [0, 180], got 190"},
         {R"({"camera": {"orbit": {"theta": "north"}}})", "scene.json: /camera/orbit/theta: expected number"},
         {R"({"camera": {"orbit": [0, 90, 3]}})", "scene.json: /camera/orbit: expected object"},
@@ -261,6 +276,18 @@ TEST(SceneFileErrors, GltfCameraNotFoundListsTheAvailableOnes) {
         ASSERT_FALSE(s.ok());
         EXPECT_EQ(s.error(), file.string() + ": /camera/gltf: " + message);
     }
+}
+
+// A glTF camera that its model's placement puts beyond float's reach is refused like an eye given there.
+TEST(SceneFileErrors, AGltfCameraBeyondTheWorldReachIsAnError) {
+    ScratchDir dir;
+    dir.write("m.glb", "x");
+    FakeGltf fake;
+    const fs::path file = dir.write("scene.json", R"({"models": [{"gltf": "m.glb", "scale": 3e17}], "camera": {"gltf": 0}})");
+    auto s = loadScene(file, fake.options());
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error(), file.string() + ": /camera/gltf: the eye reaches 1.5e+18 in world space, beyond the 1e+18 that "
+                                         "float positions and distances hold");
 }
 
 // Camera names need not be unique (the same model placed twice): a name picks the first in node order, with a

@@ -434,6 +434,17 @@ TEST(SceneFile, HugeAndTinyVectorsKeepTheirDirection) {
             expectNear(glm::vec3(q.model.instances[i].world[c]), glm::vec3(q.model.instances[0].world[c]));
 }
 
+// The camera's limits themselves load.
+TEST(SceneFile, CameraLimitsLoad) {
+    const Scene tiny = mustParse(R"({"camera": {"near": 1e-6, "far": 1e18, "lookAt": {"eye": [0, 0, -1e18]}}})");
+    EXPECT_FLOAT_EQ(tiny.camera.znear, 1e-6f);
+    EXPECT_FLOAT_EQ(tiny.camera.zfar, 1e18f);
+    EXPECT_FLOAT_EQ(tiny.camera.world[3].z, -1e18f);
+    const Scene ortho = mustParse(R"({"camera": {"type": "orthographic", "ymag": 1e-6, "orbit": {"radius": 1e18}}})");
+    EXPECT_FLOAT_EQ(ortho.camera.ymag, 1e-6f);
+    EXPECT_NEAR(ortho.camera.world[3].z, 1e18f, 1e12f);
+}
+
 TEST(SceneFile, TheBundledDefaultSceneLoadsWithoutWarnings) {
     LogCapture log;
     auto s = loadScene(fs::path(PRISM_SOURCE_DIR) / kDefaultSceneRelativePath);

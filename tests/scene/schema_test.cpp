@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -96,6 +97,40 @@ TEST(SceneSchema, EveryEnumMatchesTheReader) {
         EXPECT_TRUE(parseScene(R"({"models": [{"shape": )" + shape.dump() + "}]}", "s.json").ok()) << shape;
     for (const Json& type : types)
         EXPECT_TRUE(parseScene(R"({"lights": [{"type": )" + type.dump() + "}]}", "s.json").ok()) << type;
+}
+
+// The camera's numeric limits in the schema are the reader's: each bound loads, a value just beyond it does not.
+TEST(SceneSchema, CameraLimitsMatchTheReader) {
+    const Json schema = readSchema();
+    const Json& camera = objectAt(schema, "/camera").at("properties");
+    const Json& orbit = objectAt(schema, "/camera/orbit").at("properties");
+    const Json& eye = objectAt(schema, "/camera/lookAt").at("properties").at("eye").at("items");
+    auto loads = [](const Json& cam) { return parseScene(Json{{"camera", cam}}.dump(), "s.json").ok(); };
+    const struct {
+        const char* what;
+        double lo, hi;
+        std::function<Json(double)> camera;
+    } limits[] = {
+        {"near", camera.at("near").at("minimum"), camera.at("near").at("maximum"),
+         [](double v) { return Json{{"near", v}}; }},
+        {"far", 0, camera.at("far").at("maximum"), [](double v) { return Json{{"near", 1e-6}, {"far", v}}; }},
+        {"ymag", camera.at("ymag").at("minimum"), camera.at("ymag").at("maximum"),
+         [](double v) { return Json{{"type", "orthographic"}, {"ymag", v}}; }},
+        {"orbit radius", 0, orbit.at("radius").at("maximum"),
+         [](double v) { return Json{{"orbit", {{"radius", v}}}}; }},
+        {"eye", eye.at("minimum"), eye.at("maximum"), [](double v) { return Json{{"lookAt", {{"eye", {0, v, 1}}}}}; }},
+    };
+    EXPECT_EQ(camera.at("far").at("exclusiveMinimum"), 0);
+    EXPECT_EQ(orbit.at("radius").at("exclusiveMinimum"), 0);
+    for (const auto& l : limits) {
+        SCOPED_TRACE(l.what);
+        if (l.lo != 0) {
+            EXPECT_TRUE(loads(l.camera(l.lo)));
+            EXPECT_FALSE(loads(l.camera(l.lo < 0 ? l.lo * 1.01 : l.lo * 0.99)));
+        }
+        EXPECT_TRUE(loads(l.camera(l.hi)));
+        EXPECT_FALSE(loads(l.camera(l.hi * 1.01)));
+    }
 }
 
 }  // namespace
