@@ -216,11 +216,20 @@ Status lights(const json& doc) {
     if (lp == ext->end()) return {};
     const std::string w = "extensions.KHR_lights_punctual";
     PRISM_TRY(fields(*lp, w, {{"lights", Kind::Objects}}));
-    return each(*lp, "lights", at(w, "lights"), [](const json& l, const std::string& lw) -> Status {
+    Status types = each(*lp, "lights", at(w, "lights"), [](const json& l, const std::string& lw) -> Status {
         PRISM_TRY(fields(l, lw, {{"type", Kind::String, 0, true}, {"color", Kind::Numbers, 3},
                                  {"intensity", Kind::Number}, {"range", Kind::Number}, {"spot", Kind::Object}}));
         return child(l, "spot", lw, {{"innerConeAngle", Kind::Number}, {"outerConeAngle", Kind::Number}});
     });
+    if (!types) return types;
+    // A range, when present, must be > 0 (the extension's schema; absent means infinite). A range check, but
+    // only here can it be made: tinygltf reads an absent range as 0, so "range": 0 had rendered as infinite.
+    // The message is convertLight's for a range out of bounds.
+    if (auto list = lp->find("lights"); list != lp->end())
+        for (size_t i = 0; i < list->size(); ++i)
+            if (auto r = (*list)[i].find("range"); r != (*list)[i].end() && !(r->get<double>() > 0))
+                return fail("light %zu: range %g: expected a number > 0", i, r->get<double>());
+    return {};
 }
 
 }  // namespace
