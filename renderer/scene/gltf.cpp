@@ -4,13 +4,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <initializer_list>
 #include <set>
+#include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "core/log.h"
+#include "scene/camera.h"
 #include "scene/gltf_internal.h"
 #include "scene/gltf_mesh.h"
 
@@ -81,15 +86,55 @@ glm::mat4 rigid(const glm::mat4& m) {
     return out;
 }
 
+// "camera 3" or "camera 3 'hero'", as messages name it.
+std::string cameraLabel(const tinygltf::Camera& c, size_t index) {
+    std::string s = "camera " + std::to_string(index);
+    return c.name.empty() ? s : s + " '" + c.name + "'";
+}
+
+// Empty when lo <= v <= hi (lo < v with loOpen), compared as the floats the camera holds; else "WHAT V:
+// expected a number in [LO, HI]" with V as the file writes it. loName, when given, is written for the lower
+// bound (another property's value).
+std::string outside(double v, double lo, double hi, const char* what, bool loOpen = false,
+                    const char* loName = nullptr) {
+    const float f = float(v);
+    if ((loOpen ? f > float(lo) : f >= float(lo)) && f <= float(hi)) return {};
+    char bound[32], msg[200];
+    std::snprintf(bound, sizeof bound, "%g", lo);
+    std::snprintf(msg, sizeof msg, "%s %.9g: expected a number in %s%s, %g]", what, v, loOpen ? "(" : "[",
+                  loName ? loName : bound, hi);
+    return msg;
+}
+
+// The first non-empty problem, or empty.
+std::string first(std::initializer_list<std::string> problems) {
+    for (const std::string& p : problems)
+        if (!p.empty()) return p;
+    return {};
+}
+
+// A projection the renderer can draw, within the limits of camera.h that scene-file cameras share (distances
+// and magnifications up to kMaxWorldCoordinate). glTF itself requires yfov > 0, znear > 0 (perspective), xmag
+// and ymag not zero (and says they SHOULD NOT be negative) and zfar > znear; a yfov of pi or more had rendered
+// upside down and a negative xmag or ymag mirrored, so those are errors too.
 Result<Camera> convertCamera(const tinygltf::Camera& c, size_t index, const glm::mat4& world) {
+    constexpr double kPi = 3.14159265358979323846;
+    const double maxDistance = kMaxWorldCoordinate;
+    const std::string label = cameraLabel(c, index);
     Camera out;
     out.name = c.name;
     out.world = rigid(world);
+    if (std::string why = checkWorldReach(Bounds{glm::vec3(world[3]), glm::vec3(world[3])}); !why.empty())
+        return fail("%s: its node places it at%s", label.c_str(), why.substr(std::strlen("reaches")).c_str());
+    std::string problem;
     if (c.type == "perspective") {
         const auto& p = c.perspective;
-        if (!(p.yfov > 0) || !(p.znear > 0)) return fail("camera %zu: yfov and znear must be > 0", index);
-        if (p.zfar != 0 && !(p.zfar > p.znear)) return fail("camera %zu: zfar must exceed znear", index);
-        if (p.aspectRatio < 0) return fail("camera %zu: negative aspectRatio", index);
+        char yfov[96];
+        std::snprintf(yfov, sizeof yfov, "perspective.yfov %.9g: expected a number in (0, pi)", p.yfov);
+        problem = first({p.yfov > 0 && p.yfov < kPi ? "" : yfov,
+                         outside(p.znear, kMinCameraNear, maxDistance, "perspective.znear"),
+                         p.zfar == 0 ? "" : outside(p.zfar, p.znear, maxDistance, "perspective.zfar", true, "znear"),
+                         p.aspectRatio < 0 ? "negative aspectRatio" : ""});
         out.projection = Projection::Perspective;
         out.yfov = float(p.yfov);
         out.aspectRatio = float(p.aspectRatio);  // 0 (absent): the output image's
@@ -97,16 +142,19 @@ Result<Camera> convertCamera(const tinygltf::Camera& c, size_t index, const glm:
         out.zfar = float(p.zfar);  // 0 (absent): infinite
     } else if (c.type == "orthographic") {
         const auto& o = c.orthographic;
-        if (o.xmag == 0 || o.ymag == 0) return fail("camera %zu: xmag and ymag must not be zero", index);
-        if (!(o.znear >= 0) || !(o.zfar > o.znear)) return fail("camera %zu: need zfar > znear >= 0", index);
+        problem = first({outside(o.xmag, kMinCameraMagnification, maxDistance, "orthographic.xmag"),
+                         outside(o.ymag, kMinCameraMagnification, maxDistance, "orthographic.ymag"),
+                         outside(o.znear, 0, maxDistance, "orthographic.znear"),
+                         outside(o.zfar, o.znear, maxDistance, "orthographic.zfar", true, "znear")});
         out.projection = Projection::Orthographic;
         out.xmag = float(o.xmag);
         out.ymag = float(o.ymag);
         out.znear = float(o.znear);
         out.zfar = float(o.zfar);
     } else {
-        return fail("camera %zu: unknown type '%s'", index, c.type.c_str());
+        problem = "unknown type '" + c.type + "'";
     }
+    if (!problem.empty()) return fail("%s: %s", label.c_str(), problem.c_str());
     return out;
 }
 

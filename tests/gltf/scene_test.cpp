@@ -200,6 +200,70 @@ TEST(GltfScene, HugeNodeScalesAndQuaternionsKeepTheirDirection) {
                                                    glm::vec4(0, 0, -1, 0), glm::vec4(0, 0, 0, 1)));
 }
 
+// Camera parameters the renderer cannot draw are errors naming the camera: a yfov of pi or more had rendered
+// upside down, a negative xmag or ymag mirrored, and the limits of the scene file's cameras apply (near >= 1e-6
+// for perspective, 1e-6 <= magnification, every distance within the 1e18 of float's reach).
+TEST(GltfScene, CamerasOutsideTheirRangesAreErrors) {
+    struct Case {
+        json camera;
+        const char* message;
+    };
+    const json persp = {{"type", "perspective"}, {"name", "lens"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}};
+    const json ortho = {{"type", "orthographic"},
+                        {"orthographic", {{"xmag", 2}, {"ymag", 2}, {"znear", 0}, {"zfar", 10}}}};
+    auto with = [](json c, const char* kind, const char* key, double v) {
+        c[kind][key] = v;
+        return c;
+    };
+    const Case cases[] = {
+        {with(persp, "perspective", "yfov", 4), "camera 0 'lens': perspective.yfov 4: expected a number in (0, pi)"},
+        {with(persp, "perspective", "yfov", 3.1415927), "camera 0 'lens': perspective.yfov 3.1415927: expected a number in (0, pi)"},
+        {with(persp, "perspective", "yfov", 0), "camera 0 'lens': perspective.yfov 0: expected a number in (0, pi)"},
+        {with(persp, "perspective", "znear", 1e-10),
+         "camera 0 'lens': perspective.znear 1e-10: expected a number in [1e-06, 1e+18]"},
+        {with(persp, "perspective", "znear", 1e20),
+         "camera 0 'lens': perspective.znear 1e+20: expected a number in [1e-06, 1e+18]"},
+        {with(persp, "perspective", "zfar", 1e20), "camera 0 'lens': perspective.zfar 1e+20: expected a number in (znear, 1e+18]"},
+        {with(persp, "perspective", "zfar", 0.05), "camera 0 'lens': perspective.zfar 0.05: expected a number in (znear, 1e+18]"},
+        {with(ortho, "orthographic", "xmag", -2), "camera 0: orthographic.xmag -2: expected a number in [1e-06, 1e+18]"},
+        {with(ortho, "orthographic", "ymag", -3), "camera 0: orthographic.ymag -3: expected a number in [1e-06, 1e+18]"},
+        {with(ortho, "orthographic", "ymag", 0), "camera 0: orthographic.ymag 0: expected a number in [1e-06, 1e+18]"},
+        {with(ortho, "orthographic", "ymag", 1e-9), "camera 0: orthographic.ymag 1e-09: expected a number in [1e-06, 1e+18]"},
+        {with(ortho, "orthographic", "xmag", 1e20), "camera 0: orthographic.xmag 1e+20: expected a number in [1e-06, 1e+18]"},
+        {with(ortho, "orthographic", "znear", -1), "camera 0: orthographic.znear -1: expected a number in [0, 1e+18]"},
+        {with(ortho, "orthographic", "zfar", 1e20), "camera 0: orthographic.zfar 1e+20: expected a number in (znear, 1e+18]"},
+    };
+    for (const Case& c : cases) {
+        GltfBuilder b = withTriangle();
+        b.j["cameras"] = json::array({c.camera});
+        b.j["nodes"].push_back({{"camera", 0}});
+        const fs::path file = b.write(testDir(), "badcam");
+        auto model = importGltf(file);
+        ASSERT_FALSE(model.ok()) << c.camera.dump();
+        EXPECT_EQ(model.error(), file.string() + ": " + c.message);
+    }
+    // A camera node beyond float's reach is refused as the scene file refuses an eye there.
+    GltfBuilder b = withTriangle();
+    b.j["cameras"] = json::array({persp});
+    b.j["nodes"].push_back({{"camera", 0}, {"translation", {0, 0, 1e20}}});
+    const fs::path file = b.write(testDir(), "farcam");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": camera 0 'lens': its node places it at 1e+20 in world space, beyond the "
+                                             "1e+18 that float positions and distances hold");
+    // The limits themselves load.
+    GltfBuilder ok = withTriangle();
+    ok.j["cameras"] = json::array({with(with(persp, "perspective", "znear", 1e-6), "perspective", "zfar", 1e18),
+                                   with(with(ortho, "orthographic", "xmag", 1e-6), "orthographic", "ymag", 1e18)});
+    ok.j["nodes"].push_back({{"camera", 0}, {"translation", {0, 0, 1e18}}});
+    ok.j["nodes"].push_back({{"camera", 1}});
+    auto limits = importGltf(ok.write(testDir(), "limits"));
+    ASSERT_TRUE(limits.ok()) << limits.error();
+    ASSERT_EQ(limits->cameras.size(), 2u);
+    EXPECT_FLOAT_EQ(limits->cameras[0].znear, 1e-6f);
+    EXPECT_FLOAT_EQ(limits->cameras[1].ymag, 1e18f);
+}
+
 // Lights the KHR_lights_punctual schema does not allow: negative or beyond a float (1e39 is valid JSON, Inf as a
 // float), a colour outside 0..1. Each is an error naming the light and the value (they had rendered Inf and
 // negative pixels).
