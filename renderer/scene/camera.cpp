@@ -29,13 +29,15 @@ glm::mat4 cameraFrame(glm::vec3 back, glm::vec3 upHint, glm::vec3 position) {
 
 }  // namespace
 
-glm::mat4 viewMatrix(const Camera& camera) {
-    const glm::mat4& w = camera.world;
-    glm::vec3 back(w[2]);
-    if (glm::length(back) < 1e-12f) back = glm::vec3(0, 0, 1);
-    back = glm::normalize(back);
+glm::mat4 rigidCameraWorld(const glm::mat4& world) {
+    glm::vec3 back = robustNormalize(glm::vec3(world[2]));
+    if (back == glm::vec3(0)) back = glm::vec3(0, 0, 1);
     // The right axis is derived, not read, so a mirroring parent cannot flip the image either.
-    const glm::mat4 frame = cameraFrame(back, glm::vec3(w[1]), glm::vec3(w[3]));
+    return cameraFrame(back, robustNormalize(glm::vec3(world[1])), glm::vec3(world[3]));
+}
+
+glm::mat4 viewMatrix(const Camera& camera) {
+    const glm::mat4 frame = rigidCameraWorld(camera.world);
     const glm::mat3 r(frame);
     const glm::mat3 rt = glm::transpose(r);
     glm::mat4 view(rt);

@@ -15,8 +15,13 @@
 
 namespace prism::scene {
 
-// World to view: the inverse of camera.world after orthonormalising it (the view direction and the up vector
-// are kept, scale and shear from scaled parent nodes are dropped), so that the view never skews the image.
+// `world` (a camera's) made rigid: the view direction (-Z) and the up vector (+Y, made perpendicular to it) as
+// `world` transforms them, the right axis their cross product, the same origin. Scale and shear are dropped, a
+// mirroring one too: glTF cameras have no scale, and deriving the right axis, rather than the forward one,
+// from the other two had turned a camera under a scale of [-1, 1, 1] round to look backwards.
+glm::mat4 rigidCameraWorld(const glm::mat4& world);
+
+// World to view: the inverse of rigidCameraWorld(camera.world), so that the view never skews the image.
 glm::mat4 viewMatrix(const Camera& camera);
 
 // View to Vulkan clip space, reversed Z, y flipped (see above). The aspect is camera.aspectRatio when it is

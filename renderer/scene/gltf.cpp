@@ -68,24 +68,6 @@ Result<glm::mat4> localMatrix(const tinygltf::Node& n, size_t index) {
     return m;
 }
 
-// A camera's world matrix without scale or shear (model.h: "no scale"): orthonormal axes, same origin.
-glm::mat4 rigid(const glm::mat4& m) {
-    glm::vec3 x(m[0]), y(m[1]);
-    if (!(glm::length(x) > 0) || !(glm::length(y) > 0) || !(glm::length(glm::cross(x, y)) > 0)) {
-        glm::mat4 out(1);
-        out[3] = m[3];
-        return out;
-    }
-    x = glm::normalize(x);
-    y = glm::normalize(y - x * glm::dot(x, y));
-    glm::mat4 out(1);
-    out[0] = glm::vec4(x, 0);
-    out[1] = glm::vec4(y, 0);
-    out[2] = glm::vec4(glm::cross(x, y), 0);
-    out[3] = m[3];
-    return out;
-}
-
 // "camera 3" or "camera 3 'hero'", as messages name it.
 std::string cameraLabel(const tinygltf::Camera& c, size_t index) {
     std::string s = "camera " + std::to_string(index);
@@ -123,7 +105,7 @@ Result<Camera> convertCamera(const tinygltf::Camera& c, size_t index, const glm:
     const std::string label = cameraLabel(c, index);
     Camera out;
     out.name = c.name;
-    out.world = rigid(world);
+    out.world = rigidCameraWorld(world);  // model.h: "no scale"; the view direction and up as the node has them
     if (std::string why = checkWorldReach(Bounds{glm::vec3(world[3]), glm::vec3(world[3])}); !why.empty())
         return fail("%s: its node places it at%s", label.c_str(), why.substr(std::strlen("reaches")).c_str());
     std::string problem;

@@ -264,6 +264,43 @@ TEST(GltfScene, CamerasOutsideTheirRangesAreErrors) {
     EXPECT_FLOAT_EQ(limits->cameras[1].ymag, 1e18f);
 }
 
+// glTF cameras have no scale: a mirroring one on the camera's node (or a parent's) had turned the view round, to
+// look along +Z (only sky showed). The camera keeps -Z forward and +Y up as the node transforms them; the scale,
+// uniform or mirroring, is dropped.
+TEST(GltfScene, CameraNodeScaleIsDroppedMirroringToo) {
+    const float s = std::sqrt(0.5f);
+    const json turn = {0, s, 0, s};  // a quarter turn about +Y: the camera looks along -X
+    const json scales[] = {{1, 1, 1}, {-1, 1, 1}, {5, 5, 5}, {-1, -1, 1}, {1, 1, -1}, {2, -3, 0.5}};
+    GltfBuilder b = withTriangle();
+    b.j["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}}});
+    for (const json& scale : scales)
+        b.j["nodes"].push_back({{"camera", 0}, {"translation", {1, 2, 3}}, {"rotation", turn}, {"scale", scale}});
+    // A mirroring parent, too.
+    b.j["nodes"].push_back({{"scale", {-1, 1, 1}}, {"children", {int(std::size(scales)) + 1}}});
+    b.j["nodes"].push_back({{"camera", 0}, {"translation", {-1, 2, 3}}, {"rotation", {0, -s, 0, s}}});
+    b.j["scenes"] = json::array({{{"nodes", {0, 1, 2, 3, 4, 5, 6}}}});
+    auto model = importGltf(b.write(testDir(), "scaledcams"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->cameras.size(), std::size(scales) + 1);
+    const glm::mat4 want = glm::translate(glm::mat4(1), glm::vec3(1, 2, 3)) *
+                           glm::mat4(glm::vec4(0, 0, -1, 0), glm::vec4(0, 1, 0, 0), glm::vec4(1, 0, 0, 0),
+                                     glm::vec4(0, 0, 0, 1));
+    for (size_t i = 0; i < model->cameras.size(); ++i) {
+        SCOPED_TRACE("camera node " + std::to_string(i));
+        const scene::Camera& c = model->cameras[i];
+        // Forward (-Z) and up (+Y) as the node turns them; the right axis completes a right-handed frame.
+        if (i < 3) expectMat(c.world, want);  // unscaled, mirrored on X, uniformly scaled: all the same camera
+        const glm::vec3 forward = -glm::vec3(c.world[2]), up(c.world[1]), right(c.world[0]);
+        EXPECT_NEAR(glm::dot(forward, glm::vec3(-1, 0, 0)), i == 4 ? -1.0f : 1.0f, 1e-6f);
+        EXPECT_NEAR(glm::dot(up, glm::vec3(0, 1, 0)), i == 3 || i == 5 ? -1.0f : 1.0f, 1e-6f);
+        EXPECT_NEAR(glm::determinant(glm::mat3(c.world)), 1.0f, 1e-5f);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(glm::length(glm::vec3(c.world[k])), 1.0f, 1e-6f);
+        EXPECT_NEAR(glm::dot(right, glm::cross(up, -forward)), 1.0f, 1e-5f);
+    }
+    // The camera under the mirroring parent: at (1, 2, 3), looking along -X, +Y up, as the first.
+    expectMat(model->cameras.back().world, want);
+}
+
 // Lights the KHR_lights_punctual schema does not allow: negative or beyond a float (1e39 is valid JSON, Inf as a
 // float), a colour outside 0..1. Each is an error naming the light and the value (they had rendered Inf and
 // negative pixels).

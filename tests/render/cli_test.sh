@@ -89,6 +89,21 @@ PY
 expect_ok twins.gltf -o twins.png --size 32x32 --camera a
 grep -q "warning: --camera a: 2 cameras have this name: using the first, index 0" err.txt ||
   fail "--camera with a name two cameras have: $(cat err.txt)"
+# A glTF camera's node scale is dropped: mirrored ([-1, 1, 1] had turned the view round to the sky) or uniform, the
+# camera renders as the unscaled one.
+python3 - "$assimp/cameras" <<'PY'
+import json, os, shutil, sys
+d = json.load(open(os.path.join(sys.argv[1], "Cameras.gltf")))
+for b in d["buffers"]: shutil.copy(os.path.join(sys.argv[1], b["uri"]), b["uri"])
+d["nodes"][1]["scale"] = [-1, 1, 1]
+d["nodes"][2]["scale"] = [5, 5, 5]
+json.dump(d, open("scaled-cams.gltf", "w"))
+PY
+for c in 0 1; do
+  expect_ok "$assimp/cameras/Cameras.gltf" -o cam$c.png --size 32x32 --camera $c -q
+  expect_ok scaled-cams.gltf -o scaled-cam$c.png --size 32x32 --camera $c -q
+  cmp -s cam$c.png scaled-cam$c.png || fail "glTF camera $c with a scaled node does not render as the unscaled one"
+done
 # Default output name: SCENE-NAME.png in the current directory.
 expect_ok "$assimp/BoxTextured-glTF/BoxTextured.gltf" --size 32x32 -q
 # A binary glTF is one by its magic, whatever its name (without .glb it had been read as a scene file's JSON).
