@@ -32,6 +32,12 @@ inline constexpr uint32_t kMaxImageSide = 16384;  // larger sides are refused as
 // (2^128 overflows to infinity, and the picture to NaN: black in a PNG, NaN in an EXR).
 inline constexpr float kMaxExposureEv = 64.0f;
 
+// Triangles the procedural shapes of a scene file may make in all, counted before any is generated: about
+// 0.8 GB of host memory (12 bytes of indices per triangle and a 72-byte vertex per two) and as much again on
+// the device. A schema-valid sphere grid of 64 x 64 spheres of 256 segments (266 million triangles, 23 GB) had
+// run the machine out of memory; sixteen spheres of the most segments (1024: a million triangles each) fit.
+inline constexpr uint64_t kMaxProceduralTriangles = 1ull << 24;
+
 }  // namespace prism::config
 
 // --- Image I/O (renderer/image) ---

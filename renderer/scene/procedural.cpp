@@ -31,9 +31,13 @@ Model single(const char* name, Primitive primitive, const Material& material) {
     return m;
 }
 
+// Segments around the equator and rings from pole to pole of a sphere of `segments`.
+uint32_t sphereAround(uint32_t segments) { return std::clamp(segments, 3u, 1024u); }
+uint32_t sphereRings(uint32_t around) { return std::max(around / 2, 2u); }
+
 Primitive spherePrimitive(float radius, uint32_t segments) {
-    const uint32_t around = std::clamp(segments, 3u, 1024u);
-    const uint32_t rings = std::max(around / 2, 2u);
+    const uint32_t around = sphereAround(segments);
+    const uint32_t rings = sphereRings(around);
     std::vector<Vertex> vertices;
     vertices.reserve(size_t(rings + 1) * (around + 1));
     for (uint32_t i = 0; i <= rings; ++i) {
@@ -68,6 +72,20 @@ Primitive spherePrimitive(float radius, uint32_t segments) {
         }
     return finish(std::move(vertices), std::move(indices), 0);
 }
+
+}  // namespace
+
+// Two triangles per quad, one at each pole: around x (2 rings - 2).
+size_t sphereTriangleCount(uint32_t segments) {
+    const uint32_t around = sphereAround(segments);
+    return size_t(around) * (2 * size_t(sphereRings(around)) - 2);
+}
+
+size_t sphereGridTriangleCount(uint32_t rows, uint32_t columns, uint32_t segments) {
+    return size_t(rows) * columns * sphereTriangleCount(segments);
+}
+
+namespace {
 
 // One quad facing `normal`, with `right` and `up` as seen from outside (cross(right, up) == normal), each of
 // half length `half`, centred at normal * offset.

@@ -6,6 +6,7 @@
 // tangents are unit, perpendicular to the normal, along +u, with w = +1 (bitangent = cross(normal, tangent)
 // points along -v, i.e. up in the texture image), uv (0, 0) is the top-left of the image.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 
 #include <glm/glm.hpp>
@@ -23,6 +24,12 @@ Material defaultShapeMaterial();
 // from pole to pole. Texture mapping as three.js's SphereGeometry: u = 0 at -X, u = 0.25 at +Z, u = 0.5 at +X,
 // increasing eastward seen from outside; v = 0 at the north pole (+Y).
 Model makeSphere(float radius = 0.5f, uint32_t segments = 64, const Material& material = defaultShapeMaterial());
+
+// The triangles the shapes make (segments clamped as makeSphere clamps them), for a budget checked before
+// anything is generated (the scene loader's, config::kMaxProceduralTriangles).
+size_t sphereTriangleCount(uint32_t segments);
+size_t sphereGridTriangleCount(uint32_t rows, uint32_t columns, uint32_t segments);
+inline constexpr size_t kCubeTriangles = 12, kPlaneTriangles = 2;
 
 // Axis-aligned cube of edge `size` centred on the origin; 4 vertices per face, each face's uv covering 0..1
 // with the image upright seen from outside (on the top face, up in the image is -Z; on the bottom, +Z).

@@ -338,7 +338,21 @@ glm::mat4 parseTransform(const Json& j, const std::string& ptr) {
     return m;
 }
 
-Model parseShape(Reader& r, const Json& j, const std::string& ptr, const std::string& shape) {
+// Counts the `made` triangles of the shape at `ptr` into `used`, the scene's procedural triangles so far: past
+// config::kMaxProceduralTriangles it is an error, before the shape is generated.
+void spendTriangles(size_t& used, size_t made, const std::string& ptr, const std::string& shape,
+                    const std::string& detail = {}) {
+    used += made;
+    if (used <= config::kMaxProceduralTriangles) return;
+    std::string what = "this " + shape + " makes " + std::to_string(made) + " triangles";
+    if (!detail.empty()) what += " (" + detail + ")";
+    if (used != made) what += ", " + std::to_string(used) + " with the shapes before it";
+    bad(ptr, what + ", beyond the " + std::to_string(config::kMaxProceduralTriangles) +
+                 " a scene's procedural shapes may make");
+}
+
+// `triangles`: the scene's procedural triangles so far (spendTriangles).
+Model parseShape(Reader& r, const Json& j, const std::string& ptr, const std::string& shape, size_t& triangles) {
     auto material = [&]() {
         const Json* m = Reader::find(j, "material");
         return m ? parseMaterial(r, *m, ptr + "/material") : defaultShapeMaterial();
@@ -347,14 +361,17 @@ Model parseShape(Reader& r, const Json& j, const std::string& ptr, const std::st
         r.checkKeys(j, ptr, joined({&kModelKeys, &kSphereKeys}));
         const float radius = Reader::number(j, ptr, "radius", 0.5f, kPositive);
         const uint32_t segments = Reader::count(j, ptr, "segments", 64, 3, 1024);
+        spendTriangles(triangles, sphereTriangleCount(segments), ptr, shape);
         return makeSphere(radius, segments, material());
     }
     if (shape == "cube") {
         r.checkKeys(j, ptr, joined({&kModelKeys, &kCubeKeys}));
+        spendTriangles(triangles, kCubeTriangles, ptr, shape);
         return makeCube(Reader::number(j, ptr, "size", 1.0f, kPositive), material());
     }
     if (shape == "plane") {
         r.checkKeys(j, ptr, joined({&kModelKeys, &kPlaneKeys}));
+        spendTriangles(triangles, kPlaneTriangles, ptr, shape);
         return makePlane(Reader::number(j, ptr, "size", 10.0f, kPositive), material());
     }
     r.checkKeys(j, ptr, joined({&kModelKeys, &kGridKeys}));
@@ -368,6 +385,9 @@ Model parseShape(Reader& r, const Json& j, const std::string& ptr, const std::st
         color = {v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f};
     }
     const uint32_t segments = Reader::count(j, ptr, "segments", 48, 3, 1024);
+    spendTriangles(triangles, sphereGridTriangleCount(rows, columns, segments), ptr, shape,
+                   std::to_string(rows) + " x " + std::to_string(columns) + " spheres of " +
+                       std::to_string(sphereTriangleCount(segments)));
     return makeSphereGrid(rows, columns, spacing, radius, color, segments);
 }
 
@@ -381,6 +401,7 @@ void checkReach(const Model& part, const glm::mat4& transform, const std::string
 // Each entry is imported or generated and appended to `model` with its transform.
 Status parseModels(Reader& r, const Json& j, const std::string& ptr, const std::string& file, Model& model) {
     if (!j.is_array()) bad(ptr, "expected array");
+    size_t triangles = 0;  // made by the procedural shapes so far
     for (size_t i = 0; i < j.size(); ++i) {
         const std::string p = ptr + "/" + std::to_string(i);
         const Json& e = j[i];
@@ -400,7 +421,7 @@ Status parseModels(Reader& r, const Json& j, const std::string& ptr, const std::
             continue;
         }
         const std::string name = Reader::choice(*shape, p + "/shape", {"sphere", "cube", "plane", "sphereGrid"});
-        Model part = parseShape(r, e, p, name);
+        Model part = parseShape(r, e, p, name, triangles);
         const glm::mat4 transform = parseTransform(e, p);
         checkReach(part, transform, p);
         appendModel(model, std::move(part), transform);

@@ -180,6 +180,9 @@ printf '#?RADIANCE\n' >sky.hdr
 expect_error 1 "sky.hdr: is an HDR image, not a scene file" out.png -- sky.hdr -o out.png
 expect_error 1 "IndexOutOfRange" out.png -- "$assimp/IndexOutOfRange/IndexOutOfRange.gltf" -o out.png
 expect_error 1 "BoxTextured.gltf" out.png -- "$assimp/MissingBin/BoxTextured.gltf" -o out.png
+# A schema-valid scene whose shapes would fill 23 GB is refused at load, before anything is generated.
+printf '{"models": [{"shape": "sphereGrid", "rows": 64, "columns": 64, "segments": 256}]}' > huge-grid.json
+expect_error 1 "huge-grid.json: /models/0: this sphereGrid makes 266338304 triangles" out.png -- huge-grid.json -o out.png
 printf '{"environment": {"hdr": "nope.hdr"}}' > nohdr.json
 expect_error 1 "nope.hdr" out.png -- nohdr.json -o out.png
 head -c 100 /usr/share/blender/datafiles/studiolights/world/studio.exr > trunc.exr

@@ -110,6 +110,18 @@ TEST(Procedural, PlaneFacesUp) {
     EXPECT_EQ(m.materials[0].name, "plane");
 }
 
+// The count the scene loader budgets with (before generating) is what the shapes make.
+TEST(Procedural, TriangleCountsAreWhatTheShapesMake) {
+    for (uint32_t segments : {0u, 2u, 3u, 4u, 5u, 16u, 63u, 64u, 1024u, 5000u}) {
+        SCOPED_TRACE(segments);
+        const Model sphere = makeSphere(1.0f, segments);
+        EXPECT_EQ(sphereTriangleCount(segments), sphere.triangleCount());
+    }
+    EXPECT_EQ(kCubeTriangles, makeCube().triangleCount());
+    EXPECT_EQ(kPlaneTriangles, makePlane().triangleCount());
+    EXPECT_EQ(sphereGridTriangleCount(3, 5, 16), makeSphereGrid(3, 5, 1.0f, 0.25f, glm::vec4(1), 16).triangleCount());
+}
+
 TEST(Procedural, SphereGrid) {
     const Model m = makeSphereGrid(3, 5, 1.5f, 0.5f, {0.9f, 0.6f, 0.3f, 1.0f}, 16);
     ASSERT_EQ(m.instances.size(), 15u);

@@ -290,6 +290,31 @@ TEST(SceneFileErrors, AGltfCameraBeyondTheWorldReachIsAnError) {
                                          "float positions and distances hold");
 }
 
+// The procedural shapes of a scene have a budget of triangles, checked before anything is generated: a
+// schema-valid sphere grid of 64 x 64 spheres of 256 segments (266 million triangles, 23 GB) had run the
+// machine out of memory. The budget is over the whole scene: the 17th sphere of 1024 segments is one too many.
+TEST(SceneFileErrors, ProceduralShapesHaveATriangleBudget) {
+    std::string spheres = R"({"models": [)";
+    for (int i = 0; i < 17; ++i) spheres += std::string(i ? ", " : "") + R"({"shape": "sphere", "segments": 1024})";
+    ASSERT_EQ(errorOf(spheres + "]}"),  // ASSERT: without the budget, the next scene exhausts the machine
+              "scene.json: /models/16: this sphere makes 1046528 triangles, 17790976 with the shapes before it, "
+              "beyond the 16777216 a scene's procedural shapes may make");
+    // Cubes (12 triangles) and planes (2) count too.
+    EXPECT_EQ(errorOf(R"({"models": [{"shape": "cube"}, {"shape": "plane"}, {"shape": "sphere", "segments": 256},
+                                     {"shape": "sphereGrid", "rows": 4, "columns": 4, "segments": 1024}]})"),
+              "scene.json: /models/3: this sphereGrid makes 16744448 triangles (4 x 4 spheres of 1046528), 16809486 "
+              "with the shapes before it, beyond the 16777216 a scene's procedural shapes may make");
+    EXPECT_EQ(errorOf(R"({"models": [{"shape": "sphereGrid", "rows": 64, "columns": 64, "segments": 256}]})"),
+              "scene.json: /models/0: this sphereGrid makes 266338304 triangles (64 x 64 spheres of 65024), beyond "
+              "the 16777216 a scene's procedural shapes may make");
+    // Just under the budget loads: 16 spheres of 1024 segments and a cube, 16744460 triangles.
+    std::string under = R"({"models": [{"shape": "cube"})";
+    for (int i = 0; i < 16; ++i) under += R"(, {"shape": "sphere", "segments": 1024})";
+    auto s = parseScene(under + "]}", "scene.json");
+    ASSERT_TRUE(s.ok()) << s.error();
+    EXPECT_EQ(s->model.triangleCount(), 16744460u);
+}
+
 // Camera names need not be unique (the same model placed twice): a name picks the first in node order, with a
 // warning, and an index reaches the others.
 TEST(SceneFileErrors, ADuplicateCameraNamePicksTheFirstWithAWarning) {
