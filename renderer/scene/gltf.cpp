@@ -46,6 +46,14 @@ Result<glm::mat4> localMatrix(const tinygltf::Node& n, size_t index) {
         if (n.matrix.size() != 16) return fail("node %zu: matrix must have 16 numbers", index);
         glm::mat4 m;
         for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = float(n.matrix[size_t(i)]);  // column-major, as glTF
+        // glTF requires a matrix that decomposes to TRS, so affine (model.h, kAffineTolerance).
+        const glm::vec4 last(m[0][3], m[1][3], m[2][3], m[3][3]);
+        if (glm::any(glm::greaterThan(glm::abs(last - glm::vec4(0, 0, 0, 1)), glm::vec4(kAffineTolerance)))) {
+            const std::string label = "node " + std::to_string(index) + (n.name.empty() ? "" : " '" + n.name + "'");
+            return fail("%s: matrix is not affine: its last row is %g, %g, %g, %g, expected 0, 0, 0, 1", label.c_str(),
+                        n.matrix[3], n.matrix[7], n.matrix[11], n.matrix[15]);
+        }
+        m[0][3] = m[1][3] = m[2][3] = 0, m[3][3] = 1;
         return m;
     }
     glm::mat4 m(1);

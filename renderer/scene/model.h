@@ -193,6 +193,11 @@ glm::vec<N, T, Q> robustNormalize(const glm::vec<N, T, Q>& v) {
     return scaled / glm::length(scaled);
 }
 
+// How far from 0, 0, 0, 1 the last row of a transform given as a matrix may be (exporters' float noise); it is
+// then taken as exactly 0, 0, 0, 1. Further is not an affine transform: a w of 2 had halved the model, a
+// projective row distorted or erased it (glTF requires matrices that decompose to TRS).
+inline constexpr float kAffineTolerance = 1e-6f;
+
 // The largest world coordinate a model may reach: squared distances (lighting, camera framing, depth) stay
 // finite in float below ~1.8e19, and a sphere of radius 1e19 had rendered as one flat colour with exit 0.
 inline constexpr float kMaxWorldCoordinate = 1e18f;

@@ -317,7 +317,14 @@ glm::mat4 parseTransform(const Json& j, const std::string& ptr) {
         for (const char* k : {"translation", "rotation", "scale"})
             if (Reader::find(j, k)) bad(ptr + "/matrix", std::string("cannot be combined with ") + k);
         const auto v = Reader::numbers(*m, ptr + "/matrix", 16, 16);
-        return glm::make_mat4(v.data());  // column-major, as glTF
+        glm::mat4 out = glm::make_mat4(v.data());  // column-major, as glTF: the last row is numbers 4, 8, 12, 16
+        const glm::vec4 last(out[0][3], out[1][3], out[2][3], out[3][3]);
+        if (glm::any(glm::greaterThan(glm::abs(last - glm::vec4(0, 0, 0, 1)), glm::vec4(kAffineTolerance))))
+            bad(ptr + "/matrix", "the last row (numbers 4, 8, 12, 16) must be 0, 0, 0, 1 (an affine transform), got " +
+                                     (*m)[3].dump() + ", " + (*m)[7].dump() + ", " + (*m)[11].dump() + ", " +
+                                     (*m)[15].dump());
+        out[0][3] = out[1][3] = out[2][3] = 0, out[3][3] = 1;  // kAffineTolerance's noise
+        return out;
     }
     const glm::vec3 t = Reader::vec3(j, ptr, "translation", glm::vec3(0));
     glm::quat q(1, 0, 0, 0);

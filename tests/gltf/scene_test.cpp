@@ -54,6 +54,29 @@ TEST(GltfScene, HierarchyComposesTrsAndMatrices) {
     EXPECT_NEAR(bounds.min.z, 1, 1e-5f);
 }
 
+// glTF node matrices must be TRS, so affine: a last row other than 0, 0, 0, 1 is an error naming the node (it
+// had distorted or erased the model). Float noise there (1e-7) loads.
+TEST(GltfScene, NonAffineNodeMatricesAreErrors) {
+    for (const auto& [matrix, message] :
+         {std::pair{json{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 2},
+                     "node 0 'bent': matrix is not affine: its last row is 0, 0, 0, 2, expected 0, 0, 0, 1"},
+          std::pair{json{1, 0, 0, 0, 0, 1, 0, 0.25, 0, 0, 1, 0, 0, 0, 0, 1},
+                     "node 0 'bent': matrix is not affine: its last row is 0, 0.25, 0, 1, expected 0, 0, 0, 1"}}) {
+        GltfBuilder b = withTriangle();
+        b.j["nodes"].push_back({{"matrix", matrix}, {"mesh", 0}, {"name", "bent"}});
+        const fs::path file = b.write(testDir(), "bent");
+        auto model = importGltf(file);
+        ASSERT_FALSE(model.ok()) << matrix.dump();
+        EXPECT_EQ(model.error(), file.string() + ": " + message);
+    }
+    GltfBuilder b = withTriangle();
+    b.j["nodes"].push_back({{"matrix", {1, 0, 0, 1e-7, 0, 1, 0, 0, 0, 0, 1, -1e-7, 0, 0, 5, 1.0000001}}, {"mesh", 0}});
+    auto model = importGltf(b.write(testDir(), "noise"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const glm::mat4& m = model->instances[0].world;
+    EXPECT_EQ(glm::vec4(m[0][3], m[1][3], m[2][3], m[3][3]), glm::vec4(0, 0, 0, 1));
+}
+
 TEST(GltfScene, NegativeScaleIsKeptAndMirrored) {
     GltfBuilder b = withTriangle();
     b.j["nodes"].push_back({{"scale", {-1, 1, 1}}, {"mesh", 0}});

@@ -94,6 +94,13 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
          "scene.json: /models/0/matrix: expected array of 16 numbers"},
         {R"({"models": [{"shape": "cube", "scale": [1, 1, 1], "matrix": [1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]}]})",
          "scene.json: /models/0/matrix: cannot be combined with scale"},
+        // A matrix must be affine (last row 0, 0, 0, 1): a w of 2 had halved the model, a projective row distorted it.
+        {R"({"models": [{"shape": "cube", "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,2]}]})",
+         "scene.json: /models/0/matrix: the last row (numbers 4, 8, 12, 16) must be 0, 0, 0, 1 (an affine "
+         "transform), got 0, 0, 0, 2"},
+        {R"({"models": [{"shape": "cube", "matrix": [1,0,0,0.5, 0,1,0,0, 0,0,1,0, 0,0,0,1]}]})",
+         "scene.json: /models/0/matrix: the last row (numbers 4, 8, 12, 16) must be 0, 0, 0, 1 (an affine "
+         "transform), got 0.5, 0, 0, 1"},
         {R"({"models": [{"shape": "cube", "material": []}]})", "scene.json: /models/0/material: expected object"},
         {R"({"models": [{"shape": "cube", "material": {"baseColor": [1, 1]}}]})",
          "scene.json: /models/0/material/baseColor: expected array of 3 or 4 numbers"},

@@ -190,6 +190,16 @@ TEST(SceneFile, ShapesWithMaterialsAndTransforms) {
     EXPECT_EQ(s.model.materials[2].baseColorFactor, glm::vec4(0.5f));
 }
 
+// A matrix's last row may carry float noise (exporters write 0.9999999); it is taken as exactly 0, 0, 0, 1.
+TEST(SceneFile, AMatrixWithANearlyAffineLastRowLoads) {
+    const Scene s = mustParse(R"({"models": [{"shape": "cube", "matrix": [2,0,0,1e-7, 0,2,0,-1e-7, 0,0,2,0,
+                                                                            7,8,9,0.9999999]}]})");
+    ASSERT_EQ(s.model.instances.size(), 1u);
+    const glm::mat4& m = s.model.instances[0].world;
+    EXPECT_EQ(glm::vec4(m[0][3], m[1][3], m[2][3], m[3][3]), glm::vec4(0, 0, 0, 1));
+    expectNear(glm::vec3(m * glm::vec4(1, 1, 1, 1)), {9, 10, 11});
+}
+
 TEST(SceneFile, SphereGridOptions) {
     const Scene s = mustParse(R"({"models": [{"shape": "sphereGrid", "rows": 2, "columns": 3, "spacing": 2,
                                             "radius": 0.25, "baseColor": [0.9, 0.6, 0.3], "segments": 8}]})");
