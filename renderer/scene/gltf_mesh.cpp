@@ -41,9 +41,9 @@ void flatNormals(Primitive& prim) {
     for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
         Vertex v[3] = {prim.vertices[prim.indices[t]], prim.vertices[prim.indices[t + 1]],
                        prim.vertices[prim.indices[t + 2]]};
-        const glm::vec3 c = glm::cross(v[1].position - v[0].position, v[2].position - v[0].position);
-        const float len = glm::length(c);
-        const glm::vec3 n = len > 0 && std::isfinite(len) ? c / len : glm::vec3(0, 0, 1);
+        // robustNormalize: edges of 1e19 give a cross product whose squared length overflows float.
+        glm::vec3 n = robustNormalize(glm::cross(v[1].position - v[0].position, v[2].position - v[0].position));
+        if (n == glm::vec3(0)) n = glm::vec3(0, 0, 1);  // a degenerate triangle
         for (Vertex& x : v) {
             x.normal = n;
             out.push_back(x);
@@ -113,17 +113,15 @@ Result<bool> buildPrimitive(const tinygltf::Model& model, const tinygltf::Primit
         Vertex& v = out.vertices[i];
         if (*normals) {
             const float* s = &(*normals)->values[3 * i];
-            const glm::vec3 nrm(s[0], s[1], s[2]);
-            const float len = glm::length(nrm);
-            // The spec requires unit normals; renormalise what is merely imprecise, keep +Z for zero vectors.
-            v.normal = len > 1e-12f && std::isfinite(len) ? nrm / len : glm::vec3(0, 0, 1);
+            // The spec requires unit normals; renormalise any other length (robustly: 1e20 and 1e-30 had
+            // overflowed and underflowed to the fallback), keep +Z for zero vectors.
+            const glm::vec3 nrm = robustNormalize(glm::vec3(s[0], s[1], s[2]));
+            v.normal = nrm != glm::vec3(0) ? nrm : glm::vec3(0, 0, 1);
         }
         if (*tangents) {
             const float* s = &(*tangents)->values[4 * i];
-            const glm::vec3 t(s[0], s[1], s[2]);
-            const float len = glm::length(t);
-            v.tangent = glm::vec4(len > 1e-12f && std::isfinite(len) ? t / len : anyPerpendicular(v.normal),
-                                  s[3] < 0 ? -1.0f : 1.0f);
+            const glm::vec3 t = robustNormalize(glm::vec3(s[0], s[1], s[2]));
+            v.tangent = glm::vec4(t != glm::vec3(0) ? t : anyPerpendicular(v.normal), s[3] < 0 ? -1.0f : 1.0f);
         }
         if (*uv0) v.uv0 = glm::vec2((*uv0)->values[2 * i], (*uv0)->values[2 * i + 1]);
         if (*uv1) v.uv1 = glm::vec2((*uv1)->values[2 * i], (*uv1)->values[2 * i + 1]);

@@ -164,5 +164,28 @@ TEST(GltfMesh, GivenTangentsAreKept) {
     EXPECT_EQ(p.vertices[2].tangent, glm::vec4(0, 1, 0, 1));
 }
 
+// Normals and tangents of any non-zero length keep their direction (robustNormalize): one of length 1e20 had
+// overflowed and one of 1e-30 underflowed float to the +Z fallback; only a zero vector gets it. Flat normals of
+// a triangle whose cross product's square overflows (edges of 1e19) too.
+TEST(GltfMesh, HugeAndTinyNormalsAndTangentsKeepTheirDirection) {
+    GltfBuilder b;
+    const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>{1e20f, 0, 0, 0, 1e-30f, 0, 0, 0, 0}, kFloat, "VEC3", 3);
+    const int tan = b.data(std::vector<float>{0, 1e20f, 0, 1, 0, 0, -1e-30f, 1, 1e-30f, 0, 0, 1}, kFloat, "VEC4", 4);
+    b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TANGENT", tan}}}});
+    const std::vector<float> big = {0, 0, 0, 0, 1e19f, 0, 0, 0, 1e19f};  // in the YZ plane, facing +X
+    b.meshNode({{"attributes", {{"POSITION", b.data(big, kFloat, "VEC3", 3)}}}});
+    auto model = importGltf(b.write(testDir(), "sizes"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const auto& p = model->meshes[0].primitives[0];
+    EXPECT_EQ(p.vertices[0].normal, glm::vec3(1, 0, 0));
+    EXPECT_EQ(p.vertices[1].normal, glm::vec3(0, 1, 0));
+    EXPECT_EQ(p.vertices[2].normal, glm::vec3(0, 0, 1));  // zero: the fallback
+    EXPECT_EQ(p.vertices[0].tangent, glm::vec4(0, 1, 0, 1));
+    EXPECT_EQ(p.vertices[1].tangent, glm::vec4(0, 0, -1, 1));
+    EXPECT_EQ(p.vertices[2].tangent, glm::vec4(1, 0, 0, 1));
+    for (const scene::Vertex& v : model->meshes[1].primitives[0].vertices) EXPECT_EQ(v.normal, glm::vec3(1, 0, 0));
+}
+
 }  // namespace
 }  // namespace prism::test
