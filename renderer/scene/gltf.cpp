@@ -174,6 +174,11 @@ Result<Light> convertLight(const tinygltf::Light& l, size_t index, const glm::ma
             return fail("light %zu: need 0 <= innerConeAngle < outerConeAngle <= pi/2", index);
     }
     out.position = glm::vec3(world[3]);
+    // Positional lights within the world reach that models keep (model.h): a light 1e20 away had lit nothing,
+    // as its squared distance overflows.
+    if (out.type != LightType::Directional)
+        if (std::string why = checkWorldReach(Bounds{out.position, out.position}); !why.empty())
+            return fail("light %zu: its node places it at%s", index, why.substr(std::strlen("reaches")).c_str());
     // Lights shine down their local -Z; robustNormalize keeps it under a node scale of 1e20 (|d|^2 = Inf).
     const glm::vec3 d = robustNormalize(glm::mat3(world) * glm::vec3(0, 0, -1));
     if (d != glm::vec3(0)) out.direction = d;

@@ -504,7 +504,7 @@ void parseLights(Reader& r, const Json& j, const std::string& ptr, std::vector<L
         l.castShadows = Reader::boolean(e, p, "shadows", false);
         if (l.type != LightType::Point) l.direction = Reader::direction(e, p, "direction", l.direction);
         if (l.type != LightType::Directional) {
-            l.position = Reader::vec3(e, p, "position", l.position);
+            l.position = Reader::vec3(e, p, "position", l.position, kWorldReach);  // as models (model.h)
             l.range = Reader::number(e, p, "range", 0.0f, kPositive);  // absent: 0 = infinite
         }
         if (l.type == LightType::Spot) {

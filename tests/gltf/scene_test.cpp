@@ -158,6 +158,30 @@ TEST(GltfScene, CamerasWithTheirNodeTransforms) {
     EXPECT_NEAR(forward.z, 1.0f, 1e-6f);
 }
 
+// A positional light placed beyond the world reach is refused, as a model or camera there is (it had lit
+// nothing: its squared distance overflows); a directional light has no position, so its node may be anywhere.
+TEST(GltfScene, APositionalLightBeyondTheWorldReachIsAnError) {
+    for (const char* type : {"point", "spot", "directional"}) {
+        SCOPED_TRACE(type);
+        GltfBuilder b = withTriangle();
+        b.j["extensionsUsed"] = {"KHR_lights_punctual"};
+        json light = {{"type", type}};
+        if (std::string(type) == "spot") light["spot"] = json::object();  // required, its angles default
+        b.j["extensions"]["KHR_lights_punctual"]["lights"] = json::array({light});
+        b.j["nodes"].push_back(
+            {{"translation", {0, 2e18, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+        const fs::path file = b.write(testDir(), std::string("farlight-") + type);
+        auto model = importGltf(file);
+        if (std::string(type) == "directional") {
+            EXPECT_TRUE(model.ok()) << model.error();
+            continue;
+        }
+        ASSERT_FALSE(model.ok());
+        EXPECT_EQ(model.error(), file.string() + ": light 0: its node places it at 2e+18 in world space, beyond the "
+                                                 "1e+18 that float positions and distances hold");
+    }
+}
+
 TEST(GltfScene, PunctualLightsWithNodeTransforms) {
     GltfBuilder b = withTriangle();
     b.j["extensionsUsed"] = {"KHR_lights_punctual"};

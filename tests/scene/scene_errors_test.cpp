@@ -134,6 +134,10 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
          "scene.json: /camera/ymag: must be in [1e-06, 1e+18], got 1e+20"},
         {R"({"camera": {"lookAt": {"eye": [0, 0, 1e20]}}})",
          "scene.json: /camera/lookAt/eye/2: must be in [-1e+18, 1e+18], got 1e+20"},
+        {R"({"lights": [{"type": "point", "position": [0, 1e19, 0]}]})",
+         "scene.json: /lights/0/position/1: must be in [-1e+18, 1e+18], got 1e+19"},
+        {R"({"lights": [{"type": "spot", "position": [-2e18, 0, 0], "direction": [1, 0, 0]}]})",
+         "scene.json: /lights/0/position/0: must be in [-1e+18, 1e+18], got -2e+18"},
         {R"({"camera": {"orbit": {"radius": 2e19}}})", "scene.json: /camera/orbit/radius: must be in (0, 1e+18], got 2e+19"},
         {R"({"camera": {"orbit": {"target": [0, 0, 9e17], "radius": 9e17}}})",
          "scene.json: /camera/orbit: the eye reaches 1.8e+18 in world space, beyond the 1e+18 that float positions and "
