@@ -1,5 +1,6 @@
 #include "core/files.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -68,12 +69,24 @@ fs::path followLinks(const fs::path& path) {
     return path;
 }
 
-namespace {
-// Why the file at `file` may not be replaced by this process ("Permission denied"), or "" when it may (or does
-// not exist). access() answers as the kernel would for an open for writing: root may write a read-only file.
-std::string whyNotWritable(const fs::path& file) {
+bool sameFile(const fs::path& a, const fs::path& b) {
     std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) return "";
+    return fs::equivalent(a, b, ec) && !ec;
+}
+
+namespace {
+// Why `file` (its links followed) may not be replaced by this process, or "" when it may (or does not exist):
+// a link still (a loop, or a chain past 40), as the shell says; a directory; a device, FIFO or socket, which a
+// rename would replace by a regular file (a link named x.png to /dev/null had replaced /dev/null when run as
+// root); a file it may not write ("Permission denied": access() answers as an open for writing would, so root
+// may write a read-only file).
+std::string whyNotReplaceable(const fs::path& file) {
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(file, ec);
+    if (ec || !fs::exists(st)) return "";
+    if (fs::is_symlink(st)) return std::strerror(ELOOP);
+    if (fs::is_directory(st)) return std::strerror(EISDIR);
+    if (!fs::is_regular_file(st)) return "not a regular file (a device, FIFO or socket)";
     if (::access(file.c_str(), W_OK) != 0 && (errno == EACCES || errno == EROFS)) return osError();
     return "";
 }
@@ -83,13 +96,19 @@ AtomicFile::AtomicFile(fs::path target)
     : target_(std::move(target)), file_(followLinks(target_)), temp_(siblingPath(file_, ".tmp.")) {}
 
 Status AtomicFile::commit() {
-    if (const std::string why = whyNotWritable(file_); !why.empty())
+    if (const std::string why = whyNotReplaceable(file_); !why.empty())
         return fail("%s: cannot write: %s", target_.c_str(), why.c_str());
+    // The replacement keeps the replaced file's owner (where this process may give it: root) and permissions
+    // (a private 0600 file stays private), as writing it in place would.
+    struct stat old {};
+    if (::stat(file_.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
+        if (::chown(temp_.path().c_str(), old.st_uid, old.st_gid) != 0) {
+            // Not root: the group alone, where this user belongs to it; else the new file is the user's.
+            [[maybe_unused]] const int ignored = ::chown(temp_.path().c_str(), uid_t(-1), old.st_gid);
+        }
+        ::chmod(temp_.path().c_str(), old.st_mode & 07777);
+    }
     std::error_code ec;
-    // The replacement keeps the replaced file's permissions (a private 0600 file stays private).
-    const fs::file_status old = fs::status(file_, ec);
-    if (!ec && fs::is_regular_file(old)) fs::permissions(temp_.path(), old.permissions(), ec);
-    ec.clear();
     fs::rename(temp_.path(), file_, ec);
     if (ec) return fail("%s: cannot write: %s", target_.c_str(), ec.message().c_str());
     temp_.release();
@@ -102,7 +121,7 @@ Status probeWritable(const fs::path& target) {
         return fail("%s: cannot write: %s", target.c_str(), std::strerror(ENAMETOOLONG));
     std::error_code ec;  // the rename would fail over a directory, after the work
     if (fs::is_directory(target, ec)) return fail("%s: cannot write: %s", target.c_str(), std::strerror(EISDIR));
-    if (const std::string why = whyNotWritable(followLinks(target)); !why.empty())
+    if (const std::string why = whyNotReplaceable(followLinks(target)); !why.empty())
         return fail("%s: cannot write: %s", target.c_str(), why.c_str());
     AtomicFile file(target);  // never committed: the temporary goes when it does
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");

@@ -20,8 +20,9 @@ Result<std::vector<uint8_t>> readFile(const fs::path& path);
 // A temporary file that becomes `target` on commit(); removed if never committed (error, exception, early
 // return, SIGINT/SIGTERM/SIGHUP: core/temp_paths.h). The temporary lives in the target's directory so that the
 // rename is atomic. Replacing a file behaves like writing it in place, as `>` in a shell would: a symbolic link
-// is written through (the file it names is replaced, the link stays), the file's permission bits are kept, and
-// a file this process may not write (a read-only one) is refused rather than renamed over.
+// is written through (the file it names is replaced, the link stays; a loop is refused), the file's owner and
+// permission bits are kept, and a file this process may not write (a read-only one) is refused rather than
+// renamed over, as are a directory, device, FIFO or socket.
 class AtomicFile {
 public:
     explicit AtomicFile(fs::path target);
@@ -35,6 +36,9 @@ private:
     fs::path file_;    // what the rename replaces: the target with its symbolic links followed
     TempPath temp_;
 };
+
+// Whether `a` and `b` are one file (through links, hard links, `..`); false when either does not exist.
+bool sameFile(const fs::path& a, const fs::path& b);
 
 // `path` with its symbolic links followed to the file they name (which need not exist yet): a link's target
 // relative to the link's directory; the path itself when it is no link, or after 40 links (a loop).

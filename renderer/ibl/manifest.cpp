@@ -1,6 +1,7 @@
 #include "ibl/manifest.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -310,11 +311,6 @@ bool exchange(const fs::path& a, const fs::path& b) {
     return renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0;
 }
 
-bool samePlace(const fs::path& a, const fs::path& b) {
-    std::error_code ec;
-    return withoutTrailingSlash(fs::absolute(a, ec)) == withoutTrailingSlash(fs::absolute(b, ec));
-}
-
 // Whether `manifest` reads as a manifest this project writes (prism-bake's or the renderer's cache): a JSON
 // object with a numeric "version" and a "generator" that names prism. Only such a directory is replaced whole.
 bool isPrismManifest(const fs::path& manifest) {
@@ -392,6 +388,18 @@ Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
             return fail("%s: holds %s, which no bake writes and replacing the directory would delete (remove it, or "
                         "give a new directory)", out.c_str(), other.c_str());
     }
+    // An existing DIR is replaced as a file would be (core/files.h AtomicFile): only by a user who may write it,
+    // and in a sticky directory (/tmp) only by its owner, as the kernel's rename requires; checked now, not
+    // after the bake (root may either way).
+    if (fs::is_directory(dirStatus)) {
+        if (::access(dir.c_str(), W_OK) != 0)
+            return fail("%s: cannot replace the existing directory: %s", out.c_str(), osError().c_str());
+        struct stat d {}, p {};
+        if (::geteuid() != 0 && ::stat(dir.c_str(), &d) == 0 && ::stat(parent.c_str(), &p) == 0 &&
+            (p.st_mode & S_ISVTX) && d.st_uid != ::geteuid() && p.st_uid != ::geteuid())
+            return fail("%s: cannot replace the existing directory: %s (another user's, in a sticky directory)",
+                        out.c_str(), std::strerror(EPERM));
+    }
     // access(W_OK) says yes to root everywhere: try what the writer will do.
     const TempPath probe(siblingPath(dir, ".tmp-"));
     fs::remove_all(probe.path(), ec);
@@ -462,13 +470,17 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         PRISM_TRY(writeExrs(tmp / "exr", r, info.lutOnly, info.sheen));
         for (const auto& e : fs::directory_iterator(tmp / "exr")) files.push_back("exr/" + e.path().filename().string());
     }
-    // A preview inside DIR goes into the new directory with the rest; one elsewhere is written beside it.
-    const bool previewInside = !info.preview.empty() && samePlace(info.preview.parent_path().empty()
-                                                                      ? fs::path(".") : info.preview.parent_path(),
-                                                                  dir);
+    // A preview inside DIR goes into the new directory with the rest; one elsewhere is written beside it. Inside
+    // as the file system sees it: through a link to a file in DIR or a linked path to DIR too (written into the
+    // old DIR, such a preview had gone with it).
+    const fs::path previewFile = info.preview.empty() ? fs::path() : followLinks(info.preview);
+    const auto realDir = [&ec](const fs::path& p) {
+        return fs::weakly_canonical(fs::absolute(p.empty() ? fs::path(".") : p, ec), ec);
+    };
+    const bool previewInside = !previewFile.empty() && realDir(previewFile.parent_path()) == realDir(dir);
     if (previewInside) {
-        PRISM_TRY(writePreview(tmp / info.preview.filename(), r));
-        files.push_back(info.preview.filename().string());
+        PRISM_TRY(writePreview(tmp / previewFile.filename(), r));
+        files.push_back(previewFile.filename().string());
     }
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::string text;
@@ -484,7 +496,7 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         previewOutside = true;
     }
     auto dropPreview = [&] {
-        if (previewOutside) fs::remove(info.preview, ec);
+        if (previewOutside) fs::remove(previewFile, ec);
     };
 
     // Swap the new directory in. An existing one is exchanged with it in one step where the file system can;

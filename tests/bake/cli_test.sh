@@ -283,8 +283,16 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   if [ "$(id -u)" = 0 ] && command -v setpriv >/dev/null; then
     mkdir -p ro && chmod 777 ro && cp small.hdr ro/
     as_nobody() { setpriv --reuid=65534 --regid=65534 --clear-groups "$tool" "$@"; }
-    as_nobody ro/small.hdr --out ro/b --size 8 -q 2>err.txt || fail "bake as nobody: $(cat err.txt)"
-    chmod -R a-w ro/b
+    as_nobody ro/small.hdr --out ro/b --size 8 --exr -q 2>err.txt || fail "bake as nobody: $(cat err.txt)"
+    # A DIR the user may not write is refused before the work, as a read-only file is.
+    chmod a-w ro/b
+    as_nobody ro/small.hdr --out ro/b --size 8 -q 2>err.txt >/dev/null &&
+      fail "a read-only bake directory was replaced"
+    grep -q "ro/b: cannot replace the existing directory: Permission denied" err.txt ||
+      fail "a read-only bake directory: $(cat err.txt)"
+    # Its own, writable, with a read-only folder inside: replaced, and the leftover said.
+    chmod u+w ro/b
+    chmod a-w ro/b/exr
     as_nobody ro/small.hdr --out ro/b --size 8 2>err.txt >/dev/null || fail "rebake as nobody: $(cat err.txt)"
     grep -q "ro/b: the previous bake, moved to ro/b.tmp-[0-9]*, could not be removed" err.txt ||
       fail "an old bake left behind was not reported: $(cat err.txt)"
@@ -314,6 +322,32 @@ for f in ("specular.ktx2", "irradiance.ktx2", "brdf_lut.ktx2"):
   done
   [ "$killed" -gt 0 ] || fail "no bake was interrupted (the delays are too long for this machine)"
   echo "interrupted bakes: $killed of 21 killed by the signal, the rest done"
+
+  # (h) outputs through links: a preview that is the input (through a link) is refused before the bake; one
+  # that a link (or a linked path) puts inside DIR goes into the new DIR with the rest, not into the old one.
+  cp small.hdr envc.hdr
+  ln -sf envc.hdr penv.png
+  expect_error 1 "penv.png: is the input envc.hdr, which writing the preview would replace" lk -- \
+    envc.hdr --out lk --size 8 --preview penv.png
+  cmp -s small.hdr envc.hdr || fail "the input was changed by a preview through a link"
+  expect_ok --lut-only --out lk -q
+  ln -sf lk/prev.png pin.png
+  ln -sfn lk lkl
+  expect_ok --lut-only --out lk -q --preview pin.png
+  [ -s lk/prev.png ] || fail "a preview linked into DIR was lost: $(ls lk)"
+  expect_ok --lut-only --out lk -q --preview lkl/prev2.png
+  [ -s lk/prev2.png ] || fail "a preview in DIR through a linked path was lost: $(ls lk)"
+  # An earlier bake this user may not replace is refused before the work, not after it (run as nobody).
+  if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
+    mkdir -p shared && chmod 1777 shared
+    expect_ok --lut-only --out shared/rootbake -q
+    setpriv --reuid=65534 --regid=65534 --clear-groups "$tool" --lut-only --out shared/rootbake -q >out.txt 2>err.txt
+    rc=$?
+    [ "$rc" -eq 1 ] || fail "nobody replacing root's bake in a sticky directory: exit $rc: $(cat err.txt)"
+    grep -q "shared/rootbake: cannot replace the existing directory: Permission denied" err.txt ||
+      fail "nobody replacing root's bake: $(cat err.txt)"
+    [ -z "$(leftovers 'shared/rootbake.tmp-*')" ] || fail "nobody's refused bake left a temporary"
+  fi
 
   # (e) no Vulkan driver: one line that says so, no output.
   VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json \

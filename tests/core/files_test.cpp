@@ -70,11 +70,48 @@ TEST(Files, ReplacingALinkWritesTheFileItNames) {
     EXPECT_TRUE(fs::is_symlink(dir / "dangling.json"));
     EXPECT_EQ(textOf(dir / "real" / "later.json"), "made");
     EXPECT_EQ(followLinks(dir / "link2.json"), dir / "real/scene.json");
-    // A loop is no file to follow: the write replaces the link itself, as rename does.
+    // A loop is no file to follow: refused as the shell refuses it, the links left as they were.
     fs::create_symlink("loop-b", dir / "loop-a");
     fs::create_symlink("loop-a", dir / "loop-b");
     EXPECT_EQ(followLinks(dir / "loop-a"), dir / "loop-a");
+    const Status loop = writeText(dir / "loop-a", "x");
+    ASSERT_FALSE(loop);
+    EXPECT_EQ(loop.error(), (dir / "loop-a").string() + ": cannot write: Too many levels of symbolic links");
+    EXPECT_FALSE(probeWritable(dir / "loop-a"));
+    EXPECT_TRUE(fs::is_symlink(dir / "loop-a"));
     fs::remove_all(dir);
+}
+
+// A FIFO (or a device: a link named x.png to /dev/null) is not replaced by a regular file.
+TEST(Files, ANonRegularFileIsRefusedNotReplaced) {
+    const fs::path dir = scratch("special");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0644), 0);
+    fs::create_symlink("pipe", dir / "out.png");
+    for (const char* name : {"pipe", "out.png"}) {
+        const Status s = writeText(dir / name, "x");
+        ASSERT_FALSE(s) << name;
+        EXPECT_EQ(s.error(), (dir / name).string() + ": cannot write: not a regular file (a device, FIFO or socket)");
+        EXPECT_FALSE(probeWritable(dir / name)) << name;
+    }
+    EXPECT_TRUE(fs::is_fifo(dir / "pipe"));
+    EXPECT_TRUE(fs::is_symlink(dir / "out.png"));
+    fs::remove_all(dir);
+}
+
+// Rewritten by root, a file keeps its owner and group (as writing it in place would), not root's.
+TEST(Files, ReplacingAFileKeepsItsOwner) {
+    if (::geteuid() != 0) GTEST_SKIP() << "only root may give a file to another user";
+    const fs::path p = scratch("owned.json");
+    ASSERT_TRUE(writeText(p, "theirs"));
+    ASSERT_EQ(::chown(p.c_str(), 65534, 65534), 0);
+    ASSERT_TRUE(writeText(p, "still theirs"));
+    struct stat st {};
+    ASSERT_EQ(::stat(p.c_str(), &st), 0);
+    EXPECT_EQ(st.st_uid, 65534u);
+    EXPECT_EQ(st.st_gid, 65534u);
+    fs::remove(p);
 }
 
 // The replacement keeps the permission bits of the file it replaces.

@@ -147,6 +147,22 @@ expect_error 1 missing.png size.png -- compare missing.png a.png --diff size.png
 expect_error 1 missing.png - -- compare a.png missing.png
 expect_error 1 text.exr - -- compare a.png text.exr
 
+# An output that is an input (itself, through a link or a hard link) is refused and the input kept.
+cp a.png keep.png
+ln -sf keep.png keep-link.exr
+ln -f keep.png keep-hard.exr
+for out in keep.png keep-link.exr keep-hard.exr; do
+  expect_error 1 "$out: is the input keep.png, which writing it would replace" - -- convert keep.png "$out"
+done
+ln -sf keep.png keep-link.png
+expect_error 1 "keep-link.png: is the input keep.png, which writing it would replace" - -- \
+  compare a.png keep.png --diff keep-link.png
+cmp -s a.png keep.png || fail "an input was replaced by its own conversion or diff"
+# A FIFO (or a device) named as the output is refused, not replaced by a regular file.
+mkfifo fifo.png
+expect_error 1 "fifo.png: cannot write: not a regular file (a device, FIFO or socket)" - -- convert a.png fifo.png
+[ -p fifo.png ] || fail "the FIFO was replaced"
+
 ! ls ./*.tmp.* >/dev/null 2>&1 || fail "temporary files left behind"
 
 if [ "$failures" -ne 0 ]; then

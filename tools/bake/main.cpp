@@ -160,6 +160,8 @@ int run(const Options& o, Clock::time_point start) {
         return app::printError(kTool, s.error());
     if (!o.preview.empty() && image::formatFromExtension(o.preview) != image::FileFormat::Png)
         return app::printError(kTool, o.preview + ": the preview is a PNG (give a .png name)", app::kExitUsage);
+    if (!o.preview.empty() && !o.lutOnly && sameFile(o.preview, o.env))
+        return app::printError(kTool, o.preview + ": is the input " + o.env + ", which writing the preview would replace");
 
     app::ProgressBar progress(!o.quiet);
     // The Vulkan instance and device come up on another thread while the environment is read (the loader

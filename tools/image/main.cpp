@@ -110,7 +110,16 @@ struct ConvertOptions {
     std::optional<uint32_t> level, layer, face;
 };
 
+// An output that is one of the inputs (also through a link or a hard link) would be replaced before it is
+// read again: refused, as prism-render refuses its inputs.
+int refuseInput(const std::string& out, std::initializer_list<std::string> inputs) {
+    for (const std::string& in : inputs)
+        if (sameFile(out, in)) return error(out + ": is the input " + in + ", which writing it would replace");
+    return 0;
+}
+
 int convert(const std::string& in, const std::string& out, const ConvertOptions& opt) {
+    if (int rc = refuseInput(out, {in})) return rc;
     const FileFormat target = formatFromExtension(out);
     if (target == FileFormat::Unknown || target == FileFormat::Jpeg)
         return error(out + ": cannot write this file type (use .png, .exr, .hdr or .ktx2)", app::kExitUsage);
@@ -169,6 +178,8 @@ struct CompareOptions {
 int compare(const std::string& pathA, const std::string& pathB, const CompareOptions& opt) {
     if (!opt.diff.empty() && formatFromExtension(opt.diff) != FileFormat::Png)
         return error(opt.diff + ": cannot write this file type (the difference image is a .png)", app::kExitUsage);
+    if (!opt.diff.empty())
+        if (int rc = refuseInput(opt.diff, {pathA, pathB})) return rc;
     auto loadedA = readImage(pathA);
     if (!loadedA) return error(loadedA.error());
     auto loadedB = readImage(pathB);
