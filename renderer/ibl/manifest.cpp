@@ -440,6 +440,10 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     fs::remove_all(tmp, ec);
     if (!fs::create_directory(tmp, ec) || ec)
         return fail("%s: cannot create %s: %s", out.c_str(), tmp.c_str(), ec.message().c_str());
+    // The new DIR takes the old one's permissions, as a replaced file does (a private 0700 bake stays private).
+    if (const fs::file_status old = fs::status(dir, ec); !ec && fs::is_directory(old))
+        fs::permissions(tmp, old.permissions(), ec);
+    ec.clear();
 
     std::vector<std::string> files;
     if (!info.lutOnly) {

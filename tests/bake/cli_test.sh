@@ -337,6 +337,10 @@ for f in ("specular.ktx2", "irradiance.ktx2", "brdf_lut.ktx2"):
   [ -s lk/prev.png ] || fail "a preview linked into DIR was lost: $(ls lk)"
   expect_ok --lut-only --out lk -q --preview lkl/prev2.png
   [ -s lk/prev2.png ] || fail "a preview in DIR through a linked path was lost: $(ls lk)"
+  # A private bake directory stays private when it is baked again.
+  chmod 700 lk
+  expect_ok --lut-only --out lk -q
+  [ "$(stat -c %a lk)" = 700 ] || fail "a rebake changed DIR's mode 700 to $(stat -c %a lk)"
   # An earlier bake this user may not replace is refused before the work, not after it (run as nobody).
   if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
     mkdir -p shared && chmod 1777 shared
