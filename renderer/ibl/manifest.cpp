@@ -337,10 +337,11 @@ std::string foreignEntry(const fs::path& dir) {
         if (name == "exr" && e.is_directory(ec) && !e.is_symlink(ec)) {
             for (const auto& x : fs::directory_iterator(e.path(), ec))
                 if (!x.is_regular_file(ec) || x.is_symlink(ec) || x.path().extension() != ".exr")
-                    return "exr/" + x.path().filename().string();
+                    return "exr/" + x.path().filename().string() + (x.is_symlink(ec) ? " (a symbolic link)" : "");
             continue;
         }
-        return name;
+        // A bake's own name as a link is not what a bake wrote either (its target would go with DIR's links).
+        return e.is_symlink(ec) ? name + " (a symbolic link)" : name;
     }
     return {};
 }

@@ -432,6 +432,15 @@ TEST(CheckOutputDirectory, AcceptsNewEmptyOrBakeDirectoriesOnly) {
     EXPECT_NE(deep.error().find(": holds exr/sub, which no bake writes"), std::string::npos) << deep.error();
     fs::remove(root / "user" / "exr" / "sub");
     EXPECT_TRUE(checkOutputDirectory(root / "user"));
+    // A bake's own name as a link (to the user's file elsewhere) is no file a bake wrote: said as a link.
+    fs::remove(root / "user" / "specular.ktx2");
+    fs::create_symlink(root / "notes.txt", root / "user" / "specular.ktx2");
+    auto linked = checkOutputDirectory(root / "user");
+    ASSERT_FALSE(linked);
+    EXPECT_NE(linked.error().find(": holds specular.ktx2 (a symbolic link), which no bake writes"), std::string::npos)
+        << linked.error();
+    fs::remove(root / "user" / "specular.ktx2");
+    EXPECT_TRUE(checkOutputDirectory(root / "user"));
     EXPECT_TRUE(checkOutputDirectory(root / "user", root / "elsewhere.hdr"));
     EXPECT_TRUE(checkOutputDirectory(root / "user", root / "user-2" / "env.hdr"));  // a prefix of the name only
     auto holds = checkOutputDirectory(root / "user", root / "user" / "sub" / ".." / "env.hdr");
