@@ -384,6 +384,25 @@ TEST(SceneFile, UnknownKeysGiveOneWarningListingTheirPointers) {
               "/camera/fov, /camera/ymag, /camera/orbit/distance, /environment/background/a~1b~0c, /lights/0/direction");
 }
 
+// A key an object repeats is one warning naming each by its pointer; the last value is used (as JSON parsers
+// commonly do; the warning is what is new).
+TEST(SceneFile, KeysGivenTwiceAreOneWarning) {
+    LogCapture log;
+    const Scene s = mustParse(R"({
+      "lights": [{"type": "point", "intensity": 1, "intensity": 5},
+                 {"type": "spot", "direction": [0, -1, 0], "outerConeAngle": 40, "a/b": 1, "a/b": 2}],
+      "render": {"width": 100},
+      "models": [{"shape": "cube"}, {"shape": "sphere", "shape": "cube", "material": {"metallic": 0, "metallic": 1}}],
+      "render": {"width": 64, "height": 32}
+    })");
+    EXPECT_EQ(s.render.width, 64u);
+    ASSERT_GE(s.model.lights.size(), 1u);
+    EXPECT_EQ(s.model.lights[s.fileLightsBegin].intensity, 5.0f);
+    ASSERT_GE(log.messages.size(), 1u);
+    EXPECT_EQ(log.messages[0], "scene.json: keys given twice, the last value used: /lights/0/intensity, /lights/1/a~1b, "
+                               "/models/1/shape, /models/1/material/metallic, /render");
+}
+
 TEST(SceneFile, SchemaKeyIsAccepted) {
     LogCapture log;
     (void)mustParse(R"({"$schema": "../scene.schema.json"})");
