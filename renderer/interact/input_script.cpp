@@ -10,6 +10,7 @@
 #include "config.h"
 #include "core/files.h"
 #include "core/json_errors.h"
+#include "scene/json_keys.h"
 #include "scene/scene_file.h"
 
 namespace prism::interact {
@@ -246,11 +247,13 @@ InputScript parseDocument(const Json& doc, const fs::path& path) {
 
 Result<InputScript> parseInputScript(const std::string& text, const fs::path& path) {
     Json doc;
+    scene::DuplicateKeys duplicates;
     try {
-        doc = Json::parse(text);
+        doc = Json::parse(text, std::ref(duplicates));
     } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double
         return fail("%s: %s", path.c_str(), jsonErrorMessage(e.what()).c_str());
     }
+    duplicates.warn(path);
     try {
         return parseDocument(doc, path);
     } catch (const FieldError& e) {

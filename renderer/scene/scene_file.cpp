@@ -15,6 +15,7 @@
 #include "config.h"
 #include "core/files.h"
 #include "core/json_errors.h"
+#include "scene/json_keys.h"
 #include "core/log.h"
 #include "scene/camera.h"
 #include "scene/gltf.h"
@@ -669,53 +670,6 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
 
 }  // namespace
 
-// The JSON pointers of the keys an object repeats, found while the document parses (the parser keeps the last
-// value of each, silently: `"intensity": 1, "intensity": -5` had rendered with -5 and no word).
-class DuplicateKeys {
-public:
-    bool operator()(int /*depth*/, Json::parse_event_t event, Json& parsed) {
-        using E = Json::parse_event_t;
-        switch (event) {
-            case E::object_start:
-            case E::array_start:
-                element();
-                stack_.push_back({event == E::object_start, {}, {}, -1});
-                break;
-            case E::object_end:
-            case E::array_end:
-                if (!stack_.empty()) stack_.pop_back();
-                break;
-            case E::key: {
-                Frame& f = stack_.back();
-                f.key = parsed.get<std::string>();
-                if (std::find(f.keys.begin(), f.keys.end(), f.key) != f.keys.end()) found.push_back(pointer());
-                else f.keys.push_back(f.key);
-                break;
-            }
-            case E::value: element(); break;
-        }
-        return true;
-    }
-    std::vector<std::string> found;
-
-private:
-    struct Frame {
-        bool object = true;
-        std::vector<std::string> keys;  // met so far (objects are small: a linear search)
-        std::string key;                // the member being read
-        int64_t index = -1;             // the element being read (arrays)
-    };
-    void element() {  // a value starts in an array: the next index
-        if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
-    }
-    std::string pointer() const {
-        std::string p;
-        for (const Frame& f : stack_) p += "/" + (f.object ? jsonPointerKey(f.key) : std::to_string(f.index));
-        return p;
-    }
-    std::vector<Frame> stack_;
-};
-
 Result<Scene> parseScene(const std::string& text, const fs::path& path, const LoadOptions& options) {
     Json doc;
     DuplicateKeys duplicates;
@@ -724,11 +678,7 @@ Result<Scene> parseScene(const std::string& text, const fs::path& path, const Lo
     } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double
         return fail("%s: %s", path.c_str(), jsonErrorMessage(e.what()).c_str());
     }
-    if (!duplicates.found.empty()) {
-        std::string keys;
-        for (const std::string& k : duplicates.found) keys += (keys.empty() ? "" : ", ") + k;
-        PRISM_WARN("%s: keys given twice, the last value used: %s", path.c_str(), keys.c_str());
-    }
+    duplicates.warn(path);
     try {
         Result<Scene> scene = parseDocument(doc, path, options);
         if (scene) scene->sourceText = text;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/log.h"
 #include "interact/input_script.h"
 
 namespace prism::interact {
@@ -227,6 +228,21 @@ TEST(InputScript, LoadsAFile) {
     ASSERT_FALSE(missing.ok());
     EXPECT_NE(missing.error().find("absent.json"), std::string::npos) << missing.error();
     fs::remove_all(dir);
+}
+
+// A key an event gives twice is one warning naming it by its JSON pointer (the last value is used).
+TEST(InputScript, KeysGivenTwiceAreOneWarning) {
+    std::vector<std::string> warnings;
+    const log::Sink previous = log::setSink([&](log::Level level, std::string_view text) {
+        if (level >= log::Level::Warn) warnings.emplace_back(text);
+    });
+    const Result<InputScript> r =
+        parseInputScript(R"([{"frame": 1, "orbit": [1, 2]}, {"frame": 2, "frame": 3, "key": "F"}])", "run.json");
+    log::setSink(previous);
+    ASSERT_TRUE(r.ok()) << r.error();
+    EXPECT_EQ(r->events[1].frame, 3u);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0], "run.json: keys given twice, the last value used: /1/frame");
 }
 
 }  // namespace
