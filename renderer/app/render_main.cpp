@@ -11,7 +11,6 @@
 #include <cmath>
 #include <future>
 #include <cstdio>
-#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "app/devices.h"
@@ -122,23 +121,11 @@ nlohmann::ordered_json passesJson(const std::vector<vk::PassTime>& passes) {
     return j;
 }
 
-// The scene argument loaded; an image given in its place (`prism-render sky.hdr`) is named as such instead of
-// failing as JSON ("syntax error ... last read: '#'"). A binary glTF stays a model whatever its name.
-Result<scene::Scene> loadSceneArgument(const std::string& path) {
-    const image::FileFormat f = image::formatFromExtension(path);
-    if (f != image::FileFormat::Unknown) {
-        char magic[4] = {};
-        if (FILE* file = std::fopen(path.c_str(), "rb")) {
-            const size_t n = std::fread(magic, 1, sizeof magic, file);
-            std::fclose(file);
-            if (n < sizeof magic || std::memcmp(magic, "glTF", 4) != 0)
-                return fail("%s: is a%s %s image, not a scene file (.json) or a glTF model (.gltf/.glb); an "
-                            "environment goes in a scene's \"environment\" (or drop it on the --window)",
-                            path.c_str(), f == image::FileFormat::Hdr || f == image::FileFormat::Exr ? "n" : "",
-                            image::formatName(f));
-        }
-    }
-    return scene::loadScene(path);
+// --path's value (CLI11 has checked it is one of these).
+passes::ShadingPath shadingPath(const std::string& path) {
+    return path == "forward" ? passes::ShadingPath::Forward
+         : path == "visibility" ? passes::ShadingPath::Visibility
+                                : passes::ShadingPath::Auto;
 }
 
 // --window: the interactive viewer over the same scene, overrides and renderer.
@@ -152,7 +139,7 @@ int runWindow(const Options& o) {
                                    std::string(name) + " is for headless rendering, not --window (the window "
                                                        "writes --screenshot, F12 and Ctrl+S; --json prints its statistics)",
                                    app::kExitUsage);
-    auto loaded = loadSceneArgument(o.scene);
+    auto loaded = scene::loadScene(o.scene);
     if (!loaded) return app::printError(kTool, loaded.error());
     scene::Scene s = std::move(*loaded);
     if (Status st = applyOverrides(o, s); !st) return app::printError(kTool, st.error(), app::kExitUsage);
@@ -185,9 +172,7 @@ int runWindow(const Options& o) {
     vo.json = o.json;
     vo.useCache = !o.noCache;
     vo.cacheShadows = !o.noShadowCache;
-    vo.path = o.path == "forward" ? passes::ShadingPath::Forward
-            : o.path == "visibility" ? passes::ShadingPath::Visibility
-                                     : passes::ShadingPath::Auto;
+    vo.path = shadingPath(o.path);
     vo.device = o.device;
     return window::runViewer(vo, std::move(s));
 }
@@ -210,7 +195,7 @@ int run(const Options& o, Clock::time_point start) {
         return c;
     });
     const auto sceneStart = Clock::now();
-    auto loaded = loadSceneArgument(o.scene);
+    auto loaded = scene::loadScene(o.scene);
     const double sceneMs = msSince(sceneStart);
     if (!loaded) return app::printError(tool, loaded.error());
     scene::Scene s = std::move(*loaded);
@@ -285,9 +270,7 @@ int run(const Options& o, Clock::time_point start) {
     ro.debugView = debugView;
     ro.wireframe = o.wireframe;
     ro.cacheShadows = !o.noShadowCache;
-    ro.path = o.path == "forward" ? passes::ShadingPath::Forward
-            : o.path == "visibility" ? passes::ShadingPath::Visibility
-                                     : passes::ShadingPath::Auto;
+    ro.path = shadingPath(o.path);
     ro.readLdr = format == image::FileFormat::Png;
     ro.readHdr = format == image::FileFormat::Exr;
     // --bench N: one warm-up frame (pipeline JIT, first-touch of memory), then N timed frames.

@@ -119,8 +119,7 @@ Status probeWritable(const fs::path& target) {
     // The temporary's name fits even where the target's does not: the rename would fail.
     if (!nameFits(target.has_parent_path() ? target.parent_path() : fs::path("."), target.filename().string()))
         return fail("%s: cannot write: %s", target.c_str(), std::strerror(ENAMETOOLONG));
-    std::error_code ec;  // the rename would fail over a directory, after the work
-    if (fs::is_directory(target, ec)) return fail("%s: cannot write: %s", target.c_str(), std::strerror(EISDIR));
+    // What the commit would refuse (a directory, a device, a read-only file), refused now, before the work.
     if (const std::string why = whyNotReplaceable(followLinks(target)); !why.empty())
         return fail("%s: cannot write: %s", target.c_str(), why.c_str());
     AtomicFile file(target);  // never committed: the temporary goes when it does

@@ -47,13 +47,11 @@ Result<glm::mat4> localMatrix(const tinygltf::Node& n, size_t index) {
         glm::mat4 m;
         for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = float(n.matrix[size_t(i)]);  // column-major, as glTF
         // glTF requires a matrix that decomposes to TRS, so affine (model.h, kAffineTolerance).
-        const glm::vec4 last(m[0][3], m[1][3], m[2][3], m[3][3]);
-        if (glm::any(glm::greaterThan(glm::abs(last - glm::vec4(0, 0, 0, 1)), glm::vec4(kAffineTolerance)))) {
+        if (!makeAffine(m)) {
             const std::string label = "node " + std::to_string(index) + (n.name.empty() ? "" : " '" + n.name + "'");
             return fail("%s: matrix is not affine: its last row is %g, %g, %g, %g, expected 0, 0, 0, 1", label.c_str(),
                         n.matrix[3], n.matrix[7], n.matrix[11], n.matrix[15]);
         }
-        m[0][3] = m[1][3] = m[2][3] = 0, m[3][3] = 1;
         return m;
     }
     glm::mat4 m(1);
@@ -74,6 +72,14 @@ Result<glm::mat4> localMatrix(const tinygltf::Node& n, size_t index) {
         m = glm::scale(m, glm::vec3(n.scale[0], n.scale[1], n.scale[2]));
     }
     return m;
+}
+
+// Whether a camera or light node places `what` within the world reach that models keep (model.h):
+// "WHAT: its node places it at 2e+20 in world space, beyond ...", or success.
+Status checkPlacement(const std::string& what, glm::vec3 position) {
+    const std::string why = checkWorldReach(Bounds{position, position});  // "reaches X in world space, ..."
+    if (why.empty()) return {};
+    return fail("%s: its node places it at%s", what.c_str(), why.substr(std::strlen("reaches")).c_str());
 }
 
 // "camera 3" or "camera 3 'hero'", as messages name it.
@@ -114,8 +120,7 @@ Result<Camera> convertCamera(const tinygltf::Camera& c, size_t index, const glm:
     Camera out;
     out.name = c.name;
     out.world = rigidCameraWorld(world);  // model.h: "no scale"; the view direction and up as the node has them
-    if (std::string why = checkWorldReach(Bounds{glm::vec3(world[3]), glm::vec3(world[3])}); !why.empty())
-        return fail("%s: its node places it at%s", label.c_str(), why.substr(std::strlen("reaches")).c_str());
+    PRISM_TRY(checkPlacement(label, glm::vec3(world[3])));
     std::string problem;
     if (c.type == "perspective") {
         const auto& p = c.perspective;
@@ -176,9 +181,7 @@ Result<Light> convertLight(const tinygltf::Light& l, size_t index, const glm::ma
     out.position = glm::vec3(world[3]);
     // Positional lights within the world reach that models keep (model.h): a light 1e20 away had lit nothing,
     // as its squared distance overflows.
-    if (out.type != LightType::Directional)
-        if (std::string why = checkWorldReach(Bounds{out.position, out.position}); !why.empty())
-            return fail("light %zu: its node places it at%s", index, why.substr(std::strlen("reaches")).c_str());
+    if (out.type != LightType::Directional) PRISM_TRY(checkPlacement("light " + std::to_string(index), out.position));
     // Lights shine down their local -Z; robustNormalize keeps it under a node scale of 1e20 (|d|^2 = Inf).
     const glm::vec3 d = robustNormalize(glm::mat3(world) * glm::vec3(0, 0, -1));
     if (d != glm::vec3(0)) out.direction = d;

@@ -198,6 +198,16 @@ glm::vec<N, T, Q> robustNormalize(const glm::vec<N, T, Q>& v) {
 // projective row distorted or erased it (glTF requires matrices that decompose to TRS).
 inline constexpr float kAffineTolerance = 1e-6f;
 
+// Whether `m`'s last row is 0, 0, 0, 1 within kAffineTolerance; if so it is set to exactly that.
+inline bool makeAffine(glm::mat4& m) {
+    const glm::vec4 last(m[0][3], m[1][3], m[2][3], m[3][3]);
+    for (int i = 0; i < 4; ++i)
+        if (!(std::abs(last[i] - (i == 3 ? 1.0f : 0.0f)) <= kAffineTolerance)) return false;
+    m[0][3] = m[1][3] = m[2][3] = 0;
+    m[3][3] = 1;
+    return true;
+}
+
 // The largest world coordinate a model may reach: squared distances (lighting, camera framing, depth) stay
 // finite in float below ~1.8e19, and a sphere of radius 1e19 had rendered as one flat colour with exit 0.
 inline constexpr float kMaxWorldCoordinate = 1e18f;

@@ -15,10 +15,11 @@
 #include "config.h"
 #include "core/files.h"
 #include "core/json_errors.h"
-#include "scene/json_keys.h"
 #include "core/log.h"
+#include "image/image.h"
 #include "scene/camera.h"
 #include "scene/gltf.h"
+#include "scene/json_keys.h"
 #include "scene/procedural.h"
 
 namespace prism::scene {
@@ -319,12 +320,10 @@ glm::mat4 parseTransform(const Json& j, const std::string& ptr) {
             if (Reader::find(j, k)) bad(ptr + "/matrix", std::string("cannot be combined with ") + k);
         const auto v = Reader::numbers(*m, ptr + "/matrix", 16, 16);
         glm::mat4 out = glm::make_mat4(v.data());  // column-major, as glTF: the last row is numbers 4, 8, 12, 16
-        const glm::vec4 last(out[0][3], out[1][3], out[2][3], out[3][3]);
-        if (glm::any(glm::greaterThan(glm::abs(last - glm::vec4(0, 0, 0, 1)), glm::vec4(kAffineTolerance))))
+        if (!makeAffine(out))
             bad(ptr + "/matrix", "the last row (numbers 4, 8, 12, 16) must be 0, 0, 0, 1 (an affine transform), got " +
                                      (*m)[3].dump() + ", " + (*m)[7].dump() + ", " + (*m)[11].dump() + ", " +
                                      (*m)[15].dump());
-        out[0][3] = out[1][3] = out[2][3] = 0, out[3][3] = 1;  // kAffineTolerance's noise
         return out;
     }
     const glm::vec3 t = Reader::vec3(j, ptr, "translation", glm::vec3(0));
@@ -715,6 +714,14 @@ Result<Scene> loadScene(const fs::path& path, const LoadOptions& options) {
         scene.camera = frameBounds(scene.model.bounds(), float(scene.render.width) / float(scene.render.height));
         return scene;
     }
+    // An image in a scene's place (`prism-render sky.hdr`) is named as one, rather than failing as JSON
+    // ("syntax error ... last read: '#'").
+    if (const image::FileFormat f = image::formatFromExtension(path);
+        f != image::FileFormat::Unknown && fs::is_regular_file(path, ec))
+        return fail("%s: is a%s %s image, not a scene file (.json) or a glTF model (.gltf/.glb); an environment goes "
+                    "in a scene's \"environment\" (or drop it on the --window)",
+                    path.c_str(), f == image::FileFormat::Hdr || f == image::FileFormat::Exr ? "n" : "",
+                    image::formatName(f));
     auto bytes = readFile(path);
     if (!bytes) return std::move(bytes).takeError();
     return parseScene(std::string(bytes->begin(), bytes->end()), path, options);

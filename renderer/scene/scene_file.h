@@ -43,7 +43,8 @@ struct LoadOptions {
 // A .gltf or .glb path (case-insensitive): loadScene reads it as a model, not as a scene file.
 bool isGltfPath(const fs::path& path);
 
-// Loads a .json scene file, or a .gltf / .glb model as a default scene (case-insensitive extensions).
+// Loads a .json scene file, or a .gltf / .glb model as a default scene (case-insensitive extensions, or the
+// binary glTF magic whatever the name); an image file (.hdr, .exr, .png, ...) is refused as one.
 Result<Scene> loadScene(const fs::path& path, const LoadOptions& options = {});
 
 // The same from a document in memory; `path` names it in messages and gives the directory relative paths

@@ -22,7 +22,7 @@ Status Viewer::recreateSwapchain() {
 void Viewer::takeTimings(uint32_t slot) {
     if (!slotUsed_[slot]) return;
     auto passes = renderer_->passTimes(slot);
-    if (presentTimed_[slot])
+    if (presentTimers_[slot]->supported())
         for (vk::PassTime& t : presentTimers_[slot]->results()) passes.push_back(std::move(t));
     if (!passes.empty()) {
         st_.stats.passes = passes;
@@ -75,8 +75,7 @@ bool Viewer::drawFrame(bool renderScene) {
         haveImage_ = true;
     }
     vk::GpuTimer& presentTimer = *presentTimers_[slot];
-    presentTimed_[slot] = presentTimer.supported();
-    if (presentTimed_[slot]) {
+    if (presentTimer.supported()) {
         presentTimer.reset(cmd);
         presentTimer.begin(cmd, "blit + panel");
     }
@@ -109,7 +108,7 @@ bool Viewer::drawFrame(bool renderScene) {
             VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
             VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     ui_->render(cmd, image);  // ends in PRESENT_SRC_KHR
-    if (presentTimed_[slot]) presentTimer.end(cmd);
+    if (presentTimer.supported()) presentTimer.end(cmd);
     // A capture: the presented pixels (scene and panel) copied out before the present.
     vk::Buffer captured;
     const bool capture = !pendingCaptures_.empty() && swapchain_->canCapture();

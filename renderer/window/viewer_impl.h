@@ -122,7 +122,6 @@ private:
     bool slotShadowsCached_[kSlots]{};  // the frame recorded in the slot kept the shadow maps
     // The window's own GPU work after the renderer's passes: the blit into the swapchain image and the panel.
     std::unique_ptr<vk::GpuTimer> presentTimers_[kSlots];
-    bool presentTimed_[kSlots]{};
     bool haveImage_ = false;  // the renderer's image holds a frame (progress frames can show it again)
 
     // Input.
