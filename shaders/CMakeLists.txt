@@ -33,6 +33,8 @@ set(PRISM_SHADER_SOURCES
   render/composite_sky.frag       # the two, the background alone (outside the visibility path's draws)
   render/composite_hdr_sky.frag
   render/wireframe.frag    # the window's wireframe overlay (polygon mode LINE)
+  render/vis.vert          # visibility pass: vertices pulled from the texel buffers, the triangle id as a flat value
+  render/vis_mask.vert     #   the same with the uv sets and colour of the MASK alpha test
   render/vis.frag          # visibility pass: the triangle each sample sees (OPAQUE draws)
   render/vis_mask.frag     # the same with the MASK alpha test
   render/shade_1.comp      # visibility path: shade each pixel's surfaces (render/shade.glsl), 1 sample

@@ -253,12 +253,15 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
     std::vector<std::vector<Range>> ranges(model.meshes.size());
     for (size_t mi = 0; mi < model.meshes.size(); ++mi)
         for (const scene::Primitive& p : model.meshes[mi].primitives) {
-            Range r{uint32_t(indices.size()), uint32_t(p.indices.size()), int32_t(vertices.size()), p.bounds, false};
+            // Whole triangles only (a loaded primitive has them; a hand-made one may not): every draw then starts
+            // at a multiple of 3, which the visibility pass's triangle ids count on (render/vis_vertex.glsl).
+            const size_t whole = p.indices.size() - p.indices.size() % 3;
+            Range r{uint32_t(indices.size()), uint32_t(whole), int32_t(vertices.size()), p.bounds, false};
             if (r.bounds.empty())  // the loader normally fills it; a hand-made model may not
                 for (const scene::Vertex& v : p.vertices) r.bounds.extend(v.position);
             for (const scene::Vertex& v : p.vertices) r.colored |= v.color != glm::vec4(1.0f);
             vertices.insert(vertices.end(), p.vertices.begin(), p.vertices.end());
-            indices.insert(indices.end(), p.indices.begin(), p.indices.end());
+            indices.insert(indices.end(), p.indices.begin(), p.indices.begin() + std::ptrdiff_t(whole));
             ranges[mi].push_back(r);
         }
 

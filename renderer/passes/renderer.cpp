@@ -256,15 +256,17 @@ Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const 
     const std::string shadeName =
         "render/shade_" + samples + (floatTargets() ? "_f32" : "") + ".comp";
     const std::string classifyName = "render/classify_" + samples + ".comp";
-    auto fwdVs = spirv("render/forward.vert", dir, out.files);
+    auto visVs = spirv("render/vis.vert", dir, out.files);
+    auto visMaskVs = spirv("render/vis_mask.vert", dir, out.files);
     auto visFs = spirv("render/vis.frag", dir, out.files);
     auto visMaskFs = spirv("render/vis_mask.frag", dir, out.files);
     auto shadeCs = spirv(shadeName.c_str(), dir, out.files);
     auto classifyCs = spirv(classifyName.c_str(), dir, out.files);
-    for (auto* s : {&fwdVs, &visFs, &visMaskFs, &shadeCs, &classifyCs})
+    for (auto* s : {&visVs, &visMaskVs, &visFs, &visMaskFs, &shadeCs, &classifyCs})
         if (!*s) return Error{s->error()};
+    // No vertex input: render/vis_vertex.glsl pulls the vertices from the texel buffers.
     vk::GraphicsPipelineDesc v;
-    v.vertex = *fwdVs;
+    v.vertex = *visVs;
     v.fragment = *visFs;
     v.name = "visibility opaque";
     v.colorFormats = {kVisFormat};
@@ -272,10 +274,9 @@ Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const 
     v.samples = samples_;
     v.depthTest = v.depthWrite = true;
     v.dynamicCulling = true;
-    v.vertexBindings = gpu::GpuScene::vertexBindings();
-    v.vertexAttributes = gpu::GpuScene::vertexAttributes();
     auto visOpaque = vk::createGraphicsPipeline(ctx_, v);
     if (!visOpaque) return std::move(visOpaque).takeError();
+    v.vertex = *visMaskVs;
     v.fragment = *visMaskFs;
     v.name = "visibility mask";
     auto visMask = vk::createGraphicsPipeline(ctx_, v);
@@ -307,8 +308,8 @@ bool Renderer::visibilitySupported() const {
     vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), hdrFormat_, &hdr);
     vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), kVisFormat, &vis);
     const auto need = [](VkFormatFeatureFlags have, VkFormatFeatureFlags want) { return (have & want) == want; };
-    // gl_PrimitiveID in fragment shaders needs geometryShader; shade.glsl assumes the standard sample locations.
-    return features.geometryShader && limits.standardSampleLocations &&
+    // shade.glsl assumes the standard sample locations.
+    return limits.standardSampleLocations &&
            need(hdr.optimalTilingFeatures, VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT) &&
            need(vis.optimalTilingFeatures, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT) &&
            (limits.framebufferColorSampleCounts & samples_) && (limits.sampledImageColorSampleCounts & samples_) &&

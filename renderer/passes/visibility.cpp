@@ -75,7 +75,6 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::G
     vkCmdBeginRendering(cmd, &ri);
     setViewport(cmd, width_, height_);
     vkCmdSetScissor(cmd, 0, 1, &ri.renderArea);
-    bindGeometry(cmd, gs);
     const vk::Pipeline* bound = nullptr;
     for (size_t k = 0; k < list.size(); ++k) {
         const gpu::DrawItem& d = draws[list[k]];
@@ -86,11 +85,15 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::G
         vk::Descriptors ds(p);
         if (mask) bindMaterial(ds, slot, gs, d);
         else ds.buffer(gpu::kBindingFrame, frameUbo);
+        ds.texelBuffer(gpu::kBindingVertices, gs.vertexTexels());
+        ds.texelBuffer(gpu::kBindingIndices, gs.indexTexels());
         ds.push(cmd);
+        // Non-indexed, from the draw's first index: gl_VertexIndex / 3 is the triangle (render/vis_vertex.glsl).
         gpu::DrawPush push = drawPush(d);
-        push.firstTriangle = firstTriangle[k];
+        push.firstTriangle = firstTriangle[k] - d.firstIndex / 3;  // wraps; the shader's sum does too
+        push.vertexOffset = d.vertexOffset;
         p.pushConstants(cmd, push);
-        vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+        vkCmdDraw(cmd, d.indexCount, 1, d.firstIndex, 0);
         ++out.drawCalls;
         out.triangles += d.indexCount / 3;
     }

@@ -4,7 +4,7 @@
 // since lavapipe has no multisampled integer colour attachments. render/shade.glsl shades from it.
 #include "shared/frame.h"
 
-layout(push_constant, std430) uniform Push { DrawPush draw; };
+layout(location = 0) flat in uint inId;  // render/vis_vertex.glsl
 layout(location = 0) out float outId;
 
-void main() { outId = float(draw.firstTriangle + uint(gl_PrimitiveID) + 1u); }
+void main() { outId = float(inId); }

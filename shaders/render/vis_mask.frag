@@ -6,8 +6,7 @@
 
 layout(set = 0, binding = 1, std140) uniform MaterialBlock { Material material; };
 layout(set = 0, binding = 2) uniform sampler2D materialTextures[kMaterialTextureCount];
-layout(push_constant, std430) uniform Push { DrawPush draw; };
-
+layout(location = 0) flat in uint inId;  // render/vis_vertex.glsl
 layout(location = 3) in vec4 inUv;
 layout(location = 4) in vec4 inColor;
 layout(location = 0) out float outId;
@@ -17,5 +16,5 @@ layout(location = 0) out float outId;
 void main() {
     const float alpha = maskAlpha(inUv, inColor.a);
     if (alpha < material.params2.x) discard;
-    outId = float(draw.firstTriangle + uint(gl_PrimitiveID) + 1u);
+    outId = float(inId);
 }

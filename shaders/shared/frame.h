@@ -99,8 +99,8 @@ struct DrawPush {
     vec4 normal0, normal1, normal2;  // columns of the normal matrix (inverse transpose of world's 3x3)
     uint flags;                      // kDraw* bits
     uint shadowLayer;                // shadow pass: which Shadow to use
-    uint firstTriangle;              // visibility pass: the draw's first triangle in the frame (VisDraw.geometry.z)
-    uint pad1;
+    uint firstTriangle;              // visibility pass: the draw's first triangle in the frame less firstIndex / 3
+    int vertexOffset;                // visibility pass: added to the indices (render/vis_vertex.glsl pulls vertices)
 };
 
 // One opaque or mask draw of the visibility path: what the shade pass needs to rebuild its triangles from the
