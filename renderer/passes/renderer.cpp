@@ -24,7 +24,6 @@ using namespace detail;
 namespace {
 
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-constexpr VkFormat kLdrFormat = VK_FORMAT_R8G8B8A8_SRGB;
 
 // Appends the files of `more` that `files` does not list yet.
 void addFiles(std::vector<std::filesystem::path>& files, const std::vector<std::filesystem::path>& more) {
@@ -79,15 +78,15 @@ Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, st
     return {};
 }
 
-// The composite pass over the resolved image: into the RGBA8 image, and the scene-linear one for EXR (`hdr`,
-// in `hdrFormat`).
+// The composite pass over the resolved image: into the 8-bit sRGB image (`ldrFormat`), and the scene-linear one
+// for EXR (`hdr`, in `hdrFormat`).
 vk::GraphicsPipelineDesc compositeDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs, bool hdr,
-                                       VkFormat hdrFormat) {
+                                       VkFormat ldrFormat, VkFormat hdrFormat) {
     vk::GraphicsPipelineDesc d;
     d.vertex = vs;
     d.fragment = fs;
     d.name = hdr ? "composite hdr" : "composite";
-    d.colorFormats = {kLdrFormat};
+    d.colorFormats = {ldrFormat};
     if (hdr) d.colorFormats.push_back(hdrFormat);
     return d;
 }
@@ -107,9 +106,11 @@ vk::Pipeline checked(Result<vk::Pipeline> p) {
 }  // namespace
 
 Result<std::unique_ptr<Renderer>> Renderer::create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa,
-                                                   const std::filesystem::path& shaderDir, HdrTargets targets) {
+                                                   const std::filesystem::path& shaderDir, HdrTargets targets,
+                                                   LdrOrder order) {
     std::unique_ptr<Renderer> r(new Renderer(ctx));
     r->hdrFormat_ = targets == HdrTargets::Float ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
+    r->ldrFormat_ = order == LdrOrder::Bgra ? VK_FORMAT_B8G8R8A8_SRGB : VK_FORMAT_R8G8B8A8_SRGB;
     PRISM_TRY(r->init(width, height, msaa, shaderDir));
     return r;
 }
@@ -187,7 +188,7 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
         for (int hdr = 0; hdr < 2; ++hdr) {
             auto fs = spirv(compNames[input][hdr], dir, out.files);
             if (!fs) return Error{fs.error()};
-            PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *fs, hdr == 1, hdrFormat_)));
+            PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *fs, hdr == 1, ldrFormat_, hdrFormat_)));
             out.compositeFs[input][hdr] = std::move(*fs);
         }
 
@@ -243,7 +244,7 @@ const vk::Pipeline& Renderer::compositePipeline(CompositeInput input, bool hdr, 
     auto it = p_.composite.find(key);
     if (it != p_.composite.end()) return it->second;
     const std::vector<uint32_t>& fs = p_.compositeFs[size_t(input)][hdr ? 1 : 0];
-    vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, fs, hdr, hdrFormat_);
+    vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, fs, hdr, ldrFormat_, hdrFormat_);
     d.fragmentConstants = {toneMapper, background, uint32_t(samples_)};
     return p_.composite.emplace(key, checked(vk::createGraphicsPipeline(ctx_, d))).first->second;
 }
@@ -333,7 +334,7 @@ Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::files
         w.vertex = *fwdVs;
         w.fragment = *wireFs;
         w.name = "wireframe";
-        w.colorFormats = {kLdrFormat};
+        w.colorFormats = {ldrFormat_};
         w.polygonMode = VK_POLYGON_MODE_LINE;
         w.blend = vk::BlendMode::Alpha;
         w.vertexBindings = gpu::GpuScene::vertexBindings();
@@ -371,7 +372,7 @@ void Renderer::createTargets() {
     resolved_ = vk::Image(ctx_, {hdrFormat_, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                                  attach | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | shadeOut,
                                  "hdr"});
-    ldr_ = vk::Image(ctx_, {kLdrFormat, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
+    ldr_ = vk::Image(ctx_, {ldrFormat_, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                             attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "ldr"});
     hdrOut_ = {};
 }
@@ -429,6 +430,8 @@ image::Image Renderer::readLdr() {
     std::vector<uint8_t> bytes = vk::readbackImage(ctx_, ldr_, 0, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     image::Image out(width_, height_, 4);
     for (size_t i = 0; i < bytes.size() && i < out.pixels.size(); ++i) out.pixels[i] = float(bytes[i]) / 255.0f;
+    if (ldrFormat_ == VK_FORMAT_B8G8R8A8_SRGB)
+        for (size_t i = 0; i + 3 < out.pixels.size(); i += 4) std::swap(out.pixels[i], out.pixels[i + 2]);
     return out;
 }
 

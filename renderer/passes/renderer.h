@@ -50,6 +50,10 @@ enum class ShadingPath { Auto, Forward, Visibility };
 // The format of the radiance targets (the forward pass's colour, the shade pass's output, the EXR image): half
 // float (the default: half the memory and bandwidth), or 32-bit float for an EXR of float precision.
 enum class HdrTargets { Half, Float };
+// The tone-mapped image's channel order (both 8-bit sRGB). Bgra for a window whose swapchain images are
+// B8G8R8A8, so that the frame is copied into them rather than blitted: on lavapipe a blit is a full-screen
+// draw (~2.4 ms at 1280x720), a copy a memcpy. readLdr() gives RGBA either way.
+enum class LdrOrder { Rgba, Bgra };
 
 struct RenderOptions {
     uint32_t debugView = gpu::kDebugNone;
@@ -61,8 +65,8 @@ struct RenderOptions {
     // them every frame (benchmarks of the shadow pass).
     bool cacheShadows = true;
     // Auto: the visibility path where it is allowed and expected to be faster (see renderer.h's top comment);
-    // Visibility: wherever it is allowed (no BLEND draw, no debug view, a device with fragment-shader primitive
-    // ids and standard sample locations); Forward: never. Tests compare the two.
+    // Visibility: wherever it is allowed (no BLEND draw, no debug view, a device with standard sample locations
+    // and the target formats' storage and sampled-MSAA support); Forward: never. Tests compare the two.
     ShadingPath path = ShadingPath::Auto;
     // Specialised pipelines (shaders/shared/features.h; the composite's tone mapper and background); false:
     // the generic shaders for every draw, which test at run time what the specialised ones fix. Tests compare.
@@ -101,10 +105,11 @@ public:
     // Sizes and sample count are validated (msaa 1, 2, 4 or 8); a count the device does not support falls back
     // to the largest supported one below it, with a warning (samples() says what is used). `shaderDir` empty:
     // the embedded SPIR-V; else every shader is compiled from that folder (hot reload, PRISM_SHADER_DIR).
-    // `targets`: the radiance targets' format (HdrTargets).
+    // `targets`: the radiance targets' format (HdrTargets); `order`: the tone-mapped image's (LdrOrder).
     static Result<std::unique_ptr<Renderer>> create(vk::Context& ctx, uint32_t width, uint32_t height, uint32_t msaa,
                                                     const std::filesystem::path& shaderDir = {},
-                                                    HdrTargets targets = HdrTargets::Half);
+                                                    HdrTargets targets = HdrTargets::Half,
+                                                    LdrOrder order = LdrOrder::Rgba);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
@@ -120,6 +125,7 @@ public:
                       const gpu::GpuEnvironment& env, const RenderOptions& options = {});
     std::vector<vk::PassTime> passTimes(uint32_t slot);
     const vk::Image& ldrImage() const { return ldr_; }
+    VkFormat ldrFormat() const { return ldrFormat_; }
     // Reads the last frame's tone-mapped image (RGBA, the sRGB codes / 255), after its submission completed.
     image::Image readLdr();
 
@@ -202,6 +208,7 @@ private:
     uint32_t width_ = 0, height_ = 0;
     VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
     VkFormat hdrFormat_ = VK_FORMAT_R16G16B16A16_SFLOAT;  // HdrTargets: RGBA16F or RGBA32F
+    VkFormat ldrFormat_ = VK_FORMAT_R8G8B8A8_SRGB;        // LdrOrder: R8G8B8A8_SRGB or B8G8R8A8_SRGB
     bool floatTargets() const { return hdrFormat_ == VK_FORMAT_R32G32B32A32_SFLOAT; }
     Pipelines p_;
     std::unique_ptr<ExtraPipelines> extras_;
@@ -213,7 +220,7 @@ private:
     vk::Image depth_;     // D32, MSAA (sampled by the shade pass)
     vk::Image visIds_;    // R32_SFLOAT, MSAA: 1 + the triangle each sample sees (visibility path, made on use)
     vk::Image resolved_;  // hdrFormat_, single sample: the visibility path's output, or the forward pass's at msaa 1
-    vk::Image ldr_;       // R8G8B8A8_SRGB: tone-mapped, encoded by the attachment store
+    vk::Image ldr_;       // ldrFormat_: tone-mapped, encoded by the attachment store
     vk::Image hdrOut_;    // hdrFormat_: composited scene-linear x exposure (EXR), made on first use
     vk::Image shadowMap_; // D32 array, one layer per caster
     std::vector<VkImageView> shadowLayerViews_;

@@ -109,7 +109,8 @@ Status Viewer::init() {
     const VkExtent2D e = swapchain_->valid() ? swapchain_->extent() : VkExtent2D{st_.scene.render.width, st_.scene.render.height};
     shadersFromDir_ = o_.compileShaderDirAtStart;
     auto renderer = passes::Renderer::create(*ctx_, e.width, e.height, st_.scene.render.msaa,
-                                             shadersFromDir_ ? o_.shaderDir : fs::path{});
+                                             shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half,
+                                             ldrOrder());
     if (!renderer) return std::move(renderer).takeError();
     renderer_ = std::move(*renderer);
     auto gs = uploadModel(st_.scene.model);

@@ -19,6 +19,22 @@ Status Viewer::recreateSwapchain() {
     return {};
 }
 
+namespace {
+bool isBgra8(VkFormat f) { return f == VK_FORMAT_B8G8R8A8_SRGB || f == VK_FORMAT_B8G8R8A8_UNORM; }
+bool isRgba8(VkFormat f) { return f == VK_FORMAT_R8G8B8A8_SRGB || f == VK_FORMAT_R8G8B8A8_UNORM; }
+}  // namespace
+
+passes::LdrOrder Viewer::ldrOrder() const {
+    return isBgra8(swapchain_->format()) ? passes::LdrOrder::Bgra : passes::LdrOrder::Rgba;
+}
+
+bool Viewer::copiesFrame() const {
+    const VkFormat f = swapchain_->format(), own = renderer_->ldrFormat();
+    const bool sameOrder = (isBgra8(f) && isBgra8(own)) || (isRgba8(f) && isRgba8(own));
+    return sameOrder && renderer_->width() == swapchain_->extent().width &&
+           renderer_->height() == swapchain_->extent().height;
+}
+
 void Viewer::takeTimings(uint32_t slot) {
     if (!slotUsed_[slot]) return;
     auto passes = renderer_->passTimes(slot);
@@ -89,7 +105,15 @@ bool Viewer::drawFrame(bool renderScene) {
     // The acquire semaphore is waited at the transfer stage: the blit is the image's first use.
     barrier(VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
             VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    if (haveImage_) {
+    if (haveImage_ && copiesFrame()) {
+        // The renderer's image is the swapchain's size and byte order: a copy (sRGB codes as they are; also
+        // right for a UNORM swapchain, which shows the codes the display expects).
+        VkImageCopy region{};
+        region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.extent = {e.width, e.height, 1};
+        vkCmdCopyImage(cmd, renderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    } else if (haveImage_) {
         VkImageBlit region{};
         region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.srcOffsets[1] = {int32_t(renderer_->width()), int32_t(renderer_->height()), 1};

@@ -80,6 +80,10 @@ private:
     // One frame: acquire, record (scene unless renderScene is false: the last image is shown again, for
     // progress frames during a bake), blit, UI, submit, present. False when the window cannot present now.
     bool drawFrame(bool renderScene);
+    // The renderer's byte order for this swapchain, and whether a frame goes into it as a copy (same size and
+    // order) rather than a blit (scaled after a resize the device refused, or another format).
+    passes::LdrOrder ldrOrder() const;
+    bool copiesFrame() const;
     // The GPU timings of the frame recorded in `slot` into the stats, once its submission has completed.
     void takeTimings(uint32_t slot);
     void handleInput(float dt);

@@ -208,7 +208,8 @@ void Viewer::handleRequests() {
     if (rq.msaa) {
         VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
         auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), rq.msaa,
-                                          shadersFromDir_ ? o_.shaderDir : fs::path{});
+                                          shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half,
+                                          ldrOrder());
         if (r) {
             renderer_ = std::move(*r);
             st_.scene.render.msaa = renderer_->samples();

@@ -72,6 +72,30 @@ TEST(RendererApi, ResizeGivesTheImageOfARendererMadeAtThatSize) {
     EXPECT_FALSE((*r)->resize(0, 30).ok());
 }
 
+// The window's byte order (LdrOrder::Bgra, copied into a B8G8R8A8 swapchain): the image holds BGRA, and
+// readLdr() gives the same RGBA pixels as the default order, also with the wireframe overlay drawn into it.
+TEST(RendererApi, BgraOrderReadsBackTheSamePixels) {
+    scene::Scene s = sphereScene(96, 64);
+    const Gpu g = upload(s);
+    ASSERT_TRUE(g.scene && g.env);
+    auto rgba = passes::Renderer::create(test::gpu(), 96, 64, 4);
+    auto bgra = passes::Renderer::create(test::gpu(), 96, 64, 4, {}, passes::HdrTargets::Half, passes::LdrOrder::Bgra);
+    ASSERT_TRUE(rgba.ok() && bgra.ok());
+    EXPECT_EQ((*rgba)->ldrFormat(), VK_FORMAT_R8G8B8A8_SRGB);
+    EXPECT_EQ((*bgra)->ldrFormat(), VK_FORMAT_B8G8R8A8_SRGB);
+    for (bool wireframe : {false, true}) {
+        passes::RenderOptions ro;
+        ro.wireframe = wireframe;
+        auto a = (*rgba)->render(s, *g.scene, *g.env, ro);
+        auto b = (*bgra)->render(s, *g.scene, *g.env, ro);
+        ASSERT_TRUE(a.ok() && b.ok());
+        ASSERT_FALSE(a->ldr.empty());
+        // The background (0.1, 0.2, 0.3) is not grey: a swapped pair of channels would show.
+        EXPECT_NE(a->ldr.at(0, 0, 0), a->ldr.at(0, 0, 2));
+        EXPECT_EQ(a->ldr.pixels, b->ldr.pixels) << "wireframe " << wireframe;
+    }
+}
+
 // A size whose targets the device cannot hold (lavapipe: one allocation at most 2 GiB; the MSAA colour image
 // at 16384x16384 x4 is 8.6 GB) fails with the reason and leaves the renderer at its old size, rendering as before.
 TEST(RendererApi, AResizeTheDeviceCannotHoldKeepsTheOldSize) {
