@@ -3,11 +3,12 @@
 // The visibility pass stored, per sample, which triangle covers it (render/vis.frag). Here each invocation reads
 // its pixel's samples, rebuilds the triangle of the first one not yet shaded (its three vertices from the scene
 // buffers), evaluates its edge functions at the pixel centre for perspective-correct barycentrics, and
-// shades that point with lib/surface.glsl, the forward pass's code. The shade counts for every sample of the
-// same draw that lies on that triangle's plane (its depth within the plane's spread over the pixel): a mesh's
-// neighbouring triangles are one smooth surface and are shaded once, while a silhouette, an occluding part of
-// the same mesh or another draw gets its own shade. The weighted sum is the resolved, premultiplied radiance
-// that MSAA would give (alpha = coverage).
+// shades that point with lib/surface.glsl, the forward pass's code. The shade counts for every sample of that
+// triangle and of one neighbour in the mesh (a triangle sharing a vertex with it) that lies on its plane: there
+// the mesh is one smooth surface, whose attributes continue across the shared edge, and is shaded once, while
+// a silhouette, a crease, an occluding part of the same mesh, a seam (where the mesh's vertices are split, as
+// for a uv seam or a hard edge, the attributes jump) or another draw gets its own shade. The weighted sum is
+// the resolved, premultiplied radiance that MSAA would give (alpha = coverage).
 //
 // Why: lavapipe shades a fragment shader in 4x4 blocks, for every triangle touching a block, so a mesh of
 // pixel-sized triangles (DamagedHelmet: 46k triangles on ~95k pixels at 1280x720) paid for its shading many
@@ -62,9 +63,38 @@ const vec2 kSampleLocations[8] =
     vec2[](vec2(0.5625, 0.3125), vec2(0.4375, 0.6875), vec2(0.8125, 0.5625), vec2(0.3125, 0.1875),
            vec2(0.1875, 0.8125), vec2(0.0625, 0.4375), vec2(0.6875, 0.9375), vec2(0.9375, 0.0625));
 #endif
-// A sample of another triangle of the draw joins this shade when its depth is off this triangle's plane by at
-// most this fraction of the plane's depth change over a pixel (|d/dx| + |d/dy|): about a 6 degree bend.
+// A sample of a neighbouring triangle joins this shade when its depth is off this triangle's plane by at most
+// kPlaneTolerance of the plane's depth change over a pixel (|d/dx| + |d/dy|) plus kBendTolerance of the depth
+// change over a pixel of a plane tilted 45 degrees to the view ray (faceOnDepthStep). The second term is what
+// lets a surface facing the camera, whose depth hardly changes across the pixel, join its neighbours: tan(6
+// degrees), a neighbour bent away by 6 degrees one pixel from the edge.
 const float kPlaneTolerance = 0.05;
+const float kBendTolerance = 0.105;
+
+// How far the NDC depth moves over one pixel at depth d across a plane tilted 45 degrees to the view ray: the
+// depth's derivative along the ray times a pixel's world size there. Perspective (clip w = -z_view, reversed or
+// not): d = -P22 - P32 / z, so d'(z) = P32 / z^2, and a pixel is |z| 2 / (|P11| height) wide, which makes
+// |d + P22| 2 / (|P11| height); orthographic: d'(z) = P22 and the pixel 2 / (|P11| height).
+float faceOnDepthStep(float d) {
+    const float p22 = frame.proj[2][2];
+    const float slope = frame.cameraPos.w > 0.5 ? abs(d + p22) : abs(p22);
+    return slope * 2.0 * frame.viewport.w / abs(frame.proj[1][1]);
+}
+
+// Vertex index j of triangle `tri` of the dispatch's draw (its vertexOffset added).
+uint triangleVertex(uint tri, uint j) {
+    return uint(int(texelFetch(indexTexels, int(dr.geometry.x + 3u * tri + j)).x) + int(dr.geometry.y));
+}
+
+// Whether triangle `tri` has one of the vertices v: a neighbour across an edge or a corner of the mesh.
+bool sharesVertex(uint tri, uint v[3]) {
+    bool shares = false;
+    [[unroll]] for (uint j = 0u; j < 3u; ++j) {
+        const uint i = triangleVertex(tri, j);
+        shares = shares || i == v[0] || i == v[1] || i == v[2];
+    }
+    return shares;
+}
 
 // Float pair k of vertex v (shared/frame.h: the pairs of scene::Vertex).
 vec2 vertexPair(uint v, uint k) { return texelFetch(vertexTexels, int(v * kVertexTexels + k)).xy; }
@@ -113,10 +143,8 @@ void main() {
         }
         if (!found) break;
         const uint tri = id - 1u - dr.geometry.z;
-        const int vertexOffset = int(dr.geometry.y);
         uint v[3];
-        [[unroll]] for (uint j = 0u; j < 3u; ++j)
-            v[j] = uint(int(texelFetch(indexTexels, int(dr.geometry.x + 3u * tri + j)).x) + vertexOffset);
+        [[unroll]] for (uint j = 0u; j < 3u; ++j) v[j] = triangleVertex(tri, j);
         vec3 w[3];
         vec4 c[3];   // clip space
         vec2 pz[3];  // (position.z, normal.x)
@@ -166,18 +194,27 @@ void main() {
         const bool ccw = dot(c[0].xyw, edges[0]) < 0.0;
         si.frontFacing = mirror > 0.0 ? ccw : !ccw;
 
-        // The samples this shade stands for: the same triangle, or another of the draw on (nearly) its plane.
-        // Depth is affine across a plane in screen space, so the plane's depth at each sample's standard location
-        // is exact; a neighbour of a smooth mesh bends away from it by a small fraction of the depth change
-        // across a pixel, a crease, a silhouette or an occluding part of the mesh by more.
+        // The samples this shade stands for: the same triangle's, and those of the first other triangle among the
+        // pending samples when it is a neighbour in the mesh (one, so that its three index fetches are the only
+        // extra cost; a third triangle in the pixel gets a shade of its own) lying on (nearly) this plane. Depth
+        // is affine across a plane in screen space, so the plane's depth at each sample's standard location is
+        // exact; a neighbour of a smooth mesh bends away from it by a small fraction of a pixel's depth change, a
+        // crease or a fold by more. Without the neighbour test a sample across a uv seam took this triangle's
+        // texels: DamagedHelmet's render was 51 dB from the forward pass's MSAA, 65 dB with it.
         const vec3 cz = vec3(c[0].z, c[1].z, c[2].z), cw = vec3(c[0].w, c[1].w, c[2].w);
         const float d0 = dot(bc, cz) / dot(bc, cw);
         const float ddx = dot(bcx, cz) / dot(bcx, cw) - d0, ddy = dot(bcy, cz) / dot(bcy, cw) - d0;
-        const float tolerance = kPlaneTolerance * (abs(ddx) + abs(ddy)) + 1e-6 * abs(d0);
+        const float tolerance =
+            kPlaneTolerance * (abs(ddx) + abs(ddy)) + kBendTolerance * faceOnDepthStep(d0) + 1e-6 * abs(d0);
+        uint other = id;
+        [[unroll]] for (uint s = 0u; s < S; ++s)
+            if (pending[s] && ids[s] != id && other == id) other = ids[s];
+        const bool neighbour = other != id && sharesVertex(other - 1u - dr.geometry.z, v);
         uint covered = 0u;
         [[unroll]] for (uint s = 0u; s < S; ++s) {
             const vec2 o = kSampleLocations[s] - 0.5;
-            if (pending[s] && (ids[s] == id || abs(depth[s] - (d0 + o.x * ddx + o.y * ddy)) <= tolerance)) {
+            const bool onPlane = abs(depth[s] - (d0 + o.x * ddx + o.y * ddy)) <= tolerance;
+            if (pending[s] && (ids[s] == id || (ids[s] == other && neighbour && onPlane))) {
                 pending[s] = false;
                 ++covered;
             }

@@ -20,7 +20,7 @@
 namespace prism {
 namespace {
 
-// Tone-mapped PNG pixels: forward and visibility differ only at some edge pixels (measured 51-65 dB on the
+// Tone-mapped PNG pixels: forward and visibility differ only at some edge pixels (measured 65-66 dB on the
 // helmet and the default scene), while a wrong facing, uv, normal or coverage falls far below.
 constexpr double kMinPsnr = 45.0;
 
@@ -97,6 +97,45 @@ TEST(VisibilityPath, TexturedMirroredDoubleSidedAndMaskedMatchTheForwardPass) {
     expectSamePicture(s, "textured, mirrored, double-sided back face, mask");
     s.camera = test::frontOrtho(1.5f);
     expectSamePicture(s, "the same, orthographic");
+}
+
+// A seam: two coplanar triangles that share no vertex (split, as a mesh's vertices are at a uv seam or a hard
+// edge), red and blue, unlit. Along the diagonal each triangle's samples keep their own colour, as MSAA gives:
+// before the shade pass asked whether the other triangle is a neighbour in the mesh, the blue samples there
+// joined the red triangle's shade (they lie on its plane). Seen obliquely and face-on.
+TEST(VisibilityPath, ASeamBetweenCoplanarTrianglesKeepsBothSides) {
+    scene::Material flat;
+    flat.unlit = true;
+    scene::Model plane = scene::makePlane(2.0f, flat);
+    scene::Primitive& p = plane.meshes[0].primitives[0];
+    ASSERT_EQ(p.indices.size(), 6u);
+    std::vector<scene::Vertex> split;
+    for (uint32_t k = 0; k < 6; ++k) {
+        scene::Vertex v = p.vertices[p.indices[k]];
+        v.color = k < 3 ? glm::vec4(1, 0, 0, 1) : glm::vec4(0, 0, 1, 1);
+        split.push_back(v);
+    }
+    p.vertices = split;
+    p.indices = {0, 1, 2, 3, 4, 5};
+    for (const glm::vec3 eye : {glm::vec3(0.3f, 1.2f, 1.6f), glm::vec3(0.0f, 2.5f, 0.01f)}) {
+        scene::Scene s = litScene(192, 108, 4);
+        s.model = plane;
+        s.camera = scene::lookAtCamera(eye, {0, 0, 0});
+        const Pair both = renderBoth(s);
+        ASSERT_FALSE(both.forward.ldr.empty());
+        ASSERT_FALSE(both.visibility.ldr.empty());
+        ASSERT_TRUE(both.visibility.output.visibility);
+        size_t mixed = 0;  // pixels on the diagonal: both colours in the forward pass's resolve
+        float worst = 0.0f;
+        for (uint32_t y = 0; y < s.render.height; ++y)
+            for (uint32_t x = 0; x < s.render.width; ++x) {
+                mixed += both.forward.ldr.at(x, y, 0) > 0.1f && both.forward.ldr.at(x, y, 2) > 0.1f;
+                for (uint32_t c = 0; c < 4; ++c)
+                    worst = std::max(worst, std::abs(both.forward.ldr.at(x, y, c) - both.visibility.ldr.at(x, y, c)));
+            }
+        EXPECT_GE(mixed, 40u) << "the seam is not in the picture";
+        EXPECT_LE(worst, 1.5f / 255.0f) << "eye " << eye.x << " " << eye.y << " " << eye.z;
+    }
 }
 
 // A floor that reaches behind the camera: its two triangles cross w = 0, where the edge functions must still
