@@ -6,6 +6,9 @@
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
+#include <set>
+#include <string>
 
 #include "config.h"
 #include "core/log.h"
@@ -20,11 +23,30 @@ constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
 std::atomic<uint64_t> g_validationMessages{0};
 
+// The loader's own messages (about the environment, such as "env var 'VK_INSTANCE_LAYERS' defined and adding
+// layers ...") are no validation messages: each is printed once, though the loader repeats it for the
+// instance and the device, and none counts against a test.
+bool isLoaderMessage(const VkDebugUtilsMessengerCallbackDataEXT* data) {
+    return data && data->pMessageIdName && !std::strcmp(data->pMessageIdName, "Loader Message");
+}
+
+bool firstTime(const char* text) {
+    static std::mutex m;
+    static std::set<std::string> seen;
+    std::lock_guard<std::mutex> lock(m);
+    return seen.insert(text).second;
+}
+
 VKAPI_ATTR VkBool32 VKAPI_CALL onDebugMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                               VkDebugUtilsMessageTypeFlagsEXT,
                                               const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
     const char* text = data && data->pMessage ? data->pMessage : "(no message)";
-    if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
+    if (isLoaderMessage(data)) {
+        if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT && firstTime(text))
+            log::write(log::Level::Warn, "vulkan loader: %s", text);
+        else
+            PRISM_DEBUG("vulkan loader: %s", text);
+    } else if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
         g_validationMessages.fetch_add(1);
         const bool error = severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
         log::write(error ? log::Level::Error : log::Level::Warn, "vulkan validation: %s", text);
@@ -322,8 +344,6 @@ Status Context::init(const ContextOptions& options) {
     enable.core.features.sampleRateShading = supported.core.features.sampleRateShading;
     enable.core.features.depthClamp = supported.core.features.depthClamp;
     enable.core.features.imageCubeArray = supported.core.features.imageCubeArray;
-    // gl_PrimitiveID in fragment shaders (the renderer's visibility pass) needs the geometry shader feature.
-    enable.core.features.geometryShader = supported.core.features.geometryShader;
 
     std::vector<const char*> deviceExtensions = options.deviceExtensions;
     // Push descriptors keep one-off compute dispatches free of descriptor pools.

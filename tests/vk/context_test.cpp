@@ -1,7 +1,9 @@
 // Device listing and choice, the validation net itself, memory sub-allocation, image round trips and timestamps.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "gpu_test.h"
 #include "vk/check.h"
@@ -77,6 +79,31 @@ TEST(ValidationNet, DISABLED_InvalidCallFailsTheTest) {
     VkBuffer buffer = VK_NULL_HANDLE;
     vkCreateBuffer(gpu().device(), &info, nullptr, &buffer);
     if (buffer) vkDestroyBuffer(gpu().device(), buffer, nullptr);
+}
+
+// The loader's notices are not validation messages: with VK_INSTANCE_LAYERS naming the validation layer as well
+// (a developer's shell often has it), the loader says so for the instance and again for the device; the
+// notice is printed once, and a test run in that shell must not fail for it.
+TEST(ValidationNet, LoaderNoticesAreNotValidationMessages) {
+    const char* old = std::getenv("VK_INSTANCE_LAYERS");
+    const std::string saved = old ? old : "";
+    setenv("VK_INSTANCE_LAYERS", "VK_LAYER_KHRONOS_validation", 1);
+    const uint64_t before = validationMessageCount();
+    testing::internal::CaptureStderr();
+    {
+        ContextOptions o;
+        o.validation = true;
+        auto ctx = Context::create(o);
+        EXPECT_TRUE(ctx.ok()) << (ctx.ok() ? "" : ctx.error());
+    }
+    const std::string err = testing::internal::GetCapturedStderr();
+    if (old) setenv("VK_INSTANCE_LAYERS", saved.c_str(), 1);
+    else unsetenv("VK_INSTANCE_LAYERS");
+    EXPECT_EQ(validationMessageCount(), before) << err;
+    size_t notices = 0;
+    for (size_t at = err.find("VK_INSTANCE_LAYERS"); at != std::string::npos; at = err.find("VK_INSTANCE_LAYERS", at + 1))
+        ++notices;
+    EXPECT_LE(notices, 1u) << err;
 }
 
 TEST(Memory, SubAllocatesSmallBuffersFromOneBlockAndFreesIt) {
