@@ -410,6 +410,19 @@ Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
     return {};
 }
 
+namespace {
+// A write into the temporary directory that fails names the file where the user will look for it, DIR/NAME
+// (the temporary DIR.tmp-PID is gone by the time the message is read: "/out/ibl/specular.ktx2: write
+// failed: No space left on device").
+Status inOutputDir(Status s, const fs::path& tmp, const fs::path& dir) {
+    if (s) return s;
+    std::string m = s.error();
+    const std::string from = tmp.string(), to = dir.string();
+    for (size_t at = m.find(from); at != std::string::npos; at = m.find(from, at + to.size())) m.replace(at, from.size(), to);
+    return Error{m};
+}
+}  // namespace
+
 Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const BakeResult& r, const BakeOutputInfo& info) {
     const auto start = std::chrono::steady_clock::now();
     PRISM_TRY(checkOutputDirectory(out));
@@ -448,31 +461,31 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
 
     std::vector<std::string> files;
     if (!info.lutOnly) {
-        PRISM_TRY(writeCube(tmp / kSpecularFile, r.specular, vkFormat(info.format), info.generator));
-        PRISM_TRY(writeCube(tmp / kIrradianceFile, r.irradiance, vkFormat(info.format), info.generator));
+        PRISM_TRY(inOutputDir(writeCube(tmp / kSpecularFile, r.specular, vkFormat(info.format), info.generator), tmp, dir));
+        PRISM_TRY(inOutputDir(writeCube(tmp / kIrradianceFile, r.irradiance, vkFormat(info.format), info.generator), tmp, dir));
         files.insert(files.end(), {kSpecularFile, kIrradianceFile});
     }
     {
         auto texture = image::buildTexture(kBrdfLutFormat, 0, 1, {{lutImage(r, 2)}}, kBrdfLutFile);
         if (!texture) return std::move(texture).takeError();
         texture->keyValues = {{"KTXwriter", info.generator}};
-        PRISM_TRY(image::writeKtx2(tmp / kBrdfLutFile, *texture));
+        PRISM_TRY(inOutputDir(image::writeKtx2(tmp / kBrdfLutFile, *texture), tmp, dir));
         files.push_back(kBrdfLutFile);
     }
     if (info.sheen) {
         if (!info.lutOnly) {
-            PRISM_TRY(writeCube(tmp / kSheenFile, r.sheen, vkFormat(info.format), info.generator));
+            PRISM_TRY(inOutputDir(writeCube(tmp / kSheenFile, r.sheen, vkFormat(info.format), info.generator), tmp, dir));
             files.push_back(kSheenFile);
         }
         auto texture = image::buildTexture(kSheenLutFormat, 0, 1, {{pairImage(r.sheenLutSize, r.sheenLut, 2)}},
                                            kSheenLutFile);
         if (!texture) return std::move(texture).takeError();
         texture->keyValues = {{"KTXwriter", info.generator}};
-        PRISM_TRY(image::writeKtx2(tmp / kSheenLutFile, *texture));
+        PRISM_TRY(inOutputDir(image::writeKtx2(tmp / kSheenLutFile, *texture), tmp, dir));
         files.push_back(kSheenLutFile);
     }
     if (info.exr) {
-        PRISM_TRY(writeExrs(tmp / "exr", r, info.lutOnly, info.sheen));
+        PRISM_TRY(inOutputDir(writeExrs(tmp / "exr", r, info.lutOnly, info.sheen), tmp, dir));
         for (const auto& e : fs::directory_iterator(tmp / "exr")) files.push_back("exr/" + e.path().filename().string());
     }
     // A preview inside DIR goes into the new directory with the rest; one elsewhere is written beside it. Inside
@@ -484,14 +497,16 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     };
     const bool previewInside = !previewFile.empty() && realDir(previewFile.parent_path()) == realDir(dir);
     if (previewInside) {
-        PRISM_TRY(writePreview(tmp / previewFile.filename(), r));
+        PRISM_TRY(inOutputDir(writePreview(tmp / previewFile.filename(), r), tmp, dir));
         files.push_back(previewFile.filename().string());
     }
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::string text;
     pretty(text, manifestJson(r, info, info.exr, writeMs), 0);
     text += "\n";
-    PRISM_TRY(writeFileAtomic(tmp / kManifestFile, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())));
+    PRISM_TRY(inOutputDir(
+        writeFileAtomic(tmp / kManifestFile, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())), tmp,
+        dir));
     files.push_back(kManifestFile);
     std::sort(files.begin(), files.end());
 

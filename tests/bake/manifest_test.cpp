@@ -1,7 +1,11 @@
 // The bake output directory without a device: ibl.json's schema and determinism, KTX2 round trips at each
 // format's precision, readManifest's error paths, atomic replacement, and the preview sheet's layout.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -148,6 +152,41 @@ TEST(BakeOutput, DirectoryHoldsTheManifestAndThreeTexturesOfTheRightShape) {
     EXPECT_EQ(lut->faces, 1u);
     EXPECT_EQ(lut->width, 8u);
     EXPECT_EQ(lut->height, 8u);
+}
+
+// A write that fails half way (here the file size limit, as a full disk would) names the file in DIR, where the
+// user looks, not the temporary DIR.tmp-PID it was being written to, and leaves neither behind. In a child
+// process, since the limit is process-wide.
+TEST(BakeOutput, AFailedWriteNamesTheFileInTheOutputDirectory) {
+    const fs::path root = scratch("full");
+    const fs::path dir = root / "out";
+    int pipeFds[2];
+    ASSERT_EQ(::pipe(pipeFds), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        ::close(pipeFds[0]);
+        std::signal(SIGXFSZ, SIG_IGN);  // a write past the limit fails with EFBIG instead of killing the process
+        const rlimit small{4096, 4096};
+        ::setrlimit(RLIMIT_FSIZE, &small);
+        auto files = writeBakeOutput(dir, syntheticResult(), syntheticInfo());
+        const std::string message = files ? std::string("written") : files.error();
+        (void)!::write(pipeFds[1], message.data(), message.size());
+        ::_exit(0);
+    }
+    ::close(pipeFds[1]);
+    std::string message;
+    char buf[512];
+    for (ssize_t n; (n = ::read(pipeFds[0], buf, sizeof buf)) > 0;) message.append(buf, size_t(n));
+    ::close(pipeFds[0]);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    EXPECT_EQ(message.rfind((dir / "specular.ktx2").string() + ": ", 0), 0u) << message;
+    EXPECT_EQ(message.find(".tmp-"), std::string::npos) << message;
+    EXPECT_FALSE(fs::exists(dir));
+    size_t left = 0;
+    for (const auto& e : fs::directory_iterator(root)) left += e.path().filename().string().find("out") == 0;
+    EXPECT_EQ(left, 0u) << "a temporary was left in " << root;
 }
 
 TEST(BakeOutput, ManifestHasTheIssueKeysAndConventions) {
