@@ -115,7 +115,6 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
     f.view = scene::viewMatrix(cam);
     f.proj = scene::projectionMatrix(cam, cam.aspectRatio > 0 ? cam.aspectRatio : aspect);
     f.viewProj = f.proj * f.view;
-    f.invViewProj = glm::inverse(f.viewProj);
     const glm::mat4 camWorld = glm::inverse(f.view);
     const bool perspective = cam.projection == scene::Projection::Perspective;
     f.cameraPos = glm::vec4(glm::vec3(camWorld[3]), perspective ? 1.0f : 0.0f);

@@ -75,7 +75,6 @@ struct Frame {
     mat4 view;
     mat4 proj;
     mat4 viewProj;
-    mat4 invViewProj;
     vec4 cameraPos;    // xyz world position; w = 1 for perspective, 0 for orthographic
     vec4 cameraDir;    // xyz forward (orthographic view direction)
     vec4 env;          // x intensity, y cos(rotation), z sin(rotation), w specular mip count

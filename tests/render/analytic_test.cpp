@@ -202,6 +202,33 @@ TEST(Analytic, PointLightInverseSquare) {
     }
 }
 
+// The sky depends on the view direction alone: a camera far from the origin with the smallest near plane the
+// scene file allows sees the same background as one at the origin with an ordinary near plane. (Rebuilt from a
+// point 1000 near planes in front of the eye, the ray had lost its direction to float rounding: at 4000 units
+// with near 1e-6 the background was a mosaic.)
+TEST(Analytic, TheSkyDependsOnTheViewDirectionAlone) {
+    const glm::vec3 dir = glm::normalize(glm::vec3(-1.0f, 0.3f, -0.6f));
+    test::Rendered r[2];
+    for (int k = 0; k < 2; ++k) {
+        scene::Scene s = test::blankScene(160, 100);
+        s.environment.source = scene::EnvironmentSource::Procedural;
+        s.environment.background = scene::BackgroundKind::Skybox;
+        s.camera = scene::lookAtCamera(glm::vec3(0), dir);
+        if (k == 1) {  // the same rotation, moved away
+            s.camera.world[3] = glm::vec4(4000.0f, 30.0f, -2500.0f, 1.0f);
+            s.camera.znear = 1e-6f;
+        }
+        r[k] = test::renderScene(s);
+        ASSERT_FALSE(r[k].hdr.empty());
+    }
+    float worst = 0.0f;
+    for (size_t i = 0; i < r[0].hdr.pixels.size(); ++i) {
+        const float a = r[0].hdr.pixels[i], b = r[1].hdr.pixels[i];
+        worst = std::max(worst, std::abs(a - b) / std::max(std::abs(a), 1e-3f));
+    }
+    EXPECT_LE(worst, 2e-3f);
+}
+
 // Camera conventions end to end: small emissive markers at known world points land where projectToPixel says,
 // for an orbit camera (perspective) and a lookAt camera.
 TEST(Analytic, MarkersLandWhereTheProjectionSays) {
