@@ -24,4 +24,14 @@ std::string jsonErrorMessage(const std::string& exceptionWhat) {
     return what;
 }
 
+std::string jsonPointerKey(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
+}
+
 }  // namespace prism

@@ -1,5 +1,6 @@
-// nlohmann::json's exception texts in the wording of Prism's messages, shared by every JSON reader (scene files,
-// input scripts, ibl.json manifests, the glTF pre-check). A string in, a string out: core has no JSON library.
+// nlohmann::json's exception texts and JSON pointers in the wording of Prism's messages, shared by every JSON
+// reader (scene files, input scripts, ibl.json manifests, the glTF pre-check). Strings in, a string out: core has
+// no JSON library.
 #pragma once
 #include <string>
 
@@ -10,5 +11,8 @@ namespace prism {
 // (a number beyond a double, which the parser reports without a position) "number 1e999 is out of range".
 // Other texts lose their bracketed id. Always one line.
 std::string jsonErrorMessage(const std::string& exceptionWhat);
+
+// A key as a JSON pointer token (RFC 6901: "~" is written "~0" and "/" "~1").
+std::string jsonPointerKey(const std::string& key);
 
 }  // namespace prism

@@ -9,8 +9,8 @@
 
 #include "config.h"
 #include "core/files.h"
+#include "core/json_duplicate_keys.h"
 #include "core/json_errors.h"
-#include "scene/json_keys.h"
 #include "scene/scene_file.h"
 
 namespace prism::interact {
@@ -121,7 +121,7 @@ Action parseAction(const std::string& key, const Json& event, const std::string&
                                                                     : std::vector<std::string_view>{"move", "look", "seconds"};
         for (const auto& [k, v] : j.items())
             if (std::find(members.begin(), members.end(), k) == members.end())
-                bad(pointer + "/" + scene::jsonPointerKey(k), "unknown key (allowed: " + joined(members) + ")");
+                bad(pointer + "/" + jsonPointerKey(k), "unknown key (allowed: " + joined(members) + ")");
         auto member = [&](const char* m) -> const Json& {
             if (!j.contains(m)) bad(pointer, std::string("missing \"") + m + "\"");
             return j.at(m);
@@ -194,7 +194,7 @@ InputEvent parseEvent(const Json& e, const std::string& pointer, const fs::path&
         const std::string& key = it.key();
         if (key == "frame" || key == "cursor") continue;
         if (std::find(kActions.begin(), kActions.end(), key) == kActions.end())
-            bad(pointer + "/" + scene::jsonPointerKey(key), "unknown key (an event has \"frame\" and one of: " + joined(kActions) + ")");
+            bad(pointer + "/" + jsonPointerKey(key), "unknown key (an event has \"frame\" and one of: " + joined(kActions) + ")");
         actions.push_back(key);
     }
     auto frame = e.find("frame");
@@ -221,7 +221,7 @@ InputScript parseDocument(const Json& doc, const fs::path& path) {
     std::string base;
     if (doc.is_object()) {
         for (auto it = doc.begin(); it != doc.end(); ++it)
-            if (it.key() != "events") bad("/" + scene::jsonPointerKey(it.key()), "unknown key (expected \"events\")");
+            if (it.key() != "events") bad("/" + jsonPointerKey(it.key()), "unknown key (expected \"events\")");
         auto it = doc.find("events");
         if (it == doc.end()) bad("/events", "missing");
         events = &*it;
@@ -247,7 +247,7 @@ InputScript parseDocument(const Json& doc, const fs::path& path) {
 
 Result<InputScript> parseInputScript(const std::string& text, const fs::path& path) {
     Json doc;
-    scene::DuplicateKeys duplicates;
+    DuplicateKeys duplicates;
     try {
         doc = Json::parse(text, std::ref(duplicates));
     } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double

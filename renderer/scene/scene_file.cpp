@@ -14,12 +14,12 @@
 
 #include "config.h"
 #include "core/files.h"
+#include "core/json_duplicate_keys.h"
 #include "core/json_errors.h"
 #include "core/log.h"
 #include "image/image.h"
 #include "scene/camera.h"
 #include "scene/gltf.h"
-#include "scene/json_keys.h"
 #include "scene/procedural.h"
 
 namespace prism::scene {
@@ -746,16 +746,6 @@ const std::vector<KnownKeys>& knownKeys() {
         };
     }();
     return keys;
-}
-
-std::string jsonPointerKey(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
 }
 
 bool isGltfPath(const fs::path& path) {

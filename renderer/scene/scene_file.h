@@ -60,9 +60,6 @@ struct KnownKeys {
 };
 const std::vector<KnownKeys>& knownKeys();
 
-// A key as a JSON pointer token (RFC 6901: "~" is written "~0" and "/" "~1").
-std::string jsonPointerKey(const std::string& key);
-
 // The bundled default scene, relative to the source tree's root.
 inline constexpr const char* kDefaultSceneRelativePath = "renderer/scene/default/default.json";
 

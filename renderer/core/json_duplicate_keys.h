@@ -1,0 +1,51 @@
+// Keys a JSON object gives twice, found while a document parses: nlohmann's parser keeps the last value of each
+// without a word (`"intensity": 1, "intensity": -5` had rendered with -5), so the readers of hand-editable files
+// (scene files, input scripts, ibl.json manifests, glTF's JSON) pass this as the parse callback and warn once
+// with the keys' JSON pointers. The callback is a template over nlohmann's types (json or ordered_json), so core
+// itself needs no JSON library: the reader that includes nlohmann instantiates it.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace prism {
+
+class DuplicateKeys {
+public:
+    // nlohmann's parser_callback_t: bool(int depth, parse_event_t event, BasicJsonType& parsed).
+    template <class Event, class Json>
+    bool operator()(int /*depth*/, Event event, Json& parsed) {
+        switch (event) {
+            case Event::object_start: open(true); break;
+            case Event::array_start: open(false); break;
+            case Event::object_end:
+            case Event::array_end: close(); break;
+            case Event::key: key(parsed.template get_ref<const std::string&>()); break;
+            case Event::value: element(); break;
+        }
+        return true;  // keep everything: the reader sees the document as before
+    }
+
+    // One warning naming every repeated key of `file`, if any:
+    // "FILE: keys given twice, the last value used: /a, /b/c".
+    void warn(const std::filesystem::path& file) const;
+
+    std::vector<std::string> found;  // JSON pointers, in document order
+
+private:
+    struct Frame {
+        bool object = true;
+        std::vector<std::string> keys;  // met so far (objects are small: a linear search)
+        std::string key;                // the member being read
+        int64_t index = -1;             // the element being read (arrays)
+    };
+    void open(bool object);
+    void close();
+    void key(const std::string& name);
+    void element();  // a value starts in an array: the next index
+    std::string pointer() const;
+    std::vector<Frame> stack_;
+};
+
+}  // namespace prism
