@@ -11,10 +11,12 @@
 #include <cmath>
 #include <chrono>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 
 #include "core/files.h"
+#include "core/json_duplicate_keys.h"
 #include "core/json_errors.h"
 #include "core/log.h"
 #include "core/temp_paths.h"
@@ -805,11 +807,13 @@ Result<Manifest> readManifest(const fs::path& path) {
     auto bytes = readFile(path);
     if (!bytes) return std::move(bytes).takeError();
     Json j;
+    DuplicateKeys duplicates;  // a hand-edited manifest may repeat a key: the last value is used, with a warning
     try {
-        j = Json::parse(bytes->begin(), bytes->end());
+        j = Json::parse(bytes->begin(), bytes->end(), std::ref(duplicates));
     } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double
         return fail("%s: invalid JSON: %s", path.c_str(), jsonErrorMessage(e.what()).c_str());
     }
+    duplicates.warn(path);
     fs::path dir = path.parent_path();
     if (dir.empty()) dir = ".";
     try {

@@ -126,6 +126,8 @@ struct Manifest {
 };
 
 // Errors: "PATH: /json/pointer: problem", e.g. "out/ibl.json: /specular/roughness: expected an array of numbers".
+// Keys an object gives twice are one warning ("PATH: keys given twice, the last value used: /generator"), and
+// the last value is used.
 Result<Manifest> readManifest(const fs::path& path);
 
 // A bake directory read back into memory (float RGBA cubes as in BakeResult; formats without alpha give 1).

@@ -6,10 +6,11 @@
 #include <unistd.h>
 
 #include <csignal>
-
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/log.h"
 #include "ibl/manifest.h"
 #include "ibl/preview.h"
 #include "image/ktx2.h"
@@ -365,6 +366,39 @@ TEST(ReadManifest, ErrorsNameTheFileAndTheJsonPath) {
     EXPECT_NE(gone.error().find("/irradiance/file: " + (dir / "irradiance.ktx2").string() + " does not exist"),
               std::string::npos)
         << gone.error();
+}
+
+// A hand-edited manifest whose object repeats a key: one warning naming the keys by JSON pointer, and the
+// manifest loads as before (the last value of each); the file as written has no warning.
+TEST(ReadManifest, KeysGivenTwiceAreOneWarningAndTheLastValueIsUsed) {
+    const fs::path dir = scratch("twice") / "out";
+    ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));
+    struct Warnings {
+        std::vector<std::string> lines;
+        log::Sink previous = log::setSink([this](log::Level level, std::string_view text) {
+            if (level == log::Level::Warn) lines.emplace_back(text);
+        });
+        ~Warnings() { log::setSink(previous); }
+    } captured;
+    const std::vector<std::string>& warnings = captured.lines;
+    auto good = readManifest(dir / "ibl.json");
+    ASSERT_TRUE(good) << good.error();
+    EXPECT_EQ(warnings, std::vector<std::string>{});
+    std::string text = slurp(dir / "ibl.json");
+    ASSERT_EQ(text.rfind("{", 0), 0u);
+    text.insert(1, R"("generator": "hand-edited", )");
+    const size_t specular = text.find(R"("specular": {)");
+    ASSERT_NE(specular, std::string::npos);
+    text.insert(specular + std::strlen(R"("specular": {)"), R"("mipCount": 99, )");
+    spit(dir / "ibl.json", text);
+    auto twice = readManifest(dir / "ibl.json");
+    ASSERT_TRUE(twice) << twice.error();
+    EXPECT_EQ(twice->generator, good->generator);
+    ASSERT_TRUE(twice->specular && good->specular);
+    EXPECT_EQ(twice->specular->mipCount, good->specular->mipCount);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0], (dir / "ibl.json").string() +
+                               ": keys given twice, the last value used: /generator, /specular/mipCount");
 }
 
 TEST(LoadBakeOutput, TextureThatDisagreesWithTheManifestIsAnError) {
