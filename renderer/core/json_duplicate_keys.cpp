@@ -14,12 +14,12 @@ void DuplicateKeys::warn(const std::filesystem::path& file) const {
     PRISM_WARN("%s: keys given twice, the last value used: %s", file.c_str(), keys.c_str());
 }
 
-void DuplicateKeys::open(bool object) {
+void DuplicateKeys::start(bool object) {
     element();
     stack_.push_back({object, {}, {}, -1});
 }
 
-void DuplicateKeys::close() {
+void DuplicateKeys::end() {
     if (!stack_.empty()) stack_.pop_back();
 }
 
@@ -30,6 +30,8 @@ void DuplicateKeys::key(const std::string& name) {
     if (std::find(f.keys.begin(), f.keys.end(), f.key) != f.keys.end()) found.push_back(pointer());
     else f.keys.push_back(f.key);
 }
+
+void DuplicateKeys::value() { element(); }
 
 void DuplicateKeys::element() {
     if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;

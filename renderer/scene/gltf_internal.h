@@ -1,6 +1,7 @@
 // The glTF importer's stages, in the order importGltf (scene/gltf.cpp) runs them. Internal to prism_scene.
 //   gltf_load.cpp       file -> tinygltf::Model (GLB checks, JSON pre-checks: version, required extensions,
-//                       schema types (gltf_validate.cpp); external files, encoded image bytes, errors)
+//                       schema types (gltf_validate.cpp), keys given twice (a warning); external files, encoded
+//                       image bytes, errors)
 //   gltf_materials.cpp  samplers, textures, materials, KHR_texture_transform and the KHR_materials_* extensions
 //   gltf_mesh.cpp       primitives (scene/gltf_mesh.h), gltf_accessors.cpp accessors (scene/gltf_accessors.h)
 //   gltf_images.cpp     the images the textures use, decoded in parallel to RGBA8

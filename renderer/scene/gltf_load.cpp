@@ -1,7 +1,7 @@
 // File -> tinygltf::Model. tinygltf parses; around it we (1) check a GLB's chunk layout ourselves before
 // tinygltf sees it (its own check lets a BIN chunk run 8 bytes past the file), (2) check the JSON's version,
 // required extensions and schema types first (scene/gltf_validate.h: tinygltf skips wrongly typed
-// properties silently), (3) resolve external files only
+// properties silently) and warn of keys an object repeats, (3) resolve external files only
 // inside the model's directory tree (tinygltf also tries the current directory), (4) keep images encoded (our
 // loader callback copies the bytes; prism_image decodes them later, in parallel), and (5) turn tinygltf's
 // multi-line error text into one line.
@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "core/files.h"
+#include "core/json_duplicate_keys.h"
 #include "core/json_errors.h"
 #include "core/log.h"
 #include "scene/gltf_internal.h"
@@ -114,14 +115,45 @@ std::string translate(const std::string& err, const std::string& base) {
     return "invalid glTF: " + line;
 }
 
-// The checks tinygltf does not make, on the document it is about to parse.
-Status precheck(const char* text, size_t length) {
+// nlohmann's own document builder, the one nlohmann::json::parse runs (the same document, the same exceptions),
+// which also tells DuplicateKeys the structure. A parse callback would do that too, but makes nlohmann use its
+// callback builder: 8.7 MB of glTF JSON took 370 ms to parse instead of 109 (this: the plain parse's time).
+// nlohmann::detail is not nlohmann's documented API; the class has kept this shape since 3.2.
+class DocumentAndDuplicateKeys : public nlohmann::detail::json_sax_dom_parser<nlohmann::json> {
+    using Base = nlohmann::detail::json_sax_dom_parser<nlohmann::json>;
+
+public:
+    DocumentAndDuplicateKeys(nlohmann::json& doc, DuplicateKeys& keys) : Base(doc), keys_(keys) {}
+    bool null() { return keys_.value(), Base::null(); }
+    bool boolean(bool v) { return keys_.value(), Base::boolean(v); }
+    bool number_integer(number_integer_t v) { return keys_.value(), Base::number_integer(v); }
+    bool number_unsigned(number_unsigned_t v) { return keys_.value(), Base::number_unsigned(v); }
+    bool number_float(number_float_t v, const string_t& s) { return keys_.value(), Base::number_float(v, s); }
+    bool string(string_t& v) { return keys_.value(), Base::string(v); }
+    bool binary(binary_t& v) { return keys_.value(), Base::binary(v); }
+    bool start_object(std::size_t n) { return keys_.start(true), Base::start_object(n); }
+    bool key(string_t& k) { return keys_.key(k), Base::key(k); }
+    bool end_object() { return keys_.end(), Base::end_object(); }
+    bool start_array(std::size_t n) { return keys_.start(false), Base::start_array(n); }
+    bool end_array() { return keys_.end(), Base::end_array(); }
+
+private:
+    DuplicateKeys& keys_;
+};
+
+// The checks tinygltf does not make, on the document it is about to parse. Keys an object gives twice (glTF
+// requires them unique; tinygltf, like this parse, keeps the last value) are one warning naming `file`, found in
+// this same parse.
+Status precheck(const char* text, size_t length, const std::filesystem::path& file) {
     nlohmann::json doc;
+    DuplicateKeys duplicates;
     try {
-        doc = nlohmann::json::parse(text, text + length);
+        DocumentAndDuplicateKeys sax(doc, duplicates);
+        if (!nlohmann::json::sax_parse(text, text + length, &sax)) return fail("invalid JSON");  // it throws first
     } catch (const nlohmann::json::exception& e) {
         return fail("invalid JSON: %s", jsonErrorMessage(e.what()).c_str());
     }
+    duplicates.warn(file);
     // The version first: a glTF 1.0 file fails 2.0's schema in ways that would hide the real reason.
     // (Old exporters wrote the 1.0 version as a number.)
     if (doc.is_object() && doc.contains("asset") && doc["asset"].is_object() && doc["asset"].contains("version") &&
@@ -172,10 +204,10 @@ Result<Loaded> load(const std::filesystem::path& path) {
     try {
         if (glb) {
             PRISM_TRY(checkGlb(*bytes));
-            PRISM_TRY(precheck(reinterpret_cast<const char*>(bytes->data()) + 20, readU32(&(*bytes)[12])));
+            PRISM_TRY(precheck(reinterpret_cast<const char*>(bytes->data()) + 20, readU32(&(*bytes)[12]), path));
             ok = parser.LoadBinaryFromMemory(&out.model, &err, &warn, bytes->data(), unsigned(bytes->size()), base);
         } else {
-            PRISM_TRY(precheck(reinterpret_cast<const char*>(bytes->data()), bytes->size()));
+            PRISM_TRY(precheck(reinterpret_cast<const char*>(bytes->data()), bytes->size(), path));
             ok = parser.LoadASCIIFromString(&out.model, &err, &warn, reinterpret_cast<const char*>(bytes->data()),
                                             unsigned(bytes->size()), base);
         }

@@ -2,6 +2,10 @@
 // extension policy, version, malformed JSON.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <fstream>
+#include <utility>
+
 #include "gltf_builder.h"
 #include "scene/gltf.h"
 
@@ -145,6 +149,46 @@ TEST(GltfFiles, OptionalUnsupportedExtensionsGiveOneWarning) {
     ASSERT_EQ(log.warnings.size(), 1u);
     EXPECT_EQ(log.warnings[0], file.string() + ": extensions not supported, rendered without them: "
                                                "KHR_materials_clearcoat, KHR_materials_sheen");
+}
+
+// glTF requires the keys of an object to be unique (glTF 2.0, "JSON encoding"); tinygltf takes the last value
+// silently. A file that repeats keys is one warning naming them by JSON pointer, in each container, and loads as
+// tinygltf reads it (the last value); a file without repeats has no warning.
+TEST(GltfFiles, KeysGivenTwiceAreOneWarning) {
+    GltfBuilder b = quad();
+    // Keys of the same length, renamed in the written bytes (a GLB's chunk length stays right): "copyright"
+    // becomes a second "generator", "alphaModa" a first "alphaMode" (nlohmann writes keys sorted).
+    b.j["asset"]["copyright"] = "first";
+    b.j["asset"]["generator"] = "last";
+    b.j["materials"] = json::array({{{"alphaModa", "OPAQUE"}, {"alphaMode", "MASK"}}});
+    b.j["meshes"][0]["primitives"][0]["material"] = 0;
+    const fs::path dir = testDir();
+    for (auto buffers : {GltfBuilder::Buffers::DataUri, GltfBuilder::Buffers::External, GltfBuilder::Buffers::Glb}) {
+        const fs::path file = b.write(dir, "twice", buffers);
+        {
+            LogCapture log;
+            auto model = importGltf(file);
+            ASSERT_TRUE(model.ok()) << model.error();
+            EXPECT_EQ(log.warnings, std::vector<std::string>{}) << file;  // no repeats yet
+        }
+        std::ifstream in(file, std::ios::binary);
+        std::string bytes{std::istreambuf_iterator<char>(in), {}};
+        in.close();
+        for (auto [from, to] : {std::pair{"\"copyright\"", "\"generator\""}, {"\"alphaModa\"", "\"alphaMode\""}}) {
+            const size_t at = bytes.find(from);
+            ASSERT_NE(at, std::string::npos) << from;
+            bytes.replace(at, std::strlen(from), to);
+        }
+        writeText(file, bytes);
+        LogCapture log;
+        auto model = importGltf(file);
+        ASSERT_TRUE(model.ok()) << model.error();
+        ASSERT_EQ(model->materials.size(), 1u);
+        EXPECT_EQ(model->materials[0].alphaMode, scene::AlphaMode::Mask);  // the last value
+        ASSERT_EQ(log.warnings.size(), 1u) << file;
+        EXPECT_EQ(log.warnings[0], file.string() + ": keys given twice, the last value used: /asset/generator, "
+                                                   "/materials/0/alphaMode");
+    }
 }
 
 TEST(GltfFiles, Gltf1IsRefused) {
