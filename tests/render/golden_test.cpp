@@ -99,6 +99,35 @@ INSTANTIATE_TEST_SUITE_P(
                                  kShared + "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb", ""},
                       GoldenCase{"two_sided_plane", kShared + "TwoSidedPlane/glTF/TwoSidedPlane.gltf", ""}),
     [](const auto& p) { return p.param.name; });
+
+// The visibility path against the forward pass's MSAA render on real models: they differ only at a mesh's smooth
+// internal edges (shaded once a pixel there). A uv seam whose samples joined the other side's shade had kept
+// DamagedHelmet at 49 dB and Suzanne at 56 here (640x360; now 61 and 82).
+TEST(VisibilityOnModels, MatchesTheForwardPass) {
+    const struct {
+        const char* file;
+        double minPsnr;
+    } models[] = {{"DamagedHelmet/glTF-Binary/DamagedHelmet.glb", 58.0}, {"Suzanne/glTF/Suzanne.gltf", 70.0}};
+    for (const auto& m : models) {
+        auto loaded = scene::loadScene(kShared + m.file);
+        ASSERT_TRUE(loaded.ok()) << loaded.error();
+        scene::Scene s = std::move(*loaded);
+        s.render.width = 640;
+        s.render.height = 360;
+        s.render.msaa = 4;
+        passes::RenderOptions forward, visibility;
+        forward.path = passes::ShadingPath::Forward;
+        visibility.path = passes::ShadingPath::Visibility;
+        const test::Rendered f = test::renderScene(s, true, forward), v = test::renderScene(s, true, visibility);
+        ASSERT_FALSE(f.ldr.empty());
+        ASSERT_FALSE(v.ldr.empty());
+        ASSERT_TRUE(v.output.visibility) << m.file;
+        auto d = image::compareImages(f.ldr, v.ldr);
+        ASSERT_TRUE(d.ok()) << d.error();
+        std::printf("%s: forward against visibility %.1f dB, max difference %.3f\n", m.file, d->psnr, d->maxAbs);
+        EXPECT_GE(d->psnr, m.minPsnr) << m.file;
+    }
+}
 #endif
 
 }  // namespace
