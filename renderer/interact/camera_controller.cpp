@@ -79,9 +79,13 @@ void CameraController::setFromCamera(const scene::Camera& camera, const scene::B
         fovY_ = camera.yfov > 0 && camera.yfov < 3.14f ? camera.yfov : glm::radians(scene::kDefaultFovYDeg);
     }
     initial_ = state();
+    source_ = camera;
 }
 
 scene::Camera CameraController::camera() const {
+    // Not moved since setFromCamera: that camera itself, so that the window shows what a headless render of
+    // the same scene gives, bit for bit.
+    if (source_ && state() == initial_) return *source_;
     scene::Camera c;
     c.name = name_;
     c.projection = projection_;
@@ -102,7 +106,16 @@ scene::Camera CameraController::camera() const {
         c.znear = scene::defaultNear(glm::length(sceneCentre_ - eye), sceneRadius_);
         c.zfar = 0;
     }
-    c.world = glm::translate(glm::mat4(1.0f), eye) * glm::mat4_cast(orientation_);
+    // Through lookAtCamera, as a saved scene file's lookAt is loaded (scene::Camera::lookAt keeps the numbers):
+    // the headless render of a saved view is this one's, bit for bit. Without roll (turntable, fly) the up is
+    // world +Y exactly, which the loader reads back unchanged; with roll, the camera's own up.
+    const glm::vec3 u = up();
+    const bool level = std::abs(glm::dot(glm::cross(f, u), kWorldUp)) < 1e-6f;
+    const float reach = std::max(1.0f, glm::length(eye));
+    const glm::vec3 target = glm::length(target_ - eye) > 1e-3f * reach ? target_ : eye + f * reach;
+    const scene::Camera placed = scene::lookAtCamera(eye, target, level ? kWorldUp : u);
+    c.world = placed.world;
+    c.lookAt = placed.lookAt;
     return c;
 }
 

@@ -14,6 +14,7 @@
 // Pixel conventions are scene::projectToPixel's: (0, 0) the top-left corner, y down; `viewport` is (width,
 // height) in pixels. Calls with an empty viewport do nothing.
 #pragma once
+#include <optional>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -107,6 +108,7 @@ private:
         float distance = 1;
         float fovY = 0.7853981633974483f;
         scene::Projection projection = scene::Projection::Perspective;
+        bool operator==(const State&) const = default;
     };
     State state() const;
     void restore(const State& s);
@@ -134,6 +136,7 @@ private:
     float sceneRadius_ = 1;
 
     State initial_;
+    std::optional<scene::Camera> source_;  // the camera setFromCamera took, rendered as it is until a move
     ControllerTuning tuning_;
 };
 

@@ -92,6 +92,7 @@ Camera lookAtCamera(glm::vec3 eye, glm::vec3 target, glm::vec3 up) {
         hint = along > 0 ? z : -z;
     }
     c.world = cameraFrame(-forward, hint, eye);
+    c.lookAt = std::array<glm::vec3, 3>{eye, target, up};
     return c;
 }
 

@@ -7,10 +7,12 @@
 // coordinates as glTF: (0,0) is the top-left of the image (row 0), no flip anywhere.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -157,6 +159,10 @@ struct Camera {
     float xmag = 1, ymag = 1;          // half extents (orthographic)
     float znear = 0.05f, zfar = 0;     // zfar 0 = infinite (perspective only)
     glm::mat4 world{1};                // camera to world; looks down local -Z, +Y up, no scale
+    // The eye, target and up that lookAtCamera made `world` of (a scene file's lookAt or orbit, the window's
+    // view): a saved scene writes them as they are, so that loading it gives this `world` bit for bit. Unset
+    // for glTF cameras (the writer then derives a lookAt from `world`, within float rounding).
+    std::optional<std::array<glm::vec3, 3>> lookAt;
 };
 
 struct Model {

@@ -85,7 +85,9 @@ void rebase(Json& value, const fs::path& from, const fs::path& to) {
 
 // --- Sections ---
 
-Json cameraJson(const Camera& c, const Bounds& bounds, float imageAspect, const fs::path& output) {
+// A lookAt for a camera known only by its `world` (a glTF camera): eye = its translation, target on its -Z, up =
+// its +Y; loading it gives `world` back within float rounding.
+Json derivedLookAt(const Camera& c, const Bounds& bounds) {
     const glm::vec3 eye(c.world[3]);
     glm::vec3 back(c.world[2]);
     back = glm::length(back) > 1e-12f ? glm::normalize(back) : glm::vec3(0, 0, 1);  // as viewMatrix
@@ -104,7 +106,11 @@ Json cameraJson(const Camera& c, const Bounds& bounds, float imageAspect, const 
     glm::vec3 up(c.world[1]);
     up -= glm::dot(up, back) * back;
     if (glm::length(up) > 1e-6f) lookAt["up"] = vec3(glm::normalize(up));  // else the loader's +Y, as viewMatrix
+    return lookAt;
+}
 
+// The camera section around its placement `lookAt`: projection, field of view or half height, clip planes.
+Json projectionJson(const Camera& c, float imageAspect, const fs::path& output, Json lookAt) {
     if (c.aspectRatio > 0 && std::abs(c.aspectRatio - imageAspect) > 1e-3f * imageAspect)
         PRISM_WARN("%s: the camera's aspect ratio %g is not saved (scene files have none); the image's %g is used",
                    output.c_str(), double(c.aspectRatio), double(imageAspect));
@@ -122,6 +128,23 @@ Json cameraJson(const Camera& c, const Bounds& bounds, float imageAspect, const 
     else if (c.zfar > c.znear) j["far"] = num(c.zfar);
     j["lookAt"] = std::move(lookAt);
     return j;
+}
+
+// What the loader makes of a written "up" (it normalises directions in double precision).
+glm::vec3 upAsLoaded(glm::vec3 up) { return glm::vec3(robustNormalize(glm::dvec3(up))); }
+
+Json cameraJson(const Camera& c, const Bounds& bounds, float imageAspect, const fs::path& output) {
+    Json lookAt = Json::object();
+    if (c.lookAt && lookAtCamera((*c.lookAt)[0], (*c.lookAt)[1], upAsLoaded((*c.lookAt)[2])).world == c.world) {
+        // The numbers lookAtCamera made `world` of, which loading gives back exactly (checked: the loader's
+        // normalised up may turn the frame by an ulp, and a camera whose matrix was changed after has no match).
+        lookAt["eye"] = vec3((*c.lookAt)[0]);
+        lookAt["target"] = vec3((*c.lookAt)[1]);
+        lookAt["up"] = vec3((*c.lookAt)[2]);
+    } else {
+        lookAt = derivedLookAt(c, bounds);
+    }
+    return projectionJson(c, imageAspect, output, std::move(lookAt));
 }
 
 Json environmentJson(const Environment& e, const fs::path& dir) {

@@ -8,9 +8,12 @@
 // another directory than the source, the models' "gltf" paths and a relative "$schema" are rebased onto it.
 //
 // What loading the written file gives:
-//   camera      the same view and projection: "lookAt" from camera.world (eye = its translation, target on
-//               its -Z, up = its +Y), "fovY" or "ymag", "near" and "far" (an infinite perspective far plane
-//               stays absent; an orthographic far of 0, which means near + kOrthoDefaultDepth, is written out).
+//   camera      the same view and projection: "lookAt" with the eye, target and up the camera was made of
+//               (Camera::lookAt: a scene file's lookAt or orbit, the window's view), which load back as the
+//               same camera.world bit for bit, else derived from camera.world (eye = its translation, target
+//               on its -Z, up = its +Y; within float rounding); "fovY" or "ymag", "near" and "far" (an infinite
+//               perspective far plane stays absent; an orthographic far of 0, which means near +
+//               kOrthoDefaultDepth, is written out).
 //               Not representable, so dropped: a glTF camera's fixed aspectRatio (the image's is used, with a
 //               warning when they differ), the other projection's fovY / ymag, scale in camera.world.
 //   environment source, intensity, rotation, background.

@@ -1,4 +1,5 @@
-// The swapchain and one frame: acquire, record, blit, UI, submit, present; screenshots.
+// The swapchain and one frame: acquire, record, copy (or blit) into the swapchain image, UI, submit, present;
+// screenshots.
 #include "window/viewer_impl.h"
 
 namespace prism::window::detail {
@@ -102,7 +103,7 @@ bool Viewer::drawFrame(bool renderScene) {
                        VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
         vk::imageBarrier(cmd, target, colour, {from, to, srcStage, dstStage, srcAccess, dstAccess});
     };
-    // The acquire semaphore is waited at the transfer stage: the blit is the image's first use.
+    // The acquire semaphore is waited at the transfer stage: the copy (or blit) is the image's first use.
     barrier(VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
             VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     if (haveImage_ && copiesFrame()) {

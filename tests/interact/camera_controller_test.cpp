@@ -116,6 +116,28 @@ TEST(CameraController, FromCameraReproducesTheCamera) {
                 1e-5f);
 }
 
+// Until it moves, the controller renders the camera it came from, exactly (the window's first frames are the
+// headless render's); once moved, a lookAtCamera whose numbers it keeps (scene::Camera::lookAt), so that a saved
+// view loads back bit for bit. Moved back (reset), the camera it came from again.
+TEST(CameraController, UnmovedItIsTheCameraItCameFromMovedALookAtCamera) {
+    const scene::Bounds b = testBounds();
+    Camera c = scene::orbitCamera(b.center(), 30, 70, 6);
+    c.znear = 0.37f;
+    CameraController ctrl = CameraController::fromCamera(c, b);
+    Camera same = ctrl.camera();
+    EXPECT_EQ(same.world, c.world);
+    EXPECT_EQ(same.znear, 0.37f);
+    ctrl.orbit(25, -10, kViewport);
+    const Camera moved = ctrl.camera();
+    EXPECT_NE(moved.world, c.world);
+    ASSERT_TRUE(moved.lookAt.has_value());
+    const auto& l = *moved.lookAt;
+    EXPECT_EQ(scene::lookAtCamera(l[0], l[1], l[2]).world, moved.world);
+    EXPECT_EQ(l[2], glm::vec3(0, 1, 0));  // a turntable view has no roll: up is +Y, which a file keeps exactly
+    ctrl.reset();
+    EXPECT_EQ(ctrl.camera().world, c.world);
+}
+
 TEST(CameraController, FromCameraKeepsProjectionSettingsAndDropsScale) {
     Camera c = scene::lookAtCamera({0, 1, 8}, {0, 0, 0});
     c.name = "gltf-camera";

@@ -118,6 +118,9 @@ TEST(SceneWriter, CamerasComeBackTheSame) {
         scene.camera = c.camera;
         const Scene loaded = b.roundTrip(scene, file);
         expectSameCamera(c.camera, loaded.camera, 800.0f / 600.0f);
+        // Made by lookAtCamera (orbit included), the camera keeps its numbers and comes back bit for bit: the
+        // window's screenshot of a saved view is the headless render of the saved file.
+        EXPECT_EQ(loaded.camera.world, c.camera.world);
         // The placement is the writer's: the source's orbit is gone.
         const Json saved = readJson(file).at("camera");
         EXPECT_TRUE(saved.contains("lookAt"));
