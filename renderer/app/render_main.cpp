@@ -286,8 +286,14 @@ int run(const Options& o, Clock::time_point start) {
         fro.readHdr = fro.readHdr && final;
         auto r = (*renderer)->render(s, **gs, *env, fro);
         if (!r) return app::printError(tool, r.error());
-        if (f == 0)
+        if (f == 0) {
             for (const auto& w : r->warnings) PRISM_WARN("%s: %s", o.scene.c_str(), w.c_str());
+            // An override the frame cannot take is said, not silently replaced.
+            if (ro.path == passes::ShadingPath::Visibility && !r->visibility)
+                PRISM_WARN("%s: --path visibility: this frame cannot take the visibility path (BLEND materials, a "
+                           "debug view, or a scene or device it does not support): rendered with the forward pass",
+                           o.scene.c_str());
+        }
         if (o.bench > 0 && f > 0) {
             frameMs.push_back(r->gpuMs);
             shadowFrames += r->shadowsRendered;
@@ -448,7 +454,8 @@ int main(int argc, char** argv) {
                  "Render the shadow maps every frame, even when the view, lights and scene are unchanged (benchmarks)");
     app.add_option("--path", o.path,
                    "auto | forward | visibility: how opaque surfaces are shaded (default auto: the visibility path "
-                   "for fine meshes, where it is faster; it needs a frame without BLEND materials or debug view)")
+                   "for fine meshes, where it is faster; it needs a frame without BLEND materials or debug view, and "
+                   "says so when it renders with the forward pass instead)")
         ->check(CLI::IsMember({"auto", "forward", "visibility"}));
     app::addDeviceOptions(app, o.device);
     if (auto code = app::parseCommandLine(app, argc, argv, kTool)) return *code;

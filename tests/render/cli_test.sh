@@ -135,6 +135,11 @@ assert ("forward" in j["passes"]) == (sys.argv[2] == "forward") and ("shade" in 
 PY
 done
 expect_error 2 "--path" sideways.png -- "$scene" -o sideways.png --path sideways
+# A --path visibility the frame cannot take (a debug view) says so and renders with the forward pass.
+expect_ok "$scene" -o dv.png --size 32x32 --debug normal --path visibility
+grep -q "^prism-render: warning: .*--path visibility: .*forward pass" err.txt || fail "no warning for --path visibility with a debug view: $(cat err.txt)"
+expect_ok "$scene" -o dv.png --size 32x32 --path visibility
+! grep -q -- "--path visibility" err.txt || fail "--path visibility warned where the path was taken: $(cat err.txt)"
 expect_ok "$scene" -o k.png --size 64x36 --bench 3 --json
 python3 - out.txt <<'PY' || fail "--bench --json: $(cat out.txt)"
 import json, sys
