@@ -302,8 +302,6 @@ std::string Renderer::ensureVisibilityPipelines() {
 }
 
 bool Renderer::visibilitySupported() const {
-    VkPhysicalDeviceFeatures features;
-    vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
     const auto& limits = ctx_.properties().limits;
     VkFormatProperties hdr, vis;
     vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), hdrFormat_, &hdr);

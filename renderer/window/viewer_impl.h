@@ -78,7 +78,7 @@ private:
     void resetCameraFromScene();  // the camera controller from the scene's camera, also kept as fileCamera_
     Status recreateSwapchain();
     // One frame: acquire, record (scene unless renderScene is false: the last image is shown again, for
-    // progress frames during a bake), blit, UI, submit, present. False when the window cannot present now.
+    // progress frames during a bake), copy (or blit) into the swapchain image, UI, submit, present. False when the window cannot present now.
     bool drawFrame(bool renderScene);
     // The renderer's byte order for this swapchain, and whether a frame goes into it as a copy (same size and
     // order) rather than a blit (scaled after a resize the device refused, or another format).
@@ -124,7 +124,8 @@ private:
     VkSemaphore acquired_[kSlots]{};
     bool slotUsed_[kSlots]{};
     bool slotShadowsCached_[kSlots]{};  // the frame recorded in the slot kept the shadow maps
-    // The window's own GPU work after the renderer's passes: the blit into the swapchain image and the panel.
+    // The window's own GPU work after the renderer's passes: the copy (or blit) into the swapchain image and the
+    // panel.
     std::unique_ptr<vk::GpuTimer> presentTimers_[kSlots];
     bool haveImage_ = false;  // the renderer's image holds a frame (progress frames can show it again)
 

@@ -36,10 +36,7 @@ layout(set = 0, binding = 15, rgba32f) uniform image2D outImage;
 layout(set = 0, binding = 15, rgba16f) uniform image2D outImage;
 #endif
 layout(set = 0, binding = 16, std140) uniform DrawBlock { VisDraw dr; };
-// Texel buffers, not storage buffers: on lavapipe a load with a different offset per lane runs lane by lane,
-// while a texel fetch gathers whole texels (DamagedHelmet's shade pass went from 43-50 to ~40 ms).
-layout(set = 0, binding = 17) uniform samplerBuffer vertexTexels;  // shared/frame.h kVertexTexels
-layout(set = 0, binding = 18) uniform usamplerBuffer indexTexels;
+#include "render/scene_texels.glsl"
 layout(push_constant, std430) uniform Push { VisPush p; };
 
 #include "render/vis_lists.glsl"
@@ -82,9 +79,7 @@ float faceOnDepthStep(float d) {
 }
 
 // Vertex index j of triangle `tri` of the dispatch's draw (its vertexOffset added).
-uint triangleVertex(uint tri, uint j) {
-    return uint(int(texelFetch(indexTexels, int(dr.geometry.x + 3u * tri + j)).x) + int(dr.geometry.y));
-}
+uint triangleVertex(uint tri, uint j) { return vertexAt(dr.geometry.x + 3u * tri + j, int(dr.geometry.y)); }
 
 // Whether triangle `tri` has one of the vertices v: a neighbour across an edge or a corner of the mesh.
 bool sharesVertex(uint tri, uint v[3]) {
@@ -96,8 +91,6 @@ bool sharesVertex(uint tri, uint v[3]) {
     return shares;
 }
 
-// Float pair k of vertex v (shared/frame.h: the pairs of scene::Vertex).
-vec2 vertexPair(uint v, uint k) { return texelFetch(vertexTexels, int(v * kVertexTexels + k)).xy; }
 
 // Perspective-correct barycentrics at an NDC point from the triangle's edge functions: with c_i the clip-space
 // (x, y, w) of its vertices, the rows of the inverse of [c0 c1 c2] are cross(c1, c2), cross(c2, c0) and

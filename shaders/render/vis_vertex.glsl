@@ -8,10 +8,9 @@
 // extra output (~1 ms of the DamagedHelmet bench frame's visibility pass); here each vertex of a triangle
 // simply computes it. gl_VertexIndex counts from the draw's first index (vkCmdDraw's firstVertex).
 #include "shared/frame.h"
+#include "render/scene_texels.glsl"
 
 layout(set = 0, binding = 0, std140) uniform FrameBlock { Frame frame; };
-layout(set = 0, binding = 17) uniform samplerBuffer vertexTexels;  // shared/frame.h kVertexTexels
-layout(set = 0, binding = 18) uniform usamplerBuffer indexTexels;
 layout(push_constant, std430) uniform Push { DrawPush draw; };
 
 layout(location = 0) flat out uint outId;
@@ -20,10 +19,8 @@ layout(location = 3) out vec4 outUv;  // xy = TEXCOORD_0, zw = TEXCOORD_1
 layout(location = 4) out vec4 outColor;
 #endif
 
-vec2 vertexPair(uint v, uint k) { return texelFetch(vertexTexels, int(v * kVertexTexels + k)).xy; }
-
 void main() {
-    const uint v = uint(int(texelFetch(indexTexels, gl_VertexIndex).x) + int(draw.vertexOffset));
+    const uint v = vertexAt(uint(gl_VertexIndex), draw.vertexOffset);
     const vec2 xy = vertexPair(v, 0u), zn = vertexPair(v, 1u);
     // 1 + the triangle's index among the frame's visibility triangles (firstTriangle is the draw's first
     // triangle less its first index / 3: every primitive's index count is a multiple of 3, GpuScene).
