@@ -25,10 +25,15 @@ bool tracked(ViewerState& s, const char* label, bool result) {
 // the combo, a second one picks the entry). While open, the combo keeps the rectangle recorded while closed.
 bool trackedCombo(ViewerState& s, const char* label, int* current, const char* const items[], int count) {
     bool changed = false;
-    if (!ImGui::BeginCombo(label, items[*current])) {
+    const std::string key = g_prefix + label;
+    // The list as tall as its entries: a shorter one scrolls to the current entry when it opens, which hid the
+    // first entries of the debug views' list from a click aimed at where they were drawn.
+    if (!ImGui::BeginCombo(label, items[*current], ImGuiComboFlags_HeightLargest)) {
         tracked(s, label, false);
+        s.closedCombos[key] = s.widgets[key];
         return false;
     }
+    if (const auto it = s.closedCombos.find(key); it != s.closedCombos.end()) s.widgets[key] = it->second;
     for (int i = 0; i < count; ++i) {
         const bool selected = i == *current;
         if (tracked(s, (std::string(label) + "/" + items[i]).c_str(), ImGui::Selectable(items[i], selected))) {

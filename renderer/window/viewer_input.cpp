@@ -162,6 +162,9 @@ void Viewer::applyScript() {
             return;
         } else if (const auto* fly = std::get_if<ac::Fly>(&a)) cam.fly(fly->seconds, fly->move, fly->look, st_.flySpeed);
         else if (const auto* save = std::get_if<ac::Save>(&a)) {
+            // What the panel asked for in the last frame (an MSAA pick) and the keys above are applied first,
+            // as they would be before a person's next key press.
+            handleRequests();
             if (Status s = saveScene(save->file); !s) scriptWriteFailed("save: " + s.error());
             else message("saved " + save->file.string());
         } else if (const auto* ev = std::get_if<ac::Exposure>(&a)) st_.scene.render.exposure = ev->ev;
@@ -200,11 +203,6 @@ void Viewer::handleRequests() {
         else st_.sceneStatus = "wrote " + p.string();
         message(st_.sceneStatus);
     }
-    if (rq.save) {
-        if (Status s = saveScene(savePath_); !s) st_.sceneStatus = s.error();
-        else st_.sceneStatus = "saved " + savePath_.string();
-        message(st_.sceneStatus);
-    }
     if (rq.msaa) {
         VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
         auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), rq.msaa,
@@ -234,6 +232,12 @@ void Viewer::handleRequests() {
         }
     }
     if (rq.reloadShaders) reloadShaders(Clock::now());
+    // Saves last: they record what the requests above applied (a panel's MSAA pick of the last frame).
+    if (rq.save) {
+        if (Status s = saveScene(savePath_); !s) st_.sceneStatus = s.error();
+        else st_.sceneStatus = "saved " + savePath_.string();
+        message(st_.sceneStatus);
+    }
     rq = {};
 }
 

@@ -54,6 +54,9 @@ struct ViewerState {
     // The panel's widgets by label, as drawn in the last frame (ImGui coordinates, min and max corners): input
     // scripts click them by name. Labels inside a light's section are prefixed "light N/".
     std::map<std::string, std::pair<glm::vec2, glm::vec2>> widgets;
+    // Each combo's rectangle from the last frame it was drawn closed: an open combo is not the last item drawn
+    // (its list is), so it keeps this one in `widgets` and can be clicked again in the frame after a pick.
+    std::map<std::string, std::pair<glm::vec2, glm::vec2>> closedCombos;
 };
 
 }  // namespace prism::window

@@ -13,9 +13,10 @@
 #               screenshot, which matches the headless render of the file as edited
 #   panel       clicks on the panel's widgets by label: the wireframe checkbox, the Lights section, the light's
 #               shadows checkbox, a drag on the light's azimuth field, then the tone mapper combo and its
-#               "agx" entry; each screenshot equals the headless
+#               "agx" entry, the same combo again in the next frame, an MSAA pick saved in the next frame, a
+#               debug view and back to "none"; each screenshot equals the headless
 #               render of the scene saved then (with --wireframe), the saved light has no shadows and has turned
-#               about +Y at its elevation; an unknown widget fails the run
+#               about +Y at its elevation, the save has the picked MSAA; an unknown widget fails the run
 #   cameras     C cycles through a model's glTF cameras (each screenshot equals the headless --camera N render),
 #               R after an orbit returns to the starting view; fly forward moves the eye along the view, mouse
 #               look turns it about the eye, and the result equals the headless render of the saved scene
@@ -251,7 +252,12 @@ panel)
  {"frame": 9, "screenshot": "p3.png"}, {"frame": 9, "save": "p3.json"},
  {"frame": 10, "click": "tone mapper"}, {"frame": 11, "click": "tone mapper/agx"},
  {"frame": 12, "screenshot": "p4.png"}, {"frame": 12, "save": "p4.json"},
- {"frame": 13, "quit": true}]
+ {"frame": 13, "click": "tone mapper"}, {"frame": 14, "click": "tone mapper/reinhard"},
+ {"frame": 15, "click": "MSAA"}, {"frame": 16, "click": "MSAA/1"},
+ {"frame": 17, "save": "p5.json"}, {"frame": 17, "screenshot": "p5.png"},
+ {"frame": 18, "click": "debug view"}, {"frame": 19, "click": "debug view/normal"}, {"frame": 20, "screenshot": "p6.png"},
+ {"frame": 21, "click": "debug view"}, {"frame": 22, "click": "debug view/none"}, {"frame": 23, "screenshot": "p7.png"},
+ {"frame": 24, "quit": true}]
 JSON
   # The whole panel fits a 1280x720 window (the widgets clicked must be on screen).
   window_run "panel run" "$scene" --window --size 1280x720 --script script.json
@@ -277,6 +283,14 @@ PY
   # The tone mapper combo: one click opens it, one picks the entry.
   grep -q '"tonemap": "agx"' p4.json || fail "p4.json: the tone mapper combo did not select agx: $(grep tonemap p4.json)"
   headless p4.json hp4.png --wireframe && same p4.png hp4.png
+  # The same combo again in the frame after a pick (it had been missing from the last frame's widgets while its
+  # list was open), an MSAA pick saved in the next frame (the save had recorded the old count), and a debug view's
+  # first entry picked while another view shows (its list had opened scrolled, the entry out of sight).
+  grep -q '"tonemap": "reinhard"' p5.json || fail "p5.json: the tone mapper combo, clicked again: $(grep tonemap p5.json)"
+  grep -q '"msaa": 1' p5.json || fail "p5.json: the MSAA pick is not what was saved: $(grep msaa p5.json)"
+  headless p5.json hp5.png --wireframe && same p5.png hp5.png
+  headless p5.json hp6.png --wireframe --debug normal && same p6.png hp6.png
+  same p7.png hp5.png
   printf '[{"frame": 2, "click": "no such widget"}]' >bad.json
   xvfb "$tool" "$scene" --window --size 320x180 --script bad.json >out.txt 2>err.txt
   rc=$?
