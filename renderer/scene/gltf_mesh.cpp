@@ -1,6 +1,7 @@
 #include "scene/gltf_mesh.h"
 
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <optional>
 
@@ -52,6 +53,41 @@ void flatNormals(Primitive& prim) {
     prim.vertices = std::move(out);
     prim.indices.resize(prim.vertices.size());
     std::iota(prim.indices.begin(), prim.indices.end(), 0u);
+}
+
+// Vertices equal in every attribute become one (bitwise: 0 and -0 stay apart), with the triangles unchanged.
+// For what the loader expanded itself (a non-indexed primitive, flat normals' vertex per corner): the triangles
+// of a smooth or flat surface then share their vertices as an indexed mesh's do, which the visibility path's
+// shade pass needs to shade the surface once across an edge rather than once per side (render/shade.glsl).
+void weldIdenticalVertices(Primitive& prim) {
+    static_assert(sizeof(Vertex) == 18 * sizeof(uint32_t), "Vertex has no padding: compared as its bytes");
+    const size_t n = prim.vertices.size();
+    auto hash = [](const Vertex& v) {
+        uint32_t w[18];
+        std::memcpy(w, &v, sizeof w);
+        uint64_t h = 1469598103934665603ull;  // FNV-1a over the words
+        for (uint32_t x : w) h = (h ^ x) * 1099511628211ull;
+        return h ^ (h >> 29);
+    };
+    size_t slots = 16;
+    while (slots < 2 * n) slots *= 2;
+    std::vector<uint32_t> table(slots, UINT32_MAX);  // open addressing: the first vertex of each value
+    std::vector<uint32_t> remap(n);
+    std::vector<Vertex> kept;
+    kept.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+        const Vertex& v = prim.vertices[i];
+        size_t at = hash(v) & (slots - 1);
+        while (table[at] != UINT32_MAX && std::memcmp(&kept[table[at]], &v, sizeof v) != 0) at = (at + 1) & (slots - 1);
+        if (table[at] == UINT32_MAX) {
+            table[at] = uint32_t(kept.size());
+            kept.push_back(v);
+        }
+        remap[i] = table[at];
+    }
+    if (kept.size() == n) return;
+    for (uint32_t& i : prim.indices) i = remap[i];
+    prim.vertices = std::move(kept);
 }
 
 }  // namespace
@@ -167,6 +203,7 @@ Result<bool> buildPrimitive(const tinygltf::Model& model, const tinygltf::Primit
             ++notes.tangentsWithoutUvs;
         }
     }
+    if (primitive.indices < 0 || !*normals) weldIdenticalVertices(out);
     for (const Vertex& v : out.vertices) out.bounds.extend(v.position);
     return true;
 }

@@ -89,6 +89,58 @@ TEST(GltfMesh, MissingNormalsGiveFlatNormalsOnUnweldedVertices) {
     EXPECT_FALSE(prim.hasTangents);
 }
 
+// The corners of every triangle, as positions and normals, in order: what a draw rasterizes.
+std::vector<glm::vec3> corners(const scene::Primitive& p) {
+    std::vector<glm::vec3> out;
+    for (uint32_t i : p.indices) out.insert(out.end(), {p.vertices[i].position, p.vertices[i].normal});
+    return out;
+}
+
+TEST(GltfMesh, NonIndexedCornersThatAreTheSameVertexBecomeOne) {
+    // A unit quad as two non-indexed triangles: the diagonal's two corners are given twice, equal in every
+    // attribute; a third triangle repeats a position with another normal, which keeps its own vertex.
+    GltfBuilder b;
+    const std::vector<float> p = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0, 1, 2, 0};
+    std::vector<float> n;
+    for (int i = 0; i < 9; ++i) n.insert(n.end(), {0, 0, 1});
+    n[3 * 6 + 1] = 1;  // vertex 6: the corner (1, 1, 0) again, with a normal (0, 1, 1)
+    b.meshNode({{"attributes", {{"POSITION", b.data(p, kFloat, "VEC3", 3)}, {"NORMAL", b.data(n, kFloat, "VEC3", 3)}}}});
+    auto model = importGltf(b.write(testDir(), "weld"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const auto& prim = model->meshes[0].primitives[0];
+    EXPECT_EQ(prim.vertices.size(), 7u);  // 9 corners: (0,0,0) and (1,1,0) of the quad each once
+    EXPECT_EQ(prim.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3, 4, 5, 6}));
+    std::vector<glm::vec3> given;
+    for (int i = 0; i < 9; ++i)
+        given.insert(given.end(), {glm::vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]), glm::normalize(glm::vec3(n[3 * i], n[3 * i + 1], n[3 * i + 2]))});
+    EXPECT_EQ(corners(prim), given);  // the same triangles (the loader normalises normals)
+}
+
+TEST(GltfMesh, FlatNormalsShareTheVerticesOfCoplanarNeighbours) {
+    // A cube of 8 indexed vertices without normals: flat normals give each face's 4 corners one normal, so the two
+    // triangles of a face share 2 vertices (24 vertices, not 36), and faces meeting at a corner do not.
+    GltfBuilder b;
+    std::vector<float> p;
+    for (int i = 0; i < 8; ++i) p.insert(p.end(), {float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1)});
+    const std::vector<uint8_t> idx = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                                      2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+    b.meshNode({{"attributes", {{"POSITION", b.data(p, kFloat, "VEC3", 3)}}},
+                {"indices", b.data(idx, kUByte, "SCALAR", 1)}});
+    auto model = importGltf(b.write(testDir(), "cube"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const auto& prim = model->meshes[0].primitives[0];
+    EXPECT_EQ(prim.vertices.size(), 24u);
+    ASSERT_EQ(prim.indices.size(), 36u);
+    for (size_t t = 0; t < 12; ++t) {
+        const auto& a = prim.vertices[prim.indices[3 * t]];
+        const auto& b1 = prim.vertices[prim.indices[3 * t + 1]];
+        const auto& c = prim.vertices[prim.indices[3 * t + 2]];
+        EXPECT_EQ(a.position, glm::vec3(p[3 * idx[3 * t]], p[3 * idx[3 * t] + 1], p[3 * idx[3 * t] + 2]));
+        const glm::vec3 face = glm::normalize(glm::cross(b1.position - a.position, c.position - a.position));
+        for (const auto* v : {&a, &b1, &c}) EXPECT_NEAR(glm::dot(v->normal, face), 1.0f, 1e-6f);
+    }
+}
+
 TEST(GltfMesh, VertexColoursFromNormalizedIntegersAndFloats) {
     GltfBuilder b;
     const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
