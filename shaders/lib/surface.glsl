@@ -325,12 +325,18 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
 }
 
 // The shaded, premultiplied radiance of one surface point times the exposure, in [0, M x alpha] with M the
-// largest value of the radiance targets (frame.exposure.y: 65504 for half float), so that a premultiplied
+// largest value of the radiance targets (frame.exposure.y: 65504 for half float; the world-normal debug view's
+// signed values in [-M x alpha, M x alpha]), so that a premultiplied
 // "over" or MSAA average of such values stays finite; `discarded`: a MASK material's alpha is below its cutoff
 // (the forward pass discards the fragment).
 vec4 shadeSurface(Material material, SurfaceInput si, out bool discarded) {
     const vec4 c = shadeSurfaceUnexposed(material, si, discarded);
-    return vec4(clamp(c.rgb * frame.exposure.x, vec3(0.0), vec3(frame.exposure.y * c.a)), c.a);
+    const vec3 limit = vec3(frame.exposure.y * c.a);
+#ifdef PRISM_DEBUG_VIEWS
+    // World normals are signed (the EXR layer N.X N.Y N.Z): only radiance has 0 for its floor.
+    if (frame.counts.y == kDebugWorldNormal) return vec4(clamp(c.rgb * frame.exposure.x, -limit, limit), c.a);
+#endif
+    return vec4(clamp(c.rgb * frame.exposure.x, vec3(0.0), limit), c.a);
 }
 
 #endif  // PRISM_LIB_SURFACE_GLSL

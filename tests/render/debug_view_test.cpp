@@ -1,5 +1,5 @@
 // The debug views and the wireframe overlay against what they must show: environment-only plus lights-only
-// is the full shading; the tangent-space normal view of a surface without a normal map is the flat normal;
+// is the full shading; the world-normal view is the sphere's signed normals; the tangent-space normal view of a surface without a normal map is the flat normal;
 // the shadow view is the shadow test's visibility (0 under the blocker, 1 in the open); the wireframe changes
 // only pixels on projected triangle edges.
 #include <gtest/gtest.h>
@@ -56,6 +56,43 @@ TEST(DebugViews, EnvironmentOnlyPlusLightsOnlyIsTheFullShading) {
     EXPECT_LT(worst, 4e-3) << "ibl-only + direct-only differs from the full shading";
     EXPECT_GT(iblShare, 0.1 * directShare) << "the environment contributes nothing in ibl-only";
     EXPECT_GT(directShare, 0.1 * iblShare) << "the light contributes nothing in direct-only";
+}
+
+TEST(DebugViews, WorldNormalsAreTheSignedNormalsOfTheSphere) {
+    // A unit sphere seen along -Z through an orthographic camera: the pixel at world (x, y) shows the normal
+    // (x, y, sqrt(1 - x^2 - y^2)). Its negative components had been clamped to 0 with radiance's floor (so were
+    // the EXR layer N.X N.Y N.Z).
+    constexpr uint32_t kSize = 128;
+    constexpr float kYmag = 1.1f;
+    scene::Scene s = test::blankScene(kSize, kSize);
+    scene::appendModel(s.model, scene::makeSphere(1.0f, 96), glm::mat4(1));
+    s.camera = test::frontOrtho(kYmag);
+    const test::Rendered r = renderView(s, gpu::kDebugWorldNormal);
+    ASSERT_FALSE(r.hdr.empty());
+    size_t covered = 0;
+    double worstDeg = 0;
+    glm::vec3 lo(1), hi(-1);
+    for (uint32_t y = 0; y < kSize; ++y)
+        for (uint32_t x = 0; x < kSize; ++x) {
+            const glm::vec2 p = (glm::vec2(x, y) + 0.5f) / float(kSize) * 2.0f - 1.0f;
+            const glm::vec2 w(p.x * kYmag, -p.y * kYmag);
+            if (glm::length(w) > 0.95f) continue;  // the silhouette's pixels are partly covered, or flat-faceted
+            ASSERT_EQ(r.hdr.at(x, y, 3), 1.0f) << x << "," << y;
+            ++covered;
+            const glm::vec3 n(r.hdr.at(x, y, 0), r.hdr.at(x, y, 1), r.hdr.at(x, y, 2));
+            const glm::vec3 truth(w, std::sqrt(1.0f - glm::dot(w, w)));
+            EXPECT_NEAR(glm::length(n), 1.0f, 2e-3f) << x << "," << y;
+            const double c = std::clamp(double(glm::dot(glm::normalize(n), truth)), -1.0, 1.0);
+            worstDeg = std::max(worstDeg, std::acos(c) * 180.0 / 3.14159265358979);
+            lo = glm::min(lo, n);
+            hi = glm::max(hi, n);
+        }
+    EXPECT_GT(covered, 8000u);
+    EXPECT_LT(worstDeg, 1.5);  // 96 segments: the interpolated normals of the facets, half-float texels
+    EXPECT_LT(lo.x, -0.8f);
+    EXPECT_LT(lo.y, -0.8f);
+    EXPECT_GT(hi.x, 0.8f);
+    EXPECT_GT(hi.y, 0.8f);
 }
 
 TEST(DebugViews, TangentNormalWithoutANormalMapIsFlat) {
