@@ -17,16 +17,18 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// The shortest decimal that reads back as the same float: 0.1f is written 0.1, not 0.10000000149011612.
-Json num(float v) {
+// The shortest decimal that reads back as the same float: 0.1f is written 0.1, not 0.10000000149011612; as the
+// double that the file then holds (and a loader reading doubles gets).
+double written(float v) {
     if (!std::isfinite(v)) return double(v);  // null in the file: the loader names the key
     if (v == 0) v = 0;                        // -0 is written 0
     char buf[32];
-    const auto written = std::to_chars(buf, buf + sizeof buf, v);
+    const auto end = std::to_chars(buf, buf + sizeof buf, v);
     double d = v;
-    std::from_chars(buf, written.ptr, d);
+    std::from_chars(buf, end.ptr, d);
     return d;
 }
+Json num(float v) { return written(v); }
 
 Json vec3(glm::vec3 v) { return Json::array({num(v.x), num(v.y), num(v.z)}); }
 
@@ -130,12 +132,38 @@ Json projectionJson(const Camera& c, float imageAspect, const fs::path& output, 
     return j;
 }
 
-// What the loader makes of a written "up" (it normalises directions in double precision).
-glm::vec3 upAsLoaded(glm::vec3 up) { return glm::vec3(robustNormalize(glm::dvec3(up))); }
+// What the loader makes of a written direction or "up": it normalises the file's doubles in double precision.
+glm::vec3 directionAsLoaded(glm::vec3 v) {
+    return glm::vec3(robustNormalize(glm::dvec3(written(v.x), written(v.y), written(v.z))));
+}
+
+// A direction the loader reads back as `d` exactly. The shortest decimals of a unit float vector need not be
+// one: normalised again, a component may round to its neighbour, which moved the default scene's shadows by a
+// pixel in 18 places between a window's screenshot and the headless render of its save. A direction the loader
+// (or the panel, the same way) made is the rounding of a point on the unit sphere; that point, as doubles, comes
+// back exactly (the file's numbers are doubles). A float vector further off the sphere than its rounding has no
+// exact preimage and is written as it is.
+Json directionJson(glm::vec3 d) {
+    if (directionAsLoaded(d) == d) return vec3(d);
+    // A point of the sphere inside d's rounding box (the floats within 0.45 of an ulp of each component): by
+    // alternating projections onto the two, from d; the first iterate is d's own direction.
+    glm::dvec3 lo, hi;
+    for (int i = 0; i < 3; ++i) {
+        lo[i] = d[i] - 0.45 * (double(d[i]) - std::nextafter(d[i], -INFINITY));
+        hi[i] = d[i] + 0.45 * (std::nextafter(d[i], INFINITY) - double(d[i]));
+    }
+    glm::dvec3 p(d);
+    for (int k = 0; k < 32; ++k) {
+        p = robustNormalize(p);
+        if (glm::vec3(robustNormalize(p)) == d) return Json::array({p.x, p.y, p.z});
+        p = glm::clamp(p, lo, hi);
+    }
+    return vec3(d);
+}
 
 Json cameraJson(const Camera& c, const Bounds& bounds, float imageAspect, const fs::path& output) {
     Json lookAt = Json::object();
-    if (c.lookAt && lookAtCamera((*c.lookAt)[0], (*c.lookAt)[1], upAsLoaded((*c.lookAt)[2])).world == c.world) {
+    if (c.lookAt && lookAtCamera((*c.lookAt)[0], (*c.lookAt)[1], directionAsLoaded((*c.lookAt)[2])).world == c.world) {
         // The numbers lookAtCamera made `world` of, which loading gives back exactly (checked: the loader's
         // normalised up may turn the frame by an ulp, and a camera whose matrix was changed after has no match).
         lookAt["eye"] = vec3((*c.lookAt)[0]);
@@ -176,7 +204,7 @@ Json lightJson(const Light& l) {
     j["color"] = vec3(l.color);
     j["intensity"] = num(l.intensity);
     if (l.type != LightType::Directional) j["position"] = vec3(l.position);
-    if (l.type != LightType::Point) j["direction"] = vec3(l.direction);
+    if (l.type != LightType::Point) j["direction"] = directionJson(l.direction);
     if (l.type != LightType::Directional && l.range > 0) j["range"] = num(l.range);  // absent: infinite
     if (l.type == LightType::Spot) {
         j["innerConeAngle"] = degrees(l.innerConeAngle);

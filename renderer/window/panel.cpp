@@ -52,8 +52,10 @@ void directionEditor(ViewerState& s, const char* label, glm::vec3& d) {
     float angles[2] = {glm::degrees(std::atan2(n.x, n.z)), glm::degrees(std::asin(std::clamp(n.y, -1.0f, 1.0f)))};
     if (tracked(s, label, ImGui::DragFloat2(label, angles, 0.5f, -180.0f, 180.0f, "%.1f deg"))) {
         angles[1] = std::clamp(angles[1], -90.0f, 90.0f);
-        const float az = glm::radians(angles[0]), el = glm::radians(angles[1]);
-        d = glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+        const double az = glm::radians(double(angles[0])), el = glm::radians(double(angles[1]));
+        // Rounded from the unit sphere in double, as the scene loader makes directions, so that a save writes
+        // numbers that load as this very vector (scene_writer.cpp's directionJson).
+        d = glm::vec3(scene::robustNormalize(glm::dvec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az))));
     }
 }
 

@@ -234,7 +234,7 @@ TEST(SceneWriter, FileLightsComeBackAfterTheModelsOwn) {
     Light added;  // an interactively added light is the scene's too
     added.type = LightType::Spot;
     added.position = {-1, 5, 2};
-    added.direction = glm::normalize(glm::vec3(1, -2, 0.5f));
+    added.direction = glm::vec3(robustNormalize(glm::dvec3(1, -2, 0.5)));  // as the loader and the panel make them
     added.innerConeAngle = glm::radians(5.5f);
     added.outerConeAngle = glm::radians(90.0f);
     added.castShadows = true;
@@ -253,7 +253,7 @@ TEST(SceneWriter, FileLightsComeBackAfterTheModelsOwn) {
         EXPECT_EQ(l.color, a.color);
         EXPECT_FLOAT_EQ(l.intensity, a.intensity);
         if (a.type != LightType::Directional) { EXPECT_EQ(l.position, a.position); }
-        if (a.type != LightType::Point) { expectNear(l.direction, a.direction, 1e-6f); }
+        if (a.type != LightType::Point) { EXPECT_EQ(l.direction, a.direction); }
         EXPECT_FLOAT_EQ(l.range, a.range);
         if (a.type == LightType::Spot) {
             EXPECT_NEAR(l.innerConeAngle, a.innerConeAngle, 1e-6f);
@@ -265,6 +265,39 @@ TEST(SceneWriter, FileLightsComeBackAfterTheModelsOwn) {
     scene.model.lights.resize(1);
     ASSERT_TRUE(saveScene(scene, file).ok());
     EXPECT_FALSE(readJson(file).contains("lights"));
+}
+
+TEST(SceneWriter, LightDirectionsComeBackBitForBit) {
+    // The default scene's sun as loaded ([0.55, -0.6, -0.6] normalised) and 2999 other unit vectors: each must load
+    // as the same float vector, or the
+    // window's screenshot is not the headless render of its save (the sun's had come back an ulp off: 18 pixels
+    // of shadow differed).
+    Bench b;
+    Scene scene = b.parse(R"({"models": [{"shape": "sphere"}],
+                              "lights": [{"type": "directional", "direction": [0.55, -0.6, -0.6]}]})");
+    uint32_t state = 12345;
+    auto next = [&] {
+        state = state * 1664525u + 1013904223u;
+        return float(state >> 8) / float(1u << 24) * 2.0f - 1.0f;
+    };
+    while (scene.model.lights.size() < 3000) {
+        Light l;
+        l.type = scene.model.lights.size() % 2 ? LightType::Directional : LightType::Spot;
+        // Rounded from the unit sphere in double, as the loader and the panel's azimuth / elevation editor make
+        // them (a float glm::normalize may leave a vector further off the sphere than any load gives).
+        const glm::dvec3 v(next(), next(), next());
+        if (glm::length(v) < 1e-3) continue;
+        l.direction = glm::vec3(robustNormalize(v));
+        if (scene.model.lights.size() % 3 == 0) l.direction = glm::vec3(robustNormalize(v * 1e-30));
+        scene.model.lights.push_back(l);
+    }
+    const Scene loaded = b.roundTrip(scene, b.dir.path() / "saved.json");
+    ASSERT_EQ(loaded.model.lights.size(), scene.model.lights.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < scene.model.lights.size(); ++i)
+        if (loaded.model.lights[i].direction != scene.model.lights[i].direction) ++differ;
+    EXPECT_EQ(differ, 0u) << "of " << scene.model.lights.size();
+    EXPECT_EQ(loaded.model.lights[0].direction, scene.model.lights[0].direction) << "the default scene's sun";
 }
 
 TEST(SceneWriter, RenderSettingsComeBackTheSame) {
