@@ -98,9 +98,10 @@ wait_for() {
   done
   return 1
 }
-# same A B [ARGS...]: A matches B within the golden tolerance (40 dB PSNR).
+# same A B: A and B are the same pixels (the README: a screenshot is the headless render of the saved scene, bit for
+# bit; a 40 dB tolerance had hidden a save that moved the sun by an ulp).
 same() {
-  "$image_tool" compare "$1" "$2" --min-psnr 40 >cmp.txt 2>&1 || fail "$1 vs $2: $(cat cmp.txt)"
+  "$image_tool" compare "$1" "$2" --min-psnr inf >cmp.txt 2>&1 || fail "$1 vs $2: $(cat cmp.txt)"
 }
 # headless SCENE OUT [ARGS...]: the headless render of a saved scene.
 headless() {
