@@ -59,7 +59,6 @@ void CameraController::setFromCamera(const scene::Camera& camera, const scene::B
     sceneCentre_ = sceneBounds.empty() ? glm::vec3(0) : sceneBounds.center();
     sceneRadius_ = sceneBounds.empty() || sceneBounds.radius() <= 0 ? 1.0f : sceneBounds.radius();
     name_ = camera.name;
-    aspectRatio_ = camera.aspectRatio;
     projection_ = camera.projection;
     orientation_ = rotationOf(camera.world);
 
@@ -90,14 +89,16 @@ scene::Camera CameraController::camera() const {
     c.name = name_;
     c.projection = projection_;
     c.yfov = fovY_;
-    c.aspectRatio = aspectRatio_;
+    // A moved view is the user's, in the window's aspect: a glTF camera's own aspect ratio stays with the
+    // camera (a save, whose scene files have no aspect ratio, could not give it back).
+    c.aspectRatio = 0;
     const glm::vec3 f = forward();
     glm::vec3 eye = this->eye();
     if (projection_ == scene::Projection::Orthographic) {
         const float ahead = glm::dot(sceneCentre_ - eye, f);
         if (ahead < sceneRadius_ * kOrthoClearance) eye -= f * (sceneRadius_ * kOrthoClearance - ahead);
         c.ymag = distance_ * std::tan(fovY_ * 0.5f);
-        c.xmag = c.ymag * (aspectRatio_ > 0 ? aspectRatio_ : 1.0f);
+        c.xmag = c.ymag;  // unused: projectionMatrix takes the half width from the image's aspect
         c.znear = scene::defaultNear(glm::length(sceneCentre_ - eye), sceneRadius_);
         // Past the far side of the sphere and past the target, whichever is further.
         const float deepest = std::max(glm::dot(sceneCentre_ - eye, f) + sceneRadius_, glm::dot(target_ - eye, f));
@@ -163,7 +164,9 @@ void CameraController::arcball(glm::vec2 fromPixel, glm::vec2 toPixel, glm::vec2
 
 glm::vec2 CameraController::halfExtents(glm::vec2 viewport) const {
     const float halfH = distance_ * std::tan(fovY_ * 0.5f);
-    const float aspect = aspectRatio_ > 0 ? aspectRatio_ : viewport.x / viewport.y;
+    // The camera's own aspect ratio while it is shown unmoved (camera()), else the viewport's.
+    const float own = source_ && state() == initial_ ? source_->aspectRatio : 0.0f;
+    const float aspect = own > 0 ? own : viewport.x / viewport.y;
     return {halfH * aspect, halfH};
 }
 
@@ -206,7 +209,7 @@ void CameraController::frameAll(const scene::Bounds& bounds, float aspect) {
     sceneCentre_ = bounds.empty() ? glm::vec3(0) : bounds.center();
     sceneRadius_ = bounds.empty() || bounds.radius() <= 0 ? 1.0f : bounds.radius();
     target_ = sceneCentre_;
-    distance_ = scene::frameDistance(sceneRadius_, fovY_, aspectRatio_ > 0 ? aspectRatio_ : aspect);
+    distance_ = scene::frameDistance(sceneRadius_, fovY_, aspect);  // a moved view: the image's aspect
 }
 
 void CameraController::reset() { restore(initial_); }

@@ -46,8 +46,8 @@ public:
     static CameraController fromCamera(const scene::Camera& camera, const scene::Bounds& sceneBounds);
     void setFromCamera(const scene::Camera& camera, const scene::Bounds& sceneBounds);  // e.g. cycling glTF cameras
 
-    // The camera to render: world = translate(eye) * rotation; name, projection and aspectRatio of the camera it
-    // came from; yfov = fovY; near from scene::defaultNear for the eye's distance to the scene bounds; an
+    // The camera to render: the camera of setFromCamera itself until a move; after one, world = translate(eye) *
+    // rotation, the name and projection of the camera it came from, aspectRatio 0 (the image's); yfov = fovY; near from scene::defaultNear for the eye's distance to the scene bounds; an
     // infinite far plane for perspective. An orthographic camera sits outside the scene's bounding sphere
     // (pulled back along the view axis when the eye is inside it, which leaves a parallel image unchanged), so
     // that zooming in never clips the model against the near plane; its far plane reaches past the sphere.
@@ -80,7 +80,7 @@ public:
     void fly(float dtSeconds, glm::vec3 movement, glm::vec2 lookPixels, float speed);
 
     // Target = the centre, distance = scene::frameDistance for the bounding sphere (empty bounds: a unit sphere
-    // at the origin), rotation unchanged. `aspect` is the image's (the camera's own aspectRatio wins if set).
+    // at the origin), rotation unchanged, for `aspect`, the image's (a moved view has no aspect ratio of its own).
     // The bounds become the scene's for the clip planes.
     void frameAll(const scene::Bounds& bounds, float aspect);
 
@@ -130,7 +130,6 @@ private:
 
     // Of the camera it came from, kept for camera().
     std::string name_;
-    float aspectRatio_ = 0;
     // The scene's bounding sphere, for the clip planes.
     glm::vec3 sceneCentre_{0};
     float sceneRadius_ = 1;

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "core/files.h"
@@ -175,6 +176,19 @@ Json cameraJson(const Camera& c, const Bounds& bounds, float imageAspect, const 
     return projectionJson(c, imageAspect, output, std::move(lookAt));
 }
 
+// One of the models' glTF cameras, unmoved, with an aspect ratio of its own that is not the image's: a lookAt
+// cannot say that (scene files have no aspect ratio), the camera's index can ("gltf": N loads it as it is).
+std::optional<Json> gltfCameraJson(const Camera& c, const Model& model, float imageAspect) {
+    if (!(c.aspectRatio > 0) || std::abs(c.aspectRatio - imageAspect) <= 1e-3f * imageAspect) return std::nullopt;
+    for (size_t k = 0; k < model.cameras.size(); ++k) {
+        const Camera& g = model.cameras[k];
+        if (g.world == c.world && g.projection == c.projection && g.yfov == c.yfov && g.aspectRatio == c.aspectRatio &&
+            g.xmag == c.xmag && g.ymag == c.ymag && g.znear == c.znear && g.zfar == c.zfar)
+            return Json::object({{"gltf", k}});
+    }
+    return std::nullopt;
+}
+
 Json environmentJson(const Environment& e, const fs::path& dir) {
     Json j = Json::object();
     switch (e.source) {
@@ -312,7 +326,8 @@ Result<Json> sceneToJson(const Scene& scene, const fs::path& outputPath, const s
     }
     const Json source = doc;  // the sections as the file had them, for their unknown keys
     const float aspect = float(scene.render.width) / float(std::max(1u, scene.render.height));
-    doc["camera"] = cameraJson(scene.camera, scene.model.bounds(), aspect, outputPath);
+    const std::optional<Json> gltfCamera = gltfCameraJson(scene.camera, scene.model, aspect);
+    doc["camera"] = gltfCamera ? *gltfCamera : cameraJson(scene.camera, scene.model.bounds(), aspect, outputPath);
     keepUnknownKeys(doc["camera"], member(source, "camera"), "/camera");
     doc["environment"] = environmentJson(scene.environment, dir);
     keepUnknownKeys(doc["environment"], member(source, "environment"), "/environment");

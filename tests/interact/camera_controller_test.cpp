@@ -150,6 +150,15 @@ TEST(CameraController, FromCameraKeepsProjectionSettingsAndDropsScale) {
     EXPECT_EQ(back.aspectRatio, 1.5f);
     EXPECT_EQ(back.yfov, 0.6f);
     expectNear(scene::viewMatrix(back), scene::viewMatrix(scaled), 1e-5f);
+    // Moved, the view is the user's, in the image's aspect, as a saved scene file (which has no aspect ratio)
+    // renders it; frame-all frames for the image's aspect too.
+    CameraController moved = CameraController::fromCamera(c, testBounds());
+    moved.toggleProjection();
+    EXPECT_EQ(moved.camera().aspectRatio, 0.0f);
+    CameraController framed = CameraController::fromCamera(c, testBounds());
+    framed.frameAll(testBounds(), 0.5f);
+    EXPECT_EQ(framed.camera().aspectRatio, 0.0f);
+    EXPECT_FLOAT_EQ(framed.distance(), scene::frameDistance(testBounds().radius(), 0.6f, 0.5f));
 
     // Orthographic: the half height survives the trip, and the frame with it.
     Camera ortho = c;

@@ -63,6 +63,7 @@ private:
 // degrees) and one point light; records the paths it was asked for.
 struct FakeGltf {
     std::vector<fs::path> calls;
+    float sideAspect = 0;  // the "side" camera's aspectRatio (0: the image's)
     LoadOptions options() {
         LoadOptions o;
         o.importModel = [this](const fs::path& path) -> Result<Model> {
@@ -74,6 +75,7 @@ struct FakeGltf {
             front.world[3] = glm::vec4(0, 0, 5, 1);
             Camera side = front;
             side.name = "side";
+            side.aspectRatio = sideAspect;
             side.world = glm::mat4(glm::vec4(0, 0, -1, 0), glm::vec4(0, 1, 0, 0), glm::vec4(1, 0, 0, 0),
                                    glm::vec4(5, 0, 0, 1));
             m.cameras = {front, side};

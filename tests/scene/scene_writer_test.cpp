@@ -144,6 +144,28 @@ TEST(SceneWriter, AGltfCameraSavesAsItsView) {
     expectNear(glm::vec3(loaded.camera.world[3]), {6, 2, 3});
 }
 
+TEST(SceneWriter, AGltfCameraWithItsOwnAspectRatioSavesAsItself) {
+    // A lookAt cannot carry the camera's aspect ratio (scene files have none): the camera is named by its index,
+    // and loads as it was, bit for bit. At the image's own aspect the view is written, as for any camera.
+    Bench b;
+    b.fake.sideAspect = 1;
+    b.dir.write("m.glb", "x");
+    const Scene scene = b.parse(R"({"models": [{"gltf": "m.glb", "translation": [1, 2, 3]}], "camera": {"gltf": "side"},
+                                    "render": {"width": 800, "height": 600}})");
+    ASSERT_EQ(scene.camera.aspectRatio, 1.0f);
+    const fs::path file = b.dir.path() / "saved.json";
+    const Scene loaded = b.roundTrip(scene, file);
+    EXPECT_EQ(readJson(file).at("camera"), Json::object({{"gltf", 1}}));
+    EXPECT_EQ(loaded.camera.world, scene.camera.world);
+    EXPECT_EQ(loaded.camera.aspectRatio, 1.0f);
+
+    b.fake.sideAspect = 800.0f / 600.0f;
+    const Scene same = b.parse(R"({"models": [{"gltf": "m.glb"}], "camera": {"gltf": "side"},
+                                   "render": {"width": 800, "height": 600}})");
+    ASSERT_TRUE(saveScene(same, file).ok());
+    EXPECT_TRUE(readJson(file).at("camera").contains("lookAt"));
+}
+
 TEST(SceneWriter, EnvironmentsComeBackTheSame) {
     Bench b;
     const fs::path hdr = b.dir.write("env/sky.hdr", "x");

@@ -17,7 +17,8 @@
 #               debug view and back to "none"; each screenshot equals the headless
 #               render of the scene saved then (with --wireframe), the saved light has no shadows and has turned
 #               about +Y at its elevation, the save has the picked MSAA; an unknown widget fails the run
-#   cameras     C cycles through a model's glTF cameras (each screenshot equals the headless --camera N render),
+#   cameras     C cycles through a model's glTF cameras (each screenshot equals the headless --camera N render, and
+#               the headless render of its save, unmoved, then after P and F),
 #               R after an orbit returns to the starting view; fly forward moves the eye along the view, mouse
 #               look turns it about the eye, and the result equals the headless render of the saved scene
 #   drop        a glTF model and an EXR environment dropped on the window replace the scene's; the screenshot
@@ -308,9 +309,19 @@ cameras)
  {"frame": 10, "fly": {"move": [0, 0, 1], "look": [0, 0], "seconds": 0.5}}, {"frame": 11, "save": "f1.json"},
  {"frame": 11, "fly": {"move": [0, 0, 0], "look": [100, 0], "seconds": 0.1}},
  {"frame": 12, "screenshot": "f2.png"}, {"frame": 12, "save": "f2.json"},
- {"frame": 13, "quit": true}]
+ {"frame": 13, "key": "C"}, {"frame": 14, "screenshot": "g0.png"}, {"frame": 14, "save": "g0.json"},
+ {"frame": 15, "key": "P"}, {"frame": 16, "screenshot": "g1.png"}, {"frame": 16, "save": "g1.json"},
+ {"frame": 17, "key": "F"}, {"frame": 18, "screenshot": "g2.png"}, {"frame": 18, "save": "g2.json"},
+ {"frame": 19, "quit": true}]
 JSON
   window_run "cameras run" "$model" --window --size 320x180 --script script.json
+  # Camera 0 has an aspect ratio of its own (1): saved unmoved it is named ("gltf": 0), which a lookAt could not
+  # say; moved (P, then F) the view is the user's, in the window's aspect. Each save renders as its screenshot
+  # (the moved views had kept the aspect ratio, and their saves a warning that it was lost).
+  for g in g0 g1 g2; do headless $g.json h$g.png && same $g.png h$g.png; done
+  same g0.png c0.png
+  grep -q '"gltf": 0' g0.json || fail "g0.json: camera 0, unmoved, is not saved as itself: $(grep -A3 camera g0.json)"
+  if grep -q "aspect ratio" err.txt; then fail "a save lost an aspect ratio: $(grep "aspect ratio" err.txt)"; fi
   headless "$model" h.png --size 320x180 && same start.png h.png
   headless "$model" h0.png --size 320x180 --camera 0 && same c0.png h0.png
   headless "$model" h1.png --size 320x180 --camera 1 && same c1.png h1.png
