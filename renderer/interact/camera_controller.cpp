@@ -178,13 +178,16 @@ glm::vec2 CameraController::planeOffset(glm::vec2 pixel, glm::vec2 viewport) con
 
 void CameraController::pan(float dxPixels, float dyPixels, glm::vec2 viewport) {
     if (!usable(viewport)) return;
+    const State before = state();
     const glm::vec2 perPixel = 2.0f * halfExtents(viewport) / viewport;
     // The camera moves against the drag so the scene moves with it.
     target_ += -right() * (dxPixels * perPixel.x) + up() * (dyPixels * perPixel.y);
+    keepWithinReach(before);
 }
 
 void CameraController::dollyToCursor(float steps, glm::vec2 cursorPixel, glm::vec2 viewport) {
     if (!usable(viewport)) return;
+    const State before = state();
     const float wanted = distance_ * std::pow(tuning_.dollyFactor, steps);
     const float next = std::clamp(wanted, sceneRadius_ * kMinDistanceOfRadius, sceneRadius_ * kMaxDistanceOfRadius);
     const float f = next / distance_;
@@ -194,15 +197,18 @@ void CameraController::dollyToCursor(float steps, glm::vec2 cursorPixel, glm::ve
     const glm::vec2 o = planeOffset(cursorPixel, viewport);
     target_ += (1.0f - f) * (right() * o.x + up() * o.y);
     distance_ = next;
+    keepWithinReach(before);
 }
 
 void CameraController::fly(float dtSeconds, glm::vec3 movement, glm::vec2 lookPixels, float speed) {
+    const State before = state();
     if (glm::length(movement) > 1.0f) movement = glm::normalize(movement);
     target_ += (right() * movement.x + up() * movement.y + forward() * movement.z) * (speed * dtSeconds);
     // Mouse look: the same signs as a drag in orbit(), which here turn the view with the mouse (right looks
     // right, up looks up) because the pivot is the eye.
     const float k = tuning_.lookRadiansPerPixel;
     turn(-lookPixels.x * k, -lookPixels.y * k, true);
+    keepWithinReach(before);
 }
 
 void CameraController::frameAll(const scene::Bounds& bounds, float aspect) {
@@ -232,5 +238,12 @@ void CameraController::restore(const State& s) {
 }
 
 void CameraController::renormalise() { orientation_ = glm::normalize(orientation_); }
+
+void CameraController::keepWithinReach(const State& before) {
+    const auto within = [](glm::vec3 p) {
+        return glm::all(glm::lessThanEqual(glm::abs(p), glm::vec3(scene::kMaxWorldCoordinate)));  // NaN: false
+    };
+    if (!within(target_) || !within(eye())) restore(before);
+}
 
 }  // namespace prism::interact

@@ -121,6 +121,9 @@ private:
     // the target stays put (orbit), or the eye does (fly, aboutEye).
     void turn(float yaw, float pitch, bool aboutEye);
     void renormalise();
+    // A pan, dolly or fly that would take the eye or the target beyond scene::kMaxWorldCoordinate (where a scene
+    // file cannot put them: a save would not load) is not made: back to `before`.
+    void keepWithinReach(const State& before);
 
     glm::vec3 target_{0};
     glm::quat orientation_{1, 0, 0, 0};

@@ -46,7 +46,18 @@ float number(const Json& j, const std::string& pointer) {
     return float(d);
 }
 
+// An integer, which may also be written 160.0 or 16e1 (as in scene files); out of lo..hi it is said so.
 int64_t integer(const Json& j, const std::string& pointer, int64_t lo, int64_t hi) {
+    if (j.is_number_float()) {
+        const double d = j.get<double>();
+        if (!(std::floor(d) == d)) bad(pointer, "expected integer");
+        if (d < double(lo) || d > double(hi)) {
+            char got[32];
+            std::snprintf(got, sizeof got, "%.17g", d);
+            bad(pointer, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + got);
+        }
+        return int64_t(d);
+    }
     if (!j.is_number_integer()) bad(pointer, "expected integer");
     const int64_t v = j.is_number_unsigned() && j.get<uint64_t>() > uint64_t(INT64_MAX) ? INT64_MAX : j.get<int64_t>();
     if (v < lo || v > hi)
@@ -138,7 +149,10 @@ Action parseAction(const std::string& key, const Json& event, const std::string&
         const Json& move = member("move");
         if (!move.is_array() || move.size() != 3) bad(pointer + "/move", "expected [right, up, forward]");
         action::Fly f;
-        for (int i = 0; i < 3; ++i) f.move[i] = number(move[size_t(i)], pointer + "/move/" + std::to_string(i));
+        for (int i = 0; i < 3; ++i) {
+            f.move[i] = number(move[size_t(i)], pointer + "/move/" + std::to_string(i));
+            if (std::abs(f.move[i]) > 1) bad(pointer + "/move/" + std::to_string(i), "expected -1..1 (as the keys)");
+        }
         f.look = pair(member("look"), pointer + "/look", "[dx, dy]");
         f.seconds = number(member("seconds"), pointer + "/seconds");
         if (f.seconds <= 0 || f.seconds > 60) bad(pointer + "/seconds", "expected seconds in (0, 60]");
@@ -200,9 +214,10 @@ InputEvent parseEvent(const Json& e, const std::string& pointer, const fs::path&
     auto frame = e.find("frame");
     if (frame == e.end()) bad(pointer + "/frame", "missing");
     InputEvent out;
-    if (!frame->is_number_integer()) bad(pointer + "/frame", "expected integer");
-    if (!frame->is_number_unsigned()) bad(pointer + "/frame", "must be >= 0, got " + std::to_string(frame->get<int64_t>()));
-    out.frame = frame->get<uint64_t>();
+    out.pointer = pointer;
+    if (frame->is_number_integer() && !frame->is_number_unsigned())
+        bad(pointer + "/frame", "must be >= 0, got " + std::to_string(frame->get<int64_t>()));
+    out.frame = uint64_t(integer(*frame, pointer + "/frame", 0, kMaxFrame));
     if (actions.empty()) bad(pointer, "no action (one of: " + joined(kActions) + ")");
     if (actions.size() > 1) {
         std::string names;

@@ -100,9 +100,13 @@ using Action = std::variant<action::Orbit, action::Arcball, action::Pan, action:
                             action::Quit, action::Drop, action::WaitReload, action::Minimize, action::Capture,
                             action::Click, action::Drag, action::Fly>;
 
+// The largest frame an event may name (at 60 frames a second, 19 months).
+inline constexpr int64_t kMaxFrame = 1'000'000'000;
+
 struct InputEvent {
     uint64_t frame = 0;
     Action action;
+    std::string pointer;  // the event's JSON pointer in the file ("/3", "/events/3"), for messages at run time
 };
 
 struct InputScript {

@@ -32,8 +32,8 @@ Status Viewer::init() {
             if (const auto* d = std::get_if<interact::action::Debug>(&e.action); d) {
                 uint32_t v;
                 if (!passes::parseDebugView(d->view, v))
-                    return fail("%s: debug view '%s': expected one of %s", o_.script.string().c_str(),
-                                d->view.c_str(), passes::debugViewList().c_str());
+                    return fail("%s: %s/debug: '%s' is not a debug view (one of %s)", o_.script.string().c_str(),
+                                e.pointer.c_str(), d->view.c_str(), passes::debugViewList().c_str());
             }
     }
     // No display is the common failure (a CI shell, ssh without X forwarding): say so and how to go on.

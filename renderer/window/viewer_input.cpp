@@ -110,7 +110,17 @@ void Viewer::applyScript() {
         if (const auto* orbit = std::get_if<ac::Orbit>(&a)) cam.orbit(orbit->delta.x, orbit->delta.y, vp);
         else if (const auto* ball = std::get_if<ac::Arcball>(&a)) cam.arcball(ball->from, ball->to, vp);
         else if (const auto* pan = std::get_if<ac::Pan>(&a)) cam.pan(pan->delta.x, pan->delta.y, vp);
-        else if (const auto* zoom = std::get_if<ac::Zoom>(&a)) cam.dollyToCursor(zoom->steps, zoom->cursor.value_or(vp * 0.5f), vp);
+        else if (const auto* zoom = std::get_if<ac::Zoom>(&a)) {
+            const glm::vec2 at = zoom->cursor.value_or(vp * 0.5f);
+            if (!(at.x >= 0 && at.y >= 0 && at.x <= vp.x && at.y <= vp.y)) {  // a person's wheel is over the window
+                char where[160];
+                std::snprintf(where, sizeof where, "/cursor: (%g, %g) is outside the %gx%g window", double(at.x),
+                              double(at.y), double(vp.x), double(vp.y));
+                fatal_ = o_.script.string() + ": " + script_->events[nextEvent_].pointer + where;
+                return;
+            }
+            cam.dollyToCursor(zoom->steps, at, vp);
+        }
         else if (const auto* resize = std::get_if<ac::Resize>(&a)) {
             glfwSetWindowSize(window_, int(resize->width), int(resize->height));
             // Wait (briefly) for the window system to apply it, so that the next frame has the new size.
@@ -134,7 +144,8 @@ void Viewer::applyScript() {
             const char* what = drag ? "drag" : "click";
             const auto it = st_.widgets.find(widget);
             if (it == st_.widgets.end()) {
-                fatal_ = o_.script.string() + ": " + what + ": no widget '" + widget + "' in the panel";
+                fatal_ = o_.script.string() + ": " + what + ": no widget '" + widget + "' in the panel" +
+                         (st_.showPanel ? "" : " (the panel is hidden: the key H shows it)");
                 return;
             }
             // A widget below the window's edge (a small window, a long panel) cannot be clicked: say so rather

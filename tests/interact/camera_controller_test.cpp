@@ -512,5 +512,19 @@ TEST(CameraController, EmptyViewportIsIgnored) {
     expectNear(ctrl.camera().world, before.world, 0.0f);
 }
 
+TEST(CameraController, AMoveBeyondTheWorldsReachIsNotMade) {
+    // A pan, a dolly towards a far-off cursor or a fly that would take the eye or target past 1e18 (where a scene
+    // file cannot place them: the save would not load) leaves the camera as it was; a move within reach after
+    // it still works.
+    CameraController ctrl = CameraController::fromCamera(scene::lookAtCamera({0, 0, 5}, {0, 0, 0}), testBounds());
+    const Camera before = ctrl.camera();
+    ctrl.pan(1e30f, 1e30f, {1280, 720});
+    ctrl.dollyToCursor(1, {1e30f, 5}, {1280, 720});
+    ctrl.fly(1, {0, 0, 1}, {0, 0}, 1e30f);
+    EXPECT_EQ(ctrl.camera().world, before.world);
+    ctrl.pan(10, 0, {1280, 720});
+    EXPECT_NE(ctrl.camera().world, before.world);
+}
+
 }  // namespace
 }  // namespace prism::interact

@@ -142,6 +142,9 @@ TEST(InputScript, MalformedEventsNameTheirPointer) {
         {R"({"orbit": [1, 2]})", "/events/0/frame: missing"},
         {R"({"frame": -1, "orbit": [1, 2]})", "/events/0/frame: must be >= 0, got -1"},
         {R"({"frame": 1.5, "orbit": [1, 2]})", "/events/0/frame: expected integer"},
+        {R"({"frame": 1e20, "quit": true})", "/events/0/frame: must be in 0..1000000000, got 1e+20"},
+        {R"({"frame": 0, "fly": {"move": [100, 0, 0], "look": [0, 0], "seconds": 0.2}})",
+         "/events/0/fly/move/0: expected -1..1 (as the keys)"},
         {R"({"frame": 0})", "/events/0: no action (one of: orbit, arcball, pan, zoom, resize, debug, key, "
                             "screenshot, save, exposure, tonemap, quit, drop, waitReload, minimize, capture, click, drag, fly)"},
         {R"({"frame": 0, "orbit": [1, 2], "pan": [1, 2]})",
@@ -187,6 +190,17 @@ TEST(InputScript, ANumberBeyondADoubleIsAnError) {
     const Result<InputScript> r = parseInputScript(R"([{"frame": 0, "orbit": [1e999, 0]}])", "run.json");
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error(), "run.json: number 1e999 is out of range");
+}
+
+TEST(InputScript, IntegersMayBeWrittenAsScenesAllowAndEventsKnowTheirPointer) {
+    // 16e1 and 3.0 are integers, as in scene files; each event keeps its pointer for the window's messages.
+    const Result<InputScript> r =
+        parseInputScript(R"({"events": [{"frame": 3.0, "pan": [1, 1]}, {"frame": 16e1, "resize": [64.0, 48]}]})", "run.json");
+    ASSERT_TRUE(r.ok()) << r.error();
+    EXPECT_EQ(r->events[0].frame, 3u);
+    EXPECT_EQ(r->events[1].frame, 160u);
+    EXPECT_EQ(as<action::Resize>(r->events[1]).width, 64u);
+    EXPECT_EQ(r->events[1].pointer, "/events/1");
 }
 
 TEST(InputScript, FramesMustNotDecrease) {

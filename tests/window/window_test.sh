@@ -28,6 +28,7 @@
 #   no-display  without DISPLAY/WAYLAND_DISPLAY --window fails with one clear line; headless still works; the
 #               headless image's options (-o, --bench, --exr-layers, --exr-float, --stats) are refused with it
 #   script-outputs  a script's writes that cannot be made (onto the scene's own inputs, into a missing folder,
+#               a zoom whose cursor is off the window, a click on the hidden panel,
 #               a widget outside the window) fail the run with exit 1 and leave the inputs as they were; file
 #               names with control bytes are escaped; --frames ending a script early is reported; a two-frame
 #               --json run has its passes timed
@@ -418,6 +419,12 @@ script-outputs)
   # The panel is taller than a 320x180 window: its lower buttons are outside it.
   script_fails click-outside '[{"frame": 1, "click": "screenshot (F12)"}, {"frame": 20, "quit": true}]' \
     "click: the widget 'screenshot (F12)' is at"
+  # A zoom whose cursor is off the window (which put the eye at 1e28, where a save cannot be loaded) is refused.
+  script_fails zoom-outside '[{"frame": 1, "zoom": 1, "cursor": [1e30, 5]}, {"frame": 2, "quit": true}]' \
+    "zoom-outside.json: /0/cursor: (1e+30, 5) is outside the 320x180 window"
+  # A click with the panel hidden says so.
+  script_fails click-hidden '[{"frame": 1, "key": "H"}, {"frame": 3, "click": "Lights"}, {"frame": 5, "quit": true}]' \
+    "no widget 'Lights' in the panel (the panel is hidden: the key H shows it)"
   # A click in the second frame is not lost (it waits for the panel's layout).
   printf '[{"frame": 1, "click": "screenshot (F12)"}, {"frame": 20, "quit": true}]' >click1.json
   window_run "click at frame 1" "$model" --window --size 1280x720 --script click1.json
