@@ -135,7 +135,11 @@ void lightsSection(ViewerState& s) {
         ImGui::Text("%zu: %s %s", i, type, l.name.c_str());
         if (l.type != scene::LightType::Point) directionEditor(s, "azimuth, elevation", l.direction);
         tracked(s, "colour", ImGui::ColorEdit3("colour", &l.color.x));
-        tracked(s, "intensity", ImGui::DragFloat("intensity", &l.intensity, 0.05f, 0.0f, 1e6f, "%.2f", ImGuiSliderFlags_Logarithmic));
+        // Logarithmic: ImGui scales a drag into the 0..1 of the whole range (0.01 to 1e6 for "%.2f": 8 decades),
+        // so the speed is per pixel of that: 250 / 1e6, 0.002 decades (about 0.5%) a pixel. With the 0.05 of a
+        // linear drag, a 1000-pixel drag moved 2 lux by 0.2%, which the format's rounding then undid.
+        tracked(s, "intensity", ImGui::DragFloat("intensity", &l.intensity, 250.0f, 0.0f, 1e6f, "%.2f",
+                                                 ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_NoRoundToFormat));
         tracked(s, "shadows", ImGui::Checkbox("shadows", &l.castShadows));
         ImGui::PopID();
         g_prefix.clear();

@@ -12,7 +12,7 @@
 #               background), then replacing its HDR while the window runs: each reload shows in the next
 #               screenshot, which matches the headless render of the file as edited
 #   panel       clicks on the panel's widgets by label: the wireframe checkbox, the Lights section, the light's
-#               shadows checkbox, a drag on the light's azimuth field, then the tone mapper combo and its
+#               shadows checkbox, drags on the light's azimuth and intensity fields, then the tone mapper combo and its
 #               "agx" entry, the same combo again in the next frame, an MSAA pick saved in the next frame, a
 #               debug view and back to "none"; each screenshot equals the headless
 #               render of the scene saved then (with --wireframe), the saved light has no shadows and has turned
@@ -253,6 +253,7 @@ panel)
  {"frame": 7, "screenshot": "p2.png"}, {"frame": 7, "save": "p2.json"},
  {"frame": 8, "drag": {"widget": "light 0/azimuth, elevation", "at": [0.15, 0.5], "delta": [40, 0]}},
  {"frame": 9, "screenshot": "p3.png"}, {"frame": 9, "save": "p3.json"},
+ {"frame": 9, "drag": {"widget": "light 0/intensity", "at": [0.05, 0.5], "delta": [150, 0]}},
  {"frame": 10, "click": "tone mapper"}, {"frame": 11, "click": "tone mapper/agx"},
  {"frame": 12, "screenshot": "p4.png"}, {"frame": 12, "save": "p4.json"},
  {"frame": 13, "click": "tone mapper"}, {"frame": 14, "click": "tone mapper/reinhard"},
@@ -285,6 +286,10 @@ PY
   headless p3.json hp3.png --wireframe && same p3.png hp3.png
   # The tone mapper combo: one click opens it, one picks the entry.
   grep -q '"tonemap": "agx"' p4.json || fail "p4.json: the tone mapper combo did not select agx: $(grep tonemap p4.json)"
+  # The intensity field is logarithmic: 150 pixels to the right about double the light's 2 lux (a drag had not
+  # moved it at all).
+  python3 -c 'import json, sys; i = json.load(open(sys.argv[1]))["lights"][0]["intensity"]; assert 3 < i < 5, i' p4.json ||
+    fail "p4.json: dragging the intensity did not double it: $(grep -A3 '"lights"' p4.json)"
   headless p4.json hp4.png --wireframe && same p4.png hp4.png
   # The same combo again in the frame after a pick (it had been missing from the last frame's widgets while its
   # list was open), an MSAA pick saved in the next frame (the save had recorded the old count), and a debug view's
