@@ -124,31 +124,47 @@ void Viewer::checkReloads() {
 }
 
 void Viewer::dropFiles() {
-    std::vector<fs::path> files;
+    std::vector<fs::path> files, models;
     files.swap(dropped_);
     for (const fs::path& f : files) {
         if (isEnvironmentFile(f)) {
             st_.requests.environmentFile = f;
         } else if (scene::isGltfPath(f)) {
-            auto loaded = scene::loadScene(f);  // the model as a default scene: its models, lights, cameras
-            auto gs = loaded ? uploadModel(loaded->model) : Result<std::unique_ptr<gpu::GpuScene>>(Error{loaded.error()});
-            if (!gs) {
-                st_.sceneStatus = gs.error();
-                message(gs.error());
-                continue;
-            }
-            st_.scene.model = std::move(loaded->model);
-            st_.scene.sourceText.clear();  // saving now writes the dropped model, not the old scene's models
-            st_.scene.fileLightsBegin = st_.scene.model.lights.size();
-            droppedModels_ = {fs::absolute(f)};
-            useGpuScene(std::move(*gs));
-            st_.camera.frameAll(st_.scene.model.bounds(), viewport().x / std::max(viewport().y, 1.0f));
-            st_.sceneStatus = "loaded " + f.string();
+            models.push_back(f);
         } else {
             st_.sceneStatus = f.string() + ": not a .gltf, .glb, .hdr or .exr file";
             message(st_.sceneStatus);
         }
     }
+    if (models.empty()) return;
+    // The models dropped together are the scene's models, each at the origin as a scene file's {"gltf": FILE}
+    // places it; one that does not load keeps the scene as it was.
+    scene::Model combined;
+    std::string names;
+    for (const fs::path& f : models) {
+        auto loaded = scene::loadScene(f);  // the model as a default scene: its models, lights, cameras
+        if (!loaded) {
+            st_.sceneStatus = loaded.error();
+            message(loaded.error());
+            return;
+        }
+        scene::appendModel(combined, std::move(loaded->model), glm::mat4(1));
+        names += (names.empty() ? "" : ", ") + f.string();
+    }
+    auto gs = uploadModel(combined);
+    if (!gs) {
+        st_.sceneStatus = gs.error();
+        message(gs.error());
+        return;
+    }
+    st_.scene.model = std::move(combined);
+    st_.scene.sourceText.clear();  // saving now writes the dropped models, not the old scene's
+    st_.scene.fileLightsBegin = st_.scene.model.lights.size();
+    droppedModels_.clear();
+    for (const fs::path& f : models) droppedModels_.push_back(fs::absolute(f));
+    useGpuScene(std::move(*gs));
+    st_.camera.frameAll(st_.scene.model.bounds(), viewport().x / std::max(viewport().y, 1.0f));
+    st_.sceneStatus = "loaded " + names;
 }
 
 Status Viewer::refuseInput(const fs::path& path, bool saving) const {

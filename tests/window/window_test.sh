@@ -21,8 +21,8 @@
 #               the headless render of its save, unmoved, then after P and F),
 #               R after an orbit returns to the starting view; fly forward moves the eye along the view, mouse
 #               look turns it about the eye, and the result equals the headless render of the saved scene
-#   drop        a glTF model and an EXR environment dropped on the window replace the scene's; the screenshot
-#               matches the headless render of the saved scene
+#   drop        a glTF model and an EXR environment dropped on the window replace the scene's; two models dropped
+#               together are both the scene's; each screenshot matches the headless render of the saved scene
 #   minimize    under a window manager (twm) the window is iconified and restored: nothing is drawn meanwhile,
 #               and the frames after it are the frames before it
 #   no-display  without DISPLAY/WAYLAND_DISPLAY --window fails with one clear line; headless still works; the
@@ -363,6 +363,16 @@ JSON
   grep -q "BoxTextured.gltf" d.json || fail "d.json does not name the dropped model: $(head -c 300 d.json)"
   grep -q "studio.exr" d.json || fail "d.json does not name the dropped environment"
   headless d.json hd.png && same d.png hd.png
+  # Two models dropped together are both the scene's (only the last had been kept), and a save names both.
+  second=/usr/share/assimp/models/glTF2/cameras/Cameras.gltf
+  cat >two.json <<JSON
+[{"frame": 2, "drop": ["$model", "$second"]}, {"frame": 4, "screenshot": "t.png"}, {"frame": 4, "save": "t.json"},
+ {"frame": 5, "quit": true}]
+JSON
+  window_run "two-model drop" "$scene" --window --size 320x180 --script two.json
+  python3 -c 'import json, sys; m = [x["gltf"] for x in json.load(open(sys.argv[1]))["models"]]; assert len(m) == 2 and m[0].endswith("BoxTextured.gltf"), m' t.json ||
+    fail "t.json does not name both dropped models: $(grep -A3 models t.json)"
+  headless t.json ht.png && same t.png ht.png
   ;;
 minimize)
   cat >script.json <<'JSON'
