@@ -59,6 +59,10 @@ Keys joined(std::initializer_list<const Keys*> lists) {
     return out;
 }
 
+// Every shape's own keys, and every light's: a key of another kind is said not to apply (Reader::checkKeys).
+const Keys kShapeKeys = joined({&kSphereKeys, &kCubeKeys, &kPlaneKeys, &kGridKeys});
+const Keys kLightKeys = joined({&kDirectionalKeys, &kPointKeys, &kSpotKeys});
+
 // --- Reading with one-line errors ---
 
 // Thrown by the field readers and caught in parseScene only: a scene file has dozens of fields, each with a
@@ -121,11 +125,18 @@ public:
     void warn(const std::string& pointer, const std::string& message) { warnings_.push_back(pointer + ": " + message); }
     const std::vector<std::string>& warnings() const { return warnings_; }
 
-    // Records the keys of `object` that are not in `allowed`.
-    void checkKeys(const Json& object, const std::string& pointer, const Keys& allowed) {
-        for (auto it = object.begin(); it != object.end(); ++it)
-            if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end())
-                unknown_.push_back(pointer + "/" + jsonPointerKey(it.key()));
+    // Records the keys of `object` that are not in `allowed`; those in `known`, keys of another kind of the
+    // object (an orthographic camera's "fovY", a sphereGrid's "baseColor" on a sphere), are said not to apply
+    // to `kind` rather than called unknown, which had sent users looking for a typo.
+    void checkKeys(const Json& object, const std::string& pointer, const Keys& allowed, const Keys& known = {},
+                   const std::string& kind = {}) {
+        auto has = [](const Keys& keys, const std::string& k) { return std::find(keys.begin(), keys.end(), k) != keys.end(); };
+        for (auto it = object.begin(); it != object.end(); ++it) {
+            if (has(allowed, it.key())) continue;
+            const std::string p = pointer + "/" + jsonPointerKey(it.key());
+            if (has(known, it.key())) warn(p, "does not apply to " + kind + "; ignored");
+            else unknown_.push_back(p);
+        }
     }
 
     static const Json* find(const Json& object, const char* key) {
@@ -365,23 +376,23 @@ Model parseShape(Reader& r, const Json& j, const std::string& ptr, const std::st
         return m ? parseMaterial(r, *m, ptr + "/material") : defaultShapeMaterial();
     };
     if (shape == "sphere") {
-        r.checkKeys(j, ptr, joined({&kModelKeys, &kSphereKeys}));
+        r.checkKeys(j, ptr, joined({&kModelKeys, &kSphereKeys}), kShapeKeys, "a sphere");
         const float radius = Reader::number(j, ptr, "radius", 0.5f, kPositive);
         const uint32_t segments = Reader::count(j, ptr, "segments", 64, 3, 1024);
         spendTriangles(triangles, sphereTriangleCount(segments), ptr, shape);
         return makeSphere(radius, segments, material());
     }
     if (shape == "cube") {
-        r.checkKeys(j, ptr, joined({&kModelKeys, &kCubeKeys}));
+        r.checkKeys(j, ptr, joined({&kModelKeys, &kCubeKeys}), kShapeKeys, "a cube");
         spendTriangles(triangles, kCubeTriangles, ptr, shape);
         return makeCube(Reader::number(j, ptr, "size", 1.0f, kPositive), material());
     }
     if (shape == "plane") {
-        r.checkKeys(j, ptr, joined({&kModelKeys, &kPlaneKeys}));
+        r.checkKeys(j, ptr, joined({&kModelKeys, &kPlaneKeys}), kShapeKeys, "a plane");
         spendTriangles(triangles, kPlaneTriangles, ptr, shape);
         return makePlane(Reader::number(j, ptr, "size", 10.0f, kPositive), material());
     }
-    r.checkKeys(j, ptr, joined({&kModelKeys, &kGridKeys}));
+    r.checkKeys(j, ptr, joined({&kModelKeys, &kGridKeys}), kShapeKeys, "a sphereGrid");
     const uint32_t rows = Reader::count(j, ptr, "rows", 5, 1, 64);
     const uint32_t columns = Reader::count(j, ptr, "columns", 5, 1, 64);
     const float radius = Reader::number(j, ptr, "radius", 0.5f, kPositive);
@@ -418,7 +429,7 @@ Status parseModels(Reader& r, const Json& j, const std::string& ptr, const std::
         if (gltf && shape) bad(p, "has both gltf and shape (give one)");
         if (!gltf && !shape) bad(p, "needs gltf (a file) or shape (" + list({"sphere", "cube", "plane", "sphereGrid"}) + ")");
         if (gltf) {
-            r.checkKeys(e, p, kModelKeys);
+            r.checkKeys(e, p, kModelKeys, kShapeKeys, "a glTF model");
             const fs::path path = r.existingFile(*gltf, p + "/gltf");
             const glm::mat4 transform = parseTransform(e, p);  // checked before the (slow) import
             auto imported = r.importModel(path);
@@ -498,7 +509,8 @@ void parseLights(Reader& r, const Json& j, const std::string& ptr, std::vector<L
         r.checkKeys(e, p,
                     joined({&kLightCommonKeys, l.type == LightType::Directional ? &kDirectionalKeys
                                                : l.type == LightType::Point     ? &kPointKeys
-                                                                                : &kSpotKeys}));
+                                                                                : &kSpotKeys}),
+                    kLightKeys, "a " + type + " light");
         l.color = Reader::vec3(e, p, "color", l.color, kNonNegative);
         l.intensity = Reader::number(e, p, "intensity", l.intensity, kNonNegative);
         l.castShadows = Reader::boolean(e, p, "shadows", false);
@@ -528,7 +540,7 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
     const bool ortho = type == "orthographic";
     Keys allowed = kCameraKeys;  // the other projection's parameter counts as unknown
     allowed.erase(std::find(allowed.begin(), allowed.end(), ortho ? "fovY" : "ymag"));
-    r.checkKeys(j, ptr, allowed);
+    r.checkKeys(j, ptr, allowed, kCameraKeys, ortho ? "an orthographic camera" : "a perspective camera");
 
     std::vector<std::string_view> placements;
     for (const char* k : {"lookAt", "orbit", "gltf"})

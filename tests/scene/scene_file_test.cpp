@@ -375,13 +375,41 @@ TEST(SceneFile, UnknownKeysGiveOneWarningListingTheirPointers) {
       "lights": [{"type": "point", "direction": [0, -1, 0]}]
     })");
     EXPECT_EQ(s.render.width, 100u);
-    ASSERT_EQ(log.messages.size(), 1u);
-    // In the order the reader meets them: the root, render, models, camera, environment, lights. A key that
-    // belongs to another kind (a sphere's radius on a cube, ymag on a perspective camera, a point light's
-    // direction) is ignored as well; "/" and "~" are escaped as JSON pointers have them.
-    EXPECT_EQ(log.messages[0],
-              "scene.json: unknown keys ignored: /foo, /render/resolution, /models/0/radius, /models/0/material/colour, "
-              "/camera/fov, /camera/ymag, /camera/orbit/distance, /environment/background/a~1b~0c, /lights/0/direction");
+    // A key of another kind (a sphere's radius on a cube, ymag on a perspective camera, a point light's
+    // direction) is ignored with a warning that says so, each its own line (they had been listed as unknown, a
+    // typo to look for); then the unknown keys in one line, in the order the reader meets them: the root,
+    // render, models, camera, environment, lights. "/" and "~" are escaped as JSON pointers have them.
+    ASSERT_EQ(log.messages.size(), 4u);
+    EXPECT_EQ(log.messages[0], "scene.json: /models/0/radius: does not apply to a cube; ignored");
+    EXPECT_EQ(log.messages[1], "scene.json: /camera/ymag: does not apply to a perspective camera; ignored");
+    EXPECT_EQ(log.messages[2], "scene.json: /lights/0/direction: does not apply to a point light; ignored");
+    EXPECT_EQ(log.messages[3],
+              "scene.json: unknown keys ignored: /foo, /render/resolution, /models/0/material/colour, "
+              "/camera/fov, /camera/orbit/distance, /environment/background/a~1b~0c");
+}
+
+TEST(SceneFile, KeysOfOtherKindsSayTheyDoNotApply) {
+    // The black-box findings: each had been "unknown keys ignored".
+    const struct {
+        const char* scene;
+        const char* expected;
+    } cases[] = {
+        {R"({"models": [{"shape": "cube"}], "camera": {"type": "orthographic", "fovY": 30}})",
+         "scene.json: /camera/fovY: does not apply to an orthographic camera; ignored"},
+        {R"({"models": [{"shape": "sphereGrid", "material": {"metallic": 1}}]})",
+         "scene.json: /models/0/material: does not apply to a sphereGrid; ignored"},
+        {R"({"models": [{"shape": "sphere", "baseColor": [1, 0, 0]}]})",
+         "scene.json: /models/0/baseColor: does not apply to a sphere; ignored"},
+        {R"({"lights": [{"type": "directional", "position": [0, 1, 0], "range": 3}]})",
+         "scene.json: /lights/0/position: does not apply to a directional light; ignored"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.scene);
+        LogCapture log;
+        mustParse(c.scene);
+        ASSERT_FALSE(log.messages.empty());
+        EXPECT_EQ(log.messages[0], c.expected);
+    }
 }
 
 // A key an object repeats is one warning naming each by its pointer; the last value is used (as JSON parsers
