@@ -115,6 +115,19 @@ Status AtomicFile::commit() {
     return {};
 }
 
+// The temporary beside `target` could not be made (errno): where the directory refuses it, say so; the file
+// itself may be writable, and "Permission denied" on it sent users looking at its mode.
+Status tempNotCreated(const fs::path& target, const fs::path& resolved) {
+    const int err = errno;
+    const std::string why = osError();
+    if (err == EACCES || err == EPERM || err == EROFS) {
+        const fs::path dir = resolved.has_parent_path() ? resolved.parent_path() : fs::path(".");
+        return fail("%s: cannot write: the directory %s is not writable (the file is replaced by a new one written "
+                    "beside it): %s", target.c_str(), dir.c_str(), why.c_str());
+    }
+    return fail("%s: cannot write: %s", target.c_str(), why.c_str());
+}
+
 Status probeWritable(const fs::path& target) {
     // The temporary's name fits even where the target's does not: the rename would fail.
     if (!nameFits(target.has_parent_path() ? target.parent_path() : fs::path("."), target.filename().string()))
@@ -124,7 +137,7 @@ Status probeWritable(const fs::path& target) {
         return fail("%s: cannot write: %s", target.c_str(), why.c_str());
     AtomicFile file(target);  // never committed: the temporary goes when it does
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
-    if (!f) return fail("%s: cannot write: %s", target.c_str(), osError().c_str());
+    if (!f) return tempNotCreated(target, followLinks(target));
     std::fclose(f);
     return {};
 }
@@ -136,7 +149,7 @@ Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes) {
 Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces) {
     AtomicFile file(path);
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
-    if (!f) return fail("%s: cannot write: %s", path.c_str(), osError().c_str());
+    if (!f) return tempNotCreated(path, followLinks(path));
     bool ok = true;
     for (std::span<const uint8_t> bytes : pieces)
         ok = ok && (bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size());
