@@ -73,6 +73,74 @@ Result<std::pair<uint32_t, bool>> arrayCount(spvc_type type, const std::string& 
     return std::pair{runtime ? 0u : count, runtime};
 }
 
+// A stage variable's type as GLSL spells it, arrays included, so that two stages' types compare as strings.
+std::string typeName(spvc_compiler comp, spvc_type t) {
+    std::string out;
+    const spvc_basetype base = spvc_type_get_basetype(t);
+    if (base == SPVC_BASETYPE_STRUCT) {
+        out = "struct {";
+        for (unsigned m = 0; m < spvc_type_get_num_member_types(t); ++m)
+            out += (m ? ", " : " ") + typeName(comp, spvc_compiler_get_type_handle(comp, spvc_type_get_member_type(t, m)));
+        out += " }";
+    } else {
+        const char* scalar = "?";
+        const char* prefix = "";
+        switch (base) {
+            case SPVC_BASETYPE_BOOLEAN: scalar = "bool", prefix = "b"; break;
+            case SPVC_BASETYPE_INT8: scalar = "int8_t", prefix = "i8"; break;
+            case SPVC_BASETYPE_UINT8: scalar = "uint8_t", prefix = "u8"; break;
+            case SPVC_BASETYPE_INT16: scalar = "int16_t", prefix = "i16"; break;
+            case SPVC_BASETYPE_UINT16: scalar = "uint16_t", prefix = "u16"; break;
+            case SPVC_BASETYPE_INT32: scalar = "int", prefix = "i"; break;
+            case SPVC_BASETYPE_UINT32: scalar = "uint", prefix = "u"; break;
+            case SPVC_BASETYPE_INT64: scalar = "int64_t", prefix = "i64"; break;
+            case SPVC_BASETYPE_UINT64: scalar = "uint64_t", prefix = "u64"; break;
+            case SPVC_BASETYPE_FP16: scalar = "float16_t", prefix = "f16"; break;
+            case SPVC_BASETYPE_FP32: scalar = "float", prefix = ""; break;
+            case SPVC_BASETYPE_FP64: scalar = "double", prefix = "d"; break;
+            default: break;
+        }
+        const unsigned rows = spvc_type_get_vector_size(t), columns = spvc_type_get_columns(t);
+        if (columns > 1)
+            out = std::string(prefix) + "mat" + std::to_string(columns) +
+                  (rows == columns ? "" : "x" + std::to_string(rows));
+        else if (rows > 1)
+            out = std::string(prefix) + "vec" + std::to_string(rows);
+        else
+            out = scalar;
+    }
+    // SPIR-V lists the dimensions innermost first; GLSL writes the outermost first.
+    for (unsigned d = spvc_type_get_num_array_dimensions(t); d-- > 0;)
+        out += spvc_type_array_dimension_is_literal(t, d) ? "[" + std::to_string(spvc_type_get_array_dimension(t, d)) + "]"
+                                                          : "[?]";
+    return out;
+}
+
+std::vector<InterfaceVariable> stageVariables(spvc_compiler comp, spvc_resources res, spvc_resource_type type) {
+    const spvc_reflected_resource* list = nullptr;
+    size_t n = 0;
+    spvc_resources_get_resource_list_for_type(res, type, &list, &n);
+    std::vector<InterfaceVariable> out;
+    for (size_t i = 0; i < n; ++i) {
+        InterfaceVariable v;
+        v.location = spvc_compiler_get_decoration(comp, list[i].id, SpvDecorationLocation);
+        v.component = spvc_compiler_get_decoration(comp, list[i].id, SpvDecorationComponent);
+        v.type = typeName(comp, spvc_compiler_get_type_handle(comp, list[i].type_id));
+        const char* varName = spvc_compiler_get_name(comp, list[i].id);
+        v.name = varName && *varName ? varName : (list[i].name ? list[i].name : "");
+        out.push_back(std::move(v));
+    }
+    std::sort(out.begin(), out.end(), [](const InterfaceVariable& a, const InterfaceVariable& b) {
+        return std::pair(a.location, a.component) < std::pair(b.location, b.component);
+    });
+    return out;
+}
+
+std::string describe(const InterfaceVariable& v) {
+    return "location " + std::to_string(v.location) + (v.component ? " component " + std::to_string(v.component) : "") +
+           " " + v.type + " '" + v.name + "'";
+}
+
 }  // namespace
 
 const Binding* Reflection::find(uint32_t set, uint32_t binding) const {
@@ -203,6 +271,11 @@ Result<Reflection> reflect(std::span<const uint32_t> spirv, std::string_view nam
         }
     }
 
+    if (model == SpvExecutionModelVertex || model == SpvExecutionModelFragment) {
+        out.stageInputs = stageVariables(comp, res, SPVC_RESOURCE_TYPE_STAGE_INPUT);
+        out.stageOutputs = stageVariables(comp, res, SPVC_RESOURCE_TYPE_STAGE_OUTPUT);
+    }
+
     if (model == SpvExecutionModelVertex) {
         const spvc_reflected_resource* ins = nullptr;
         size_t n = 0;
@@ -233,6 +306,7 @@ Result<Reflection> merge(std::span<const Reflection> stages) {
     uint32_t pcBegin = UINT32_MAX, pcEnd = 0;
     const Reflection* compute = nullptr;
     const Reflection* vertex = nullptr;
+    const Reflection* fragment = nullptr;
     for (const Reflection& s : stages) {
         if (s.stages & out.stages)
             return fail("merge: %s and another shader in '%s' have the same stage", s.source.c_str(),
@@ -262,7 +336,23 @@ Result<Reflection> merge(std::span<const Reflection> stages) {
         }
         if (s.stages & VK_SHADER_STAGE_COMPUTE_BIT) compute = &s;
         if (s.stages & VK_SHADER_STAGE_VERTEX_BIT) vertex = &s;
+        if (s.stages & VK_SHADER_STAGE_FRAGMENT_BIT) fragment = &s;
     }
+    if (vertex && fragment)
+        for (const InterfaceVariable& in : fragment->stageInputs) {
+            const InterfaceVariable* produced = nullptr;
+            for (const InterfaceVariable& o : vertex->stageOutputs)
+                if (o.location == in.location && o.component == in.component) produced = &o;
+            if (!produced) {
+                std::string outputs;
+                for (const InterfaceVariable& o : vertex->stageOutputs) outputs += (outputs.empty() ? "" : ", ") + describe(o);
+                return fail("%s: input %s is not an output of %s (its outputs: %s)", fragment->source.c_str(),
+                            describe(in).c_str(), vertex->source.c_str(), outputs.empty() ? "none" : outputs.c_str());
+            }
+            if (produced->type != in.type)
+                return fail("%s: input %s is %s %s in %s", fragment->source.c_str(), describe(in).c_str(),
+                            produced->type.c_str(), ("'" + produced->name + "'").c_str(), vertex->source.c_str());
+        }
     for (auto& [key, entry] : bindings) out.bindings.push_back(std::move(entry.first));
     if (pcEnd > 0) {
         out.pushConstants.offset = pcBegin;
@@ -270,6 +360,8 @@ Result<Reflection> merge(std::span<const Reflection> stages) {
     }
     if (compute) out.localSize = compute->localSize;
     if (vertex) out.vertexInputs = vertex->vertexInputs;
+    out.stageInputs = stages.front().stageInputs;
+    out.stageOutputs = stages.back().stageOutputs;
     return out;
 }
 

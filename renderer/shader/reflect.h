@@ -1,5 +1,6 @@
 // What a SPIR-V module needs from the pipeline, read with SPIRV-Cross: descriptor bindings, push constants,
-// compute local size, vertex inputs. merge() combines the stages of one pipeline. Reports Vulkan enums so that
+// compute local size, vertex inputs, the stage's own inputs and outputs. merge() combines the stages of one
+// pipeline and checks that each stage's inputs are the outputs of the stage before. Reports Vulkan enums so that
 // renderer/vk can build layouts directly; makes no Vulkan calls.
 #pragma once
 #include <array>
@@ -40,6 +41,14 @@ struct VertexInput {
     std::string name;
 };
 
+// A user-defined input or output of a stage (built-ins are not listed): what the neighbouring stage must match.
+struct InterfaceVariable {
+    uint32_t location = 0;
+    uint32_t component = 0;
+    std::string type;  // GLSL spelling: "vec3", "uint", "mat4", "vec4[2]", "struct { vec3, float }"
+    std::string name;
+};
+
 struct Reflection {
     std::string source;                   // the name given to reflect() ("a.vert+a.frag" after merge)
     VkShaderStageFlags stages = 0;
@@ -47,6 +56,9 @@ struct Reflection {
     PushConstants pushConstants;
     std::array<uint32_t, 3> localSize{};  // compute only, else zeros (spec-constant sizes: their defaults)
     std::vector<VertexInput> vertexInputs;  // vertex only, sorted by location; matrices take one per column
+    // Vertex and fragment stages, sorted by (location, component); after merge, the first stage's inputs and
+    // the last stage's outputs.
+    std::vector<InterfaceVariable> stageInputs, stageOutputs;
 
     const Binding* find(uint32_t set, uint32_t binding) const;  // nullptr if absent
     uint32_t setCount() const;  // 1 + the highest set used, 0 if no bindings
@@ -57,6 +69,8 @@ Result<Reflection> reflect(std::span<const uint32_t> spirv, std::string_view nam
 
 // Combines the stages of one pipeline: bindings at the same set/binding must agree on type and count (else an
 // error naming both shaders); stage flags are OR-ed; push constants become one range covering all stages'.
+// Every input of the fragment stage must be an output of the vertex stage at the same location and component,
+// of the same type (else an error naming both shaders); outputs nothing reads are allowed.
 Result<Reflection> merge(std::span<const Reflection> stages);
 
 const char* descriptorTypeName(VkDescriptorType type);  // "uniform buffer", "storage image", ...

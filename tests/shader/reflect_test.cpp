@@ -128,6 +128,91 @@ TEST(ShaderReflect, MergeRejectsTwoOfOneStage) {
     EXPECT_TRUE(contains(m.error(), "same stage"));
 }
 
+Reflection reflectSource(const char* source, const char* name, Stage stage) {
+    auto compiled = compileSource(source, name, stage, {.includeDirs = {shadersDir()}});
+    EXPECT_TRUE(compiled) << compiled.error();
+    if (!compiled) return {};
+    auto r = reflect(compiled->spirv, name);
+    EXPECT_TRUE(r) << r.error();
+    return r ? *r : Reflection{};
+}
+
+TEST(ShaderReflect, StageInputsAndOutputs) {
+    const Reflection vs = reflectSource(R"(#version 460
+layout(location = 0) in vec3 position;
+layout(location = 0) out vec3 a;
+layout(location = 1) flat out uvec2 b;
+layout(location = 2) out mat3 c;
+layout(location = 5) out float d[2];
+layout(location = 7, component = 1) out vec2 e;
+void main() { a = position; b = uvec2(1); c = mat3(1.0); d[0] = d[1] = 0.0; e = vec2(0.0); gl_Position = vec4(0.0); }
+)", "io.vert", Stage::Vertex);
+    ASSERT_EQ(vs.stageOutputs.size(), 5u);  // gl_Position is a built-in: not listed
+    const char* types[] = {"vec3", "uvec2", "mat3", "float[2]", "vec2"};
+    const uint32_t locations[] = {0, 1, 2, 5, 7};
+    for (size_t i = 0; i < 5; ++i) {
+        EXPECT_EQ(vs.stageOutputs[i].type, types[i]);
+        EXPECT_EQ(vs.stageOutputs[i].location, locations[i]);
+    }
+    EXPECT_EQ(vs.stageOutputs[4].component, 1u);
+    EXPECT_EQ(vs.stageOutputs[4].name, "e");
+    ASSERT_EQ(vs.stageInputs.size(), 1u);
+    EXPECT_EQ(vs.stageInputs[0].type, "vec3");
+}
+
+TEST(ShaderReflect, MergeChecksTheFragmentInputsAgainstTheVertexOutputs) {
+    // The renderer's own pairs match (the forward pass's vertex stage writes a location its fragment stage skips).
+    for (const char* fs : {"render/forward.frag", "render/forward_debug.frag", "render/wireframe.frag"}) {
+        const Reflection stages[] = {reflectFile(shadersDir() / "render/forward.vert"), reflectFile(shadersDir() / fs)};
+        auto m = merge(stages);
+        EXPECT_TRUE(m) << m.error();
+    }
+    for (const char* fs : {"render/composite.frag", "render/composite_sky.frag", "render/composite_hdr_msaa.frag"}) {
+        const Reflection stages[] = {reflectFile(shadersDir() / "render/composite.vert"), reflectFile(shadersDir() / fs)};
+        auto m = merge(stages);
+        EXPECT_TRUE(m) << m.error();
+    }
+    const char* fsSource = R"(#version 460
+layout(location = 0) in vec3 inSky;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = vec4(inSky, 1.0); }
+)";
+    const Reflection fs = reflectSource(fsSource, "sky.frag", Stage::Fragment);
+    // The tester's edit: the sky ray moved to a location the fragment stage does not read.
+    const Reflection moved = reflectSource(R"(#version 460
+layout(location = 3) out vec3 outSky;
+void main() { outSky = vec3(1.0); gl_Position = vec4(0.0); }
+)", "sky.vert", Stage::Vertex);
+    const Reflection pair[] = {moved, fs};
+    auto m = merge(pair);
+    ASSERT_FALSE(m);
+    EXPECT_EQ(m.error(), "sky.frag: input location 0 vec3 'inSky' is not an output of sky.vert (its outputs: "
+                         "location 3 vec3 'outSky')");
+    const Reflection retyped = reflectSource(R"(#version 460
+layout(location = 0) out vec4 outSky;
+void main() { outSky = vec4(1.0); gl_Position = vec4(0.0); }
+)", "sky.vert", Stage::Vertex);
+    const Reflection pair2[] = {retyped, fs};
+    m = merge(pair2);
+    ASSERT_FALSE(m);
+    EXPECT_EQ(m.error(), "sky.frag: input location 0 vec3 'inSky' is vec4 'outSky' in sky.vert");
+    const Reflection none = reflectSource("#version 460\nvoid main() { gl_Position = vec4(0.0); }\n", "none.vert",
+                                          Stage::Vertex);
+    const Reflection pair3[] = {none, fs};
+    m = merge(pair3);
+    ASSERT_FALSE(m);
+    EXPECT_TRUE(contains(m.error(), "is not an output of none.vert (its outputs: none)"));
+    // An output nothing reads is fine.
+    const Reflection extra = reflectSource(R"(#version 460
+layout(location = 0) out vec3 outSky;
+layout(location = 1) out vec4 unused;
+void main() { outSky = vec3(1.0); unused = vec4(0.0); gl_Position = vec4(0.0); }
+)", "sky.vert", Stage::Vertex);
+    const Reflection pair4[] = {extra, fs};
+    m = merge(pair4);
+    EXPECT_TRUE(m) << m.error();
+}
+
 TEST(ShaderReflect, RejectsGarbage) {
     const std::vector<uint32_t> junk = {1, 2, 3, 4, 5, 6};
     auto r = reflect(junk, "junk.spv");
