@@ -31,22 +31,74 @@ void addFiles(std::vector<std::filesystem::path>& files, const std::vector<std::
         if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
 }
 
-Result<std::vector<uint32_t>> spirv(const char* name, const std::filesystem::path& dir,
-                                    std::vector<std::filesystem::path>& files) {
+using Loaded = LoadedShader;
+
+Result<Loaded> spirv(const char* name, const std::filesystem::path& dir, std::vector<std::filesystem::path>& files) {
     auto s = shader::loadShader(name, dir);
     if (!s) return std::move(s).takeError();
     addFiles(files, s->files);
-    return std::move(s->spirv);
+    return Loaded{std::move(s->spirv), s->source.empty() ? std::string(name) : s->source};
 }
 
+// What each pipeline's draws bind (set 0, written with vk::Descriptors, and the push constants' bytes): a shader
+// from a hot-reload folder is checked against these (vk::PipelineBinds), so that an edit the renderer cannot
+// feed is refused with an error rather than drawn. Each must list exactly what the draws write.
+using Bind = vk::PipelineBinds::Binding;
+constexpr VkDescriptorType kUniform = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+constexpr VkDescriptorType kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+constexpr VkDescriptorType kTexture = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+constexpr VkDescriptorType kTexels = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+constexpr VkDescriptorType kStorageImage = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
 
+vk::PipelineBinds binds(std::vector<Bind> bindings, uint32_t pushConstantSize) {
+    return {std::move(bindings), pushConstantSize};
+}
+std::vector<Bind> operator+(std::vector<Bind> a, const std::vector<Bind>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+// Renderer::bindMaterial, then what Renderer::bindSurface adds.
+const std::vector<Bind> kFrameBinds = {{gpu::kBindingFrame, kUniform, 1}};
+const std::vector<Bind> kMaterialBinds = kFrameBinds + std::vector<Bind>{{gpu::kBindingMaterial, kUniform, 1},
+                                                                        {gpu::kBindingMaterialTextures, kTexture,
+                                                                         gpu::kMaterialTextureCount}};
+const std::vector<Bind> kSurfaceBinds =
+    kMaterialBinds + std::vector<Bind>{{gpu::kBindingIrradiance, kTexture, 1},
+                                       {gpu::kBindingSpecular, kTexture, 1},
+                                       {gpu::kBindingBrdfLut, kTexture, 1},
+                                       {gpu::kBindingShadowMap, kTexture, 1}};
+// The visibility pass's vertex pulling (render/scene_texels.glsl), the shade pass's and classify's lists.
+const std::vector<Bind> kSceneTexelBinds = {{gpu::kBindingVertices, kTexels, 1}, {gpu::kBindingIndices, kTexels, 1}};
+const std::vector<Bind> kVisListBinds = {{gpu::kBindingVisIds, kTexture, 1},
+                                         {gpu::kBindingVisDraw, kUniform, 1},
+                                         {gpu::kBindingVisWork, kStorage, 1}};
+
+vk::PipelineBinds forwardBinds() { return binds(kSurfaceBinds, sizeof(gpu::DrawPush)); }
+vk::PipelineBinds wireframeBinds() { return binds(kFrameBinds, sizeof(gpu::DrawPush)); }
+vk::PipelineBinds shadowBinds(bool mask) { return binds(mask ? kMaterialBinds : kFrameBinds, sizeof(gpu::DrawPush)); }
+vk::PipelineBinds compositeBinds() {
+    return binds(kFrameBinds + std::vector<Bind>{{1, kTexture, 1}, {gpu::kBindingSpecular, kTexture, 1}},
+                 sizeof(gpu::TonemapPush));
+}
+vk::PipelineBinds visibilityBinds(bool mask) {
+    return binds((mask ? kMaterialBinds : kFrameBinds) + kSceneTexelBinds, sizeof(gpu::DrawPush));
+}
+vk::PipelineBinds classifyBinds() { return binds(kVisListBinds, sizeof(gpu::VisPush)); }
+vk::PipelineBinds shadeBinds() {
+    return binds(kSurfaceBinds + kSceneTexelBinds + kVisListBinds +
+                     std::vector<Bind>{{gpu::kBindingVisDepth, kTexture, 1}, {gpu::kBindingVisOut, kStorageImage, 1}},
+                 sizeof(gpu::VisPush));
+}
 
 // The forward pass's opaque pipeline (opaque and mask draws write depth).
-vk::GraphicsPipelineDesc forwardDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs,
-                                     VkSampleCountFlagBits samples, VkFormat hdr, const char* name) {
+vk::GraphicsPipelineDesc forwardDesc(const Loaded& vs, const Loaded& fs, VkSampleCountFlagBits samples, VkFormat hdr,
+                                     const char* name) {
     vk::GraphicsPipelineDesc d;
-    d.vertex = vs;
-    d.fragment = fs;
+    d.vertex = vs.spirv;
+    d.fragment = fs.spirv;
+    d.vertexFile = vs.file;
+    d.fragmentFile = fs.file;
+    d.binds = forwardBinds();
     d.name = name;
     d.colorFormats = {hdr};
     d.depthFormat = kDepthFormat;
@@ -60,10 +112,9 @@ vk::GraphicsPipelineDesc forwardDesc(std::span<const uint32_t> vs, std::span<con
 
 // The forward pass's two pipelines from one fragment shader: opaque and mask draws write depth; blend draws do
 // not, and are composited with premultiplied "over". `constants`: the fragment shader's specialization.
-Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, std::span<const uint32_t> fs,
-                              VkSampleCountFlagBits samples, VkFormat hdr, const char* opaqueName,
-                              const char* blendName, std::vector<uint32_t> constants, vk::Pipeline& opaque,
-                              vk::Pipeline& blend) {
+Status createForwardPipelines(vk::Context& ctx, const Loaded& vs, const Loaded& fs, VkSampleCountFlagBits samples,
+                              VkFormat hdr, const char* opaqueName, const char* blendName,
+                              std::vector<uint32_t> constants, vk::Pipeline& opaque, vk::Pipeline& blend) {
     vk::GraphicsPipelineDesc d = forwardDesc(vs, fs, samples, hdr, opaqueName);
     d.fragmentConstants = std::move(constants);
     auto o = vk::createGraphicsPipeline(ctx, d);
@@ -80,11 +131,25 @@ Status createForwardPipelines(vk::Context& ctx, std::span<const uint32_t> vs, st
 
 // The composite pass over the resolved image: into the 8-bit sRGB image (`ldrFormat`), and the scene-linear one
 // for EXR (`hdr`, in `hdrFormat`).
-vk::GraphicsPipelineDesc compositeDesc(std::span<const uint32_t> vs, std::span<const uint32_t> fs, bool hdr,
-                                       VkFormat ldrFormat, VkFormat hdrFormat) {
+// The shade pass of one surface variant (`constants`; none: the generic shader).
+vk::ComputePipelineDesc shadeDesc(const Loaded& cs, std::vector<uint32_t> constants) {
+    vk::ComputePipelineDesc d;
+    d.spirv = cs.spirv;
+    d.name = "shade";
+    d.file = cs.file;
+    d.constants = std::move(constants);
+    d.binds = shadeBinds();
+    return d;
+}
+
+vk::GraphicsPipelineDesc compositeDesc(const Loaded& vs, const Loaded& fs, bool hdr, VkFormat ldrFormat,
+                                       VkFormat hdrFormat) {
     vk::GraphicsPipelineDesc d;
-    d.vertex = vs;
-    d.fragment = fs;
+    d.vertex = vs.spirv;
+    d.fragment = fs.spirv;
+    d.vertexFile = vs.file;
+    d.fragmentFile = fs.file;
+    d.binds = compositeBinds();
     d.name = hdr ? "composite hdr" : "composite";
     d.colorFormats = {ldrFormat};
     if (hdr) d.colorFormats.push_back(hdrFormat);
@@ -188,19 +253,22 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
         for (int hdr = 0; hdr < 2; ++hdr) {
             auto fs = spirv(compNames[input][hdr], dir, out.files);
             if (!fs) return Error{fs.error()};
-            PRISM_TRY(vk::checkGraphicsPipeline(compositeDesc(*compVs, *fs, hdr == 1, ldrFormat_, hdrFormat_)));
+            PRISM_TRY(vk::checkGraphicsPipeline(ctx_, compositeDesc(*compVs, *fs, hdr == 1, ldrFormat_, hdrFormat_)));
             out.compositeFs[input][hdr] = std::move(*fs);
         }
 
     // The specialised pipelines come later, per variant; their shaders are checked now.
-    PRISM_TRY(vk::checkGraphicsPipeline(forwardDesc(*fwdVs, *fwdFs, samples_, hdrFormat_, "forward")));
+    PRISM_TRY(vk::checkGraphicsPipeline(ctx_, forwardDesc(*fwdVs, *fwdFs, samples_, hdrFormat_, "forward")));
     out.forwardVs = std::move(*fwdVs);
     out.forwardFs = std::move(*fwdFs);
     out.compositeVs = std::move(*compVs);
 
     vk::GraphicsPipelineDesc sh;
-    sh.vertex = *shVs;
-    sh.fragment = *shOpaqueFs;
+    sh.vertex = shVs->spirv;
+    sh.fragment = shOpaqueFs->spirv;
+    sh.vertexFile = shVs->file;
+    sh.fragmentFile = shOpaqueFs->file;
+    sh.binds = shadowBinds(false);
     sh.name = "shadow opaque";
     sh.depthFormat = kDepthFormat;
     sh.depthTest = sh.depthWrite = true;
@@ -211,7 +279,9 @@ Result<Renderer::Pipelines> Renderer::createPipelines(const std::filesystem::pat
     auto shadowOpaque = vk::createGraphicsPipeline(ctx_, sh);
     if (!shadowOpaque) return std::move(shadowOpaque).takeError();
     out.shadowOpaque = std::move(*shadowOpaque);
-    sh.fragment = *shFs;
+    sh.fragment = shFs->spirv;
+    sh.fragmentFile = shFs->file;
+    sh.binds = shadowBinds(true);
     sh.name = "shadow mask";
     auto shadowMask = vk::createGraphicsPipeline(ctx_, sh);
     if (!shadowMask) return std::move(shadowMask).takeError();
@@ -233,8 +303,7 @@ const vk::Pipeline& Renderer::forwardPipeline(uint32_t features, bool blend) {
 const vk::Pipeline& Renderer::shadePipeline(uint32_t features) {
     auto it = vis_->shade.find(features);
     if (it != vis_->shade.end()) return it->second;
-    const std::vector<uint32_t> constants = {features};
-    return vis_->shade.emplace(features, checked(vk::createComputePipeline(ctx_, vis_->shadeCs, "shade", constants)))
+    return vis_->shade.emplace(features, checked(vk::createComputePipeline(ctx_, shadeDesc(vis_->shadeCs, {features}))))
         .first->second;
 }
 
@@ -243,7 +312,7 @@ const vk::Pipeline& Renderer::compositePipeline(CompositeInput input, bool hdr, 
     const auto key = std::make_tuple(input, hdr, toneMapper, background);
     auto it = p_.composite.find(key);
     if (it != p_.composite.end()) return it->second;
-    const std::vector<uint32_t>& fs = p_.compositeFs[size_t(input)][hdr ? 1 : 0];
+    const Loaded& fs = p_.compositeFs[size_t(input)][hdr ? 1 : 0];
     vk::GraphicsPipelineDesc d = compositeDesc(p_.compositeVs, fs, hdr, ldrFormat_, hdrFormat_);
     d.fragmentConstants = {toneMapper, background, uint32_t(samples_)};
     return p_.composite.emplace(key, checked(vk::createGraphicsPipeline(ctx_, d))).first->second;
@@ -267,8 +336,11 @@ Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const 
         if (!*s) return Error{s->error()};
     // No vertex input: render/vis_vertex.glsl pulls the vertices from the texel buffers.
     vk::GraphicsPipelineDesc v;
-    v.vertex = *visVs;
-    v.fragment = *visFs;
+    v.vertex = visVs->spirv;
+    v.fragment = visFs->spirv;
+    v.vertexFile = visVs->file;
+    v.fragmentFile = visFs->file;
+    v.binds = visibilityBinds(false);
     v.name = "visibility opaque";
     v.colorFormats = {kVisFormat};
     v.depthFormat = kDepthFormat;
@@ -277,13 +349,21 @@ Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const 
     v.dynamicCulling = true;
     auto visOpaque = vk::createGraphicsPipeline(ctx_, v);
     if (!visOpaque) return std::move(visOpaque).takeError();
-    v.vertex = *visMaskVs;
-    v.fragment = *visMaskFs;
+    v.vertex = visMaskVs->spirv;
+    v.fragment = visMaskFs->spirv;
+    v.vertexFile = visMaskVs->file;
+    v.fragmentFile = visMaskFs->file;
+    v.binds = visibilityBinds(true);
     v.name = "visibility mask";
     auto visMask = vk::createGraphicsPipeline(ctx_, v);
     if (!visMask) return std::move(visMask).takeError();
-    PRISM_TRY(vk::checkComputePipeline(*shadeCs, "shade"));  // its variants come later
-    auto classify = vk::createComputePipeline(ctx_, *classifyCs, "classify");
+    PRISM_TRY(vk::checkComputePipeline(ctx_, shadeDesc(*shadeCs, {})));  // its variants come later
+    vk::ComputePipelineDesc c;
+    c.spirv = classifyCs->spirv;
+    c.name = "classify";
+    c.file = classifyCs->file;
+    c.binds = classifyBinds();
+    auto classify = vk::createComputePipeline(ctx_, c);
     if (!classify) return std::move(classify).takeError();
     out.visOpaque = std::move(*visOpaque);
     out.visMask = std::move(*visMask);
@@ -329,8 +409,11 @@ Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::files
     vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
     if (features.fillModeNonSolid) {
         vk::GraphicsPipelineDesc w;
-        w.vertex = *fwdVs;
-        w.fragment = *wireFs;
+        w.vertex = fwdVs->spirv;
+        w.fragment = wireFs->spirv;
+        w.vertexFile = fwdVs->file;
+        w.fragmentFile = wireFs->file;
+        w.binds = wireframeBinds();
         w.name = "wireframe";
         w.colorFormats = {ldrFormat_};
         w.polygonMode = VK_POLYGON_MODE_LINE;
@@ -478,6 +561,7 @@ Result<RenderOutput> Renderer::render(const scene::Scene& scene, const gpu::GpuS
     RenderOutput out;
     FrameStats stats;
     ctx_.submitAndWait([&](VkCommandBuffer cmd) { stats = record(cmd, 0, scene, gs, env, options); });
+    if (!stats.pipelineError.empty()) return Error{stats.pipelineError};
     out.drawCalls = stats.drawCalls;
     out.shadowsRendered = stats.shadowsRendered;
     out.visibility = stats.visibility;
@@ -546,6 +630,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     if (debug || wireframe)
         if (std::string e = ensureExtraPipelines(); !e.empty()) {
             out.warnings.push_back("debug views and wireframe unavailable: " + e);
+            out.pipelineError = e;
             debug = wireframe = false;
         }
     if (wireframe && !extras_->wireframe) wireframe = false;  // no fillModeNonSolid
@@ -655,6 +740,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     if (useVis)
         if (std::string e = ensureVisibilityPipelines(); !e.empty()) {
             out.warnings.push_back("visibility path unavailable: " + e);
+            out.pipelineError = e;
             useVis = false;
         }
     out.visibility = useVis;

@@ -45,6 +45,14 @@ struct GpuEnvironment;
 
 namespace prism::passes {
 
+namespace detail {
+// A loaded shader module and how errors name it (the source file compiled, or the embedded name).
+struct LoadedShader {
+    std::vector<uint32_t> spirv;
+    std::string file;
+};
+}  // namespace detail
+
 enum class ShadingPath { Auto, Forward, Visibility };
 
 // The format of the radiance targets (the forward pass's colour, the shade pass's output, the EXR image): half
@@ -94,6 +102,9 @@ struct FrameStats {
     uint32_t drawCalls = 0;
     uint64_t triangles = 0;
     std::vector<std::string> warnings;
+    // Pipelines made on first use that the frame wanted and could not make (a broken shader in a hot-reload
+    // folder): the frame went without them (a warning says so); render() fails with this error.
+    std::string pipelineError;
 };
 
 class Renderer {
@@ -114,7 +125,8 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // One frame, submitted and waited for, read back as RenderOptions asks (slot 0).
+    // One frame, submitted and waited for, read back as RenderOptions asks (slot 0). A pipeline that the frame
+    // needs and cannot make (FrameStats::pipelineError) is an error.
     Result<RenderOutput> render(const scene::Scene& scene, const gpu::GpuScene& gpuScene,
                                 const gpu::GpuEnvironment& env, const RenderOptions& options = {});
 
@@ -151,13 +163,14 @@ private:
     struct ForwardPipelines {
         vk::Pipeline opaque, blend;
     };
+
     // The forward and composite pipelines are specialised (surface features; tone mapper and background) and
     // made on first use from the SPIR-V kept here, which createPipelines checked.
     struct Pipelines {
         vk::Pipeline shadowOpaque, shadowMask;
-        std::vector<uint32_t> forwardVs, forwardFs, compositeVs;
+        detail::LoadedShader forwardVs, forwardFs, compositeVs;
         // The composite's fragment shaders by [CompositeInput][writes the HDR image too].
-        std::array<std::array<std::vector<uint32_t>, 2>, 3> compositeFs;
+        std::array<std::array<detail::LoadedShader, 2>, 3> compositeFs;
         std::map<uint32_t, ForwardPipelines> forward;  // by kSurfaceFeatures
         // by (input, hdr, tone mapper, background)
         std::map<std::tuple<CompositeInput, bool, uint32_t, uint32_t>, vk::Pipeline> composite;
@@ -167,7 +180,7 @@ private:
     // shade pipelines per surface variant, on first use.
     struct VisibilityPipelines {
         vk::Pipeline visOpaque, visMask, classify;
-        std::vector<uint32_t> shadeCs;
+        detail::LoadedShader shadeCs;
         std::map<uint32_t, vk::Pipeline> shade;  // by kSurfaceFeatures
         std::vector<std::filesystem::path> files;
     };

@@ -246,6 +246,7 @@ Result<CompiledShader> compile(const std::string& source, const fs::path& name, 
     if (out.spirv.empty()) return fail("%s: error: glslang produced no SPIR-V", nameText.c_str());
     out.files = std::move(files);
     out.warnings = chomp(diag.warnings);
+    out.source = nameText;
     return out;
 }
 

@@ -33,6 +33,7 @@ struct CompiledShader {
     std::vector<uint32_t> spirv;    // the module's words
     std::vector<fs::path> files;    // every file read, absolute: the source first, then includes (no repeats)
     std::string warnings;           // "FILE:LINE: warning: ..." lines, empty if none
+    std::string source;             // how errors name the source (the path as given, or the source name)
 };
 
 // Compiles a file. Errors: one message of "FILE:LINE: error: ..." lines naming the file the problem is in

@@ -34,6 +34,7 @@ Result<CompiledShader> loadShader(std::string_view name, const std::filesystem::
         return fail("shader '%.*s': not embedded (add it to shaders/CMakeLists.txt)", int(name.size()), name.data());
     CompiledShader out;
     out.spirv.assign(words.begin(), words.end());
+    out.source = name;
     return out;
 }
 

@@ -1,6 +1,8 @@
 #include "vk/pipeline.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
 #include <utility>
 
 #include "vk/check.h"
@@ -51,6 +53,15 @@ void Pipeline::pushConstants(VkCommandBuffer cmd, const void* data, uint32_t siz
 
 // --- Layout from reflection -------------------------------------------------------------------------------------
 
+namespace {
+
+std::string describeBinding(VkDescriptorType type, uint32_t count, bool runtime = false) {
+    return std::string(shader::descriptorTypeName(type)) +
+           (runtime ? "[]" : count == 1 ? "" : "[" + std::to_string(count) + "]");
+}
+
+}  // namespace
+
 // Creates the set layouts (set 0 as a push-descriptor set) and the pipeline layout for a reflection.
 struct PipelineBuilder {
     // What makeLayout cannot lay out.
@@ -60,6 +71,69 @@ struct PipelineBuilder {
                 return fail("%s: runtime-sized descriptor array '%s' is not supported in pipeline layouts yet",
                             r.source.c_str(), b.name.c_str());
         return {};
+    }
+
+    // One stage (`stage`, labelled by its file) against what the caller binds, or without PipelineBinds, its
+    // push constants against the device's limit. `pipeline` names the pipeline in the errors.
+    static Status checkStage(const Context& ctx, const shader::Reflection& stage, const std::optional<PipelineBinds>& binds,
+                             const char* pipeline) {
+        const uint32_t limit = ctx.properties().limits.maxPushConstantsSize;
+        const shader::PushConstants& pc = stage.pushConstants;
+        const uint32_t end = pc.offset + pc.size;
+        if (!binds) {
+            if (pc.size > 0 && end > limit)
+                return fail("%s: the push-constant block ends at byte %u, past the device's limit of %u bytes",
+                            stage.source.c_str(), end, limit);
+            return {};
+        }
+        if (binds->pushConstantSize > limit)
+            return fail("%s: the %s pipeline pushes %u bytes of push constants, past the device's limit of %u",
+                        stage.source.c_str(), pipeline, binds->pushConstantSize, limit);
+        if (pc.size > 0 && end > binds->pushConstantSize) {
+            if (binds->pushConstantSize == 0)
+                return fail("%s: declares a push-constant block (%u bytes); the %s pipeline pushes none",
+                            stage.source.c_str(), pc.size, pipeline);
+            return fail("%s: the push-constant block ends at byte %u; the %s pipeline pushes %u bytes", stage.source.c_str(),
+                        end, pipeline, binds->pushConstantSize);
+        }
+        for (const shader::Binding& b : stage.bindings) {
+            const PipelineBinds::Binding* have = nullptr;
+            if (b.set == 0)
+                for (const PipelineBinds::Binding& x : binds->bindings)
+                    if (x.binding == b.binding) have = &x;
+            if (!have) {
+                std::string list;
+                for (const PipelineBinds::Binding& x : binds->bindings)
+                    list += (list.empty() ? "" : ", ") + std::to_string(x.binding) + " " + describeBinding(x.type, x.count);
+                return fail("%s: '%s' (%s) at set %u binding %u is not bound by the %s pipeline (it binds set 0: %s)",
+                            stage.source.c_str(), b.name.c_str(), describeBinding(b.type, b.count, b.runtimeArray).c_str(),
+                            b.set, b.binding, pipeline, list.empty() ? "nothing" : list.c_str());
+            }
+            if (have->type != b.type || have->count != b.count || b.runtimeArray)
+                return fail("%s: '%s' at set %u binding %u is a %s; the %s pipeline binds a %s there", stage.source.c_str(),
+                            b.name.c_str(), b.set, b.binding, describeBinding(b.type, b.count, b.runtimeArray).c_str(),
+                            pipeline, describeBinding(have->type, have->count).c_str());
+        }
+        return {};
+    }
+
+    // A checked reflection's layout becomes the caller's: its bindings (every stage of the pipeline may read each)
+    // and push-constant bytes.
+    static void applyBinds(shader::Reflection& r, const PipelineBinds& binds) {
+        std::vector<shader::Binding> bindings;
+        for (const PipelineBinds::Binding& x : binds.bindings) {
+            shader::Binding b;
+            b.binding = x.binding;
+            b.type = x.type;
+            b.count = x.count;
+            b.stages = r.stages;
+            if (const shader::Binding* declared = r.find(0, x.binding)) b.name = declared->name;
+            bindings.push_back(std::move(b));
+        }
+        std::sort(bindings.begin(), bindings.end(),
+                  [](const shader::Binding& a, const shader::Binding& b) { return a.binding < b.binding; });
+        r.bindings = std::move(bindings);
+        r.pushConstants = {0, binds.pushConstantSize, binds.pushConstantSize ? r.stages : 0u};
     }
 
     // Set layouts and pipeline layout of a reflection that passed checkLayout.
@@ -97,7 +171,9 @@ struct PipelineBuilder {
         return m;
     }
 
-    static Result<shader::Reflection> reflectGraphics(const GraphicsPipelineDesc& d);
+    static Result<shader::Reflection> reflectCompute(const Context& ctx, const ComputePipelineDesc& d);
+    static Result<shader::Reflection> reflectGraphics(const Context& ctx, const GraphicsPipelineDesc& d);
+    static Result<Pipeline> compute(Context& ctx, const ComputePipelineDesc& d);
     static Result<Pipeline> graphics(Context& ctx, const GraphicsPipelineDesc& d);
 };
 
@@ -115,39 +191,43 @@ struct Specialization {
     const VkSpecializationInfo* get() const { return entries.empty() ? nullptr : &info; }
 };
 
-Result<shader::Reflection> reflectCompute(std::span<const uint32_t> spirv, const char* name) {
-    auto reflected = shader::reflect(spirv, name ? name : "compute");
+}  // namespace
+
+Result<shader::Reflection> PipelineBuilder::reflectCompute(const Context& ctx, const ComputePipelineDesc& d) {
+    const std::string name = d.name ? d.name : "compute";
+    auto reflected = shader::reflect(d.spirv, d.file.empty() ? name : d.file);
     if (!reflected) return std::move(reflected).takeError();
-    if (!(reflected->stages & VK_SHADER_STAGE_COMPUTE_BIT)) return fail("%s: not a compute shader", name);
-    PRISM_TRY(PipelineBuilder::checkLayout(*reflected));
+    if (!(reflected->stages & VK_SHADER_STAGE_COMPUTE_BIT))
+        return fail("%s: not a compute shader", reflected->source.c_str());
+    PRISM_TRY(checkLayout(*reflected));
+    PRISM_TRY(checkStage(ctx, *reflected, d.binds, name.c_str()));
+    if (d.binds) applyBinds(*reflected, *d.binds);
     return std::move(*reflected);
 }
 
-}  // namespace
-
-Status checkComputePipeline(std::span<const uint32_t> spirv, const char* name) {
-    auto r = reflectCompute(spirv, name);
+Status checkComputePipeline(const Context& ctx, const ComputePipelineDesc& desc) {
+    auto r = PipelineBuilder::reflectCompute(ctx, desc);
     if (!r) return std::move(r).takeError();
     return {};
 }
 
-Status checkGraphicsPipeline(const GraphicsPipelineDesc& desc) {
-    auto r = PipelineBuilder::reflectGraphics(desc);
+Status checkGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc) {
+    auto r = PipelineBuilder::reflectGraphics(ctx, desc);
     if (!r) return std::move(r).takeError();
     return {};
 }
 
-Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> spirv, const char* name,
-                                       std::span<const uint32_t> constants) {
-    auto reflected = reflectCompute(spirv, name);
+Result<Pipeline> PipelineBuilder::compute(Context& ctx, const ComputePipelineDesc& d) {
+    auto reflected = reflectCompute(ctx, d);
     if (!reflected) return std::move(reflected).takeError();
     Pipeline p;
     p.ctx_ = &ctx;
     p.bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
     p.reflection_ = std::move(*reflected);
-    PipelineBuilder::makeLayout(ctx, p);
-    VkShaderModule m = PipelineBuilder::module(ctx, spirv);
-    const Specialization spec(constants);
+    p.checkedBinds_ = d.binds.has_value();
+    makeLayout(ctx, p);
+    VkShaderModule m = module(ctx, d.spirv);
+    const Specialization spec(d.constants);
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, m, "main",
                   spec.get()};
@@ -155,37 +235,55 @@ Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> s
     VkResult res = vkCreateComputePipelines(ctx.device(), ctx.pipelineCache(), 1, &info, nullptr, &p.pipeline_);
     vkDestroyShaderModule(ctx.device(), m, nullptr);
     VK_CHECK(res);
-    ctx.setName(p.pipeline_, VK_OBJECT_TYPE_PIPELINE, name);
+    ctx.setName(p.pipeline_, VK_OBJECT_TYPE_PIPELINE, d.name);
     return p;
 }
 
-Result<shader::Reflection> PipelineBuilder::reflectGraphics(const GraphicsPipelineDesc& d) {
+Result<Pipeline> createComputePipeline(Context& ctx, const ComputePipelineDesc& desc) {
+    return PipelineBuilder::compute(ctx, desc);
+}
+
+Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> spirv, const char* name,
+                                       std::span<const uint32_t> constants) {
+    ComputePipelineDesc d;
+    d.spirv = spirv;
+    d.name = name;
+    d.constants.assign(constants.begin(), constants.end());
+    return PipelineBuilder::compute(ctx, d);
+}
+
+Result<shader::Reflection> PipelineBuilder::reflectGraphics(const Context& ctx, const GraphicsPipelineDesc& d) {
     const std::string name = d.name ? d.name : "graphics";
-    auto vs = shader::reflect(d.vertex, name + ".vert");
+    auto vs = shader::reflect(d.vertex, d.vertexFile.empty() ? name + ".vert" : d.vertexFile);
     if (!vs) return std::move(vs).takeError();
-    auto fs = shader::reflect(d.fragment, name + ".frag");
+    auto fs = shader::reflect(d.fragment, d.fragmentFile.empty() ? name + ".frag" : d.fragmentFile);
     if (!fs) return std::move(fs).takeError();
+    if (!(vs->stages & VK_SHADER_STAGE_VERTEX_BIT)) return fail("%s: not a vertex shader", vs->source.c_str());
+    if (!(fs->stages & VK_SHADER_STAGE_FRAGMENT_BIT)) return fail("%s: not a fragment shader", fs->source.c_str());
     for (const shader::VertexInput& in : vs->vertexInputs) {
         bool found = false;
         for (auto& a : d.vertexAttributes) found |= a.location == in.location;
-        if (!found) return fail("%s: vertex input '%s' at location %u has no attribute", name.c_str(), in.name.c_str(),
+        if (!found) return fail("%s: vertex input '%s' at location %u has no attribute", vs->source.c_str(), in.name.c_str(),
                                 in.location);
     }
+    for (const shader::Reflection* s : {&*vs, &*fs}) PRISM_TRY(checkStage(ctx, *s, d.binds, name.c_str()));
     const shader::Reflection stages[] = {*vs, *fs};
     auto merged = shader::merge(stages);
     if (!merged) return std::move(merged).takeError();
     PRISM_TRY(checkLayout(*merged));
+    if (d.binds) applyBinds(*merged, *d.binds);
     return std::move(*merged);
 }
 
 Result<Pipeline> PipelineBuilder::graphics(Context& ctx, const GraphicsPipelineDesc& d) {
-    auto merged = reflectGraphics(d);
+    auto merged = reflectGraphics(ctx, d);
     if (!merged) return std::move(merged).takeError();
 
     Pipeline p;
     p.ctx_ = &ctx;
     p.bindPoint_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
     p.reflection_ = std::move(*merged);
+    p.checkedBinds_ = d.binds.has_value();
     makeLayout(ctx, p);
 
     VkShaderModule vm = module(ctx, d.vertex), fm = module(ctx, d.fragment);
@@ -340,6 +438,17 @@ Descriptors& Descriptors::texelBuffer(uint32_t binding, VkBufferView view) {
 }
 
 void Descriptors::push(VkCommandBuffer cmd) const {
+    if (pipeline_.checkedBinds_ && set_ == 0)
+        for (const shader::Binding& b : pipeline_.reflection().bindings) {
+            uint32_t written = 0;
+            for (const VkWriteDescriptorSet& w : writes_)
+                if (w.dstBinding == b.binding) written += w.descriptorCount;
+            if (written != b.count) {
+                std::fprintf(stderr, "%s: set 0 binding %u: %u of its %u descriptors written\n",
+                             pipeline_.reflection().source.c_str(), b.binding, written, b.count);
+                std::abort();
+            }
+        }
     pipeline_.ctx()->cmdPushDescriptorSet(cmd, pipeline_.bindPoint(), pipeline_.layout(), set_, uint32_t(writes_.size()), writes_.data());
 }
 

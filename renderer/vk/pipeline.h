@@ -6,7 +6,9 @@
 #include <vulkan/vulkan.h>
 
 #include <memory>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/result.h"
@@ -16,6 +18,22 @@ namespace prism::vk {
 
 class Context;
 class Buffer;
+
+// What a pipeline's caller binds: the descriptors it writes (set 0, with Descriptors) and the bytes of push
+// constants it pushes. A pipeline created with one is checked against it before any Vulkan object exists:
+// every binding a shader declares must be one of these, of its type and count, and each stage's push-constant
+// block must lie within the bytes pushed (and the device's maxPushConstantsSize). Its layout is these bindings
+// and [0, pushConstantSize): a shader that no longer uses a binding still gets the caller's writes. Shaders
+// from a hot-reload folder are checked this way, so that an edit the renderer cannot feed is an error.
+struct PipelineBinds {
+    struct Binding {
+        uint32_t binding = 0;
+        VkDescriptorType type = VK_DESCRIPTOR_TYPE_MAX_ENUM;
+        uint32_t count = 1;
+    };
+    std::vector<Binding> bindings;  // set 0
+    uint32_t pushConstantSize = 0;
+};
 
 class Pipeline {
 public:
@@ -42,20 +60,28 @@ public:
     void reset();
 
 private:
-    friend Result<Pipeline> createComputePipeline(Context&, std::span<const uint32_t>, const char*,
-                                                  std::span<const uint32_t>);
     friend struct PipelineBuilder;
+    friend class Descriptors;
     Context* ctx_ = nullptr;
     VkPipeline pipeline_ = VK_NULL_HANDLE;
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
     std::vector<VkDescriptorSetLayout> setLayouts_;
     VkPipelineBindPoint bindPoint_ = VK_PIPELINE_BIND_POINT_COMPUTE;
-    shader::Reflection reflection_;
+    shader::Reflection reflection_;  // with PipelineBinds: its bindings and push-constant range are the layout's
+    bool checkedBinds_ = false;      // made with PipelineBinds: each push must write all of set 0
 };
 
 // A compute pipeline from one SPIR-V module (entry point "main"). Specialization constants (`constants` here,
 // GraphicsPipelineDesc::fragmentConstants): constant_id i takes constants[i], 32 bits each; none given, the
 // shader's defaults.
+struct ComputePipelineDesc {
+    std::span<const uint32_t> spirv;
+    const char* name = nullptr;  // the pipeline's debug name
+    std::string file;            // names the shader in errors (its source file); default: name
+    std::vector<uint32_t> constants;
+    std::optional<PipelineBinds> binds;  // what the caller binds; none: the layout is the shader's
+};
+Result<Pipeline> createComputePipeline(Context& ctx, const ComputePipelineDesc& desc);
 Result<Pipeline> createComputePipeline(Context& ctx, std::span<const uint32_t> spirv, const char* name,
                                        std::span<const uint32_t> constants = {});
 
@@ -64,6 +90,8 @@ enum class BlendMode { None, PremultipliedAlpha, Alpha, Additive };
 struct GraphicsPipelineDesc {
     std::span<const uint32_t> vertex, fragment;
     const char* name = nullptr;
+    std::string vertexFile, fragmentFile;  // name the shaders in errors (their source files); default NAME.vert/.frag
+    std::optional<PipelineBinds> binds;    // what the caller binds; none: the layout is the shaders'
     std::vector<VkFormat> colorFormats;
     VkFormat depthFormat = VK_FORMAT_UNDEFINED;
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
@@ -86,12 +114,14 @@ struct GraphicsPipelineDesc {
 Result<Pipeline> createGraphicsPipeline(Context& ctx, const GraphicsPipelineDesc& desc);
 
 // Everything the two create functions can reject, without creating anything: a renderer that makes
-// specialised variants on first use checks its shaders once, when it loads them.
-Status checkComputePipeline(std::span<const uint32_t> spirv, const char* name);
-Status checkGraphicsPipeline(const GraphicsPipelineDesc& desc);
+// specialised variants on first use checks its shaders once, when it loads them. A shader's content (its
+// layout, push constants, stage interface) is never a Vulkan error or an abort, always one of these errors.
+Status checkComputePipeline(const Context& ctx, const ComputePipelineDesc& desc);
+Status checkGraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc);
 
 // Builds and pushes the descriptors of one set. Types come from the pipeline's reflection, so a call names only
-// the binding and the resource; a binding the shader does not declare is a programming error (aborts).
+// the binding and the resource; a binding the layout does not have is a programming error (aborts), and so is,
+// for a pipeline made with PipelineBinds, a push that leaves one of its bindings unwritten.
 class Descriptors {
 public:
     explicit Descriptors(const Pipeline& pipeline, uint32_t set = 0);

@@ -8,6 +8,7 @@
 
 #include "core/log.h"
 #include "gpu_test.h"
+#include "shader/compiler.h"
 #include "shader/embedded.h"
 #include "shared/test_pattern.h"
 #include "shared/test_triangle.h"
@@ -183,6 +184,151 @@ TEST_F(Raster, SharedEdgeCoversEachSampleExactlyOnce) {
         }
     EXPECT_EQ(twice, 0) << "a sample on the shared diagonal was drawn by both triangles";
     EXPECT_EQ(missing, 0);
+}
+
+// --- What the caller binds (PipelineBinds) ----------------------------------------------------------------------
+
+std::vector<uint32_t> compileFragment(const char* source) {
+    auto compiled = shader::compileSource(source, "edit.frag", shader::Stage::Fragment);
+    EXPECT_TRUE(compiled) << compiled.error();
+    return compiled ? compiled->spirv : std::vector<uint32_t>{};
+}
+
+// The triangle test's vertex stage (64 bytes of push constants, no descriptors) with `fragment`, as a caller
+// that binds a uniform buffer at 0 and pushes TriangleParams.
+GraphicsPipelineDesc triangleWith(std::span<const uint32_t> fragment) {
+    GraphicsPipelineDesc d;
+    d.vertex = shader::embedded("test/triangle.vert");
+    d.fragment = fragment;
+    d.name = "triangle";
+    d.vertexFile = "test/triangle.vert";
+    d.fragmentFile = "edit.frag";
+    d.colorFormats = {VK_FORMAT_R8G8B8A8_UNORM};
+    d.binds = PipelineBinds{{{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}}, sizeof(gpu::TriangleParams)};
+    return d;
+}
+
+// Both the check and the create function refuse, with the same one-line error and no Vulkan call (the net
+// fails the test on any validation message).
+void expectRefused(const GraphicsPipelineDesc& d, const std::string& error) {
+    Context& ctx = gpu();
+    Status checked = checkGraphicsPipeline(ctx, d);
+    ASSERT_FALSE(checked);
+    EXPECT_EQ(checked.error(), error);
+    auto created = createGraphicsPipeline(ctx, d);
+    ASSERT_FALSE(created);
+    EXPECT_EQ(created.error(), error);
+}
+
+TEST(PipelineBinds, PushConstantsPastThoseThePipelinePushesAreRefused) {
+    const auto fs = compileFragment(R"(#version 460
+layout(push_constant) uniform P { vec4 a[64]; } pc;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = pc.a[63]; }
+)");
+    GraphicsPipelineDesc d = triangleWith(fs);
+    expectRefused(d, "edit.frag: the push-constant block ends at byte 1024; the triangle pipeline pushes 64 bytes");
+    // Without PipelineBinds: the device's limit (lavapipe's is 128 bytes, the least Vulkan allows).
+    d.binds.reset();
+    const uint32_t limit = gpu().properties().limits.maxPushConstantsSize;
+    ASSERT_LT(limit, 1024u);
+    expectRefused(d, "edit.frag: the push-constant block ends at byte 1024, past the device's limit of " +
+                         std::to_string(limit) + " bytes");
+}
+
+TEST(PipelineBinds, BindingsThePipelineDoesNotBindAreRefused) {
+    const auto extra = compileFragment(R"(#version 460
+layout(set = 0, binding = 13) uniform sampler2D extra;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = vec4(1.0, 0.55, 0.1, 0.7) * texture(extra, vec2(0.5)); }
+)");
+    expectRefused(triangleWith(extra), "edit.frag: 'extra' (combined image sampler) at set 0 binding 13 is not bound "
+                                       "by the triangle pipeline (it binds set 0: 0 uniform buffer)");
+    const auto otherSet = compileFragment(R"(#version 460
+layout(set = 1, binding = 0) uniform U { vec4 c; } u;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = u.c; }
+)");
+    expectRefused(triangleWith(otherSet), "edit.frag: 'u' (uniform buffer) at set 1 binding 0 is not bound by the "
+                                          "triangle pipeline (it binds set 0: 0 uniform buffer)");
+    const auto retyped = compileFragment(R"(#version 460
+layout(set = 0, binding = 0) buffer B { vec4 c; } b;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = b.c; }
+)");
+    expectRefused(triangleWith(retyped),
+                  "edit.frag: 'b' at set 0 binding 0 is a storage buffer; the triangle pipeline binds a uniform buffer there");
+    const auto array = compileFragment(R"(#version 460
+layout(set = 0, binding = 0) uniform U { vec4 c; } u[2];
+layout(location = 0) out vec4 outColor;
+void main() { outColor = u[1].c; }
+)");
+    expectRefused(triangleWith(array), "edit.frag: 'u' at set 0 binding 0 is a uniform buffer[2]; the triangle pipeline "
+                                       "binds a uniform buffer there");
+}
+
+TEST(PipelineBinds, StagesThatDoNotMatchAreRefused) {
+    const auto fs = compileFragment(R"(#version 460
+layout(location = 0) in vec3 inSky;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = vec4(inSky, 1.0); }
+)");
+    expectRefused(triangleWith(fs), "edit.frag: input location 0 vec3 'inSky' is not an output of test/triangle.vert "
+                                    "(its outputs: none)");
+}
+
+// The layout is what the caller binds, also where the shader declares less: a binding it does not use is written
+// and pushed without a validation message, and the shader's push constants lie within the caller's bytes.
+TEST(PipelineBinds, LayoutIsWhatTheCallerBinds) {
+    Context& ctx = gpu();
+    ComputePipelineDesc d;
+    d.spirv = shader::embedded("test/pattern.comp");
+    d.name = "pattern";
+    d.binds = PipelineBinds{{{PRISM_PATTERN_BINDING_VALUES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
+                             {PRISM_PATTERN_BINDING_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1},
+                             {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}},
+                            32};
+    ASSERT_TRUE(checkComputePipeline(ctx, d));
+    auto pipeline = createComputePipeline(ctx, d);
+    ASSERT_TRUE(pipeline) << pipeline.error();
+    EXPECT_EQ(pipeline->reflection().bindings.size(), 3u);
+    EXPECT_EQ(pipeline->reflection().pushConstants.size, 32u);
+    struct Push {
+        gpu::PatternParams params;
+        uint32_t unused[5];
+    } push{{9, 5, 3}, {}};
+    static_assert(sizeof(Push) == 32);
+    Buffer values(ctx, {push.params.width * push.params.height * 4,
+                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUsage::GpuOnly, "values"});
+    Buffer unused(ctx, {256, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUsage::Upload, "unused"});
+    Image image(ctx, {VK_FORMAT_R32_UINT, push.params.width, push.params.height, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
+                      VK_IMAGE_USAGE_STORAGE_BIT, "pattern image"});
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        imageBarrier(cmd, image, {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE,
+                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT});
+        pipeline->bind(cmd);
+        Descriptors(*pipeline)
+            .buffer(PRISM_PATTERN_BINDING_VALUES, values)
+            .image(PRISM_PATTERN_BINDING_IMAGE, image.view(), VK_IMAGE_LAYOUT_GENERAL)
+            .buffer(7, unused)
+            .push(cmd);
+        pipeline->pushConstants(cmd, push);
+        vkCmdDispatch(cmd, 2, 1, 1);
+    });
+    auto fromBuffer = readbackBuffer(ctx, values);
+    int mismatches = 0;
+    for (uint32_t y = 0; y < push.params.height; ++y)
+        for (uint32_t x = 0; x < push.params.width; ++x) {
+            uint32_t v;
+            std::memcpy(&v, fromBuffer.data() + 4 * (y * push.params.width + x), 4);
+            mismatches += v != gpu::patternValue(x, y, push.params.seed);
+        }
+    EXPECT_EQ(mismatches, 0);
+    // A shader whose push constants the caller does not push at all.
+    d.binds->pushConstantSize = 0;
+    Status refused = checkComputePipeline(ctx, d);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error(), "pattern: declares a push-constant block (12 bytes); the pattern pipeline pushes none");
 }
 
 // --- Pipeline cache ---------------------------------------------------------------------------------------------

@@ -8,6 +8,12 @@
 #               the window's presented pixels equal the screenshot with the panel hidden (H)
 #   hot-reload  a copy of shaders/ is broken, then fixed with a visible change while the window runs: the broken
 #               shader's error is reported (file:line), the last good pipelines keep rendering, the fix shows
+#   reload-checks  shader edits that compile but that the renderer cannot feed, made while the window runs
+#               with the wireframe on: a push-constant block larger than the pipeline's, a descriptor binding
+#               the renderer does not bind (wireframe.frag), a vertex output moved off the location its fragment
+#               stage reads (composite.vert); each is refused with a one-line error naming the file and the
+#               last good pipelines keep rendering (the same pixels, no validation message), and the fixes
+#               show; at start, headless and in a window, such a shader fails the run with exit 1 and one line
 #   scene-reload  breaking the scene file (reported; the last good scene stays), editing it (exposure,
 #               background), then replacing its HDR while the window runs: each reload shows in the next
 #               screenshot, which matches the headless render of the file as edited
@@ -202,6 +208,89 @@ JSON
   rc=$?
   [ "$rc" -eq 1 ] || fail "a broken shader in --shader-dir at start: exit $rc, expected 1"
   grep -q "composite.glsl:[0-9]*: error" err.txt || fail "a broken shader at start: no file:line error: $(cat err.txt)"
+  ;;
+reload-checks)
+  cp -r "$src/shaders" sh
+  wire=sh/render/wireframe.frag
+  compv=sh/render/composite.vert
+  cp $wire wire.orig
+  cp $compv compv.orig
+  cat >script.json <<'JSON'
+[{"frame": 1, "key": "L"}, {"frame": 3, "screenshot": "s0.png"},
+ {"frame": 4, "waitReload": 120}, {"frame": 5, "screenshot": "s1.png"},
+ {"frame": 6, "waitReload": 120}, {"frame": 7, "screenshot": "s2.png"},
+ {"frame": 8, "waitReload": 120}, {"frame": 9, "screenshot": "s3.png"},
+ {"frame": 10, "waitReload": 120}, {"frame": 11, "screenshot": "s4.png"},
+ {"frame": 12, "waitReload": 120}, {"frame": 13, "screenshot": "s5.png"},
+ {"frame": 14, "quit": true}]
+JSON
+  xvfb "$tool" "$scene" --window --size 320x180 --script script.json --shader-dir sh >out.txt 2>err.txt &
+  pid=$!
+  wait_for s0.png || fail "reload checks: s0.png never written: $(tail -3 err.txt)"
+  # edit FILE NEXT: an edit that waits for the screenshot NEXT (the frame after the reload it causes).
+  edit() { mv edit.tmp "$1" && { wait_for "$2" || fail "reload checks: $2 never written: $(tail -3 err.txt)"; }; }
+  cat >edit.tmp <<'GLSL'
+#version 460
+layout(push_constant) uniform P { vec4 a[64]; } pc;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = pc.a[63]; }
+GLSL
+  edit $wire s1.png
+  cat >edit.tmp <<'GLSL'
+#version 460
+layout(set = 0, binding = 13) uniform sampler2D extra;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = vec4(1.0, 0.55, 0.1, 0.7) * texture(extra, vec2(0.5)); }
+GLSL
+  edit $wire s2.png
+  # The fix, with a visible change: a green wireframe.
+  sed 's/vec4(1.0, 0.55, 0.1, 0.7)/vec4(0.0, 1.0, 0.0, 1.0)/' wire.orig >edit.tmp
+  grep -q 'vec4(0.0, 1.0, 0.0, 1.0)' edit.tmp || fail "reload checks: the test's edit no longer matches wireframe.frag"
+  edit $wire s3.png
+  sed 's/layout(location = 0) out vec3 outSky;/layout(location = 3) out vec3 outSky;/' compv.orig >edit.tmp
+  grep -q 'location = 3) out vec3 outSky' edit.tmp || fail "reload checks: the test's edit no longer matches composite.vert"
+  edit $compv s4.png
+  cp compv.orig edit.tmp
+  edit $compv s5.png
+  background_done "reload checks run"
+  expect_refused() {  # WHAT PATTERN: one reload refused with an error matching PATTERN
+    grep -qE "shader reload failed, keeping the last good pipelines: [^ ]*$2" err.txt ||
+      fail "reload checks: $1 not refused with a clear error: $(cat err.txt)"
+  }
+  expect_refused "the push-constant block" \
+    "sh/render/wireframe\.frag: the push-constant block ends at byte 1024; the wireframe pipeline pushes 128 bytes$"
+  expect_refused "the binding" \
+    "sh/render/wireframe\.frag: 'extra' \(combined image sampler\) at set 0 binding 13 is not bound by the wireframe pipeline"
+  expect_refused "the stage interface" \
+    "sh/render/composite[a-z_]*\.frag: input location 0 vec3 'inSky' is not an output of [^ ]*sh/render/composite\.vert \(its outputs: location 3 vec3 'outSky'\)$"
+  [ "$(grep -c "shaders reloaded in" err.txt)" -eq 2 ] || fail "reload checks: expected 2 successful reloads: $(cat err.txt)"
+  # Refused edits changed nothing on screen; the fixes show.
+  "$image_tool" compare s0.png s1.png --min-psnr inf >/dev/null 2>&1 || fail "reload checks: the push-constant edit changed the image"
+  "$image_tool" compare s0.png s2.png --min-psnr inf >/dev/null 2>&1 || fail "reload checks: the binding edit changed the image"
+  if "$image_tool" compare s0.png s3.png --min-psnr 40 >/dev/null 2>&1; then fail "reload checks: the green wireframe does not show"; fi
+  "$image_tool" compare s3.png s4.png --min-psnr inf >/dev/null 2>&1 || fail "reload checks: the composite.vert edit changed the image"
+  "$image_tool" compare s3.png s5.png --min-psnr inf >/dev/null 2>&1 || fail "reload checks: composite.vert restored is not the image before"
+  # At start such a shader fails the run: headless (PRISM_SHADER_DIR) and in a window (--shader-dir).
+  cat >$wire <<'GLSL'
+#version 460
+layout(push_constant) uniform P { vec4 a[64]; } pc;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = pc.a[63]; }
+GLSL
+  PRISM_SHADER_DIR=sh "$tool" "$scene" -o x.png --size 320x180 --wireframe -q >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "headless start with the push-constant edit: exit $rc, expected 1: $(cat err.txt)"
+  [ "$(wc -l <err.txt)" -eq 1 ] && grep -q "^prism-render: [^ ]*sh/render/wireframe\.frag: the push-constant block" err.txt ||
+    fail "headless start with the push-constant edit: not one line naming the file: $(cat err.txt)"
+  no_validation "headless start with the push-constant edit"
+  cp wire.orig $wire
+  sed 's/layout(location = 0) out vec3 outSky;/layout(location = 3) out vec3 outSky;/' compv.orig >$compv
+  xvfb "$tool" "$scene" --window --size 320x180 --frames 3 --shader-dir sh >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "window start with the composite.vert edit: exit $rc, expected 1: $(cat err.txt)"
+  [ "$(wc -l <err.txt)" -eq 1 ] && grep -q "^prism-render: .*sh/render/composite\.vert" err.txt ||
+    fail "window start with the composite.vert edit: not one line naming the file: $(cat err.txt)"
+  no_validation "window start with the composite.vert edit"
   ;;
 scene-reload)
   world=/usr/share/blender/datafiles/studiolights/world
