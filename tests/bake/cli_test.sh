@@ -148,6 +148,11 @@ assert m["specular"]["format"] == "E5B9G9R9_UFLOAT_PACK32" and m["specular"]["si
 assert m["settings"]["rotationDegrees"] == 90 and m["source"]["kind"] == "cube"
 ' || fail "KTX2 cube input"
 
+  # A 2-D KTX2 texture is no environment: the LUT of a --lut-only bake had been baked as a stretched sky.
+  expect_ok --lut-only --out lut2d --lut-size 16 --lut-samples 16 -q
+  expect_error 1 "lut2d/brdf_lut.ktx2: is a 2-D KTX2 texture (16x16 R16G16_SFLOAT), not a cube map" bad -- \
+    lut2d/brdf_lut.ktx2 --out bad --size 16
+
   # Non-2:1 input is accepted with one warning line.
   write_hdr 16 16 square.hdr
   expect_ok square.hdr --out square --size 32

@@ -71,6 +71,28 @@ TEST(LoadEnvironment, CubeIsResampledAndHashed) {
     EXPECT_TRUE(env->warnings.empty());
 }
 
+// A 2-D KTX2 texture is no environment (a bake's brdf_lut.ktx2 had been baked as a stretched sky), nor an array.
+TEST(LoadEnvironment, TwoDimensionalKtx2IsRefused) {
+    const fs::path dir = scratch("ktx2-2d");
+    auto flat = image::buildTexture(VK_FORMAT_R16G16_SFLOAT, 0, 1, {{image::Image(16, 8, 2, 0.5f)}}, "flat");
+    ASSERT_TRUE(flat) << flat.error();
+    ASSERT_TRUE(image::writeKtx2(dir / "lut.ktx2", *flat));
+    auto env = loadEnvironment((dir / "lut.ktx2").string());
+    ASSERT_FALSE(env) << "a 2-D KTX2 texture was taken as an environment";
+    EXPECT_EQ(env.error(), (dir / "lut.ktx2").string() +
+                               ": is a 2-D KTX2 texture (16x8 R16G16_SFLOAT), not a cube map (give an .hdr or .exr "
+                               "equirect or a KTX2 cube)");
+
+    auto array = image::buildTexture(VK_FORMAT_R32G32B32A32_SFLOAT, 2, 1,
+                                     {{image::Image(16, 8, 4, 1.0f), image::Image(16, 8, 4, 1.0f)}}, "array");
+    ASSERT_TRUE(array) << array.error();
+    ASSERT_TRUE(image::writeKtx2(dir / "array.ktx2", *array));
+    auto arrayEnv = loadEnvironment((dir / "array.ktx2").string());
+    ASSERT_FALSE(arrayEnv);
+    EXPECT_NE(arrayEnv.error().find("array.ktx2: is a KTX2 array texture (2 layers), not a cube map"), std::string::npos)
+        << arrayEnv.error();
+}
+
 TEST(LoadEnvironment, ShapeRules) {
     const fs::path dir = scratch("shapes");
     ASSERT_TRUE(image::writeHdr(dir / "tiny.hdr", image::Image(1, 1, 3, 1.0f)));

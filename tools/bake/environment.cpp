@@ -95,8 +95,13 @@ Result<Environment> loadEnvironment(const std::string& path) {
                                        " bad pixels (" + image::kBadPixelRule + ")");
             return env;
         }
+        // A 2-D texture is no environment prism-bake takes (ENV is an .hdr/.exr equirect or a KTX2 cube): a
+        // bake's brdf_lut.ktx2 had been baked as a sky, stretched to 2:1.
         if (texture->layers > 1)
-            return fail("%s: a KTX2 array (%u layers); give an equirect or a cube", path.c_str(), texture->layers);
+            return fail("%s: is a KTX2 array texture (%u layers), not a cube map (give an .hdr or .exr equirect or a "
+                        "KTX2 cube)", path.c_str(), texture->layers);
+        return fail("%s: is a 2-D KTX2 texture (%ux%u %s), not a cube map (give an .hdr or .exr equirect or a KTX2 "
+                    "cube)", path.c_str(), texture->width, texture->height, image::formatName(texture->format));
     }
 
     image::ReadOptions read;

@@ -4,7 +4,8 @@
 //     result is still usable; images under 8x4 are refused (too small to hold an environment).
 //   .ktx2 cube map (6 faces): resampled on the CPU into a 4N x 2N equirect (N = face size) by bilinear filtering
 //     inside each face (clamped at face edges), with the conventions of ibl.json (Vulkan face table, u/v
-//     formulas); the bake then turns it back into a cube of N (the default size). A 2D KTX2 is an equirect.
+//     formulas); the bake then turns it back into a cube of N (the default size). A 2-D KTX2 texture (a
+//     BRDF LUT, an array) is refused: it is no cube, and an equirect comes as .hdr or .exr.
 //   PNG / JPEG are refused: they are display-referred, not radiance.
 // NaN/Inf/negative samples are clamped to 0, those above 1e20 to 1e20, and counted (badPixels).
 #pragma once
