@@ -298,7 +298,13 @@ void parseRender(Reader& r, const Json& j, const std::string& ptr, RenderSetting
         const std::string name = Reader::choice(*t, ptr + "/tonemap", {"aces", "khronos-neutral", "agx", "reinhard", "none"});
         parseToneMapper(name, out.tonemap);
     }
-    if (const Json* o = Reader::find(j, "output")) out.output = r.resolve(*o, ptr + "/output");
+    if (const Json* o = Reader::find(j, "output")) {
+        out.output = r.resolve(*o, ptr + "/output");
+        // The scene file's error (exit 1), not the command line's: -o gives the output there.
+        const image::FileFormat f = image::formatFromExtension(out.output);
+        if (f != image::FileFormat::Png && f != image::FileFormat::Exr)
+            bad(ptr + "/output", "'" + o->get<std::string>() + "' must be a .png or .exr file");
+    }
 }
 
 Material parseMaterial(Reader& r, const Json& j, const std::string& ptr) {

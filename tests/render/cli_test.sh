@@ -172,6 +172,10 @@ expect_ok huge-dir.json -o huge-dir.png -q
 cmp -s unit-dir.png huge-dir.png || fail "light directions [1e20, -1e20, 0] and [0, 0, -1e20] do not light as unit ones"
 
 # --- bad input: one line naming the file and the problem, exit 1, no output ---
+# render.output of another type is the scene file's error (it had been a usage error, exit 2); -o's stays one.
+printf '{"models": [{"shape": "sphere"}], "render": {"width": 32, "height": 32, "output": "x.txt"}}' > ext.json
+expect_error 1 "ext.json: /render/output: 'x.txt' must be a .png or .exr file" x.txt -- ext.json
+expect_error 2 "x.txt: output must be .png or .exr" x.txt -- "$scene" -o x.txt
 printf '{"models": [' > broken.json
 expect_error 1 "broken.json" out.png -- broken.json -o out.png
 printf '{"lights": [{"type": "directional", "intensity": "bright"}]}' > badtype.json

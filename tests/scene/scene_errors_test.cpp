@@ -52,6 +52,10 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         {R"({"render": {"tonemap": 1}})", "scene.json: /render/tonemap: expected string"},
         {R"({"render": {"output": 7}})", "scene.json: /render/output: expected string"},
         {R"({"render": {"output": ""}})", "scene.json: /render/output: empty path"},
+        // The scene file's error, not a usage error of the command line (it had said "x.txt: output must be .png
+        // or .exr (see --help)", exit 2)
+        {R"({"render": {"output": "x.txt"}})", "scene.json: /render/output: 'x.txt' must be a .png or .exr file"},
+        {R"({"render": {"output": "out/image"}})", "scene.json: /render/output: 'out/image' must be a .png or .exr file"},
         // models
         {R"({"models": [7]})", "scene.json: /models/0: expected object"},
         {R"({"models": [{"shape": "cube"}, {"gltf": "a.glb", "shape": "cube"}]})",
