@@ -10,6 +10,7 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 
+#include <algorithm>
 #include <cstring>
 #include <mutex>
 
@@ -187,6 +188,75 @@ Result<LoadedImage> decodeExr(std::span<const uint8_t> bytes, const std::string&
         return fail("%s: cannot read EXR: %s", file, log::printable(e.what()).c_str());
     }
 }
+
+}  // namespace prism::image::detail
+
+namespace prism::image {
+
+Result<ExrChannels> decodeExrChannels(std::span<const uint8_t> bytes, const std::string& name) {
+    const char* file = name.c_str();
+    if (bytes.empty()) return fail("%s: empty file", file);
+    if (detectFormat(bytes) != FileFormat::Exr) return fail("%s: not an EXR file (wrong magic number)", file);
+    PRISM_TRY(detail::checkExrHeader(bytes, name));
+    detail::limitOpenExr();
+    try {
+        detail::MemoryIStream stream(bytes, name);
+        Imf::InputFile in(stream);
+        const Imf::Header& header = in.header();
+        const Imath::Box2i dw = header.dataWindow(), disp = header.displayWindow();
+        const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+        PRISM_TRY(detail::checkImageSize(name, w, h));
+        const int64_t dispW = int64_t(disp.max.x) - disp.min.x + 1, dispH = int64_t(disp.max.y) - disp.min.y + 1;
+        PRISM_TRY(detail::checkImageSize(name, dispW, dispH));
+
+        const Imf::ChannelList& list = header.channels();
+        std::vector<std::string> names;
+        const bool grey = !list.findChannel("R") && !list.findChannel("G") && !list.findChannel("B") &&
+                          list.findChannel("Y");
+        static const std::vector<std::string> kGrey = {"Y", "A"}, kColour = {"R", "G", "B", "A"};
+        for (const std::string& c : grey ? kGrey : kColour)
+            if (list.findChannel(c)) names.push_back(c);
+        for (auto it = list.begin(); it != list.end(); ++it)
+            if (std::find(names.begin(), names.end(), it.name()) == names.end()) names.push_back(it.name());
+
+        ExrChannels out;
+        out.width = uint32_t(dispW), out.height = uint32_t(dispH);
+        std::vector<std::vector<float>> stored(names.size(), std::vector<float>(size_t(w) * size_t(h)));
+        Imf::FrameBuffer fb;
+        for (size_t i = 0; i < names.size(); ++i) {
+            const Imf::Channel* c = list.findChannel(names[i]);
+            if (c->xSampling != 1 || c->ySampling != 1)
+                return fail("%s: subsampled EXR channel %s is not supported", file, log::printable(names[i]).c_str());
+            if (c->type != Imf::HALF) out.sourceBits = 32;
+            if (c->type == Imf::UINT) out.sourceFloat = false;
+            fb.insert(names[i], Imf::Slice::Make(Imf::FLOAT, stored[i].data(), dw, sizeof(float),
+                                                 sizeof(float) * size_t(w), 1, 1, 0.0));
+        }
+        in.setFrameBuffer(fb);
+        in.readPixels(dw.min.y, dw.max.y);
+        // The display window, 0 outside the data window (as decodeExr frames the colour channels).
+        for (size_t i = 0; i < names.size(); ++i) {
+            ExrChannel& channel = out.channels.emplace_back();
+            channel.name = names[i];
+            if (disp == dw) {
+                channel.values = std::move(stored[i]);
+                continue;
+            }
+            channel.values.assign(size_t(dispW) * size_t(dispH), 0.0f);
+            for (int64_t y = std::max(dw.min.y, disp.min.y); y <= std::min(dw.max.y, disp.max.y); ++y)
+                for (int64_t x = std::max(dw.min.x, disp.min.x); x <= std::min(dw.max.x, disp.max.x); ++x)
+                    channel.values[size_t(y - disp.min.y) * size_t(dispW) + size_t(x - disp.min.x)] =
+                        stored[i][size_t(y - dw.min.y) * size_t(w) + size_t(x - dw.min.x)];
+        }
+        return out;
+    } catch (const std::exception& e) {
+        return fail("%s: cannot read EXR: %s", file, log::printable(e.what()).c_str());
+    }
+}
+
+}  // namespace prism::image
+
+namespace prism::image::detail {
 
 Result<std::vector<uint8_t>> encodeExr(const Image& image, const ExrOptions& options, const std::string& name) {
     const char* file = name.c_str();

@@ -86,7 +86,7 @@ Result<LoadedImage> decodeImage(std::span<const uint8_t> bytes, const std::strin
     if (!loaded) return loaded;
     LoadedImage& result = *loaded;
     result.format = format;
-    result.badPixels = clampBadPixels(result.image);
+    result.badPixels = options.clampBadPixels ? clampBadPixels(result.image) : 0;
     if (result.badPixels && options.warnBadPixels)
         PRISM_WARN("%s: %llu bad pixels (%s)", name.c_str(), (unsigned long long)result.badPixels, kBadPixelRule);
     if (options.srgbToLinear && (format == FileFormat::Png || format == FileFormat::Jpeg)) {

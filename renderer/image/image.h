@@ -53,6 +53,9 @@ struct ReadOptions {
     uint32_t channels = 0;      // 0: as the file has them (EXR: always RGBA); 1..4: converted (convertChannels)
     uint32_t level = 0, layer = 0, face = 0;  // KTX2: which image of the texture (out of range: an error)
     bool warnBadPixels = true;  // log the bad-pixel warning (false: the caller reports LoadedImage::badPixels)
+    // false: the samples as stored, NaN, Inf, negative and huge ones too (badPixels is then 0), for inspection
+    // (prism-image info); the clamp is for inputs that are summed (environments) or shaded.
+    bool clampBadPixels = true;
 };
 
 struct LoadedImage {
@@ -92,6 +95,17 @@ struct ExrOptions {
 };
 // 1 channel -> Y, 2 -> Y A, 3 -> R G B, 4 -> R G B A.
 Status writeExr(const fs::path& path, const Image& image, const ExrOptions& options = {});
+
+// Every channel of an EXR file as stored (readImage keeps R, G, B, A or Y and clamps bad samples): the colour
+// channels first (R G B A, or Y A, those the file has), then the others in the file's (alphabetical) order, each
+// over the display window as readImage frames it, with no clamping.
+struct ExrChannels {
+    uint32_t width = 0, height = 0;
+    uint32_t sourceBits = 16;   // 32 when any channel is float or uint
+    bool sourceFloat = true;    // false when any channel is uint
+    std::vector<ExrChannel> channels;
+};
+Result<ExrChannels> decodeExrChannels(std::span<const uint8_t> bytes, const std::string& name);
 
 // Radiance RGBE, uncompressed scanlines. Grey is replicated, alpha dropped, bad and negative values become 0.
 Status writeHdr(const fs::path& path, const Image& image);

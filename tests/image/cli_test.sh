@@ -99,6 +99,63 @@ grep -q '"max": 255' out.txt || fail "hdr -> ktx2 -> hdr lost the 255: $(cat out
 expect_ok convert good16.png good.png --srgb
 expect_ok info good.png
 
+# --- info reports the file as it is: every EXR channel, finite values beyond 1e20 ---
+# write_exr FILE W H NAME=v,v,... ...: an uncompressed scanline EXR of 32-bit float channels (given in any order;
+# stored sorted, as OpenEXR requires), "nan" and "inf" allowed.
+write_exr() {
+  python3 - "$@" <<'PY'
+import struct, sys
+path, w, h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+chans = sorted((a.split("=")[0], [float(v) for v in a.split("=")[1].split(",")]) for a in sys.argv[4:])
+def attr(name, kind, data): return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(data)) + data
+chlist = b"".join(n.encode() + b"\0" + struct.pack("<iB3xii", 2, 0, 1, 1) for n, _ in chans) + b"\0"
+box = struct.pack("<iiii", 0, 0, w - 1, h - 1)
+head = struct.pack("<ii", 20000630, 2) + attr("channels", "chlist", chlist) + attr("compression", "compression", b"\0") \
+    + attr("dataWindow", "box2i", box) + attr("displayWindow", "box2i", box) + attr("lineOrder", "lineOrder", b"\0") \
+    + attr("pixelAspectRatio", "float", struct.pack("<f", 1)) + attr("screenWindowCenter", "v2f", struct.pack("<ff", 0, 0)) \
+    + attr("screenWindowWidth", "float", struct.pack("<f", 1)) + b"\0"
+lines = [b"".join(struct.pack("<%df" % w, *v[y * w:(y + 1) * w]) for _, v in chans) for y in range(h)]
+offset, table = len(head) + 8 * h, b""
+for line in lines: table += struct.pack("<Q", offset); offset += 8 + len(line)
+open(path, "wb").write(head + table + b"".join(struct.pack("<ii", y, len(l)) + l for y, l in enumerate(lines)))
+PY
+}
+write_exr bgr.exr 2 1 B=0.25,0.5 G=2,3 R=4,5
+expect_ok info bgr.exr
+grep -q "^bgr.exr: EXR, 2x1, 3 channels, 32-bit float" out.txt || fail "info bgr.exr: not 3 channels: $(cat out.txt)"
+grep -q "^  B: min 0.25 max 0.5 mean 0.375" out.txt || fail "info bgr.exr: B: $(cat out.txt)"
+! grep -q "^  A:" out.txt || fail "info bgr.exr: an alpha the file does not hold: $(cat out.txt)"
+# A render's EXR with --exr-layers: the layers' channels are there too, with their statistics.
+write_exr layers.exr 2 1 R=1,1 G=1,1 B=1,1 A=1,0.5 Z=3,7 N.X=-1,1 albedo.R=0.5,0.5
+expect_ok info layers.exr --json
+python3 - out.txt <<'PY' || fail "info --json of a layered EXR: $(cat out.txt)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["channels"] == 7 and j["channelNames"] == ["R", "G", "B", "A", "N.X", "Z", "albedo.R"], j["channelNames"]
+z = j["stats"][5]
+assert z["name"] == "Z" and z["min"] == 3 and z["max"] == 7 and z["mean"] == 5, z
+assert j["stats"][4]["min"] == -1 and j["badPixels"] == 0 and j["negativePixels"] == 1, j
+PY
+expect_ok info layers.exr
+grep -q "^  Z: min 3 max 7 mean 5" out.txt || fail "info layers.exr: no Z: $(cat out.txt)"
+grep -q "^  albedo.R: min 0.5 max 0.5" out.txt || fail "info layers.exr: no albedo.R: $(cat out.txt)"
+# Finite values beyond 1e20 are the file's (an --exr-float render at --exposure 64 holds them): not "bad
+# pixels" clamped to 1e20; only NaN and Inf are bad, and no warning.
+write_exr big.exr 3 1 R=2.7e20,1,nan G=1,inf,1 B=1,1,-2
+expect_ok info big.exr --json
+[ ! -s err.txt ] || fail "info big.exr warned: $(cat err.txt)"
+python3 - out.txt <<'PY' || fail "info --json of values beyond 1e20: $(cat out.txt)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+r, g, b = j["stats"][:3]
+assert abs(r["max"] - 2.7e20) < 1e14 and r["nonFinite"] == 1 and r["mean"] > 1e20, r
+assert g["max"] == 1 and g["nonFinite"] == 1 and b["min"] == -2, (g, b)
+assert j["badPixels"] == 2 and j["negativePixels"] == 1, j
+PY
+expect_ok info big.exr
+grep -q "^  bad pixels (NaN/Inf): 2" out.txt && grep -q "^  R: min 1 max 2.7e+20" out.txt ||
+  fail "info big.exr: $(cat out.txt)"
+
 # --- compare ---
 # a.png: good.hdr clamped to [0,1] as 8-bit codes, (255 128 64) (255 255 255) / (0 0 0) (255 0 0); b.png the same
 # sRGB-encoded, which changes only the first pixel's G and B: 128 -> 188, 64 -> 137. Over the 12 samples:

@@ -26,25 +26,31 @@ constexpr const char* kTool = "prism-image";
 using namespace prism;
 using namespace prism::image;
 
+// Statistics of one channel over its finite samples; NaN and Inf are counted, not summed.
 struct ChannelStats {
-    float min = std::numeric_limits<float>::infinity(), max = -std::numeric_limits<float>::infinity();
-    double mean = 0.0;
+    std::string name;
+    float min = std::numeric_limits<float>::quiet_NaN(), max = std::numeric_limits<float>::quiet_NaN();
+    double mean = std::numeric_limits<double>::quiet_NaN();
+    uint64_t nonFinite = 0;
 };
 
-std::vector<ChannelStats> statistics(const Image& img) {
-    std::vector<ChannelStats> stats(img.channels);
-    const size_t pixels = size_t(img.width) * img.height;
-    for (uint32_t c = 0; c < img.channels; ++c) {
-        double sum = 0.0;
-        for (size_t p = 0; p < pixels; ++p) {
-            const float v = img.pixels[p * img.channels + c];
-            stats[c].min = std::min(stats[c].min, v);
-            stats[c].max = std::max(stats[c].max, v);
-            sum += v;
+// A channel of `pixels` samples at `values[i * stride]`.
+ChannelStats statistics(const std::string& name, const float* values, size_t pixels, size_t stride) {
+    ChannelStats s;
+    s.name = name;
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    double sum = 0.0;
+    size_t finite = 0;
+    for (size_t p = 0; p < pixels; ++p) {
+        const float v = values[p * stride];
+        if (!std::isfinite(v)) {
+            ++s.nonFinite;
+            continue;
         }
-        stats[c].mean = pixels ? sum / double(pixels) : 0.0;
+        lo = std::min(lo, v), hi = std::max(hi, v), sum += v, ++finite;
     }
-    return stats;
+    if (finite) s.min = lo, s.max = hi, s.mean = sum / double(finite);
+    return s;
 }
 
 // `code`: kExitError, or kExitUsage for an output type or option value it cannot take (as in prism-render).
@@ -52,49 +58,97 @@ int error(const std::string& message, int code = app::kExitError) {
     return app::printError(kTool, message, code);
 }
 
+// The file's own values: no bad-pixel clamp (readImage's is for environments, whose sums it keeps finite), and
+// every channel an EXR holds (readImage keeps its colour channels).
 int info(const std::string& path, bool json) {
     auto bytes = readFile(path);
     if (!bytes) return error(bytes.error());
-    auto loaded = decodeImage(*bytes, path);
-    if (!loaded) return error(loaded.error());
+    const FileFormat format = detectFormat(*bytes);
+    uint32_t width = 0, height = 0, sourceBits = 0;
+    bool sourceFloat = false;
+    // Planar or interleaved: channel c's sample of pixel p is planes[c][p * stride].
+    std::vector<std::string> names;
+    std::vector<const float*> planes;
+    size_t stride = 1;
+    std::optional<ExrChannels> exr;
+    std::optional<LoadedImage> loaded;
     std::optional<Ktx2Texture> texture;
-    if (loaded->format == FileFormat::Ktx2) {
-        auto t = decodeKtx2(*bytes, path);
-        if (!t) return error(t.error());
-        texture = std::move(*t);
+    if (format == FileFormat::Exr) {
+        auto e = decodeExrChannels(*bytes, path);
+        if (!e) return error(e.error());
+        exr = std::move(*e);
+        width = exr->width, height = exr->height, sourceBits = exr->sourceBits, sourceFloat = exr->sourceFloat;
+        for (const ExrChannel& c : exr->channels) names.push_back(c.name), planes.push_back(c.values.data());
+    } else {
+        auto l = decodeImage(*bytes, path, {.clampBadPixels = false});
+        if (!l) return error(l.error());
+        loaded = std::move(*l);
+        if (loaded->format == FileFormat::Ktx2) {
+            auto t = decodeKtx2(*bytes, path);
+            if (!t) return error(t.error());
+            texture = std::move(*t);
+        }
+        const Image& img = loaded->image;
+        width = img.width, height = img.height, sourceBits = loaded->sourceBits, sourceFloat = loaded->sourceFloat;
+        static const char* kNames[5][4] = {{}, {"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
+        stride = img.channels;
+        for (uint32_t c = 0; c < img.channels; ++c) {
+            names.push_back(texture && img.channels == 2 ? (c ? "G" : "R") : kNames[img.channels][c]);
+            planes.push_back(img.pixels.data() + c);
+        }
     }
-    const Image& img = loaded->image;
-    const auto stats = statistics(img);
+    const size_t pixels = size_t(width) * height;
+    std::vector<ChannelStats> stats;
+    for (size_t c = 0; c < names.size(); ++c) stats.push_back(statistics(names[c], planes[c], pixels, stride));
+    // Pixels with a NaN or Inf sample (bad in any image), and with a negative one (legal in a float file, as
+    // below-black colour or a signed normal; reported apart).
+    uint64_t badPixels = 0, negativePixels = 0;
+    for (size_t p = 0; p < pixels; ++p) {
+        bool bad = false, negative = false;
+        for (size_t c = 0; c < planes.size(); ++c) {
+            const float v = planes[c][p * stride];
+            bad |= !std::isfinite(v);
+            negative |= v < 0.0f;
+        }
+        badPixels += bad, negativePixels += negative;
+    }
     if (json) {
         nlohmann::json j;
         j["file"] = path;
-        j["format"] = formatName(loaded->format);
-        j["width"] = img.width;
-        j["height"] = img.height;
-        j["channels"] = img.channels;
-        j["sourceBits"] = loaded->sourceBits;
-        j["sourceFloat"] = loaded->sourceFloat;
-        j["badPixels"] = loaded->badPixels;
-        for (const ChannelStats& s : stats) j["stats"].push_back({{"min", s.min}, {"max", s.max}, {"mean", s.mean}});
+        j["format"] = formatName(format);
+        j["width"] = width;
+        j["height"] = height;
+        j["channels"] = names.size();
+        j["channelNames"] = names;
+        j["sourceBits"] = sourceBits;
+        j["sourceFloat"] = sourceFloat;
+        j["badPixels"] = badPixels;
+        j["negativePixels"] = negativePixels;
+        // min, max and mean of the finite samples (null when there are none).
+        for (const ChannelStats& s : stats)
+            j["stats"].push_back({{"name", s.name}, {"min", s.min}, {"max", s.max}, {"mean", s.mean},
+                                  {"nonFinite", s.nonFinite}});
         if (texture) {
             j["vkFormat"] = formatName(texture->format);
             j["levels"] = texture->levelCount();
             j["faces"] = texture->faces;
             j["layers"] = texture->layers;
         }
-        std::printf("%s\n", j.dump(2).c_str());
+        // A channel name need not be UTF-8: replaced, not an exception.
+        std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
         return 0;
     }
-    std::printf("%s: %s, %ux%u, %u channels, %u-bit %s\n", path.c_str(), formatName(loaded->format), img.width,
-                img.height, img.channels, loaded->sourceBits, loaded->sourceFloat ? "float" : "integer");
+    std::printf("%s: %s, %ux%u, %zu channels, %u-bit %s\n", path.c_str(), formatName(format), width, height,
+                names.size(), sourceBits, sourceFloat ? "float" : "integer");
     if (texture)
         std::printf("  KTX2 %s: %u levels, %u faces, %u layers (statistics of level 0, layer 0, face 0)\n",
                     formatName(texture->format), texture->levelCount(), texture->faces, texture->layers);
-    std::printf("  bad pixels: %llu\n", (unsigned long long)loaded->badPixels);
-    static const char* kNames[5][4] = {{}, {"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
-    for (uint32_t c = 0; c < img.channels; ++c) {
-        const char* name = texture && img.channels == 2 ? (c ? "G" : "R") : kNames[img.channels][c];
-        std::printf("  %s: min %g max %g mean %g\n", name, stats[c].min, stats[c].max, stats[c].mean);
+    std::printf("  bad pixels (NaN/Inf): %llu\n", (unsigned long long)badPixels);
+    if (negativePixels) std::printf("  pixels with a negative sample: %llu\n", (unsigned long long)negativePixels);
+    for (const ChannelStats& s : stats) {
+        std::printf("  %s: min %g max %g mean %g", log::printable(s.name).c_str(), s.min, s.max, s.mean);
+        if (s.nonFinite) std::printf(" (%llu NaN/Inf samples left out)", (unsigned long long)s.nonFinite);
+        std::printf("\n");
     }
     return 0;
 }
