@@ -21,6 +21,7 @@
 #include "core/log.h"
 #include "core/temp_paths.h"
 #include "ibl/preview.h"
+#include "image/image.h"
 #include "image/ktx2.h"
 #include "image/pack.h"
 #include "shared/sheen.h"
@@ -358,8 +359,20 @@ Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
     const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
     std::error_code ec;
     const auto parentStatus = fs::status(parent, ec);
-    if (!fs::exists(parentStatus))
+    if (!fs::exists(parentStatus)) {
+        // A file where a directory of the path should be (PRISM_CACHE_DIR naming a file) is the cause to name,
+        // not the missing directory below it.
+        for (fs::path up = parent.parent_path(); !up.empty(); up = up.parent_path()) {
+            const auto upStatus = fs::status(up, ec);
+            if (fs::exists(upStatus)) {
+                if (!fs::is_directory(upStatus))
+                    return fail("%s: %s is a file, not a directory", out.c_str(), up.c_str());
+                break;
+            }
+            if (up == up.parent_path()) break;
+        }
         return fail("%s: parent directory %s does not exist", out.c_str(), parent.c_str());
+    }
     // The temporaries' names fit where DIR's does (core/files.h siblingPath); the last rename needs DIR's own.
     if (!nameFits(parent, name))
         return fail("%s: cannot create the output directory in %s: %s", out.c_str(), parent.c_str(),
@@ -653,7 +666,11 @@ public:
             return error(pointer + "/" + key, "expected a file name inside the bake directory, got '" + *s + "'");
         const fs::path full = dir / name;
         std::error_code ec;
-        if (!fs::is_regular_file(full, ec)) return error(pointer + "/" + key, full.string() + " does not exist");
+        const auto status = fs::status(full, ec);
+        if (fs::is_directory(status)) return error(pointer + "/" + key, full.string() + " is a directory, not a file");
+        if (fs::exists(status) && !fs::is_regular_file(status))
+            return error(pointer + "/" + key, full.string() + " is not a regular file");
+        if (!fs::is_regular_file(status)) return error(pointer + "/" + key, full.string() + " does not exist");
         return full;
     }
 
@@ -806,6 +823,10 @@ CubeMips toCube(const image::Ktx2Texture& t) {
 Result<Manifest> readManifest(const fs::path& path) {
     auto bytes = readFile(path);
     if (!bytes) return std::move(bytes).takeError();
+    // An image in the manifest's place is named as one (it had failed as JSON: "line 1 column 1 ..."), as a
+    // scene file's loader names one.
+    if (const std::string image = image::describeImageFile(*bytes, path); !image.empty())
+        return fail("%s: is %s, not an ibl.json manifest", path.c_str(), image.c_str());
     Json j;
     DuplicateKeys duplicates;  // a hand-edited manifest may repeat a key: the last value is used, with a warning
     try {

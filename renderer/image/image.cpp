@@ -62,6 +62,14 @@ FileFormat formatFromExtension(const fs::path& path) {
     return FileFormat::Unknown;
 }
 
+std::string describeImageFile(std::span<const uint8_t> bytes, const fs::path& name) {
+    FileFormat f = detectFormat(bytes);
+    if (f == FileFormat::Unknown) f = formatFromExtension(name);
+    if (f == FileFormat::Unknown) return {};
+    const bool vowel = f == FileFormat::Hdr || f == FileFormat::Exr;  // "an HDR", "an EXR"
+    return std::string(vowel ? "an " : "a ") + formatName(f) + " image";
+}
+
 Result<LoadedImage> decodeImage(std::span<const uint8_t> bytes, const std::string& name,
                                 const ReadOptions& options) {
     if (bytes.empty()) return fail("%s: empty file", name.c_str());

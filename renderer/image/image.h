@@ -41,6 +41,10 @@ enum class FileFormat { Unknown, Hdr, Png, Jpeg, Exr, Ktx2 };
 const char* formatName(FileFormat format);              // "HDR", "PNG", ...
 FileFormat detectFormat(std::span<const uint8_t> bytes);  // by magic number; Unknown if none matches
 FileFormat formatFromExtension(const fs::path& path);     // by extension (case-insensitive); for writers
+// "an EXR image" when a file's bytes (by magic number) or else its name (by extension) make it an image of a
+// supported format, "" otherwise: the JSON readers (scene files, ibl.json) name an image given in their place
+// as one rather than fail as JSON ("line 1 column 1: syntax error").
+std::string describeImageFile(std::span<const uint8_t> bytes, const fs::path& name);
 
 // Whether a JPEG's markers run from its start-of-image to an end-of-image marker within `bytes` (false: the file
 // ends inside it). stb_image decodes a truncated JPEG without a word, the missing rows from zeros, so the

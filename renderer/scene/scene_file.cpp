@@ -732,16 +732,14 @@ Result<Scene> loadScene(const fs::path& path, const LoadOptions& options) {
         scene.camera = frameBounds(scene.model.bounds(), float(scene.render.width) / float(scene.render.height));
         return scene;
     }
-    // An image in a scene's place (`prism-render sky.hdr`) is named as one, rather than failing as JSON
-    // ("syntax error ... last read: '#'").
-    if (const image::FileFormat f = image::formatFromExtension(path);
-        f != image::FileFormat::Unknown && fs::is_regular_file(path, ec))
-        return fail("%s: is a%s %s image, not a scene file (.json) or a glTF model (.gltf/.glb); an environment goes "
-                    "in a scene's \"environment\" (or drop it on the --window)",
-                    path.c_str(), f == image::FileFormat::Hdr || f == image::FileFormat::Exr ? "n" : "",
-                    image::formatName(f));
     auto bytes = readFile(path);
     if (!bytes) return std::move(bytes).takeError();
+    // An image in a scene's place (`prism-render sky.hdr`) is named as one, rather than failing as JSON
+    // ("syntax error ... last read: '#'").
+    if (const std::string image = image::describeImageFile(*bytes, path); !image.empty())
+        return fail("%s: is %s, not a scene file (.json) or a glTF model (.gltf/.glb); an environment goes in a "
+                    "scene's \"environment\" (or drop it on the --window)",
+                    path.c_str(), image.c_str());
     return parseScene(std::string(bytes->begin(), bytes->end()), path, options);
 }
 

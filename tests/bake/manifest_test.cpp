@@ -366,6 +366,22 @@ TEST(ReadManifest, ErrorsNameTheFileAndTheJsonPath) {
     EXPECT_NE(gone.error().find("/irradiance/file: " + (dir / "irradiance.ktx2").string() + " does not exist"),
               std::string::npos)
         << gone.error();
+    // A directory there is one, not a file that "does not exist" (irradiance.ktx2 is gone: its entry is the one).
+    Json dot = Json::parse(good);
+    dot["irradiance"]["file"] = ".";
+    spit(dir / "ibl.json", dot.dump(2));
+    auto directory = readManifest(dir / "ibl.json");
+    ASSERT_FALSE(directory);
+    EXPECT_EQ(directory.error(), path + ": /irradiance/file: " + (dir / ".").string() + " is a directory, not a file");
+    // An image in the manifest's place is named as one (it had failed as JSON at line 1 column 1).
+    ASSERT_TRUE(image::writeExr(dir / "ok.exr", image::Image(4, 2, 3, 1.0f)));
+    auto exr = readManifest(dir / "ok.exr");
+    ASSERT_FALSE(exr);
+    EXPECT_EQ(exr.error(), (dir / "ok.exr").string() + ": is an EXR image, not an ibl.json manifest");
+    spit(dir / "sky.hdr", "#?RADIANCE\n");
+    auto hdr = readManifest(dir / "sky.hdr");
+    ASSERT_FALSE(hdr);
+    EXPECT_EQ(hdr.error(), (dir / "sky.hdr").string() + ": is an HDR image, not an ibl.json manifest");
 }
 
 // A hand-edited manifest whose object repeats a key: one warning naming the keys by JSON pointer, and the
@@ -475,6 +491,16 @@ TEST(CheckOutputDirectory, AcceptsNewEmptyOrBakeDirectoriesOnly) {
     EXPECT_TRUE(checkOutputDirectory(root / "existing"));
     EXPECT_FALSE(checkOutputDirectory("."));
     EXPECT_FALSE(checkOutputDirectory(root / "a" / "b"));
+    auto missingParent = checkOutputDirectory(root / "a" / "b");
+    EXPECT_EQ(missingParent.error(), (root / "a" / "b").string() + ": parent directory " + (root / "a").string() +
+                                         " does not exist");
+    // A file where a directory of the path should be (PRISM_CACHE_DIR naming a file) is the cause named: it had
+    // said that the directory below it does not exist.
+    spit(root / "plain", "x");
+    auto underFile = checkOutputDirectory(root / "plain" / "ibl" / "entry");
+    ASSERT_FALSE(underFile);
+    EXPECT_EQ(underFile.error(), (root / "plain" / "ibl" / "entry").string() + ": " + (root / "plain").string() +
+                                     " is a file, not a directory");
     // Replaced whole, so only an empty directory or an earlier bake, never one that holds the input.
     fs::create_directories(root / "user");
     spit(root / "user" / "notes.txt", "keep");

@@ -192,6 +192,16 @@ expect_error 1 "BoxTextured.gltf" out.png -- "$assimp/MissingBin/BoxTextured.glt
 # A schema-valid scene whose shapes would fill 23 GB is refused at load, before anything is generated.
 printf '{"models": [{"shape": "sphereGrid", "rows": 64, "columns": 64, "segments": 256}]}' > huge-grid.json
 expect_error 1 "huge-grid.json: /models/0: this sphereGrid makes 266338304 triangles" out.png -- huge-grid.json -o out.png
+# An image as the "ibl" environment is named as one (it had failed as JSON: "invalid JSON: line 1 column 1").
+printf '{"environment": {"ibl": "b.exr"}, "render": {"width": 16, "height": 16}}' > iblexr.json
+expect_error 1 "b.exr: is an EXR image, not an ibl.json manifest" out.png -- iblexr.json -o out.png
+# A cache directory that is a file: the warning names it (it had said that DIR/ibl "does not exist").
+: >cachefile
+printf '{"environment": {"uniform": 1}, "render": {"width": 16, "height": 16}}' > uniform.json
+PRISM_CACHE_DIR=$dir/cachefile expect_ok uniform.json -o out.png
+grep -q "cannot write the BRDF LUT cache: .*: $dir/cachefile is a file, not a directory" err.txt ||
+  fail "PRISM_CACHE_DIR naming a file: $(cat err.txt)"
+rm -f out.png
 printf '{"environment": {"hdr": "nope.hdr"}}' > nohdr.json
 expect_error 1 "nope.hdr" out.png -- nohdr.json -o out.png
 head -c 100 /usr/share/blender/datafiles/studiolights/world/studio.exr > trunc.exr
