@@ -42,7 +42,9 @@ usage_checks() {
 
   # Usage errors: exit 2, one line.
   expect_error 2 "--out DIR is required" - -- "$studio"
-  expect_error 2 "--out DIR is required" - --
+  # Neither given: both named (it had said only "--out DIR is required").
+  expect_error 2 "ENV and --out DIR are required: prism-bake ENV --out DIR (or prism-bake --lut-only --out DIR)" - --
+  expect_error 2 "--out DIR is required" - -- --lut-only
   expect_error 2 "ENV is required" - -- --out x
   expect_error 2 "--lut-only takes no ENV" - -- "$studio" --lut-only --out x
   for opt in "--size 64" "--irradiance-size 16" "--rotate 90" "--format rgba32f"; do

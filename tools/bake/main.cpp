@@ -328,6 +328,10 @@ int main(int argc, char** argv) {
             if (auto s = app::printDeviceList(stdout, o.json); !s) return app::printError(kTool, vulkanError(s.error()));
             return 0;
         }
+        // Nothing given: both are missing, and saying only "--out DIR is required" hid the ENV.
+        if (o.out.empty() && o.env.empty() && !o.lutOnly)
+            return app::printError(kTool, "ENV and --out DIR are required: prism-bake ENV --out DIR (or "
+                                          "prism-bake --lut-only --out DIR)", app::kExitUsage);
         if (o.out.empty()) return app::printError(kTool, "--out DIR is required", app::kExitUsage);
         if (o.lutOnly && !o.env.empty())
             return app::printError(kTool, "--lut-only takes no ENV (" + o.env + ")", app::kExitUsage);
