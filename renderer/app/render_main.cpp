@@ -411,6 +411,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Renders a scene file (.json) or a glTF 2.0 model (.gltf/.glb) to PNG or EXR with the forward PBR "
                  "renderer.",
                  kTool};
+    app.set_version_flag("--version", std::string(kTool) + " " + PRISM_VERSION);  // as prism-bake's
     // Required unless --list-devices (checked after parsing, as prism-bake's ENV).
     app.add_option("scene", o.scene, "Scene file (.json, see README) or glTF model (.gltf/.glb); required")
         ->check(app::nonEmpty());

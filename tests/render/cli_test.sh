@@ -23,6 +23,10 @@ if [ "$mode" = usage ]; then
              --script --shader-dir --no-vsync --wireframe --debug; do
     grep -qF -- "$opt" out.txt || fail "--help does not document $opt"
   done
+  # --version as prism-bake's (it had been a usage error, exit 2).
+  run --version
+  [ "$rc" -eq 0 ] && grep -qx 'prism-render [0-9][0-9.]*' out.txt && [ ! -s err.txt ] ||
+    fail "--version: exit $rc: $(cat out.txt err.txt)"
   expect_error 2 "scene is required (see --help)" - --
   expect_error 2 "scene is required (see --help)" - -- --json
   expect_error 2 "--nope" - -- --nope x.json
