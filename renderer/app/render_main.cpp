@@ -328,6 +328,10 @@ int run(const Options& o, Clock::time_point start) {
     Status written = format == image::FileFormat::Png ? image::writePng(output, last.ldr)
                                                       : image::writeExr(output, last.hdr, exr);
     if (!written) return app::printError(tool, written.error());
+    // Still written (the background is a picture), but not in silence: an empty image with exit 0 had said
+    // nothing. Once the picture is written, so that an error stays the one line on stderr.
+    if (const std::string why = scene::nothingToDraw(s.model); !why.empty())
+        PRISM_WARN("%s: nothing to draw: %s; the image is the background alone", o.scene.c_str(), why.c_str());
     const double writeMs = msSince(writeStart);
     const double wallMs = msSince(start);
 

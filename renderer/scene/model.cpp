@@ -1,5 +1,8 @@
 #include "scene/model.h"
 
+#include <algorithm>
+#include <glm/geometric.hpp>
+
 namespace prism::scene {
 
 void Bounds::extend(const Bounds& b, const glm::mat4& m) {
@@ -22,6 +25,24 @@ size_t Model::triangleCount() const {
     for (const Instance& inst : instances)
         for (const Primitive& p : meshes[inst.mesh].primitives) n += p.indices.size() / 3;
     return n;
+}
+
+std::string nothingToDraw(const Model& model) {
+    if (model.meshes.empty()) return "no meshes";
+    if (model.instances.empty())
+        return std::to_string(model.meshes.size()) + (model.meshes.size() == 1 ? " mesh" : " meshes") +
+               ", but no node places one";
+    if (model.triangleCount() == 0) return "the meshes have no triangles";
+    // A linear map of rank 2 or 3 keeps some triangle's area; rank 0 or 1 (every cross product of two columns
+    // zero) makes every triangle a point or a line.
+    const bool allFlat = std::all_of(model.instances.begin(), model.instances.end(), [](const Instance& inst) {
+        const glm::mat3 m(inst.world);
+        return glm::cross(m[0], m[1]) == glm::vec3(0) && glm::cross(m[1], m[2]) == glm::vec3(0) &&
+               glm::cross(m[2], m[0]) == glm::vec3(0);
+    });
+    if (allFlat)
+        return model.instances.size() == 1 ? "its one model is scaled to zero" : "every model is scaled to zero";
+    return {};
 }
 
 std::string checkWorldReach(const Bounds& bounds) {

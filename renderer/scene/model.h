@@ -221,6 +221,11 @@ inline constexpr float kMaxWorldCoordinate = 1e18f;
 // Empty when `bounds` is within kMaxWorldCoordinate, else the problem ("reaches 1e+20 in world space, ...").
 std::string checkWorldReach(const Bounds& bounds);
 
+// Why the model draws nothing, or "" when it may draw something: no mesh, no node that places one (a glTF scene
+// without nodes), no triangles, or every instance scaled to zero (or to a line: its triangles have no area).
+// A cheap check of the model alone; a camera that looks away is not caught.
+std::string nothingToDraw(const Model& model);
+
 // Moves `src` into `dst` with every index offset and every world transform (instances, lights, cameras)
 // premultiplied by `transform`.
 void appendModel(Model& dst, Model&& src, const glm::mat4& transform);

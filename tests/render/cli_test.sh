@@ -62,6 +62,18 @@ expect_ok warn.json -o w.png
 grep -q "^prism-render: warning: .*colour" err.txt || fail "no warning for an unknown key: $(cat err.txt)"
 expect_ok warn.json -o w.png -q
 [ ! -s err.txt ] || fail "-q printed a warning: $(cat err.txt)"
+# A render that draws nothing says so (it had been silent, exit 0), and still writes the picture.
+printf '{"models": [{"shape": "sphere", "scale": [0, 0, 0]}], "render": {"width": 16, "height": 16}}\n' >zero.json
+for case in "$assimp/TestNoRootNode/SceneWithoutNodes.gltf:no meshes" warn.json:"no meshes" \
+            "zero.json:its one model is scaled to zero"; do
+  rm -f nothing.png
+  expect_ok "${case%%:*}" -o nothing.png --size 16x16
+  grep -qF "prism-render: warning: ${case%%:*}: nothing to draw: ${case#*:}" err.txt ||
+    fail "${case%%:*}: no 'nothing to draw' warning: $(cat err.txt)"
+  [ "$(png_size nothing.png 2>/dev/null)" = 16x16 ] || fail "${case%%:*}: no 16x16 picture written"
+done
+expect_ok "$scene" -o w.png --size 16x16
+! grep -q "nothing to draw" err.txt || fail "the default scene: 'nothing to draw': $(cat err.txt)"
 expect_ok "$scene" -o b.exr --size 96x64 --msaa 1 -q
 head -c 4 b.exr | od -An -tx1 | grep -q "76 2f 31 01" || fail "b.exr is not an OpenEXR file"
 expect_ok "$scene" -o f.exr --size 96x64 --msaa 1 --exr-float -q

@@ -118,6 +118,24 @@ TEST(SceneFile, AnEmptyDocumentGetsEveryDefault) {
     EXPECT_NEAR(eye.x, 0.0f, kEps);
 }
 
+// What prism-render warns of (it had rendered an empty picture in silence): the reason, or "" when something may
+// be drawn; a model flattened to a plane (rank 2) still draws, one scaled to a point or a line does not.
+TEST(SceneFile, NothingToDrawNamesWhy) {
+    EXPECT_EQ(nothingToDraw(mustParse("{}").model), "no meshes");
+    EXPECT_EQ(nothingToDraw(mustParse(R"({"models": [{"shape": "sphere", "scale": [0, 0, 0]}]})").model),
+              "its one model is scaled to zero");
+    EXPECT_EQ(nothingToDraw(mustParse(R"({"models": [{"shape": "cube", "scale": [0, 0, 0]},
+                                                      {"shape": "sphere", "scale": [0, 3, 0]}]})").model),
+              "every model is scaled to zero");
+    EXPECT_EQ(nothingToDraw(mustParse(R"({"models": [{"shape": "sphere"}]})").model), "");
+    EXPECT_EQ(nothingToDraw(mustParse(R"({"models": [{"shape": "cube", "scale": [1, 1, 0]}]})").model), "");
+    EXPECT_EQ(nothingToDraw(mustParse(R"({"models": [{"shape": "cube", "scale": [0, 0, 0]},
+                                                      {"shape": "plane"}]})").model), "");
+    Model placedNowhere;
+    placedNowhere.meshes.resize(2);
+    EXPECT_EQ(nothingToDraw(placedNowhere), "2 meshes, but no node places one");
+}
+
 TEST(SceneFile, RelativePathsResolveAgainstTheSceneFilesDirectory) {
     ScratchDir dir;
     dir.write("assets/model.gltf", "{}");
