@@ -635,6 +635,11 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         }
     if (wireframe && !extras_->wireframe) wireframe = false;  // no fillModeNonSolid
     fd.frame.counts.y = debug ? options.debugView : gpu::kDebugNone;
+    // A data view (a material input, a normal, depth, the shadow visibility) shows its values as they are:
+    // no exposure and no tone curve, which had made a base-colour view under ACES at +2 EV no base colour. The
+    // ibl-only and direct-only views are images of light, exposed and tone-mapped as the image is.
+    const bool dataView = debug && options.debugView != gpu::kDebugIblOnly && options.debugView != gpu::kDebugDirectOnly;
+    if (dataView) fd.frame.exposure.x = 1.0f;
     ensureShadowLayers(uint32_t(fd.shadows.size()));
     std::memcpy(frameUbo.mapped(), &fd.frame, sizeof(gpu::Frame));
     ShadowKey shadowKey{gs.id(), {}};
@@ -832,7 +837,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     const VkRenderingInfo ci = renderingInfo(width_, height_, outs, nullptr);
     vkCmdBeginRendering(cmd, &ci);
     gpu::TonemapPush tp{};
-    tp.mapper = uint32_t(scene.render.tonemap);
+    tp.mapper = uint32_t(dataView ? scene::ToneMapper::None : scene.render.tonemap);
     const uint32_t fromUniforms = ~0u;  // the composite shader's unspecialised value
     // The full-screen triangle, drawn once per scissor rectangle.
     auto composite = [&](CompositeInput input, std::span<const VkRect2D> rects) {

@@ -95,6 +95,33 @@ TEST(DebugViews, WorldNormalsAreTheSignedNormalsOfTheSphere) {
     EXPECT_GT(hi.y, 0.8f);
 }
 
+TEST(DebugViews, DataViewsShowTheirValuesWithoutExposureOrToneCurve) {
+    // A base-colour view under ACES at +2 EV: the PNG holds the base colour, sRGB-encoded (it had been the
+    // colour times 4 through ACES, 0.93 for 0.5).
+    scene::Scene s = test::blankScene(64, 64);
+    scene::Material m;
+    m.baseColorFactor = {0.5f, 0.25f, 0.1f, 1};
+    scene::appendModel(s.model, scene::makeSphere(1.0f, 32, m), glm::mat4(1));
+    s.camera = test::frontOrtho(1.2f);
+    s.render.tonemap = scene::ToneMapper::Aces;
+    s.render.exposure = 2;
+    passes::RenderOptions ro;
+    ro.debugView = gpu::kDebugBaseColor;
+    const test::Rendered r = test::renderScene(s, true, ro);
+    ASSERT_FALSE(r.ldr.empty());
+    auto srgb = [](float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f; };
+    for (uint32_t c = 0; c < 3; ++c)
+        EXPECT_NEAR(r.ldr.at(32, 32, c), srgb(m.baseColorFactor[int(c)]), 1.0f / 255.0f) << "channel " << c;
+    // The ibl-only view is an image of light: exposed and tone-mapped as the image is.
+    s.environment.uniform = glm::vec3(0.2f);
+    ro.debugView = gpu::kDebugIblOnly;
+    const test::Rendered lit = test::renderScene(s, true, ro);
+    ro.debugView = gpu::kDebugNone;
+    const test::Rendered full = test::renderScene(s, true, ro);
+    ASSERT_FALSE(lit.ldr.empty() || full.ldr.empty());
+    EXPECT_NEAR(lit.ldr.at(32, 32, 0), full.ldr.at(32, 32, 0), 1.0f / 255.0f);
+}
+
 TEST(DebugViews, TangentNormalWithoutANormalMapIsFlat) {
     const test::Rendered r = renderView(litSpheres(), gpu::kDebugTangentNormal);
     ASSERT_FALSE(r.hdr.empty());
