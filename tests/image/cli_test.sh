@@ -25,6 +25,9 @@ printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n\x80\x40\x20\x81\x80\x8
 printf '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n\x80\x40\x20\x81\x80\x80\x80\x82' >row.hdr
 
 # --- Errors ---
+# --version as the other two tools' (it had been a usage error).
+expect_ok --version
+grep -qx "prism-image [0-9.]*" out.txt || fail "--version: $(cat out.txt err.txt)"
 expect_error 1 missing.exr out.png -- convert missing.exr out.png
 expect_error 1 empty.png out.exr -- convert empty.png out.exr
 expect_error 1 text.exr out.png -- convert text.exr out.png

@@ -285,6 +285,7 @@ int main(int argc, char** argv) {
     removeTemporariesOnSignal();  // Ctrl+C leaves no half-written output behind
     log::setProgram(kTool);  // warnings start with the tool's name, as its errors do
     CLI::App app{"prism-image: inspect, convert and compare HDR, PNG, JPEG, EXR and KTX2 images", kTool};
+    app.set_version_flag("--version", std::string(kTool) + " " + PRISM_VERSION);  // as prism-bake's and prism-render's
     app.require_subcommand(1);
 
     std::string infoFile;
