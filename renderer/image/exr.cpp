@@ -115,6 +115,17 @@ Imf::Compression toImf(ExrCompression c) {
     return Imf::ZIP_COMPRESSION;
 }
 
+// The pixels of `from` (the data window, `channels` interleaved floats a pixel) that lie in `to` (the display
+// window), copied to their place in `to`'s image; the rest of it is left as it is (0: OpenEXR's outside).
+void copyOverlap(const Imath::Box2i& from, const Imath::Box2i& to, uint32_t channels, const float* src, float* dst) {
+    const size_t fromW = size_t(int64_t(from.max.x) - from.min.x + 1), toW = size_t(int64_t(to.max.x) - to.min.x + 1);
+    for (int64_t y = std::max(from.min.y, to.min.y); y <= std::min(from.max.y, to.max.y); ++y)
+        for (int64_t x = std::max(from.min.x, to.min.x); x <= std::min(from.max.x, to.max.x); ++x)
+            for (uint32_t c = 0; c < channels; ++c)
+                dst[(size_t(y - to.min.y) * toW + size_t(x - to.min.x)) * channels + c] =
+                    src[(size_t(y - from.min.y) * fromW + size_t(x - from.min.x)) * channels + c];
+}
+
 }  // namespace
 
 Result<LoadedImage> decodeExr(std::span<const uint8_t> bytes, const std::string& name) {
@@ -176,11 +187,7 @@ Result<LoadedImage> decodeExr(std::span<const uint8_t> bytes, const std::string&
             const int64_t dispW = int64_t(disp.max.x) - disp.min.x + 1, dispH = int64_t(disp.max.y) - disp.min.y + 1;
             PRISM_TRY(checkImageSize(name, dispW, dispH));
             Image framed(uint32_t(dispW), uint32_t(dispH), 4, 0.0f);
-            for (int64_t y = std::max(dw.min.y, disp.min.y); y <= std::min(dw.max.y, disp.max.y); ++y)
-                for (int64_t x = std::max(dw.min.x, disp.min.x); x <= std::min(dw.max.x, disp.max.x); ++x)
-                    for (uint32_t c = 0; c < 4; ++c)
-                        framed.at(uint32_t(x - disp.min.x), uint32_t(y - disp.min.y), c) =
-                            result.image.at(uint32_t(x - dw.min.x), uint32_t(y - dw.min.y), c);
+            copyOverlap(dw, disp, 4, result.image.pixels.data(), framed.pixels.data());
             result.image = std::move(framed);
         }
         return result;
@@ -243,10 +250,7 @@ Result<ExrChannels> decodeExrChannels(std::span<const uint8_t> bytes, const std:
                 continue;
             }
             channel.values.assign(size_t(dispW) * size_t(dispH), 0.0f);
-            for (int64_t y = std::max(dw.min.y, disp.min.y); y <= std::min(dw.max.y, disp.max.y); ++y)
-                for (int64_t x = std::max(dw.min.x, disp.min.x); x <= std::min(dw.max.x, disp.max.x); ++x)
-                    channel.values[size_t(y - disp.min.y) * size_t(dispW) + size_t(x - disp.min.x)] =
-                        stored[i][size_t(y - dw.min.y) * size_t(w) + size_t(x - dw.min.x)];
+            detail::copyOverlap(dw, disp, 1, stored[i].data(), channel.values.data());
         }
         return out;
     } catch (const std::exception& e) {

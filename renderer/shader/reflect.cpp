@@ -360,8 +360,6 @@ Result<Reflection> merge(std::span<const Reflection> stages) {
     }
     if (compute) out.localSize = compute->localSize;
     if (vertex) out.vertexInputs = vertex->vertexInputs;
-    out.stageInputs = stages.front().stageInputs;
-    out.stageOutputs = stages.back().stageOutputs;
     return out;
 }
 

@@ -56,8 +56,8 @@ struct Reflection {
     PushConstants pushConstants;
     std::array<uint32_t, 3> localSize{};  // compute only, else zeros (spec-constant sizes: their defaults)
     std::vector<VertexInput> vertexInputs;  // vertex only, sorted by location; matrices take one per column
-    // Vertex and fragment stages, sorted by (location, component); after merge, the first stage's inputs and
-    // the last stage's outputs.
+    // A vertex or fragment stage's own, sorted by (location, component); merge() checks them against each other
+    // and keeps none.
     std::vector<InterfaceVariable> stageInputs, stageOutputs;
 
     const Binding* find(uint32_t set, uint32_t binding) const;  // nullptr if absent
