@@ -4,22 +4,25 @@
 
 namespace prism::window {
 
-FileWatcher::Entry FileWatcher::stat(const std::filesystem::path& path) {
-    Entry e;
-    e.path = path;
+FileWatcher::State FileWatcher::stat(const std::filesystem::path& path) {
+    State s;
     std::error_code ec;
-    e.mtime = std::filesystem::last_write_time(path, ec);
-    if (ec) return e;
-    e.size = std::filesystem::file_size(path, ec);
-    e.exists = !ec;
-    return e;
+    s.mtime = std::filesystem::last_write_time(path, ec);
+    if (ec) return s;
+    s.size = std::filesystem::file_size(path, ec);
+    s.exists = !ec;
+    return s;
+}
+
+void FileWatcher::add(const std::filesystem::path& path) {
+    if (std::any_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.path == path; })) return;
+    const State s = stat(path);
+    entries_.push_back({path, s, s});
 }
 
 void FileWatcher::watch(const std::vector<std::filesystem::path>& files) {
     entries_.clear();
-    for (const auto& f : files)
-        if (std::none_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.path == f; }))
-            entries_.push_back(stat(f));
+    for (const auto& f : files) add(f);
 }
 
 void FileWatcher::watchTree(const std::filesystem::path& dir, const std::vector<std::string>& extensions) {
@@ -28,9 +31,7 @@ void FileWatcher::watchTree(const std::filesystem::path& dir, const std::vector<
          !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
         if (!it->is_regular_file(ec)) continue;
         const std::string ext = it->path().extension().string();
-        if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) continue;
-        if (std::none_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.path == it->path(); }))
-            entries_.push_back(stat(it->path()));
+        if (std::find(extensions.begin(), extensions.end(), ext) != extensions.end()) add(it->path());
     }
 }
 
@@ -39,18 +40,23 @@ std::vector<std::filesystem::path> FileWatcher::poll(std::chrono::milliseconds i
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < interval) return changed;
     last_ = now;
-    for (Entry& e : entries_) {
-        Entry n = stat(e.path);
-        if (n.exists != e.exists || n.mtime != e.mtime || n.size != e.size) {
-            changed.push_back(e.path);
-            e = n;
+    bool moving = false;
+    for (Entry& e : entries_)
+        if (const State s = stat(e.path); s != e.seen) {
+            e.seen = s;
+            moving = true;
         }
-    }
+    if (moving) return changed;  // still being written: wait for a quiet poll
+    for (Entry& e : entries_)
+        if (e.seen != e.reported) {
+            changed.push_back(e.path);
+            e.reported = e.seen;
+        }
     return changed;
 }
 
 void FileWatcher::rebase() {
-    for (Entry& e : entries_) e = stat(e.path);
+    for (Entry& e : entries_) e.reported = e.seen = stat(e.path);
 }
 
 }  // namespace prism::window

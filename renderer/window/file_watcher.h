@@ -15,19 +15,28 @@ public:
     void watch(const std::vector<std::filesystem::path>& files);
     // Adds every file under `dir` (recursively) whose extension is one of `extensions` (".frag", ...).
     void watchTree(const std::filesystem::path& dir, const std::vector<std::string>& extensions);
-    // Files changed (or created, or removed) since the last call or watch(); at most every `interval`.
+    // Files changed (or created, or removed) since they were last reported or watch(); at most every `interval`.
+    // Reported only by a poll that saw no file change since the one before: an editor's save in several writes
+    // is then reloaded once, whole, and files saved together (a scene file and its HDR) are reported together
+    // (a script's waitReload had ended at the first of two reloads). So an edit is seen 1-2 intervals later.
     std::vector<std::filesystem::path> poll(std::chrono::milliseconds interval = std::chrono::milliseconds(200));
     // Takes the files' current state as the baseline (after the program wrote one of them itself).
     void rebase();
 
 private:
-    struct Entry {
-        std::filesystem::path path;
+    struct State {
         std::filesystem::file_time_type mtime{};
         uintmax_t size = 0;
         bool exists = false;
+        bool operator==(const State&) const = default;
     };
-    static Entry stat(const std::filesystem::path& path);
+    struct Entry {
+        std::filesystem::path path;
+        State reported;  // as last reported (or at watch() / rebase())
+        State seen;      // at the last poll
+    };
+    static State stat(const std::filesystem::path& path);
+    void add(const std::filesystem::path& path);
     std::vector<Entry> entries_;
     std::chrono::steady_clock::time_point last_{};
 };
