@@ -25,6 +25,7 @@
 #include "gpu/gpu_scene.h"
 #include "image/image.h"
 #include "passes/debug_views.h"
+#include "passes/frame_data.h"
 #include "passes/renderer.h"
 #include "shared/frame.h"
 #include "scene/scene_file.h"
@@ -330,8 +331,11 @@ int run(const Options& o, Clock::time_point start) {
     if (!written) return app::printError(tool, written.error());
     // Still written (the background is a picture), but not in silence: an empty image with exit 0 had said
     // nothing. Once the picture is written, so that an error stays the one line on stderr.
-    if (const std::string why = scene::nothingToDraw(s.model); !why.empty())
-        PRISM_WARN("%s: nothing to draw: %s; the image is the background alone", o.scene.c_str(), why.c_str());
+    std::string nothing = scene::nothingToDraw(s.model);
+    if (nothing.empty() && !passes::anythingInView(s, float(s.render.width) / float(s.render.height)))
+        nothing = "no model is in the camera's view";
+    if (!nothing.empty())
+        PRISM_WARN("%s: nothing to draw: %s; the image is the background alone", o.scene.c_str(), nothing.c_str());
     const double writeMs = msSince(writeStart);
     const double wallMs = msSince(start);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -40,6 +42,72 @@ std::array<glm::vec3, 8> visibleFrustum(const scene::Camera& cam, const glm::mat
         out[i] = glm::vec3(camWorld * glm::vec4(local, 1.0f));
     }
     return out;
+}
+
+// The box faces of 8 corners indexed by bits (x, y, z), as corner lists in order round each face: visibleFrustum's
+// corners and a transformed bounding box's alike.
+constexpr int kBoxFaces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 3, 7, 6}};
+
+// The nearest and farthest view depth of the primitives' (transformed) bounding boxes inside the view frustum
+// `frustum` (visibleFrustum's corners): the depth debug view's display range. The extremes of a convex body lie
+// at its vertices, and those of a box clipped by the frustum are its faces clipped by the frustum's planes
+// (corners, edges through planes, frustum edges through faces) plus the frustum's corners inside the box.
+// Boxes, not triangles: conservative for a curved mesh, exact for a flat one (a ground plane's box is the plane,
+// whose nearest visible point is where the view's lower edge meets it). Nothing when no box is in view.
+std::optional<glm::vec2> visibleDepthRange(const scene::Model& model, const glm::vec3& eye, const glm::vec3& forward,
+                            const std::array<glm::vec3, 8>& frustum) {
+    glm::vec3 centre(0);
+    for (const glm::vec3& c : frustum) centre += c * 0.125f;
+    std::vector<glm::vec4> planes;  // inward: dot(xyz, p) + w >= 0 inside
+    for (const auto& f : kBoxFaces) {
+        glm::vec3 n = glm::cross(frustum[f[1]] - frustum[f[0]], frustum[f[3]] - frustum[f[0]]);
+        if (glm::length(n) < 1e-20f) continue;  // a frustum of no depth: its other planes bound it
+        n = glm::normalize(n);
+        if (glm::dot(n, centre - frustum[f[0]]) < 0) n = -n;
+        planes.emplace_back(n, -glm::dot(n, frustum[f[0]]));
+    }
+    float lo = std::numeric_limits<float>::max(), hi = -lo;
+    auto take = [&](const glm::vec3& p) {
+        const float d = glm::dot(p - eye, forward);
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+    };
+    std::vector<glm::vec3> poly, next;
+    for (const scene::Instance& inst : model.instances)
+        for (const scene::Primitive& prim : model.meshes[inst.mesh].primitives) {
+            if (prim.bounds.empty()) continue;
+            std::array<glm::vec3, 8> box;
+            for (int i = 0; i < 8; ++i)
+                box[i] = glm::vec3(inst.world * glm::vec4((i & 1) ? prim.bounds.max.x : prim.bounds.min.x,
+                                                          (i & 2) ? prim.bounds.max.y : prim.bounds.min.y,
+                                                          (i & 4) ? prim.bounds.max.z : prim.bounds.min.z, 1.0f));
+            for (const auto& f : kBoxFaces) {  // Sutherland-Hodgman, plane by plane
+                poly.assign({box[f[0]], box[f[1]], box[f[2]], box[f[3]]});
+                for (const glm::vec4& pl : planes) {
+                    next.clear();
+                    for (size_t i = 0; i < poly.size(); ++i) {
+                        const glm::vec3 &a = poly[i], &b = poly[(i + 1) % poly.size()];
+                        const float da = glm::dot(glm::vec3(pl), a) + pl.w, db = glm::dot(glm::vec3(pl), b) + pl.w;
+                        if (da >= 0) next.push_back(a);
+                        if ((da >= 0) != (db >= 0)) next.push_back(a + (b - a) * (da / (da - db)));
+                    }
+                    poly.swap(next);
+                    if (poly.empty()) break;
+                }
+                for (const glm::vec3& p : poly) take(p);
+            }
+            // The frustum's corners inside the box (a camera inside a room's box): in the box's own frame.
+            const glm::mat4 toLocal = glm::inverse(inst.world);
+            const glm::vec3 pad = (prim.bounds.max - prim.bounds.min) * 1e-4f;
+            for (const glm::vec3& c : frustum) {
+                const glm::vec3 q(toLocal * glm::vec4(c, 1.0f));
+                if (glm::all(glm::greaterThanEqual(q, prim.bounds.min - pad)) &&
+                    glm::all(glm::lessThanEqual(q, prim.bounds.max + pad)))
+                    take(c);
+            }
+        }
+    if (lo > hi) return std::nullopt;
+    return glm::vec2(lo, hi);
 }
 
 // Directional light: an orthographic camera whose box holds every caster (the whole scene along the light) and,
@@ -154,6 +222,12 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
     const scene::Bounds bounds = scene.model.bounds();
     const std::array<glm::vec3, 8> visible =
         visibleFrustum(cam, camWorld, cam.aspectRatio > 0 ? cam.aspectRatio : aspect, bounds);
+    if (options.debugView == gpu::kDebugDepth) {
+        const glm::vec2 r = visibleDepthRange(scene.model, glm::vec3(f.cameraPos), glm::vec3(f.cameraDir), visible)
+                                .value_or(glm::vec2(0));
+        const float z0 = std::max(r.x, std::max(cam.znear, 0.0f));
+        f.depthRange = glm::vec4(z0, std::max(r.y, z0 * 1.0001f + 1e-6f), 0, 0);
+    }
     uint32_t n = 0;
     std::vector<std::string> unshadowed;  // casters past PRISM_MAX_SHADOWS: one warning names them all
     for (size_t i = 0; i < scene.model.lights.size(); ++i) {
@@ -200,6 +274,15 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
     }
     f.counts.x = n;
     return out;
+}
+
+bool anythingInView(const scene::Scene& scene, float aspect) {
+    const scene::Camera& cam = scene.camera;
+    const glm::mat4 camWorld = glm::inverse(scene::viewMatrix(cam));
+    const float a = cam.aspectRatio > 0 ? cam.aspectRatio : aspect;
+    const std::array<glm::vec3, 8> frustum = visibleFrustum(cam, camWorld, a, scene.model.bounds());
+    return visibleDepthRange(scene.model, glm::vec3(camWorld[3]), -glm::normalize(glm::vec3(camWorld[2])), frustum)
+        .has_value();
 }
 
 }  // namespace prism::passes

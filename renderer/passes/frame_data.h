@@ -42,4 +42,7 @@ struct FrameOptions {
 
 FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, const FrameOptions& options);
 
+// Whether any model's bounding box reaches into the camera's view (false: the camera looks away from them all).
+bool anythingInView(const scene::Scene& scene, float aspect);
+
 }  // namespace prism::passes

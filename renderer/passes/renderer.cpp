@@ -837,7 +837,8 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     const VkRenderingInfo ci = renderingInfo(width_, height_, outs, nullptr);
     vkCmdBeginRendering(cmd, &ci);
     gpu::TonemapPush tp{};
-    tp.mapper = uint32_t(dataView ? scene::ToneMapper::None : scene.render.tonemap);
+    tp.mapper = debug && options.debugView == gpu::kDebugDepth ? gpu::kCompositeDepthView
+                : uint32_t(dataView ? scene::ToneMapper::None : scene.render.tonemap);
     const uint32_t fromUniforms = ~0u;  // the composite shader's unspecialised value
     // The full-screen triangle, drawn once per scissor rectangle.
     auto composite = [&](CompositeInput input, std::span<const VkRect2D> rects) {

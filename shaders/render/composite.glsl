@@ -64,8 +64,32 @@ vec4 resolvedColor(ivec2 px) {
 #endif
 }
 
+// The depth debug view (mapper kCompositeDepthView): the resolved image holds the premultiplied view depth. The
+// HDR output keeps it raw (as the EXR layer Z, no background); the display gets the visible depth range
+// (Frame.depthRange) mapped white at the nearest to black at the farthest, and behind every surface: by inverse
+// depth (disparity, as reversed-Z stores it) through a perspective camera, so that a near model keeps its detail
+// in front of a far ground plane; linearly through an orthographic one.
+void depthView(vec4 color) {
+#ifdef PRISM_COMPOSITE_HDR
+    outHdr = color;
+#endif
+    const float a = clamp(color.a, 0.0, 1.0);
+    const float depth = a > 0.0 ? color.r / color.a : 0.0;  // the mean over the pixel's covered samples
+    const float z0 = frame.depthRange.x, z1 = frame.depthRange.y;
+    const float t = frame.cameraPos.w > 0.0 ? (1.0 / max(depth, 1e-30) - 1.0 / z1) / (1.0 / z0 - 1.0 / z1)
+                                            : (z1 - depth) / (z1 - z0);
+    // The grey level is the stored value: decoded here from sRGB, which the attachment's store encodes again.
+    const float g = a > 0.0 ? clamp(t, 0.0, 1.0) : 0.0;
+    const float v = g <= 0.04045 ? g / 12.92 : pow((g + 0.055) / 1.055, 2.4);
+    outLdr = backgroundKind() == 3u ? vec4(vec3(v), a) : vec4(vec3(v * a), 1.0);  // over black otherwise
+}
+
 void main() {
     vec4 color = resolvedColor(ivec2(gl_FragCoord.xy));
+    if (toneMapper() == kCompositeDepthView) {  // specialised away in every other frame
+        depthView(color);
+        return;
+    }
     if (backgroundKind() != 3u) color = vec4(color.rgb + (1.0 - color.a) * background(), 1.0);
     const float a = clamp(color.a, 0.0, 1.0);
 #ifdef PRISM_COMPOSITE_HDR

@@ -86,6 +86,9 @@ struct Frame {
     // the radiance targets hold (65504 for RGBA16F, FLT_MAX for RGBA32F), where shaded radiance saturates. zw
     // unused.
     vec4 exposure;
+    // The depth debug view's display range (render/composite.glsl): x the nearest, y the farthest view depth
+    // of the draws' bounding boxes inside the view frustum (passes/frame_data.cpp). zw unused.
+    vec4 depthRange;
     vec4 sh9[9];       // E/pi SH coefficients (rgb)
     vec4 mipRoughness[PRISM_MAX_SPECULAR_MIPS / 4];  // roughness of specular mip m in component m % 4 of [m / 4]
     Light lights[PRISM_MAX_LIGHTS];
@@ -134,6 +137,9 @@ struct VisPush {
 
 PRISM_CONST uint kDrawHasTangents = 1u;   // vertex tangents are valid (else: per-pixel frame from derivatives)
 PRISM_CONST uint kDrawMirrored = 2u;      // det(world) < 0
+
+// TonemapPush.mapper for the depth debug view: not a tone curve but its display mapping (render/composite.glsl).
+PRISM_CONST uint kCompositeDepthView = 0x100u;
 
 // Composite pass (render/composite.glsl): set 0 = {0: Frame, 1: sampler2D resolved HDR, 10: specular cube}.
 struct TonemapPush {

@@ -64,8 +64,10 @@ expect_ok warn.json -o w.png -q
 [ ! -s err.txt ] || fail "-q printed a warning: $(cat err.txt)"
 # A render that draws nothing says so (it had been silent, exit 0), and still writes the picture.
 printf '{"models": [{"shape": "sphere", "scale": [0, 0, 0]}], "render": {"width": 16, "height": 16}}\n' >zero.json
+printf '{"models": [{"shape": "sphere"}], "camera": {"lookAt": {"eye": [0, 0, 3], "target": [0, 0, 6]}},
+  "render": {"width": 16, "height": 16}}\n' >away.json
 for case in "$assimp/TestNoRootNode/SceneWithoutNodes.gltf:no meshes" warn.json:"no meshes" \
-            "zero.json:its one model is scaled to zero"; do
+            "zero.json:its one model is scaled to zero" "away.json:no model is in the camera's view"; do
   rm -f nothing.png
   expect_ok "${case%%:*}" -o nothing.png --size 16x16
   grep -qF "prism-render: warning: ${case%%:*}: nothing to draw: ${case#*:}" err.txt ||

@@ -122,6 +122,74 @@ TEST(DebugViews, DataViewsShowTheirValuesWithoutExposureOrToneCurve) {
     EXPECT_NEAR(lit.ldr.at(32, 32, 0), full.ldr.at(32, 32, 0), 1.0f / 255.0f);
 }
 
+// A floor (y = -1) seen from the origin along -Z through a 60-degree camera: the lower edge of the view meets it
+// at depth 1/tan(30 deg), and its far edge is at depth 500.
+scene::Scene floorView() {
+    scene::Scene s = test::blankScene(64, 64);
+    scene::appendModel(s.model, scene::makePlane(1000.0f), glm::translate(glm::mat4(1), glm::vec3(0, -1, 0)));
+    s.camera = scene::lookAtCamera({0, 0, 0}, {0, 0, -1});
+    s.camera.yfov = glm::radians(60.0f);
+    s.camera.znear = 0.1f;
+    s.camera.zfar = 0;
+    return s;
+}
+
+TEST(DebugViews, DepthRangeIsTheDepthOfTheBoundsInsideTheView) {
+    passes::FrameOptions fo;
+    fo.width = fo.height = 64;
+    fo.debugView = gpu::kDebugDepth;
+    scene::Scene s = floorView();
+    glm::vec4 r = passes::buildFrame(s, {}, fo).frame.depthRange;
+    EXPECT_NEAR(r.x, 1.0f / std::tan(glm::radians(30.0f)), 1e-4f);  // not the near plane: the floor's box holds the eye
+    EXPECT_NEAR(r.y, 500.0f, 1e-2f);
+    // A sphere wholly in view: its box's nearest and farthest faces.
+    s.model = {};
+    scene::appendModel(s.model, scene::makeSphere(0.5f, 16), glm::translate(glm::mat4(1), glm::vec3(0.3f, 0, -5)));
+    r = passes::buildFrame(s, {}, fo).frame.depthRange;
+    EXPECT_NEAR(r.x, 4.5f, 1e-4f);
+    EXPECT_NEAR(r.y, 5.5f, 1e-4f);
+    // Half of it cut by the view's left edge: the part inside.
+    s.model = {};
+    scene::appendModel(s.model, scene::makeSphere(0.5f, 16), glm::translate(glm::mat4(1), glm::vec3(-2.0f, 0, -3)));
+    r = passes::buildFrame(s, {}, fo).frame.depthRange;  // the left plane x = -z tan(30 deg) enters the box at z = -3.46
+    EXPECT_NEAR(r.x, (2.0f - 0.5f) / std::tan(glm::radians(30.0f)), 1e-3f);
+    EXPECT_NEAR(r.y, 3.5f, 1e-4f);
+}
+
+TEST(DebugViews, DepthViewShowsTheVisibleDepthRangeAsGrey) {
+    // The EXR keeps the view depth as it is; the display gets it as grey, white at the range's near end to black
+    // at its far end by inverse depth. The view had been the raw depth, clamped: white beyond 1 scene unit.
+    const scene::Scene s = floorView();
+    passes::RenderOptions ro;
+    ro.debugView = gpu::kDebugDepth;
+    const test::Rendered r = test::renderScene(s, true, ro);
+    ASSERT_FALSE(r.ldr.empty() || r.hdr.empty());
+    const float z0 = 1.0f / std::tan(glm::radians(30.0f)), z1 = 500.0f;
+    float lo = 1, hi = 0;
+    size_t covered = 0;
+    for (uint32_t y = 0; y < 64; ++y)
+        for (uint32_t x = 0; x < 64; ++x) {
+            if (y < 32) {  // above the horizon: nothing, transparent
+                EXPECT_EQ(r.hdr.at(x, y, 3), 0.0f) << x << "," << y;
+                EXPECT_EQ(r.ldr.at(x, y, 3), 0.0f) << x << "," << y;
+                continue;
+            }
+            ++covered;
+            ASSERT_EQ(r.hdr.at(x, y, 3), 1.0f) << x << "," << y;
+            // The floor at pixel row y: a ray tan(30 deg) * (2 (y + 0.5) / 64 - 1) below the horizon.
+            const float below = std::tan(glm::radians(30.0f)) * ((float(y) + 0.5f) / 32.0f - 1.0f);
+            const float depth = r.hdr.at(x, y, 0);
+            EXPECT_NEAR(depth, 1.0f / below, 2e-3f / below) << x << "," << y;  // half floats
+            const float grey = std::clamp((1.0f / depth - 1.0f / z1) / (1.0f / z0 - 1.0f / z1), 0.0f, 1.0f);
+            EXPECT_NEAR(r.ldr.at(x, y, 0), grey, 1.5f / 255.0f) << x << "," << y;
+            lo = std::min(lo, r.ldr.at(x, y, 0));
+            hi = std::max(hi, r.ldr.at(x, y, 0));
+        }
+    EXPECT_EQ(covered, 32u * 64u);
+    EXPECT_GT(hi, 0.95f);  // the bottom row, nearly the range's near end
+    EXPECT_LT(lo, 0.02f);  // the row at the horizon, depth 111
+}
+
 TEST(DebugViews, TangentNormalWithoutANormalMapIsFlat) {
     const test::Rendered r = renderView(litSpheres(), gpu::kDebugTangentNormal);
     ASSERT_FALSE(r.hdr.empty());
