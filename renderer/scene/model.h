@@ -136,7 +136,7 @@ struct Instance {
 };
 
 // KHR_lights_punctual, in world space. Units as the extension: intensity in lux (directional) or candela
-// (point, spot); attenuation 1/d^2 with the range window max(min(1 - (d/range)^4, 1), 0)^2 when range > 0.
+// (point, spot); attenuation 1/d^2 with the range window max(min(1 - (d/range)^4, 1), 0) when range > 0.
 enum class LightType : uint32_t { Directional = 0, Point = 1, Spot = 2 };
 struct Light {
     std::string name;

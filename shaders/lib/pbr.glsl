@@ -34,13 +34,14 @@ vec3 shadePunctual(Surface s, vec3 l, vec3 e, vec3 msScale) {
     return (diffuse + specular) * e * nl;
 }
 
-// KHR_lights_punctual range window, times inverse-square falloff.
+// KHR_lights_punctual's recommended falloff: max(min(1 - (d/range)^4, 1), 0) / d^2. The window is not squared
+// (as Frostbite's and UE4's are): the extension asks for inverse square "as closely as possible" within the range,
+// and its squared form had been 3x too dark at 0.8 of the range.
 float rangeAttenuation(float d, float range) {
     const float invSq = 1.0 / max(d * d, 1e-8);
     if (range <= 0.0) return invSq;
     const float r = d / range;
-    const float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
-    return w * w * invSq;
+    return clamp(1.0 - r * r * r * r, 0.0, 1.0) * invSq;
 }
 
 // Lagarde & de Rousiers 2014 (Moving Frostbite to PBR), specular occlusion from ambient occlusion.

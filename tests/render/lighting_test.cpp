@@ -154,11 +154,8 @@ TEST(Lights, RangeWindowFollowsTheKhrFormula) {
         test::Rendered r = test::renderScene(s);
         ASSERT_FALSE(r.hdr.empty());
         const float d = 2.0f;
-        float window = 1;
-        if (range > 0) {
-            const float q = std::clamp(1.0f - std::pow(d / range, 4.0f), 0.0f, 1.0f);
-            window = q * q;
-        }
+        // The extension's recommended window, not squared (it had been: 0.64 instead of 0.80 here).
+        const float window = range > 0 ? std::clamp(1.0f - std::pow(d / range, 4.0f), 0.0f, 1.0f) : 1.0f;
         const float expected = 0.7f / kPi * light.intensity * window / (d * d);
         EXPECT_NEAR(r.hdr.at(32, 32, 0), expected, 0.005f * expected) << "range " << range;
     }
