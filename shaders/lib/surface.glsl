@@ -165,8 +165,7 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
         if (tangentFrame) {
             t = si.tangent.xyz - ng * dot(ng, si.tangent.xyz);
             t = length(t) > 1e-8 ? normalize(t) : vec3(1.0, 0.0, 0.0);
-            b = cross(ng, t) * (si.tangent.w < 0.0 ? -1.0 : 1.0);
-            if (!si.frontFacing) b = -b;
+            b = cross(si.frontFacing ? ng : -ng, t) * (si.tangent.w < 0.0 ? -1.0 : 1.0);  // the front's
         } else {
             // No tangents: the frame from screen-space derivatives of position and uv (Schueler 2006).
             const vec4 duv = slotUvGradients(material, si, normalSlot);
@@ -182,6 +181,13 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
             const float scale = orient * inversesqrt(max(max(dot(tt, tt), dot(bb, bb)), 1e-20));
             t = tt * scale;
             b = -bb * scale;
+        }
+        // A back face's frame is the front's reversed, t and b with the normal, so that its shading normal is
+        // the front's reversed, as glTF asks ("back-faces must have their normals reversed") and as the same
+        // bump built as geometry gives; keeping t had mirrored the normal in the surface plane instead.
+        if (!si.frontFacing) {
+            t = -t;
+            b = -b;
         }
         vec3 tn = vec3(0.0, 0.0, 1.0);
         if (hasTexture(material, kMaterialTextureNormal)) tn = sampleSlot(material, si, kMaterialTextureNormal).xyz * 2.0 - 1.0;

@@ -161,6 +161,71 @@ TEST(Lights, RangeWindowFollowsTheKhrFormula) {
     }
 }
 
+// A double-sided quad facing +Z with a constant normal map tilted 30 degrees: from behind, its shading normal is
+// the front's reversed (glTF: back faces "must have their normals reversed"), what the same tilt built as
+// geometry gives. It had been the front's mirrored in the surface plane (the tangent kept, the bitangent flipped
+// twice), on both frames and both paths.
+TEST(DoubleSided, BackFacesAreShadedWithTheFrontNormalReversed) {
+    constexpr float kAlbedo = 0.7f, kE = 2.0f;
+    scene::Model quad;
+    {
+        scene::Material m = lambert(kAlbedo);
+        m.doubleSided = true;
+        m.normal.texture = 0;
+        quad = scene::makePlane(2.0f, m);
+        scene::TextureImage im;
+        im.name = "tilted";
+        im.width = im.height = 4;
+        const glm::vec3 tn(std::sin(glm::radians(30.0f)), 0.0f, std::cos(glm::radians(30.0f)));
+        for (int i = 0; i < 16; ++i) {
+            for (int c = 0; c < 3; ++c) im.rgba8.push_back(uint8_t(std::lround((tn[c] * 0.5f + 0.5f) * 255.0f)));
+            im.rgba8.push_back(255);
+        }
+        im.usedAsLinear = true;
+        quad.images.push_back(im);
+        quad.samplers.push_back(scene::Sampler{});
+        quad.textures.push_back(scene::Texture{0, 0});
+    }
+    auto view = [&](bool fromBehind, bool tangents, uint32_t debugView, passes::ShadingPath path, glm::vec3 toLight) {
+        scene::Scene s = test::blankScene(32, 32);
+        scene::Model m = quad;
+        m.meshes[0].primitives[0].hasTangents &= tangents;
+        // The plane faces +Y; turned to face +Z.
+        scene::appendModel(s.model, std::move(m), glm::rotate(glm::mat4(1), glm::radians(90.0f), glm::vec3(1, 0, 0)));
+        scene::Light sun;
+        sun.direction = -toLight;
+        sun.intensity = kE;
+        s.model.lights.push_back(sun);
+        s.camera = scene::lookAtCamera({0, 0, fromBehind ? -5.0f : 5.0f}, {0, 0, 0});
+        s.camera.projection = scene::Projection::Orthographic;
+        s.camera.ymag = 0.5f;
+        s.camera.znear = 0.1f;
+        s.camera.zfar = 20.0f;
+        passes::RenderOptions ro;
+        ro.debugView = debugView;
+        ro.path = path;
+        const test::Rendered r = test::renderScene(s, false, ro);
+        EXPECT_FALSE(r.hdr.empty());
+        return r.hdr.empty() ? glm::vec3(-9) : glm::vec3(r.hdr.at(16, 16, 0), r.hdr.at(16, 16, 1), r.hdr.at(16, 16, 2));
+    };
+    ASSERT_TRUE(quad.meshes[0].primitives[0].hasTangents);
+    for (bool tangents : {true, false}) {
+        const char* frame = tangents ? "tangents" : "derived frame";
+        const glm::vec3 front = view(false, tangents, gpu::kDebugWorldNormal, passes::ShadingPath::Forward, {0, 0, 1});
+        const glm::vec3 back = view(true, tangents, gpu::kDebugWorldNormal, passes::ShadingPath::Forward, {0, 0, 1});
+        EXPECT_NEAR(front.z, std::cos(glm::radians(30.0f)), 0.01f) << frame << ": the map does not tilt the front";
+        EXPECT_NEAR(glm::length(glm::vec2(front)), 0.5f, 0.01f) << frame;
+        EXPECT_LT(glm::length(back + front), 0.01f) << frame << ": back " << back.x << " " << back.y << " " << back.z
+                                                    << ", front " << front.x << " " << front.y << " " << front.z;
+        // Lit along the reversed normal from behind: n.l = 1 (the mirrored normal had given 0.5).
+        for (passes::ShadingPath path : {passes::ShadingPath::Forward, passes::ShadingPath::Visibility}) {
+            const float lit = view(true, tangents, gpu::kDebugNone, path, -front).r;
+            EXPECT_NEAR(lit, kAlbedo / kPi * kE, 0.01f * kAlbedo / kPi * kE)
+                << frame << (path == passes::ShadingPath::Forward ? ", forward" : ", visibility");
+        }
+    }
+}
+
 // Two half-transparent quads, red in front of green: the result is red over green over black whichever comes
 // first in the model (the renderer sorts BLEND draws back to front).
 TEST(AlphaModes, BlendLayersCompositeInDepthOrder) {
