@@ -26,6 +26,21 @@ namespace prism::gpu {
 
 namespace {
 
+// The matrix that carries object-space normals to world space: the cofactor matrix of the 3x3 part (its columns
+// the cross products of world's columns: det(M) times the inverse transpose, but finite where M is singular),
+// times the sign of the determinant so that a mirrored instance's normals point as the inverse transpose's, and
+// scaled to a largest entry of 1 (the shaders normalise). The inverse transpose had made a node scaled to 0
+// along one axis, a flat quad at [1, 1, 0], black: a singular matrix's inverse is not finite.
+glm::mat3 normalMatrix(const glm::mat3& m) {
+    const glm::dmat3 d(m);
+    glm::dmat3 c(glm::cross(d[1], d[2]), glm::cross(d[2], d[0]), glm::cross(d[0], d[1]));
+    if (glm::determinant(d) < 0) c = -c;
+    double largest = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) largest = std::max(largest, std::abs(c[i][j]));
+    return largest > 0 ? glm::mat3(c / largest) : glm::mat3(1);
+}
+
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
@@ -292,7 +307,7 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
     for (uint32_t ii = 0; ii < model.instances.size(); ++ii) {
         const scene::Instance& inst = model.instances[ii];
         const scene::Mesh& mesh = model.meshes[inst.mesh];
-        const glm::mat4 normal(glm::transpose(glm::inverse(glm::mat3(inst.world))));
+        const glm::mat4 normal(normalMatrix(glm::mat3(inst.world)));
         const bool mirrored = inst.mirrored();
         for (uint32_t pi = 0; pi < mesh.primitives.size(); ++pi) {
             const scene::Primitive& p = mesh.primitives[pi];

@@ -226,6 +226,30 @@ TEST(DoubleSided, BackFacesAreShadedWithTheFrontNormalReversed) {
     }
 }
 
+// A floor whose node scales its normal's axis to 0 is the same floor: lit as at scale 1 (the inverse transpose of
+// a singular matrix had made its normals non-finite and the floor black), on both paths.
+TEST(Transforms, AFlatNodeScaledToZeroAlongItsNormalIsLitAsUnscaled) {
+    constexpr float kAlbedo = 0.7f, kE = 2.0f;
+    for (passes::ShadingPath path : {passes::ShadingPath::Forward, passes::ShadingPath::Visibility})
+        for (float sy : {1.0f, 0.0f}) {
+            scene::Scene s = test::blankScene(32, 32);
+            scene::appendModel(s.model, scene::makePlane(4.0f, lambert(kAlbedo)),
+                               glm::scale(glm::mat4(1), glm::vec3(1, sy, 1)));
+            scene::Light sun;
+            sun.direction = glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f));
+            sun.intensity = kE;
+            s.model.lights.push_back(sun);
+            s.camera = topDown(1.0f);
+            passes::RenderOptions ro;
+            ro.path = path;
+            const test::Rendered r = test::renderScene(s, false, ro);
+            ASSERT_FALSE(r.hdr.empty());
+            const float expected = kAlbedo / kPi * kE * -sun.direction.y;
+            EXPECT_NEAR(r.hdr.at(16, 16, 0), expected, 0.005f * expected)
+                << "scale y " << sy << (path == passes::ShadingPath::Forward ? ", forward" : ", visibility");
+        }
+}
+
 // Two half-transparent quads, red in front of green: the result is red over green over black whichever comes
 // first in the model (the renderer sorts BLEND draws back to front).
 TEST(AlphaModes, BlendLayersCompositeInDepthOrder) {
