@@ -207,6 +207,43 @@ expect_error 1 missing.png size.png -- compare missing.png a.png --diff size.png
 expect_error 1 missing.png - -- compare a.png missing.png
 expect_error 1 text.exr - -- compare a.png text.exr
 
+# compare sees the values as stored: a NaN and a negative sample had been clamped to 0 first, and the files were
+# "identical"; a NaN against a NaN is equal.
+write_exr zero.exr 2 1 R=0,0 G=0,0 B=0,0
+write_exr bad.exr 2 1 R=0,nan G=0,0 B=-3,0
+expect_error 1 "zero.exr vs bad.exr: PSNR -inf dB < inf dB (max diff inf, 2 of 2 pixels differ)" - -- \
+  compare zero.exr bad.exr --min-psnr inf
+expect_ok compare bad.exr bad.exr --min-psnr inf
+[ "$(cat out.txt)" = "bad.exr vs bad.exr: identical" ] || fail "compare bad.exr bad.exr: $(cat out.txt err.txt)"
+# convert keeps them where the output holds them (they had become 0), and clamps them with a warning elsewhere.
+for out in kept.exr kept.ktx2; do
+  if [ $out = kept.exr ]; then expect_ok convert bad.exr $out --float
+  else expect_ok convert bad.exr $out --format R32G32B32A32_SFLOAT; fi
+  [ ! -s err.txt ] || fail "convert bad.exr $out warned: $(cat err.txt)"
+  expect_ok info $out --json
+  python3 -c 'import json, sys; j = json.load(open("out.txt")); assert j["badPixels"] == 1 and j["negativePixels"] == 1, j' ||
+    fail "convert bad.exr $out did not keep the NaN and the negative sample: $(cat out.txt)"
+done
+expect_ok convert bad.exr clamped.ktx2 --format B10G11R11_UFLOAT_PACK32
+grep -q "bad.exr: 2 bad pixels" err.txt || fail "convert to an unsigned format: no bad-pixel warning: $(cat err.txt)"
+
+# Two KTX2 textures: every level and face is compared (level 0, face 0 alone had been, and cubes differing
+# elsewhere were "identical"): two converted mip chains whose last texel differs, so every level differs, level 0
+# most.
+write_exr m1.exr 4 4 R=$(printf '0.5,%.0s' $(seq 15))0.5 G=$(printf '0,%.0s' $(seq 15))0 B=$(printf '0,%.0s' $(seq 15))0
+write_exr m2.exr 4 4 R=$(printf '0.5,%.0s' $(seq 15))0.5 G=$(printf '0,%.0s' $(seq 15))0 B=$(printf '0,%.0s' $(seq 15))0.1
+expect_ok convert m1.exr m1.ktx2 --mips
+expect_ok convert m2.exr m2.ktx2 --mips
+expect_ok compare m1.ktx2 m1.ktx2 --min-psnr inf --json
+python3 -c 'import json; j = json.load(open("out.txt")); assert j["images"] == 3 and j["identical"] and j["worst"] is None, j' ||
+  fail "compare of a mip chain with itself: $(cat out.txt)"
+run compare m1.ktx2 m2.ktx2 --min-psnr inf --json
+[ "$rc" -eq 1 ] || fail "compare m1.ktx2 m2.ktx2: exit $rc"
+python3 -c 'import json; j = json.load(open("out.txt")); assert j["images"] == 3 and j["pixels"] == 21 and j["differingPixels"] == 3 and j["worst"] == "level 0", j' ||
+  fail "compare of two mip chains: $(cat out.txt)"
+expect_error 1 "m1.ktx2 vs m1.exr: 3 level(s), 1 layer(s), 1 face(s) vs 1 level(s), 1 layer(s), 1 face(s)" - -- \
+  compare m1.ktx2 m1.exr
+
 # An output that is an input (itself, through a link or a hard link) is refused and the input kept.
 cp a.png keep.png
 ln -sf keep.png keep-link.exr

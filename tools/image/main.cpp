@@ -183,8 +183,13 @@ int convert(const std::string& in, const std::string& out, const ConvertOptions&
         if (!vkFormat) return error("unknown KTX2 format '" + opt.ktxFormat + "'", app::kExitUsage);
     }
     const bool picked = opt.level || opt.layer || opt.face;
+    // Values an EXR or a signed-float KTX2 can hold (negative, NaN, Inf) go through as they are (they had been
+    // set to 0); PNG, HDR and the unsigned or normalised KTX2 formats get the bad-pixel clamp and its warning.
+    const bool signedFloat = vkFormat && formatIsFloat(*vkFormat) && *vkFormat != VK_FORMAT_E5B9G9R9_UFLOAT_PACK32 &&
+                             *vkFormat != VK_FORMAT_B10G11R11_UFLOAT_PACK32;
     auto loaded = readImage(in, {.level = opt.level.value_or(0), .layer = opt.layer.value_or(0),
-                                 .face = opt.face.value_or(0)});
+                                 .face = opt.face.value_or(0),
+                                 .clampBadPixels = !(target == FileFormat::Exr || signedFloat)});
     if (!loaded) return error(loaded.error());
     if (picked && loaded->format != FileFormat::Ktx2)
         return error(std::string(opt.level ? "--level" : opt.layer ? "--layer" : "--face") + " is for KTX2 inputs, not " + in,
@@ -234,47 +239,45 @@ int compare(const std::string& pathA, const std::string& pathB, const CompareOpt
         return error(opt.diff + ": cannot write this file type (the difference image is a .png)", app::kExitUsage);
     if (!opt.diff.empty())
         if (int rc = refuseInput(opt.diff, {pathA, pathB})) return rc;
-    auto loadedA = readImage(pathA);
-    if (!loadedA) return error(loadedA.error());
-    auto loadedB = readImage(pathB);
-    if (!loadedB) return error(loadedB.error());
-    Image a = std::move(loadedA->image), b = std::move(loadedB->image);
-    // Different layouts (RGB PNG vs RGBA EXR, grey vs colour) are compared as RGBA: every conversion to 4
-    // channels is lossless (grey replicated, missing alpha 1).
-    if (a.channels != b.channels) a = convertChannels(a, 4), b = convertChannels(b, 4);
-    const std::string names = pathA + " vs " + pathB;
-    auto diff = compareImages(a, b);
-    if (!diff) return error(names + ": " + diff.error());
+    // Every image of a texture (level 0, face 0 alone had been compared: two cubes differing elsewhere were
+    // "identical"), and the values as stored (NaN, Inf and negatives had been clamped to 0 first).
+    auto diff = compareFiles(pathA, pathB);
+    if (!diff) return error(diff.error());
+    const ImageDifference& total = diff->total;
     if (!opt.diff.empty())
-        if (Status s = writePng(opt.diff, diffImage(a, b)); !s) return error(s.error());
+        if (Status s = writePng(opt.diff, diffImage(diff->worstA, diff->worstB)); !s) return error(s.error());
 
-    const size_t pixels = size_t(a.width) * a.height;
-    const bool pass = diff->psnr >= opt.minPsnr;
+    const std::string names = pathA + " vs " + pathB;
+    const bool pass = total.psnr >= opt.minPsnr;
     if (opt.json) {
+        // JSON has no infinities: an infinite difference is the string "inf" ("-inf" for the PSNR).
+        auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(v > 0 ? "inf" : "-inf"); };
         nlohmann::json j;
         j["a"] = pathA;
         j["b"] = pathB;
-        j["psnr"] = diff->identical() ? nlohmann::json(nullptr) : nlohmann::json(diff->psnr);
-        j["maxAbs"] = diff->maxAbs;
-        j["meanAbs"] = diff->meanAbs;
-        j["differingPixels"] = diff->differingPixels;
-        j["pixels"] = pixels;
-        j["identical"] = diff->identical();
+        j["psnr"] = total.identical() ? nlohmann::json(nullptr) : number(total.psnr);
+        j["maxAbs"] = number(total.maxAbs);
+        j["meanAbs"] = number(total.meanAbs);
+        j["differingPixels"] = total.differingPixels;
+        j["pixels"] = diff->pixels;
+        j["images"] = diff->images;
+        j["worst"] = diff->worst.empty() ? nlohmann::json(nullptr) : nlohmann::json(diff->worst);
+        j["identical"] = total.identical();
         j["minPsnr"] = std::isinf(opt.minPsnr) ? nlohmann::json(nullptr) : nlohmann::json(opt.minPsnr);
         j["pass"] = pass;
         std::printf("%s\n", j.dump(2).c_str());
     }
-    char details[160];
-    std::snprintf(details, sizeof details, "max diff %.4f, %zu of %zu pixels differ", diff->maxAbs,
-                  diff->differingPixels, pixels);
+    char details[200];
+    std::snprintf(details, sizeof details, "max diff %.4f, %zu of %zu pixels differ%s%s", total.maxAbs,
+                  total.differingPixels, diff->pixels, diff->worst.empty() ? "" : "; most in ", diff->worst.c_str());
     if (!pass) {
         std::fprintf(stderr, "%s: %s: PSNR %.1f dB < %.1f dB (%s)\n", kTool, names.c_str(),
-                     diff->psnr, opt.minPsnr, details);
+                     total.psnr, opt.minPsnr, details);
         return 1;
     }
     if (!opt.json) {
-        if (diff->identical()) std::printf("%s: identical\n", names.c_str());
-        else std::printf("%s: PSNR %.1f dB, %s\n", names.c_str(), diff->psnr, details);
+        if (total.identical()) std::printf("%s: identical\n", names.c_str());
+        else std::printf("%s: PSNR %.1f dB, %s\n", names.c_str(), total.psnr, details);
     }
     return 0;
 }
@@ -313,9 +316,10 @@ int main(int argc, char** argv) {
     std::string compareA, compareB;
     CompareOptions cmp;
     CLI::App* compareCmd = app.add_subcommand(
-        "compare", "Compare two images of the same size: PSNR in dB over 8-bit code values (all channels, alpha "
-                   "included; 1.0 is the peak), max and mean |difference|, differing pixels. Exit 0 when the "
-                   "PSNR is at least --min-psnr, else 1 with one stderr line");
+        "compare", "Compare two images of the same size, values as stored: PSNR in dB over 8-bit code values (all "
+                   "channels, alpha included; 1.0 is the peak), max and mean |difference|, differing pixels; of "
+                   "two KTX2 textures every level, layer and face, pooled. Exit 0 when the PSNR is at least "
+                   "--min-psnr, else 1 with one stderr line");
     compareCmd->add_option("A", compareA, "First image")->required()->check(app::nonEmpty());
     compareCmd->add_option("B", compareB, "Second image")->required()->check(app::nonEmpty());
     compareCmd
@@ -332,7 +336,8 @@ int main(int argc, char** argv) {
                 }
             },
             ""));
-    compareCmd->add_option("--diff", cmp.diff, "Write min(1, |A - B| x 8) per colour channel, alpha 1, as this PNG")
+    compareCmd->add_option("--diff", cmp.diff, "Write min(1, |A - B| x 8) per colour channel, alpha 1, as this PNG (of a texture: its "
+                                        "image that differs most)")
         ->check(app::nonEmpty());
     compareCmd->add_flag("--json", cmp.json, "Print JSON on stdout (also when the check fails); psnr is null "
                                              "when the images are identical");
