@@ -349,7 +349,31 @@ std::string foreignEntry(const fs::path& dir) {
     return {};
 }
 
+enum class PreviewPlace { None, InDir, BelowDir, Elsewhere };
+
+// Where a preview lies as the file system sees it: through a link to a file in DIR or a linked path to DIR too
+// (written into the old DIR, such a preview had gone with it).
+PreviewPlace previewPlace(const fs::path& dir, const fs::path& preview) {
+    if (preview.empty()) return PreviewPlace::None;
+    std::error_code ec;
+    const auto real = [&ec](const fs::path& p) {
+        return fs::weakly_canonical(fs::absolute(p.empty() ? fs::path(".") : p, ec), ec);
+    };
+    const fs::path rel = real(followLinks(preview).parent_path()).lexically_relative(real(dir));
+    if (rel == ".") return PreviewPlace::InDir;
+    return rel.empty() || *rel.begin() == ".." ? PreviewPlace::Elsewhere : PreviewPlace::BelowDir;
+}
+
 }  // namespace
+
+Status checkPreviewPath(const fs::path& out, const fs::path& preview) {
+    // DIR's sub-folders are the bake's own (exr/), replaced with it: a preview there had been written into the
+    // old DIR, removed with it, and listed as written.
+    if (previewPlace(withoutTrailingSlash(out), preview) == PreviewPlace::BelowDir)
+        return fail("%s: a preview inside %s goes directly into it (%s/NAME.png), not into a sub-folder",
+                    preview.c_str(), out.c_str(), withoutTrailingSlash(out).c_str());
+    return {};
+}
 
 Status checkOutputDirectory(const fs::path& out, const fs::path& input) {
     const fs::path dir = withoutTrailingSlash(out);
@@ -503,14 +527,10 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         PRISM_TRY(inOutputDir(writeExrs(tmp / "exr", r, info.lutOnly, info.sheen), tmp, dir));
         for (const auto& e : fs::directory_iterator(tmp / "exr")) files.push_back("exr/" + e.path().filename().string());
     }
-    // A preview inside DIR goes into the new directory with the rest; one elsewhere is written beside it. Inside
-    // as the file system sees it: through a link to a file in DIR or a linked path to DIR too (written into the
-    // old DIR, such a preview had gone with it).
+    // A preview inside DIR goes into the new directory with the rest; one elsewhere is written beside it.
+    PRISM_TRY(checkPreviewPath(out, info.preview));
     const fs::path previewFile = info.preview.empty() ? fs::path() : followLinks(info.preview);
-    const auto realDir = [&ec](const fs::path& p) {
-        return fs::weakly_canonical(fs::absolute(p.empty() ? fs::path(".") : p, ec), ec);
-    };
-    const bool previewInside = !previewFile.empty() && realDir(previewFile.parent_path()) == realDir(dir);
+    const bool previewInside = previewPlace(dir, info.preview) == PreviewPlace::InDir;
     if (previewInside) {
         PRISM_TRY(inOutputDir(writePreview(tmp / previewFile.filename(), r), tmp, dir));
         files.push_back(previewFile.filename().string());

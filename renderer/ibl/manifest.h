@@ -73,6 +73,10 @@ struct BakeOutputInfo {
 // removing DIR.tmp-PID. Messages name DIR.
 Status checkOutputDirectory(const fs::path& dir, const fs::path& input = {});
 
+// A preview path the bake can write: outside DIR, or directly in it (a sub-folder of DIR is replaced with it).
+// Messages name the preview.
+Status checkPreviewPath(const fs::path& dir, const fs::path& preview);
+
 // Writes the whole directory atomically (see above). Returns the files written, relative to DIR, sorted
 // (the preview as given when it lies outside DIR).
 Result<std::vector<std::string>> writeBakeOutput(const fs::path& dir, const BakeResult& result,

@@ -216,6 +216,13 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
   # (an 8x4 input: studio.exr's bad-pixel warning would be a second line)
   write_hdr 8 4 small.hdr
   echo x >file.txt
+  # A name with an escape sequence and a newline is printed as text (it had reached the terminal raw, in the
+  # summary and the warnings).
+  odd=$(printf 'w\033[31mred\nx.hdr')
+  cp small.hdr "$odd"
+  expect_ok "$odd" --out odd --size 8
+  ! grep -q $'\033' err.txt || fail "an escape byte reached stderr: $(od -c err.txt | head -3)"
+  grep -qF 'w\x1b[31mred x.hdr (8x4' err.txt || fail "the summary does not name the input as text: $(cat err.txt)"
   expect_error 1 "missing.exr" bad -- missing.exr --out bad --size 32
   expect_error 1 "empty.exr: empty file" bad -- empty.exr --out bad --size 32
   expect_error 1 "truncated.exr" bad -- truncated.exr --out bad --size 32
@@ -307,6 +314,13 @@ assert (w, h) == (6 * 32 + 7 * 2, 8 * 32 + 9 * 2), (w, h)  # 3 specular + irradi
     chmod -R u+w ro && rm -rf ro
   fi
   expect_error 2 "p.jpg: the preview is a PNG" bad -- "$studio" --out bad --size 32 --preview p.jpg
+  # A preview in a sub-folder of DIR (replaced with DIR): refused before the bake. It had been written into the
+  # old DIR, removed with it, and listed as written.
+  expect_error 2 "bad/exr/p.png: a preview inside bad goes directly into it (bad/NAME.png)" bad -- \
+    "$studio" --out bad --size 32 --exr --preview bad/exr/p.png
+  expect_ok --lut-only --out sub -q --exr
+  expect_error 2 "sub/exr/p.png: a preview inside sub goes directly into it" - -- --lut-only --out sub --exr --preview sub/exr/p.png
+  [ -f sub/ibl.json ] && [ ! -e sub/exr/p.png ] || fail "a refused sub-folder preview changed the bake: $(ls -R sub)"
   expect_error 1 "PNG is not a high-dynamic-range environment" bad -- p1.png --out bad --size 32
 
   # (g) interrupted (Ctrl+C, kill, a closed terminal) at any point of a bake that replaces a directory: it is

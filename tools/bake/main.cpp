@@ -76,12 +76,15 @@ nlohmann::ordered_json gpuMs(const ibl::BakeResult& r) {
 }
 
 void printSummary(const Options& o, const bake::Environment* env, const ibl::BakeResult& r, double wallMs) {
+    // File names as printable text (log::printable), as in the tools' errors and warnings: a name's escape
+    // sequence or newline had reached the terminal.
+    const std::string out = log::printable(o.out);
     if (env)
         std::fprintf(stderr, "%s: %s (%ux%u %s) -> %s: specular %u (%zu mips, %s), irradiance %u, LUT %u\n", kTool,
-                     env->file.c_str(), env->width, env->height, env->kind.c_str(), o.out.c_str(), r.specular.size,
-                     r.specular.levels.size(), o.format.c_str(), r.irradiance.size, r.lutSize);
+                     log::printable(env->file).c_str(), env->width, env->height, env->kind.c_str(), out.c_str(),
+                     r.specular.size, r.specular.levels.size(), o.format.c_str(), r.irradiance.size, r.lutSize);
     else
-        std::fprintf(stderr, "%s: BRDF LUT %u -> %s\n", kTool, r.lutSize, o.out.c_str());
+        std::fprintf(stderr, "%s: BRDF LUT %u -> %s\n", kTool, r.lutSize, out.c_str());
     if (o.sheen) {
         if (!r.sheen.levels.empty())
             std::fprintf(stderr, "  sheen %u (%zu mips), sheen LUT %u\n", r.sheen.size, r.sheen.levels.size(),
@@ -160,6 +163,7 @@ int run(const Options& o, Clock::time_point start) {
         return app::printError(kTool, s.error());
     if (!o.preview.empty() && image::formatFromExtension(o.preview) != image::FileFormat::Png)
         return app::printError(kTool, o.preview + ": the preview is a PNG (give a .png name)", app::kExitUsage);
+    if (auto s = ibl::checkPreviewPath(o.out, o.preview); !s) return app::printError(kTool, s.error(), app::kExitUsage);
     if (!o.preview.empty() && !o.lutOnly && sameFile(o.preview, o.env))
         return app::printError(kTool, o.preview + ": is the input " + o.env + ", which writing the preview would replace");
 
@@ -178,7 +182,7 @@ int run(const Options& o, Clock::time_point start) {
         env = std::move(*loaded);
         progress.clear();
         if (!o.quiet)
-            for (const std::string& w : env->warnings) std::fprintf(stderr, "%s: warning: %s\n", kTool, w.c_str());
+            for (const std::string& w : env->warnings) PRISM_WARN("%s", w.c_str());
     }
 
     ibl::BakeSettings settings;
@@ -231,7 +235,7 @@ int run(const Options& o, Clock::time_point start) {
         const std::string w = "the " + side + "x" + side + " specular cube has one mip (roughness 0): rough materials reflect it as a mirror; "
                               "--size 16 or more gives rough mips";
         env->warnings.push_back(w);
-        if (!o.quiet) std::fprintf(stderr, "%s: warning: %s\n", kTool, w.c_str());
+        if (!o.quiet) PRISM_WARN("%s", w.c_str());
     }
     // Texels past the largest value of the format saturate there (an unclipped sun in rgba16f): said, with the
     // way out, since the renderer cannot give back what the files lost.
@@ -243,7 +247,7 @@ int run(const Options& o, Clock::time_point start) {
             std::snprintf(w, sizeof w, "texels up to %.4g saturate at %.6g in %s: --format rgba32f keeps them", largest,
                           ibl::cubeFormatMax(info.format), o.format.c_str());
             env->warnings.push_back(w);
-            if (!o.quiet) std::fprintf(stderr, "%s: warning: %s\n", kTool, w);
+            if (!o.quiet) PRISM_WARN("%s", w);
         }
     }
     progress.update("writing", 0);
