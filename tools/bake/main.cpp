@@ -312,7 +312,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_flag("--exr", o.exr, "Also write every face of every mip as float EXR under DIR/exr/");
     app.add_option("--preview", o.preview, "Write a PNG contact sheet of the bake (faces of each mip, the "
-                                           "irradiance faces, the LUT); a path inside DIR goes into DIR")
+                                           "irradiance faces, the LUT); a path inside DIR goes into DIR (not into a "
+                                           "sub-folder of it)")
         ->type_name("FILE.png")
         ->check(app::nonEmpty());
     app.add_flag("--lut-only", o.lutOnly, "Bake only the BRDF LUT (no ENV); with --sheen also the sheen LUT");
