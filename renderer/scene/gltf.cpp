@@ -198,14 +198,15 @@ Status convertMeshes(const tinygltf::Model& gltf, const GltfOptions& options, Mo
             const tinygltf::Primitive& prim = src.primitives[p];
             if (prim.material >= 0 && size_t(prim.material) >= model.materials.size())
                 return fail("mesh %zu primitive %zu: material %d does not exist", m, p, prim.material);
-            int tangentUvSet = -1;  // generate from the UV set of the normal texture, if there is one
+            // Generated from the normal texture's coordinates (its uv set and transform), if there is one.
+            const TextureRef* tangentSource = nullptr;
             if (options.generateTangents && prim.material >= 0) {
                 const TextureRef& normal = model.materials[size_t(prim.material)].normal;
-                if (normal.valid()) tangentUvSet = int(normal.texCoord);
+                if (normal.valid()) tangentSource = &normal;
             }
             Primitive out;
             out.material = prim.material;
-            auto built = buildPrimitive(gltf, prim, tangentUvSet, out, notes);
+            auto built = buildPrimitive(gltf, prim, tangentSource, out, notes);
             if (!built) return fail("mesh %zu primitive %zu: %s", m, p, built.error().c_str());
             if (*built) mesh.primitives.push_back(std::move(out));
         }

@@ -92,8 +92,8 @@ void weldIdenticalVertices(Primitive& prim) {
 
 }  // namespace
 
-Result<bool> buildPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive, int tangentUvSet,
-                            Primitive& out, MeshNotes& notes) {
+Result<bool> buildPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                            const TextureRef* tangentSource, Primitive& out, MeshNotes& notes) {
     const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
     if (mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP) {
         ++notes.skippedNonTriangles;
@@ -195,9 +195,10 @@ Result<bool> buildPrimitive(const tinygltf::Model& model, const tinygltf::Primit
     } else {
         out.hasTangents = bool(*tangents);
     }
-    if (!out.hasTangents && tangentUvSet >= 0) {
-        if ((tangentUvSet == 0 && *uv0) || (tangentUvSet == 1 && *uv1)) {
-            generateTangents(out.vertices, out.indices, uint32_t(tangentUvSet));
+    if (!out.hasTangents && tangentSource) {
+        const uint32_t set = tangentSource->texCoord;
+        if ((set == 0 && *uv0) || (set == 1 && *uv1)) {
+            generateTangents(out.vertices, out.indices, set, tangentSource->transform);
             out.hasTangents = true;
         } else {
             ++notes.tangentsWithoutUvs;

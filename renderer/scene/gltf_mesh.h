@@ -18,10 +18,11 @@ struct MeshNotes {
     size_t tangentsWithoutUvs = 0;   // a normal texture whose TEXCOORD set the primitive lacks
 };
 
-// Builds `out` from `primitive`. tangentUvSet: the TEXCOORD set to generate tangents from when the primitive
-// has no TANGENT (its material has a normal texture), or -1 for none. Returns false (no error) when the
-// primitive is skipped; errors name the attribute and accessor ("NORMAL: accessor 4: ...").
-Result<bool> buildPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive, int tangentUvSet,
-                            Primitive& out, MeshNotes& notes);
+// Builds `out` from `primitive`. tangentSource: the normal texture whose coordinates (its TEXCOORD set through
+// its KHR_texture_transform) tangents are generated from when the primitive has no TANGENT, or nullptr for
+// none. Returns false (no error) when the primitive is skipped; errors name the attribute and accessor
+// ("NORMAL: accessor 4: ...").
+Result<bool> buildPrimitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                            const TextureRef* tangentSource, Primitive& out, MeshNotes& notes);
 
 }  // namespace prism::scene::gltf

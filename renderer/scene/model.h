@@ -56,6 +56,12 @@ struct TextureTransform {
     float rotation = 0;  // radians
     bool identity() const { return offset == glm::vec2(0) && scale == glm::vec2(1) && rotation == 0; }
     bool operator==(const TextureTransform&) const = default;
+    // R(rotation) * S(scale), the part that turns uv directions (the offset moves none): rows [[cos, sin],
+    // [-sin, cos]] times S, the matrix gpu/ uploads (gpu_scene.cpp, writeTransform, says why these rows).
+    glm::mat2 linear() const {
+        const float c = std::cos(rotation), s = std::sin(rotation);
+        return glm::mat2(c * scale.x, -s * scale.x, s * scale.y, c * scale.y);  // column-major
+    }
 };
 
 struct TextureRef {

@@ -13,13 +13,16 @@ glm::vec3 anyPerpendicular(const glm::vec3& n) {
     return len > 1e-6f ? t / len : glm::vec3(1, 0, 0);
 }
 
-void generateTangents(std::vector<Vertex>& vertices, std::vector<uint32_t>& indices, uint32_t uvSet) {
+void generateTangents(std::vector<Vertex>& vertices, std::vector<uint32_t>& indices, uint32_t uvSet,
+                      const TextureTransform& transform) {
     const size_t n = vertices.size();
     // Accumulated tangent per (vertex, sign): slot 2v for w = +1, 2v + 1 for w = -1.
     std::vector<glm::vec3> sum(2 * n, glm::vec3(0));
     std::vector<uint8_t> signs(n, 0);                    // bit 0: a +1 corner, bit 1: a -1 corner
     std::vector<int8_t> cornerSign(indices.size(), 0);  // 0: the corner contributed nothing
-    auto uv = [uvSet](const Vertex& v) { return uvSet ? v.uv1 : v.uv0; };
+    // Only differences of uvs are used, so the transform's offset drops out.
+    const glm::mat2 linear = transform.linear();
+    auto uv = [uvSet, &linear](const Vertex& v) { return linear * (uvSet ? v.uv1 : v.uv0); };
 
     for (size_t t = 0; t + 2 < indices.size(); t += 3) {
         const uint32_t idx[3] = {indices[t], indices[t + 1], indices[t + 2]};

@@ -23,9 +23,14 @@
 
 namespace prism::scene {
 
-// Fills Vertex::tangent from uv0 (uvSet 0) or uv1 (uvSet 1) and the normals. May append vertices (sign splits)
-// and rewrite `indices` to use them. indices.size() must be a multiple of 3 and every index in range.
-void generateTangents(std::vector<Vertex>& vertices, std::vector<uint32_t>& indices, uint32_t uvSet);
+// Fills Vertex::tangent from uv0 (uvSet 0) or uv1 (uvSet 1) and the normals. The uvs are read through
+// `transform`, the normal texture's KHR_texture_transform: the glTF spec generates tangents from the normal
+// texture's coordinates, so T follows the transformed u and w the transformed uvs' handedness (a rotated map
+// turns T, a mirroring scale flips w), as the shader's frame from uv derivatives has them. May append vertices
+// (sign splits) and rewrite `indices` to use them. indices.size() must be a multiple of 3 and every index in
+// range.
+void generateTangents(std::vector<Vertex>& vertices, std::vector<uint32_t>& indices, uint32_t uvSet,
+                      const TextureTransform& transform = {});
 
 // A unit vector perpendicular to the unit vector n (the fallback tangent).
 glm::vec3 anyPerpendicular(const glm::vec3& n);

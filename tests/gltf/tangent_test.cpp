@@ -1,6 +1,8 @@
 // Tangent generation (scene/tangents.h) and when the importer runs it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "gltf_builder.h"
 #include "image/image.h"
 #include "scene/gltf.h"
@@ -70,6 +72,32 @@ TEST(GltfTangents, UsesTheRequestedUvSet) {
     for (Vertex& x : v) x.uv1 = glm::vec2(-x.position.y, -x.position.x);  // u along -Y, v along -X: unmirrored
     scene::generateTangents(v, idx, 1);
     for (const Vertex& x : v) expectFrame(x, {0, -1, 0}, 1.0f);
+}
+
+// The normal texture's KHR_texture_transform turns the uvs the tangents come from: T is the direction of growing
+// transformed u, and w the handedness of the transformed uvs. On the glTF-style mapping (u along +X, v down the
+// quad), a rotation r gives u' = cos r u + sin r v (gpu_scene.cpp's rows): T = (cos r, -sin r), unmirrored; a
+// scale of [-1, 1] mirrors u (T = -X) and [1, -1] v (T = +X), both w = -1. The offset turns nothing.
+TEST(GltfTangents, FollowTheTextureTransform) {
+    struct Case {
+        scene::TextureTransform transform;
+        glm::vec3 tangent;
+        float sign;
+    };
+    const float quarter = 1.5707963267948966f, r30 = 0.5235987755982988f;
+    for (const Case& c : {Case{{}, {1, 0, 0}, 1.0f}, Case{{.rotation = quarter}, {0, -1, 0}, 1.0f},
+                          Case{{.rotation = r30}, {std::cos(r30), -std::sin(r30), 0}, 1.0f},
+                          Case{{.scale = {-1, 1}}, {-1, 0, 0}, -1.0f}, Case{{.scale = {1, -1}}, {1, 0, 0}, -1.0f},
+                          Case{{.offset = {0.3f, -2}, .scale = {4, 0.5f}, .rotation = quarter}, {0, -1, 0}, 1.0f}}) {
+        SCOPED_TRACE(testing::Message() << "rotation " << c.transform.rotation << " scale " << c.transform.scale.x
+                                        << " " << c.transform.scale.y);
+        std::vector<Vertex> v;
+        std::vector<uint32_t> idx;
+        addQuad(v, idx, 0, 1, [](glm::vec3 p) { return glm::vec2(p.x, 1 - p.y); });
+        scene::generateTangents(v, idx, 0, c.transform);
+        ASSERT_EQ(v.size(), 4u);
+        for (const Vertex& x : v) expectFrame(x, c.tangent, c.sign);
+    }
 }
 
 TEST(GltfTangents, MirroredUvsSplitSharedSeamVertices) {
@@ -152,6 +180,56 @@ TEST(GltfTangents, GeneratedOnImportForNormalMappedPrimitives) {
     auto off = scene::importGltf(file, {.generateTangents = false});
     ASSERT_TRUE(off.ok());
     EXPECT_FALSE(off->meshes[0].primitives[0].hasTangents);
+}
+
+// What a tangent-space normal `tn` becomes through a vertex's frame, as the shader builds it (surface.glsl):
+// T, the bitangent cross(N, T) * w, N.
+glm::vec3 mappedNormal(const Vertex& v, glm::vec3 tn) {
+    const glm::vec3 t(v.tangent);
+    return t * tn.x + glm::cross(v.normal, t) * v.tangent.w * tn.y + v.normal * tn.z;
+}
+
+// Import: the tangents follow the normal texture's KHR_texture_transform (the glTF spec generates them from
+// the normal texture's coordinates). A texel's x points along growing transformed u and its y up the
+// transformed image (falling v'). On a quad with u along +X and v down it (v = 1 - y), a tilted texel
+// (a, b, c) is then, in the world: (a, b, c) untransformed; (b, -a, c) under a quarter turn (u' = v grows
+// along -Y, -v' = u along +X); (-a, b, c) under a scale of [-1, 1] (u' = -u grows along -X, -v' along +Y).
+// The tangents had ignored the transform: every case gave (a, b, c).
+TEST(GltfTangents, GeneratedOnImportThroughTheNormalTextureTransform) {
+    const fs::path dir = testDir();
+    ASSERT_TRUE(image::writePng(dir / "n.png", image::Image(2, 2, 3, 0.5f)).ok());
+    GltfBuilder b;
+    const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, kFloat, "VEC3", 3);
+    const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
+    const int uv = b.data(std::vector<float>{0, 1, 1, 1, 1, 0, 0, 0}, kFloat, "VEC2", 2);  // v down
+    const int idx = b.data(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, kUShort, "SCALAR", 1);
+    b.j["extensionsUsed"] = {"KHR_texture_transform"};
+    b.j["images"] = json::array({{{"uri", "n.png"}}});
+    b.j["textures"] = json::array({{{"source", 0}}});
+    auto material = [](const json& transform) {
+        json normal = {{"index", 0}};
+        if (!transform.is_null()) normal["extensions"] = {{"KHR_texture_transform", transform}};
+        return json{{"normalTexture", normal}};
+    };
+    b.j["materials"] = json::array({material(nullptr), material({{"rotation", 1.5707963267948966}}),
+                                    material({{"scale", {-1, 1}}, {"offset", {0.25, 0}}})});
+    for (int m = 0; m < 3; ++m)
+        b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}},
+                    {"indices", idx},
+                    {"material", m}});
+    auto model = scene::importGltf(b.write(dir, "ntt"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    const float a = 0.5f, bb = 0.3f, c = std::sqrt(1 - a * a - bb * bb);
+    const glm::vec3 expected[3] = {{a, bb, c}, {bb, -a, c}, {-a, bb, c}};
+    for (int m = 0; m < 3; ++m) {
+        SCOPED_TRACE(testing::Message() << "material " << m);
+        const scene::Primitive& p = model->meshes[size_t(m)].primitives.at(0);
+        ASSERT_TRUE(p.hasTangents);
+        for (const Vertex& x : p.vertices) {
+            const glm::vec3 n = mappedNormal(x, {a, bb, c});
+            EXPECT_NEAR(glm::distance(n, expected[m]), 0.0f, 1e-5f) << n.x << " " << n.y << " " << n.z;
+        }
+    }
 }
 
 }  // namespace

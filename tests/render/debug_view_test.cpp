@@ -1,7 +1,8 @@
 // The debug views and the wireframe overlay against what they must show: environment-only plus lights-only
-// is the full shading; the world-normal view is the sphere's signed normals; the tangent-space normal view of a surface without a normal map is the flat normal;
-// the shadow view is the shadow test's visibility (0 under the blocker, 1 in the open); the wireframe changes
-// only pixels on projected triangle edges.
+// is the full shading; the world-normal view is the sphere's signed normals; the tangent-space normal view of a
+// surface without a normal map is the flat normal; a transformed normal map gives the same world normal through
+// generated tangents and through the frame from uv derivatives; the shadow view is the shadow test's visibility
+// (0 under the blocker, 1 in the open); the wireframe changes only pixels on projected triangle edges.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "render_fixture.h"
 #include "scene/camera.h"
 #include "scene/procedural.h"
+#include "scene/tangents.h"
 #include "shared/frame.h"
 
 namespace prism {
@@ -203,6 +205,78 @@ TEST(DebugViews, TangentNormalWithoutANormalMapIsFlat) {
             ASSERT_NEAR(r.hdr.at(x, y, 2), 1.0f, 1e-3f) << x << "," << y;
         }
     EXPECT_GT(covered, 2000u);
+}
+
+// A quad facing +Z, u along +X and v down it (v = 1 - y, as glTF images run), with a constant tilted normal map
+// whose normal texture KHR_texture_transform turns, as `transform` says; tangents generated as the importer
+// does (scene/tangents.h, from the normal texture's coordinates) when `tangents`, else none (the shader's
+// frame from uv derivatives).
+scene::Scene tiltedNormalMapQuad(const scene::TextureTransform& transform, glm::u8vec3 texel, bool tangents) {
+    scene::Scene s = test::blankScene(32, 32);
+    scene::Primitive p;
+    for (glm::vec2 xy : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+        scene::Vertex v;
+        v.position = glm::vec3(xy, 0);
+        v.uv0 = glm::vec2(xy.x + 1, 1 - xy.y) * 0.5f;
+        p.vertices.push_back(v);
+        p.bounds.extend(v.position);
+    }
+    p.indices = {0, 1, 2, 0, 2, 3};
+    p.material = 0;
+    if (tangents) scene::generateTangents(p.vertices, p.indices, 0, transform);
+    p.hasTangents = tangents;
+    scene::Model m;
+    m.meshes.push_back({"quad", {std::move(p)}});
+    m.instances.push_back({0, glm::mat4(1), "quad"});
+    scene::TextureImage image{"tilted", 2, 2, std::vector<uint8_t>(16, 255), false, true};
+    for (size_t i = 0; i < 16; i += 4) {
+        image.rgba8[i] = texel.x;
+        image.rgba8[i + 1] = texel.y;
+        image.rgba8[i + 2] = texel.z;
+    }
+    m.images.push_back(std::move(image));
+    m.samplers.push_back({});
+    m.textures.push_back({0, 0});
+    scene::Material material;
+    material.normal.texture = 0;
+    material.normal.transform = transform;
+    m.materials.push_back(material);
+    scene::appendModel(s.model, std::move(m), glm::mat4(1));
+    s.camera = test::frontOrtho(1.2f);
+    return s;
+}
+
+// The world normal of a normal map read through KHR_texture_transform: the texel's x points along growing
+// transformed u, its y up the transformed image. A texel (a, b, c) on the quad above is (b, -a, c) in the world
+// under a quarter turn (u' = v grows along -Y, -v' = u along +X) and (-a, b, c) under a scale of [-1, 1]; the
+// same through generated tangents and through the frame from derivatives. The generated tangents had ignored
+// the transform: (a, b, c) through them, (b, -a, c) or (-a, b, c) without them.
+TEST(DebugViews, WorldNormalOfATransformedNormalMapIsTheSameWithAndWithoutTangents) {
+    const glm::u8vec3 texel(191, 166, 224);  // tilted towards +x and +y
+    const glm::vec3 tn = glm::vec3(texel) / 255.0f * 2.0f - 1.0f;
+    struct Case {
+        const char* name;
+        scene::TextureTransform transform;
+        glm::vec3 world;
+    };
+    for (const Case& c : {Case{"none", {}, tn},
+                          Case{"quarter turn", {.rotation = 1.5707963267948966f}, {tn.y, -tn.x, tn.z}},
+                          Case{"mirrored u", {.scale = {-1, 1}}, {-tn.x, tn.y, tn.z}}})
+        for (bool tangents : {true, false}) {
+            SCOPED_TRACE(testing::Message() << c.name << (tangents ? ", generated tangents" : ", no tangents"));
+            const test::Rendered r =
+                renderView(tiltedNormalMapQuad(c.transform, texel, tangents), gpu::kDebugWorldNormal);
+            ASSERT_FALSE(r.hdr.empty());
+            const glm::vec3 expected = glm::normalize(c.world);
+            for (uint32_t y = 4; y < 28; y += 3)
+                for (uint32_t x = 4; x < 28; x += 3) {
+                    ASSERT_EQ(r.hdr.at(x, y, 3), 1.0f) << x << "," << y;
+                    const glm::vec3 n(r.hdr.at(x, y, 0), r.hdr.at(x, y, 1), r.hdr.at(x, y, 2));
+                    // Half-float texels; a normal map packed into alpha channels rebuilds z from x and y.
+                    ASSERT_LT(glm::distance(n, expected), 0.01f)
+                        << x << "," << y << ": " << n.x << " " << n.y << " " << n.z;
+                }
+        }
 }
 
 TEST(DebugViews, ShadowViewIsTheVisibility) {
