@@ -27,8 +27,10 @@ glm::mat4 viewMatrix(const Camera& camera);
 // View to Vulkan clip space, reversed Z, y flipped (see above). The aspect is camera.aspectRatio when it is
 // positive (a glTF camera that fixes its own), else imageAspect (width / height).
 //   perspective: yfov, znear, zfar (0 = infinite far plane);
-//   orthographic: half height ymag and half width ymag * aspect, so pixels stay square (xmag is not used);
-//                 zfar <= znear gets a far plane kOrthoDefaultDepth beyond znear.
+//   orthographic: half height ymag and half width ymag * aspect (xmag is not used): a scene file's camera,
+//                 aspectRatio 0, keeps square pixels; a glTF one has aspectRatio xmag / ymag (scene/gltf.cpp),
+//                 so its view is xmag wide, as the spec's projection; zfar <= znear gets a far plane
+//                 kOrthoDefaultDepth beyond znear.
 glm::mat4 projectionMatrix(const Camera& camera, float imageAspect);
 inline constexpr float kOrthoDefaultDepth = 1000.0f;
 

@@ -144,6 +144,10 @@ Result<Camera> convertCamera(const tinygltf::Camera& c, size_t index, const glm:
         out.projection = Projection::Orthographic;
         out.xmag = float(o.xmag);
         out.ymag = float(o.ymag);
+        // The view is xmag by ymag (the spec's projection has 1/xmag and 1/ymag); projectionMatrix takes the half
+        // width as ymag * aspect, so the camera's own aspect ratio says it, as a perspective one's aspectRatio
+        // does (and travels as that does: a moved view drops it, a save keeps the camera as {"gltf": N}).
+        out.aspectRatio = float(o.xmag / o.ymag);
         out.znear = float(o.znear);
         out.zfar = float(o.zfar);
     } else {

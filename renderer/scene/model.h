@@ -161,7 +161,7 @@ struct Camera {
     std::string name;
     Projection projection = Projection::Perspective;
     float yfov = 0.7853981633974483f;  // radians (perspective)
-    float aspectRatio = 0;             // 0 = the output image's
+    float aspectRatio = 0;             // 0 = the output image's; a glTF orthographic camera's: xmag / ymag
     float xmag = 1, ymag = 1;          // half extents (orthographic)
     float znear = 0.05f, zfar = 0;     // zfar 0 = infinite (perspective only)
     glm::mat4 world{1};                // camera to world; looks down local -Z, +Y up, no scale

@@ -4,6 +4,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gltf_builder.h"
+#include "scene/camera.h"
 #include "scene/gltf.h"
 
 namespace prism::test {
@@ -156,6 +157,39 @@ TEST(GltfScene, CamerasWithTheirNodeTransforms) {
     // Looks down its local -Z, i.e. world +Z after the half turn.
     const glm::vec3 forward = glm::mat3(o.world) * glm::vec3(0, 0, -1);
     EXPECT_NEAR(forward.z, 1.0f, 1e-6f);
+}
+
+// An orthographic camera's view is xmag wide and ymag high, whatever the image's shape (the spec's projection
+// scales x by 1/xmag and y by 1/ymag), as a perspective camera with an aspectRatio keeps its own: a point at
+// x = xmag lands on the image's right edge, one at y = ymag on its top. xmag had been ignored (the half width
+// was ymag times the image's aspect), so a 2-unit quad filled a square image under xmag 2, ymag 1.
+TEST(GltfScene, AnOrthographicCameraSpansXmagByYmag) {
+    struct Case {
+        double xmag, ymag;
+        uint32_t width, height;
+    };
+    for (const Case& c : {Case{2, 1, 200, 200}, Case{1, 1, 400, 200}, Case{0.5, 2, 300, 100}}) {
+        SCOPED_TRACE(testing::Message() << "xmag " << c.xmag << " ymag " << c.ymag << ", " << c.width << "x"
+                                        << c.height);
+        GltfBuilder b = withTriangle();
+        b.j["cameras"] = json::array({{{"type", "orthographic"},
+                                       {"orthographic", {{"xmag", c.xmag}, {"ymag", c.ymag}, {"znear", 0.1},
+                                                         {"zfar", 100}}}}});
+        b.j["nodes"].push_back({{"camera", 0}, {"translation", {0, 0, 5}}});
+        auto model = importGltf(b.write(testDir(), "ortho"));
+        ASSERT_TRUE(model.ok()) << model.error();
+        ASSERT_EQ(model->cameras.size(), 1u);
+        const scene::Camera& cam = model->cameras[0];
+        const float w = float(c.width), h = float(c.height), x = float(c.xmag), y = float(c.ymag);
+        auto pixel = [&](float px, float py) {
+            return scene::projectToPixel(cam, {px, py, 0}, c.width, c.height).pixel;
+        };
+        EXPECT_NEAR(pixel(x, 0).x, w, 1e-3f * w);
+        EXPECT_NEAR(pixel(-x, 0).x, 0.0f, 1e-3f * w);
+        EXPECT_NEAR(pixel(x / 2, 0).x, 0.75f * w, 1e-3f * w);
+        EXPECT_NEAR(pixel(0, y).y, 0.0f, 1e-3f * h);
+        EXPECT_NEAR(pixel(0, -y).y, h, 1e-3f * h);
+    }
 }
 
 // A positional light placed beyond the world reach is refused, as a model or camera there is (it had lit
