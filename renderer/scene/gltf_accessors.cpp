@@ -212,9 +212,11 @@ Result<FloatArray> readFloats(const tinygltf::Model& model, int index, std::init
     return out;
 }
 
-Result<std::vector<uint32_t>> readIndices(const tinygltf::Model& model, int index) {
-    auto e = layout(model, index);
-    if (!e) return std::move(e).takeError();
+// The type and component type of an index accessor, checked before its layout: a FLOAT or VEC3 accessor's
+// bounds are those of elements of another size, and a message about them ("6 elements of stride 4 exceed
+// bufferView 3") had hidden the real problem. An accessor that does not exist is layout's to name.
+Status checkIndexType(const tinygltf::Model& model, int index) {
+    if (index < 0 || size_t(index) >= model.accessors.size()) return {};
     const tinygltf::Accessor& a = model.accessors[size_t(index)];
     if (a.type != TINYGLTF_TYPE_SCALAR) return fail("accessor %d: indices must be SCALAR", index);
     if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
@@ -222,6 +224,14 @@ Result<std::vector<uint32_t>> readIndices(const tinygltf::Model& model, int inde
         a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
         return fail("accessor %d: indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT (got %d)", index,
                     a.componentType);
+    return {};
+}
+
+Result<std::vector<uint32_t>> readIndices(const tinygltf::Model& model, int index) {
+    PRISM_TRY(checkIndexType(model, index));
+    auto e = layout(model, index);
+    if (!e) return std::move(e).takeError();
+    const tinygltf::Accessor& a = model.accessors[size_t(index)];
     std::vector<uint32_t> out(a.count, 0u);
     if (e->data)
         for (size_t i = 0; i < a.count; ++i) out[i] = toIndex(e->elementAt(i), a.componentType);

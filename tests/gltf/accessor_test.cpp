@@ -80,6 +80,32 @@ TEST(GltfAccessors, IndicesOfEveryUnsignedType) {
     }
 }
 
+// Indices of a type glTF does not allow are named as such, also when their bounds, computed for elements of
+// that type, exceed the bufferView (the tester's FLOAT indices in a 12-byte view had been reported as
+// "6 elements of stride 4 exceed bufferView 3", which hid the real problem).
+TEST(GltfAccessors, IndicesOfAnotherTypeAreNamedBeforeTheirBounds) {
+    struct Case {
+        int componentType;
+        const char* type;
+        const char* problem;
+    };
+    for (const Case& c : {Case{kFloat, "SCALAR", "indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT "
+                                                 "(got 5126)"},
+                          Case{kShort, "SCALAR", "indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT "
+                                                 "(got 5122)"},
+                          Case{kUShort, "VEC3", "indices must be SCALAR"}}) {
+        SCOPED_TRACE(c.problem);
+        GltfBuilder b;
+        const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, kFloat, "VEC3", 3);
+        const int idx = b.accessor(b.view(std::vector<uint16_t>{0, 1, 2, 2, 1, 3}), c.componentType, 6, c.type);
+        b.meshNode({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
+        const fs::path file = b.write(testDir(), "idx");
+        auto model = importGltf(file);
+        ASSERT_FALSE(model.ok());
+        EXPECT_EQ(model.error(), file.string() + ": mesh 0 primitive 0: indices: accessor 1: " + c.problem);
+    }
+}
+
 TEST(GltfAccessors, ByteStrideInterleavesAttributes) {
     // One view, 24-byte records: position (12), uv (8), 4 bytes of padding.
     struct Record { float p[3]; float uv[2]; float pad; };
