@@ -1,10 +1,11 @@
 // File -> tinygltf::Model. tinygltf parses; around it we (1) check a GLB's chunk layout ourselves before
 // tinygltf sees it (its own check lets a BIN chunk run 8 bytes past the file), (2) check the JSON's version,
 // required extensions and schema types first (scene/gltf_validate.h: tinygltf skips wrongly typed
-// properties silently) and warn of keys an object repeats, (3) resolve external files only
-// inside the model's directory tree (tinygltf also tries the current directory), (4) keep images encoded (our
-// loader callback copies the bytes; prism_image decodes them later, in parallel), and (5) turn tinygltf's
-// multi-line error text into one line.
+// properties silently), and the sizes of data-URI buffers, and warn of keys an object repeats, (3) resolve
+// external files only inside the model's directory tree (tinygltf also tries the current directory), (4) keep
+// images encoded (our loader callback copies the bytes; prism_image decodes them later, in parallel), and (5)
+// turn tinygltf's multi-line error text into one line.
+#include <cctype>
 #include <cstring>
 #include <string_view>
 
@@ -115,6 +116,36 @@ std::string translate(const std::string& err, const std::string& base) {
     return "invalid glTF: " + line;
 }
 
+// The bytes tinygltf's base64 decoder makes of `payload`, counted without decoding: it reads up to the first
+// '=' or other character outside the alphabet (is_base64 in tiny_gltf.h), 3 bytes per 4 characters.
+size_t base64DecodedSize(std::string_view payload) {
+    auto inAlphabet = [](unsigned char c) { return std::isalnum(c) || c == '+' || c == '/'; };
+    size_t n = 0;
+    while (n < payload.size() && inAlphabet(static_cast<unsigned char>(payload[n]))) ++n;
+    return n / 4 * 3 + (n % 4 ? n % 4 - 1 : 0);
+}
+
+// A buffer's data URI must decode to exactly its byteLength, as tinygltf requires. Said as an external file's
+// size is ("buffer file 'x.bin' has N bytes, its byteLength is M", translate below): tinygltf's own message
+// quotes the URI and not the sizes. `doc` is validated (byteLength an integer >= 0, uri a string).
+Status checkDataUriBuffers(const nlohmann::json& doc) {
+    const auto buffers = doc.find("buffers");
+    if (buffers == doc.end()) return {};
+    for (size_t i = 0; i < buffers->size(); ++i) {
+        const nlohmann::json& buffer = (*buffers)[i];
+        const auto uri = buffer.find("uri"), length = buffer.find("byteLength");
+        if (uri == buffer.end() || length == buffer.end()) continue;
+        const std::string& text = uri->get_ref<const std::string&>();
+        if (!tinygltf::IsDataURI(text)) continue;  // a file (a data URI of another type is looked for as one)
+        const size_t bytes = base64DecodedSize(std::string_view(text).substr(text.find(',') + 1));
+        const uint64_t byteLength = length->get<uint64_t>();
+        if (bytes != byteLength)
+            return fail("buffer %zu: data URI has %zu bytes, its byteLength is %llu", i, bytes,
+                        static_cast<unsigned long long>(byteLength));
+    }
+    return {};
+}
+
 // nlohmann's own document builder, the one nlohmann::json::parse runs (the same document, the same exceptions),
 // which also tells DuplicateKeys the structure. A parse callback would do that too, but makes nlohmann use its
 // callback builder: 8.7 MB of glTF JSON took 370 ms to parse instead of 109 (this: the plain parse's time).
@@ -168,7 +199,7 @@ Status precheck(const char* text, size_t length, const std::filesystem::path& fi
         for (const auto& e : *it)
             if (!isSupportedExtension(e.get<std::string>()))
                 return fail("required extension %s is not supported", e.get<std::string>().c_str());
-    return {};
+    return checkDataUriBuffers(doc);
 }
 
 }  // namespace

@@ -96,6 +96,31 @@ TEST(GltfFiles, BufferFileOfTheWrongSize) {
                                  std::to_string(b.bin.size()));
 }
 
+// A data-URI buffer whose decoded size is not its byteLength is said as an external file's is (tinygltf's own
+// message had quoted the base64 and named no size), one byte more or less than the data, or none at all.
+TEST(GltfFiles, DataUriBufferOfTheWrongSize) {
+    const fs::path dir = testDir();
+    GltfBuilder b = quad();
+    const size_t size = b.bin.size();
+    for (size_t byteLength : {size + 1, size - 1, size * 2}) {
+        SCOPED_TRACE(byteLength);
+        const std::vector<uint8_t> text = readBytes(b.write(dir, "model", GltfBuilder::Buffers::DataUri));
+        json doc = json::parse(text.begin(), text.end());
+        doc["buffers"][0]["byteLength"] = byteLength;
+        writeText(dir / "model.gltf", doc.dump());
+        auto model = importGltf(dir / "model.gltf");
+        ASSERT_FALSE(model.ok());
+        EXPECT_EQ(model.error(), (dir / "model.gltf").string() + ": buffer 0: data URI has " + std::to_string(size) +
+                                     " bytes, its byteLength is " + std::to_string(byteLength));
+    }
+    // Characters outside base64's alphabet end the data (as tinygltf's decoder reads it): "!" has none.
+    writeText(dir / "bang.gltf", R"({"asset": {"version": "2.0"},
+        "buffers": [{"byteLength": 3, "uri": "data:application/octet-stream;base64,!AAA"}]})");
+    auto bang = importGltf(dir / "bang.gltf");
+    ASSERT_FALSE(bang.ok());
+    EXPECT_EQ(bang.error(), (dir / "bang.gltf").string() + ": buffer 0: data URI has 0 bytes, its byteLength is 3");
+}
+
 TEST(GltfFiles, MissingFile) {
     auto model = importGltf(testDir() / "nothing.gltf");
     ASSERT_FALSE(model.ok());
@@ -215,16 +240,18 @@ TEST(GltfFiles, MalformedJsonIsAOneLineError) {
     }
 }
 
-// A broken data URI of a big model: the message quotes its start, not megabytes of base64.
+// A broken data URI of a big model: the message quotes its start, not megabytes of base64. (tinygltf's message
+// quotes it whole; a byteLength of 0 passes the size check, and tinygltf refuses the empty data itself.)
 TEST(GltfFiles, ABadDataUriIsQuotedShort) {
     const fs::path dir = testDir();
     const std::string uri = "data:application/octet-stream;base64," + std::string(100000, '!');
-    writeText(dir / "uri.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 75000, "uri": ")" + uri +
+    writeText(dir / "uri.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 0, "uri": ")" + uri +
                                     R"("}]})");
     auto model = importGltf(dir / "uri.gltf");
     ASSERT_FALSE(model.ok());
     EXPECT_LT(model.error().size(), 400u) << model.error().substr(0, 400);
-    EXPECT_EQ(model.error().rfind((dir / "uri.gltf").string() + ": ", 0), 0u) << model.error().substr(0, 400);
+    EXPECT_EQ(model.error().rfind((dir / "uri.gltf").string() + ": invalid glTF: Failed to decode 'uri' : data:", 0),
+              0u) << model.error().substr(0, 400);
 }
 
 TEST(GltfFiles, ExternalFilesResolveOnlyAgainstTheModelDirectory) {
