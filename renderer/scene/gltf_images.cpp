@@ -8,6 +8,7 @@
 // project's.
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -69,6 +70,21 @@ bool decodeRgba8(std::span<const uint8_t> bytes, image::FileFormat format, Textu
     return true;
 }
 
+// Why a data URI image has no bytes: tinygltf decodes only data URIs that start with one of a few fixed headers
+// (IsDataURI in tiny_gltf.h: "data:image/png;base64," and "data:image/jpeg;base64," among them) and takes any
+// other URI for a file name. So the media type (data:TYPE[;parameters][;base64],DATA) names the problem: a
+// KTX2 or WebP one had been reported as an "empty data URI".
+std::string unreadDataUri(const std::string& name, const std::string& uri) {
+    const size_t end = uri.find_first_of(";,", 5);
+    std::string type = uri.substr(5, end == std::string::npos ? std::string::npos : end - 5);
+    for (char& ch : type) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    if (type != "image/png" && type != "image/jpeg")
+        return name + ": data URI of type " + (type.empty() ? "(none)" : type) +
+               " is not supported (PNG or JPEG images only)";
+    return name + ": data URI not read (only base64 ones that start 'data:image/png;base64,' or "
+                  "'data:image/jpeg;base64,' are)";
+}
+
 Status decodeOne(const Loaded& loaded, int source, TextureImage& out) {
     const tinygltf::Image& src = loaded.model.images[size_t(source)];
     const std::string name = "image " + std::to_string(source) + " '" + out.name + "'";
@@ -80,7 +96,7 @@ Status decodeOne(const Loaded& loaded, int source, TextureImage& out) {
     } else {
         bytes = loaded.encoded[size_t(source)];
         if (bytes.empty()) {
-            if (src.uri.compare(0, 5, "data:") == 0) return fail("%s: empty data URI", name.c_str());
+            if (src.uri.compare(0, 5, "data:") == 0) return Error{unreadDataUri(name, src.uri)};
             return fail("missing image file '%s'", src.uri.c_str());
         }
     }

@@ -1,6 +1,8 @@
 // Materials, textures, samplers, images and the material/texture extensions.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "gltf_builder.h"
 #include "image/image.h"
 #include "scene/gltf.h"
@@ -245,6 +247,30 @@ TEST(GltfMaterials, CorruptImageIsAnError) {
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error().rfind(file.string() + ": image 0 'image 0': ", 0), 0u) << model.error();
+}
+
+// A data URI image that is not PNG or JPEG names its type (a KTX2 one had been "empty data URI": tinygltf
+// decodes data URIs of a few fixed types only and leaves the others unread); one of those types in a form
+// tinygltf does not read (not base64) says which forms are read.
+TEST(GltfMaterials, DataUriImagesOfAnotherTypeNameIt) {
+    const std::string bytes = base64({0xAB, 'K', 'T', 'X', ' ', '2', '0', 0xBB, '\r', '\n', 0x1A, '\n'});
+    const std::pair<std::string, std::string> cases[] = {
+        {"data:image/ktx2;base64," + bytes, "data URI of type image/ktx2 is not supported (PNG or JPEG images only)"},
+        {"data:image/webp;base64," + bytes, "data URI of type image/webp is not supported (PNG or JPEG images only)"},
+        {"data:;base64," + bytes, "data URI of type (none) is not supported (PNG or JPEG images only)"},
+        {"data:image/png,rawbytes", "data URI not read (only base64 ones that start 'data:image/png;base64,' or "
+                                    "'data:image/jpeg;base64,' are)"},
+    };
+    for (const auto& [uri, problem] : cases) {
+        GltfBuilder b = withTriangle(0);
+        b.j["images"] = json::array({{{"uri", uri}}});
+        b.j["textures"] = json::array({{{"source", 0}}});
+        b.j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+        const fs::path file = b.write(testDir(), "uri");
+        auto model = importGltf(file);
+        ASSERT_FALSE(model.ok()) << uri;
+        EXPECT_EQ(model.error(), file.string() + ": image 0 'image 0': " + problem);
+    }
 }
 
 TEST(GltfMaterials, MaterialIndexOutOfRangeIsAnError) {
