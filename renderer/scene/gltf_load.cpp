@@ -172,6 +172,26 @@ private:
     DuplicateKeys& keys_;
 };
 
+// asset.minVersion, the oldest glTF an asset can be read as: a client MUST NOT load an asset whose minVersion
+// it does not support (glTF 2.0, "Versioning"), and this importer reads 2.0. So a 2.1 asset loads without a
+// minVersion or with 2.0 (minor versions add only what older readers may ignore), and not with 2.1. A
+// minVersion that is not a string is validateJson's to name.
+Status checkMinVersion(const nlohmann::json& doc) {
+    if (!doc.is_object() || !doc.contains("asset") || !doc["asset"].is_object()) return {};
+    const auto it = doc["asset"].find("minVersion");
+    if (it == doc["asset"].end() || !it->is_string()) return {};
+    const std::string& v = it->get_ref<const std::string&>();
+    // 2.0 as the schema's "<major>.<minor>" (digits, a dot, digits) writes it, leading zeros allowed ("02.00").
+    const size_t dot = v.find('.');
+    const std::string_view major = std::string_view(v).substr(0, dot);
+    const std::string_view minor = dot == std::string::npos ? "" : std::string_view(v).substr(dot + 1);
+    const size_t significant = major.find_first_not_of('0');
+    if (significant != std::string_view::npos && major.substr(significant) == "2" && !minor.empty() &&
+        minor.find_first_not_of('0') == std::string_view::npos)
+        return {};
+    return fail("glTF minVersion %s is not supported (2.0 only)", v.c_str());
+}
+
 // The checks tinygltf does not make, on the document it is about to parse. Keys an object gives twice (glTF
 // requires them unique; tinygltf, like this parse, keeps the last value) are one warning naming `file`, found in
 // this same parse.
@@ -194,6 +214,7 @@ Status precheck(const char* text, size_t length, const std::filesystem::path& fi
         if (version.compare(0, 2, "2.") != 0)
             return fail("glTF version %s is not supported (2.x only)", version.c_str());
     }
+    PRISM_TRY(checkMinVersion(doc));
     PRISM_TRY(validateJson(doc));
     if (auto it = doc.find("extensionsRequired"); it != doc.end())
         for (const auto& e : *it)

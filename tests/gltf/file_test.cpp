@@ -224,6 +224,30 @@ TEST(GltfFiles, Gltf1IsRefused) {
     EXPECT_EQ(model.error(), (dir / "old.gltf").string() + ": glTF version 1.0 is not supported (2.x only)");
 }
 
+// asset.minVersion: a client must not load an asset whose minVersion it does not support, and Prism reads 2.0.
+// A 2.1 asset without one, or with 2.0, loads (minor versions only add what older readers may ignore); one that
+// needs 2.1 or anything other than 2.0 is refused, naming it. "version": "2.1", "minVersion": "2.1" had loaded.
+TEST(GltfFiles, AMinVersionOtherThan20IsRefused) {
+    const fs::path dir = testDir();
+    for (const char* minVersion : {"", "2.0", "02.00"}) {
+        SCOPED_TRACE(minVersion);
+        GltfBuilder b = quad();
+        b.j["asset"] = {{"version", "2.1"}};
+        if (*minVersion) b.j["asset"]["minVersion"] = minVersion;
+        expectQuad(importGltf(b.write(dir, "min")));
+    }
+    for (const char* minVersion : {"2.1", "2.10", "3.0", "1.0", "2", "2.0.1", " 2.0", "+2.0", "2.x"}) {
+        SCOPED_TRACE(minVersion);
+        GltfBuilder b = quad();
+        b.j["asset"] = {{"version", "2.1"}, {"minVersion", minVersion}};
+        const fs::path file = b.write(dir, "min");
+        auto model = importGltf(file);
+        ASSERT_FALSE(model.ok());
+        EXPECT_EQ(model.error(),
+                  file.string() + ": glTF minVersion " + minVersion + " is not supported (2.0 only)");
+    }
+}
+
 TEST(GltfFiles, MalformedJsonIsAOneLineError) {
     const fs::path dir = testDir();
     for (const char* text : {"", "{", "[1, 2]", "{\"asset\": {}}", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": 5}",
