@@ -175,6 +175,7 @@ int runWindow(const Options& o) {
     vo.cacheShadows = !o.noShadowCache;
     vo.path = shadingPath(o.path);
     vo.device = o.device;
+    vo.overrides = [o](scene::Scene& reloaded) { return applyOverrides(o, reloaded); };
     return window::runViewer(vo, std::move(s));
 }
 

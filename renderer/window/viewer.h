@@ -10,9 +10,11 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "app/devices.h"
+#include "core/result.h"
 #include "passes/renderer.h"
 #include "scene/scene.h"
 
@@ -34,6 +36,10 @@ struct ViewerOptions {
     bool cacheShadows = true;           // --no-shadow-cache: false
     passes::ShadingPath path = passes::ShadingPath::Auto;  // --path
     app::DeviceOptions device;
+    // The command line's overrides of the scene file (--exposure, --tonemap, --msaa, --camera, ...): applied to
+    // the scene passed to runViewer and again to each reload of the scene file, so that the flags win over the
+    // file then too. Empty: none. An error fails that reload (the last good scene stays).
+    std::function<Status(scene::Scene&)> overrides;
 };
 
 // Runs the viewer until the window closes (or `frames` / a script's quit). `scene` is loaded with the command

@@ -163,8 +163,8 @@ private:
     std::vector<fs::path> droppedModels_;  // the models now shown when they came from a drop (for saving)
     fs::path savePath_;
     size_t nextCamera_ = 0;  // C cycles through the glTF cameras
-    // The camera as the scene file gave it (st_.scene.camera follows the controller each frame): a reload
-    // resets the view only when the file's camera changed.
+    // The camera as the scene file gave it, with the command line's overrides (st_.scene.camera follows the
+    // controller each frame): a reload resets the view only when the file's camera changed.
     scene::Camera fileCamera_;
     std::vector<double> frameTimes_, hotReloadMs_;
     Clock::time_point lastFrame_{};

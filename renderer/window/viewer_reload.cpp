@@ -76,6 +76,14 @@ void Viewer::reloadScene(bool environmentFileChanged) {
         return;
     }
     scene::Scene next = std::move(*loaded);
+    // The command line's overrides win over the file on a reload too (and --camera's camera is the file's
+    // camera, which the view is compared with below).
+    if (o_.overrides)
+        if (Status s = o_.overrides(next); !s) {
+            st_.sceneStatus = o_.scenePath.string() + ": " + s.error();
+            message("scene reload failed, keeping the last good scene: " + st_.sceneStatus);
+            return;
+        }
     auto gs = uploadModel(next.model);
     if (!gs) {
         st_.sceneStatus = gs.error();

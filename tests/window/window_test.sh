@@ -39,7 +39,9 @@
 #               names with control bytes are escaped; --frames ending a script early is reported; a two-frame
 #               --json run has its passes timed
 #   reload-camera  editing the scene file (its exposure) keeps the view the user moved to; the scene file and its
-#               HDR rewritten in the same poll reload both, and a broken HDR is reported
+#               HDR rewritten in the same poll reload both, and a broken HDR is reported; the command line's
+#               overrides (--exposure, --tonemap, --msaa, --camera) apply to a reload too, and with --camera an
+#               edit keeps the moved view
 set -u
 case_name=$1
 tool=$2
@@ -584,6 +586,35 @@ assert e["render"]["exposure"] == 1 and b["render"]["exposure"] == 2, "the edits
 PY
   grep -q "environment reload failed, keeping the last one: .*env.exr" err.txt ||
     fail "the broken HDR rewritten with the scene file was not reported: $(cat err.txt)"
+  # The command line's overrides win over the file on a reload too, and --camera's camera is the file's camera:
+  # an edit of the file keeps the view moved to (the reload had dropped the flags and reset the view).
+  cams() {  # INTENSITY: a scene of a model with glTF cameras, replaced in one rename
+    cat >cams.tmp <<JSON
+{"models": [{"gltf": "/usr/share/assimp/models/glTF2/cameras/Cameras.gltf"}],
+ "environment": {"procedural": "studio", "intensity": $1},
+ "render": {"width": 160, "height": 90, "msaa": 4, "exposure": 0, "tonemap": "aces"}}
+JSON
+    mv cams.tmp cams.json
+  }
+  cams 1
+  cat >cams-script.json <<'JSON'
+[{"frame": 2, "orbit": [60, 15]}, {"frame": 3, "save": "o1.json"},
+ {"frame": 3, "waitReload": 120}, {"frame": 5, "save": "o2.json"}, {"frame": 6, "quit": true}]
+JSON
+  xvfb "$tool" cams.json --window --script cams-script.json --camera 1 --exposure 1.5 --tonemap agx --msaa 1 \
+    >out.txt 2>err.txt &
+  pid=$!
+  wait_for o1.json || fail "reload-camera: o1.json never written: $(tail -3 err.txt)"
+  cams 2
+  background_done "reload with overrides"
+  python3 - o1.json o2.json <<'PY' || fail "a reload with overrides: $(cat o1.json o2.json)"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+assert a["camera"] == b["camera"], "the view moved to was reset"
+assert b["environment"]["intensity"] == 2, "the edit was not loaded"
+r = b["render"]
+assert (r["exposure"], r["tonemap"], r["msaa"]) == (1.5, "agx", 1), ("the flags were dropped", r)
+PY
   ;;
 *)
   echo "unknown case $case_name"
