@@ -16,6 +16,7 @@
 
 #include "app/errors.h"
 #include "app/measure.h"
+#include "core/files.h"
 #include "core/log.h"
 #include "gpu/environment.h"
 #include "gpu/gpu_scene.h"
@@ -56,9 +57,12 @@ inline bool isEnvironmentFile(const fs::path& p) {
 inline bool sameEnvironmentSource(const scene::Environment& a, const scene::Environment& b) {
     return a.source == b.source && a.file == b.file && a.uniform == b.uniform;
 }
+// The same view: placement, near and far, and the parameter of the projection in use. The other one is not
+// compared: a scene file's perspective camera has the ymag that fits the models' bounds (for a switch to
+// orthographic), so an edit of the models, or a save read back without them, is no new camera.
 inline bool sameCamera(const scene::Camera& a, const scene::Camera& b) {
-    return a.world == b.world && a.projection == b.projection && a.yfov == b.yfov && a.ymag == b.ymag &&
-           a.znear == b.znear && a.zfar == b.zfar;
+    if (a.world != b.world || a.projection != b.projection || a.znear != b.znear || a.zfar != b.zfar) return false;
+    return a.projection == scene::Projection::Orthographic ? a.ymag == b.ymag : a.yfov == b.yfov;
 }
 
 class Viewer {
@@ -95,7 +99,11 @@ private:
     void reloadScene(bool environmentFileChanged);
     void dropFiles();
     Status screenshot(const fs::path& path);
+    // Writes the scene to `path`; onto the scene file itself, the camera saved becomes the file's camera
+    // (fileCamera_), so that a later edit of the file keeps the view the user has moved to since.
     Status saveScene(const fs::path& path);
+    // The camera loading the scene `saved` at `path` gives, with the command line's overrides.
+    scene::Camera savedCamera(const scene::Scene& saved, const fs::path& path) const;
     // One printable line (file names from a script or a drop may hold control bytes).
     void message(const std::string& text) const {
         if (!o_.quiet) std::fprintf(stderr, "%s: %s\n", kTool, log::printable(text).c_str());
@@ -164,7 +172,8 @@ private:
     fs::path savePath_;
     size_t nextCamera_ = 0;  // C cycles through the glTF cameras
     // The camera as the scene file gave it, with the command line's overrides (st_.scene.camera follows the
-    // controller each frame): a reload resets the view only when the file's camera changed.
+    // controller each frame), or as a save onto the file wrote it: a reload resets the view only when the file's
+    // camera changed.
     scene::Camera fileCamera_;
     std::vector<double> frameTimes_, hotReloadMs_;
     Clock::time_point lastFrame_{};

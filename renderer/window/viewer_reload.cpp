@@ -192,7 +192,32 @@ Status Viewer::saveScene(const fs::path& path) {
     s.render.msaa = renderer_->samples();
     PRISM_TRY(scene::saveScene(s, path, droppedModels_));
     sceneWatcher_.rebase();  // our own write is no reason to reload
+    std::error_code ec;
+    if (fs::equivalent(path, o_.scenePath, ec)) fileCamera_ = savedCamera(s, path);
     return {};
+}
+
+scene::Camera Viewer::savedCamera(const scene::Scene& saved, const fs::path& path) const {
+    scene::Camera camera = saved.camera;
+    // The camera as the file has it now, read back: a lookAt with its projection, near and far explicit, which
+    // needs no models (a {"gltf": N} is the model's camera N, saved.camera itself). A camera that was not made
+    // from a lookAt (an unmoved glTF camera) is saved as one derived from its matrix, equal only to a float's
+    // rounding: compared with that, a later edit of the file would have reset the view.
+    if (auto bytes = readFile(path)) {
+        const auto doc = nlohmann::json::parse(bytes->begin(), bytes->end(), nullptr, /*allow_exceptions=*/false);
+        if (doc.is_object() && doc.contains("camera") && doc["camera"].is_object() && !doc["camera"].contains("gltf")) {
+            const nlohmann::json cameraOnly = {
+                {"camera", doc["camera"]}, {"render", {{"width", saved.render.width}, {"height", saved.render.height}}}};
+            if (auto back = scene::parseScene(cameraOnly.dump(), path)) camera = back->camera;
+        }
+    }
+    // With the command line's overrides, as a reload applies them (--camera picks one of the model's cameras).
+    if (!o_.overrides) return camera;
+    scene::Scene overridden;
+    overridden.camera = camera;
+    overridden.model.cameras = saved.model.cameras;
+    overridden.render = saved.render;
+    return o_.overrides(overridden) ? overridden.camera : fileCamera_;
 }
 
 }  // namespace prism::window::detail

@@ -38,8 +38,8 @@
 #               a widget outside the window) fail the run with exit 1 and leave the inputs as they were; file
 #               names with control bytes are escaped; --frames ending a script early is reported; a two-frame
 #               --json run has its passes timed
-#   reload-camera  editing the scene file (its exposure) keeps the view the user moved to; the scene file and its
-#               HDR rewritten in the same poll reload both, and a broken HDR is reported; the command line's
+#   reload-camera  editing the scene file (its exposure) keeps the view the user moved to, also after a Ctrl+S
+#               saved the view before; the scene file and its HDR rewritten in the same poll reload both, and a broken HDR is reported; the command line's
 #               overrides (--exposure, --tonemap, --msaa, --camera) apply to a reload too, and with --camera an
 #               edit keeps the moved view
 set -u
@@ -563,26 +563,43 @@ reload-camera)
 JSON
     mv scene.tmp scene.json
   }
+  # set_key SECTION KEY VALUE: scene.tmp, the scene file with one value changed (VALUE as JSON), the rest kept
+  set_key() {
+    python3 -c 'import json, sys; d = json.load(open("scene.json")); d[sys.argv[1]][sys.argv[2]] = json.loads(sys.argv[3]); json.dump(d, open("scene.tmp", "w"))' "$@"
+  }
   write_scene 0
+  # After Ctrl+S the saved camera is the file's: the view moved to after it stays through the next edit (it
+  # had snapped back to the saved camera).
   cat >script.json <<'JSON'
 [{"frame": 2, "orbit": [120, 30]}, {"frame": 3, "save": "moved.json"},
  {"frame": 4, "waitReload": 120}, {"frame": 5, "save": "edited.json"},
- {"frame": 6, "waitReload": 120}, {"frame": 7, "save": "both.json"},
- {"frame": 8, "quit": true}]
+ {"frame": 5, "key": "Ctrl+S"}, {"frame": 6, "orbit": [-60, 0]}, {"frame": 6, "save": "resaved.json"},
+ {"frame": 6, "waitReload": 120}, {"frame": 7, "save": "kept.json"},
+ {"frame": 8, "waitReload": 120}, {"frame": 9, "save": "both.json"},
+ {"frame": 10, "quit": true}]
 JSON
   xvfb "$tool" scene.json --window --script script.json >out.txt 2>err.txt &
   pid=$!
   wait_for moved.json || fail "reload-camera: moved.json never written: $(tail -3 err.txt)"
   write_scene 1
-  wait_for edited.json || fail "reload-camera: edited.json never written: $(tail -3 err.txt)"
+  wait_for resaved.json || fail "reload-camera: resaved.json never written: $(tail -3 err.txt)"
+  grep -q lookAt scene.json || fail "reload-camera: Ctrl+S did not save the scene file: $(cat scene.json)"
+  set_key render exposure 1.5 && mv scene.tmp scene.json
+  wait_for kept.json || fail "reload-camera: kept.json never written: $(tail -3 err.txt)"
   # The HDR broken and the scene edited in one go: both are reloaded, the HDR's failure reported.
-  echo "not an hdr" >env.tmp && mv env.tmp env.exr && write_scene 2
+  set_key render exposure 2 && echo "not an hdr" >env.tmp && mv env.tmp env.exr && mv scene.tmp scene.json
   background_done "reload-camera run"
-  python3 - moved.json edited.json both.json <<'PY' || fail "the view after a reload: $(cat moved.json edited.json both.json)"
+  python3 - moved.json edited.json resaved.json kept.json both.json <<'PY' ||
 import json, sys
-m, e, b = (json.load(open(f)) for f in sys.argv[1:])
-assert m["camera"]["lookAt"] == e["camera"]["lookAt"] == b["camera"]["lookAt"], "the moved view was reset"
-assert e["render"]["exposure"] == 1 and b["render"]["exposure"] == 2, "the edits were not loaded"
+m, e, r, k, b = (json.load(open(f))["camera"]["lookAt"] for f in sys.argv[1:])
+assert m == e, "the moved view was reset"
+assert r != m, "the orbit after Ctrl+S did not move the view"
+assert r == k == b, "an edit after Ctrl+S reset the view to the saved camera"
+PY
+    fail "the view after a reload: $(cat moved.json edited.json resaved.json kept.json both.json)"
+  python3 - edited.json kept.json both.json <<'PY' || fail "the edits were not loaded"
+import json, sys
+assert [json.load(open(f))["render"]["exposure"] for f in sys.argv[1:]] == [1, 1.5, 2]
 PY
   grep -q "environment reload failed, keeping the last one: .*env.exr" err.txt ||
     fail "the broken HDR rewritten with the scene file was not reported: $(cat err.txt)"
