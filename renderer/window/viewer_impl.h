@@ -175,6 +175,9 @@ private:
     // controller each frame), or as a save onto the file wrote it: a reload resets the view only when the file's
     // camera changed.
     scene::Camera fileCamera_;
+    // What env_ was baked from (a reload whose environment failed to load names another file, whose images
+    // are not the ones shown).
+    scene::Environment bakedEnvironment_;
     std::vector<double> frameTimes_, hotReloadMs_;
     Clock::time_point lastFrame_{};
     std::optional<Clock::time_point> reloadPending_;  // a reload's detection time until its frame is presented

@@ -40,6 +40,7 @@ Status Viewer::loadEnvironment() {
     if (!env) return std::move(env).takeError();
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
     env_ = std::make_unique<gpu::GpuEnvironment>(std::move(*env));
+    bakedEnvironment_ = st_.scene.environment;
     return {};
 }
 
@@ -92,20 +93,19 @@ void Viewer::reloadScene(bool environmentFileChanged) {
     }
     const scene::Scene& cur = st_.scene;
     const bool newCamera = !sameCamera(next.camera, fileCamera_);
-    // The same file, rewritten in the same poll as the scene file, is a new environment too.
-    const bool newEnv = !sameEnvironmentSource(next.environment, cur.environment) || environmentFileChanged;
+    // Compared with what the images were baked from: an environment that failed to load is tried again. The
+    // same file, rewritten in the same poll as the scene file, is a new environment too.
+    const bool newEnv = !sameEnvironmentSource(next.environment, bakedEnvironment_) || environmentFileChanged;
     next.render.width = cur.render.width;  // the window owns the size
     next.render.height = cur.render.height;
     const scene::Camera shown = cur.camera;
-    const scene::Environment oldEnv = cur.environment;
     st_.scene = std::move(next);
     droppedModels_.clear();
     useGpuScene(std::move(*gs));
+    // An environment that does not load keeps the last good images; the file's other settings of it
+    // (intensity, rotation, background) apply, and its file is the one watched, so that fixing it reloads.
     if (newEnv)
-        if (Status s = loadEnvironment(); !s) {
-            message("environment reload failed, keeping the last one: " + s.error());
-            st_.scene.environment = oldEnv;
-        }
+        if (Status s = loadEnvironment(); !s) message("environment reload failed, keeping the last one: " + s.error());
     if (newCamera) resetCameraFromScene();
     else st_.scene.camera = shown;  // the view the user has moved to stays
     if (st_.scene.render.msaa != renderer_->samples()) st_.requests.msaa = st_.scene.render.msaa;

@@ -563,20 +563,30 @@ reload-camera)
 JSON
     mv scene.tmp scene.json
   }
-  # set_key SECTION KEY VALUE: scene.tmp, the scene file with one value changed (VALUE as JSON), the rest kept
+  # set_key SECTION KEY VALUE...: scene.tmp, the scene file with values changed (each VALUE as JSON), the
+  # rest kept
   set_key() {
-    python3 -c 'import json, sys; d = json.load(open("scene.json")); d[sys.argv[1]][sys.argv[2]] = json.loads(sys.argv[3]); json.dump(d, open("scene.tmp", "w"))' "$@"
+    python3 -c '
+import json, sys
+d = json.load(open("scene.json"))
+a = sys.argv[1:]
+for i in range(0, len(a), 3): d[a[i]][a[i + 1]] = json.loads(a[i + 2])
+json.dump(d, open("scene.tmp", "w"))' "$@"
   }
   write_scene 0
+  echo "not an exr" >env2.exr
   # After Ctrl+S the saved camera is the file's: the view moved to after it stays through the next edit (it
-  # had snapped back to the saved camera).
+  # had snapped back to the saved camera). Then the file names another HDR, which does not load: its
+  # intensity and rotation apply to the last good images (n1), and fixing it reloads it (n2).
   cat >script.json <<'JSON'
 [{"frame": 2, "orbit": [120, 30]}, {"frame": 3, "save": "moved.json"},
  {"frame": 4, "waitReload": 120}, {"frame": 5, "save": "edited.json"},
  {"frame": 5, "key": "Ctrl+S"}, {"frame": 6, "orbit": [-60, 0]}, {"frame": 6, "save": "resaved.json"},
  {"frame": 6, "waitReload": 120}, {"frame": 7, "save": "kept.json"},
- {"frame": 8, "waitReload": 120}, {"frame": 9, "save": "both.json"},
- {"frame": 10, "quit": true}]
+ {"frame": 8, "waitReload": 120}, {"frame": 9, "save": "n1.json"}, {"frame": 9, "screenshot": "n1.png"},
+ {"frame": 10, "waitReload": 60}, {"frame": 11, "save": "n2.json"}, {"frame": 11, "screenshot": "n2.png"},
+ {"frame": 12, "waitReload": 120}, {"frame": 13, "save": "both.json"},
+ {"frame": 14, "quit": true}]
 JSON
   xvfb "$tool" scene.json --window --script script.json >out.txt 2>err.txt &
   pid=$!
@@ -586,22 +596,33 @@ JSON
   grep -q lookAt scene.json || fail "reload-camera: Ctrl+S did not save the scene file: $(cat scene.json)"
   set_key render exposure 1.5 && mv scene.tmp scene.json
   wait_for kept.json || fail "reload-camera: kept.json never written: $(tail -3 err.txt)"
+  set_key environment hdr '"env2.exr"' environment intensity 2 environment rotation 90 && mv scene.tmp scene.json
+  wait_for n1.png || fail "reload-camera: n1.png never written: $(tail -3 err.txt)"
+  cp $world/forest.exr env2.tmp && mv env2.tmp env2.exr
+  wait_for n2.png || fail "reload-camera: n2.png never written (the fixed HDR was not reloaded): $(tail -3 err.txt)"
+  headless n2.json hn2.png  # before the HDR breaks again
   # The HDR broken and the scene edited in one go: both are reloaded, the HDR's failure reported.
-  set_key render exposure 2 && echo "not an hdr" >env.tmp && mv env.tmp env.exr && mv scene.tmp scene.json
+  set_key render exposure 2 && echo "not an hdr" >env.tmp && mv env.tmp env2.exr && mv scene.tmp scene.json
   background_done "reload-camera run"
-  python3 - moved.json edited.json resaved.json kept.json both.json <<'PY' ||
+  python3 - moved.json edited.json resaved.json kept.json n1.json n2.json both.json <<'PY' ||
 import json, sys
-m, e, r, k, b = (json.load(open(f))["camera"]["lookAt"] for f in sys.argv[1:])
+m, e, r, k, n1, n2, b = (json.load(open(f))["camera"]["lookAt"] for f in sys.argv[1:])
 assert m == e, "the moved view was reset"
 assert r != m, "the orbit after Ctrl+S did not move the view"
-assert r == k == b, "an edit after Ctrl+S reset the view to the saved camera"
+assert r == k == n1 == n2 == b, "an edit after Ctrl+S reset the view to the saved camera"
 PY
-    fail "the view after a reload: $(cat moved.json edited.json resaved.json kept.json both.json)"
+    fail "the view after a reload: $(cat moved.json edited.json resaved.json kept.json n1.json n2.json both.json)"
+  # The HDR that did not load: the file's settings of it apply, to the last good images (env.exr's).
+  python3 -c 'import json, sys; e = json.load(open(sys.argv[1]))["environment"]; assert (e["hdr"], e["intensity"], e["rotation"]) == ("env2.exr", 2, 90), e' n1.json ||
+    fail "the environment settings of a file whose HDR did not load were lost: $(grep -A5 environment n1.json)"
+  sed 's/env2\.exr/env.exr/' n1.json >n1-last.json
+  headless n1-last.json hn1.png && same n1.png hn1.png
+  same n2.png hn2.png
   python3 - edited.json kept.json both.json <<'PY' || fail "the edits were not loaded"
 import json, sys
 assert [json.load(open(f))["render"]["exposure"] for f in sys.argv[1:]] == [1, 1.5, 2]
 PY
-  grep -q "environment reload failed, keeping the last one: .*env.exr" err.txt ||
+  grep -q "environment reload failed, keeping the last one: .*env2.exr" err.txt ||
     fail "the broken HDR rewritten with the scene file was not reported: $(cat err.txt)"
   # The command line's overrides win over the file on a reload too, and --camera's camera is the file's camera:
   # an edit of the file keeps the view moved to (the reload had dropped the flags and reset the view).
