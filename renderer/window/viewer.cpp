@@ -229,7 +229,11 @@ int Viewer::run() {
         j["hotReloadMs"] = hotReloadMs_;
         j["peakRssMb"] = app::peakRssMb();
         j["device"] = ctx_->deviceInfo().name;
-        std::printf("%s\n", j.dump().c_str());
+        // What the panel's status lines say at exit (the last load, reload, drop or save; the shaders'),
+        // for automated runs to check.
+        j["status"] = {{"scene", st_.sceneStatus}, {"shaders", st_.shaderStatus}, {"shaderError", st_.shaderError}};
+        // Replaced, not thrown on: a file name need not be UTF-8.
+        std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     }
     return 0;
 }

@@ -104,14 +104,19 @@ void Viewer::reloadScene(bool environmentFileChanged) {
     useGpuScene(std::move(*gs));
     // An environment that does not load keeps the last good images; the file's other settings of it
     // (intensity, rotation, background) apply, and its file is the one watched, so that fixing it reloads.
+    std::string envFailure;
     if (newEnv)
-        if (Status s = loadEnvironment(); !s) message("environment reload failed, keeping the last one: " + s.error());
+        if (Status s = loadEnvironment(); !s) {
+            envFailure = "environment reload failed, keeping the last one: " + s.error();
+            message(envFailure);
+        }
     if (newCamera) resetCameraFromScene();
     else st_.scene.camera = shown;  // the view the user has moved to stays
     if (st_.scene.render.msaa != renderer_->samples()) st_.requests.msaa = st_.scene.render.msaa;
     watchSceneFiles();
-    st_.sceneStatus = "reloaded " + o_.scenePath.string();
-    message(st_.sceneStatus);
+    message("reloaded " + o_.scenePath.string());
+    // The panel says both: the scene is the file's, its environment the last good one.
+    st_.sceneStatus = "reloaded " + o_.scenePath.string() + (envFailure.empty() ? "" : "; " + envFailure);
 }
 
 void Viewer::checkReloads() {
@@ -126,8 +131,11 @@ void Viewer::checkReloads() {
         reloadScene(envFile);
     } else {  // the environment file alone
         ++reloadAttempts_;
-        if (Status s = loadEnvironment(); !s) message("environment reload failed: " + s.error());
-        else message("reloaded " + st_.scene.environment.file.string());
+        if (Status s = loadEnvironment(); !s)
+            st_.sceneStatus = "environment reload failed, keeping the last one: " + s.error();
+        else
+            st_.sceneStatus = "reloaded " + st_.scene.environment.file.string();
+        message(st_.sceneStatus);
     }
 }
 

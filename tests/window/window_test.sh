@@ -16,7 +16,8 @@
 #               show; at start, headless and in a window, such a shader fails the run with exit 1 and one line
 #   scene-reload  breaking the scene file (reported; the last good scene stays), editing it (exposure,
 #               background), then replacing its HDR while the window runs: each reload shows in the next
-#               screenshot, which matches the headless render of the file as edited
+#               screenshot, which matches the headless render of the file as edited; breaking the HDR is
+#               reported on stderr and in the panel's status (--json "status"), and the last good images stay
 #   panel       clicks on the panel's widgets by label: the wireframe checkbox, the Lights section, the light's
 #               shadows checkbox, drags on the light's azimuth and intensity fields, then the tone mapper combo and its
 #               "agx" entry, the same combo again in the next frame, an MSAA pick saved in the next frame, a
@@ -311,9 +312,10 @@ JSON
  {"frame": 4, "waitReload": 120}, {"frame": 5, "screenshot": "rb.png"},
  {"frame": 6, "waitReload": 120}, {"frame": 8, "screenshot": "r1.png"},
  {"frame": 9, "waitReload": 120}, {"frame": 11, "screenshot": "r2.png"},
- {"frame": 12, "quit": true}]
+ {"frame": 11, "waitReload": 120}, {"frame": 12, "screenshot": "r3.png"},
+ {"frame": 13, "quit": true}]
 JSON
-  xvfb "$tool" scene.json --window --script script.json >out.txt 2>err.txt &
+  xvfb "$tool" scene.json --window --script script.json --json >out.txt 2>err.txt &
   pid=$!
   wait_for r0.png || fail "scene reload: r0.png never written: $(tail -3 err.txt)"
   headless scene.json h0.png
@@ -324,8 +326,19 @@ JSON
   wait_for r1.png || fail "scene reload: r1.png never written after the scene edit: $(tail -3 err.txt)"
   headless scene.json h1.png
   cp $world/forest.exr env.tmp && mv env.tmp env.exr
-  background_done "scene reload run"
+  wait_for r2.png || fail "scene reload: r2.png never written after the new HDR: $(tail -3 err.txt)"
   headless scene.json h2.png
+  # The HDR broken alone: reported on stderr and in the panel's status, the last good images stay.
+  echo "not an exr" >env.tmp && mv env.tmp env.exr
+  background_done "scene reload run"
+  same r3.png r2.png
+  grep -q "environment reload failed, keeping the last one: .*env.exr" err.txt ||
+    fail "scene reload: the broken HDR was not reported: $(cat err.txt)"
+  python3 -c '
+import json, re, sys
+s = json.load(open(sys.argv[1]))["status"]["scene"]
+assert re.fullmatch(r"environment reload failed, keeping the last one: .*env\.exr.*", s), s' out.txt ||
+    fail "scene reload: the panel does not show the broken HDR: $(cat out.txt)"
   same r0.png h0.png
   "$image_tool" compare rb.png r0.png --min-psnr inf >/dev/null 2>&1 || fail "a broken scene file changed the image"
   grep -q "scene reload failed, keeping the last good scene: .*scene.json" err.txt ||
@@ -588,7 +601,7 @@ json.dump(d, open("scene.tmp", "w"))' "$@"
  {"frame": 12, "waitReload": 120}, {"frame": 13, "save": "both.json"},
  {"frame": 14, "quit": true}]
 JSON
-  xvfb "$tool" scene.json --window --script script.json >out.txt 2>err.txt &
+  xvfb "$tool" scene.json --window --script script.json --json >out.txt 2>err.txt &
   pid=$!
   wait_for moved.json || fail "reload-camera: moved.json never written: $(tail -3 err.txt)"
   write_scene 1
@@ -624,6 +637,12 @@ assert [json.load(open(f))["render"]["exposure"] for f in sys.argv[1:]] == [1, 1
 PY
   grep -q "environment reload failed, keeping the last one: .*env2.exr" err.txt ||
     fail "the broken HDR rewritten with the scene file was not reported: $(cat err.txt)"
+  # The panel says so too (its status had said "reloaded scene.json" alone).
+  python3 -c '
+import json, re, sys
+s = json.load(open(sys.argv[1]))["status"]["scene"]
+assert re.fullmatch(r"reloaded scene\.json; environment reload failed, keeping the last one: .*env2\.exr.*", s), s' out.txt ||
+    fail "the panel does not show the environment's failure: $(cat out.txt)"
   # The command line's overrides win over the file on a reload too, and --camera's camera is the file's camera:
   # an edit of the file keeps the view moved to (the reload had dropped the flags and reset the view).
   cams() {  # INTENSITY: a scene of a model with glTF cameras, replaced in one rename
