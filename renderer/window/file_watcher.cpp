@@ -21,8 +21,14 @@ void FileWatcher::add(const std::filesystem::path& path) {
 }
 
 void FileWatcher::watch(const std::vector<std::filesystem::path>& files) {
-    entries_.clear();
-    for (const auto& f : files) add(f);
+    std::vector<Entry> before;
+    before.swap(entries_);
+    for (const auto& f : files) {
+        const auto it = std::find_if(before.begin(), before.end(), [&](const Entry& e) { return e.path == f; });
+        if (it == before.end()) add(f);
+        else if (std::none_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.path == f; }))
+            entries_.push_back(*it);
+    }
 }
 
 void FileWatcher::watchTree(const std::filesystem::path& dir, const std::vector<std::string>& extensions) {

@@ -11,7 +11,9 @@ namespace prism::window {
 
 class FileWatcher {
 public:
-    // Replaces the watched set; the current state of each file is the baseline (no change reported for it).
+    // Replaces the watched set. A file newly watched has its current state as the baseline (no change reported
+    // for it); one watched already keeps its own, so that a change of it not reported yet still is (the scene
+    // file edited just before a dropped HDR replaced the environment file watched beside it).
     void watch(const std::vector<std::filesystem::path>& files);
     // Adds every file under `dir` (recursively) whose extension is one of `extensions` (".frag", ...).
     void watchTree(const std::filesystem::path& dir, const std::vector<std::string>& extensions);

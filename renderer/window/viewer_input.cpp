@@ -240,6 +240,8 @@ void Viewer::handleRequests() {
             st_.sceneStatus = s.error();
             st_.scene.environment = old;
             message(s.error());
+        } else {
+            watchSceneFiles();  // editing the new file re-bakes it (and the old one is no longer watched)
         }
     }
     if (rq.reloadShaders) reloadShaders(Clock::now());

@@ -63,6 +63,22 @@ TEST_F(FileWatcherTest, FilesChangedInSuccessivePollsAreReportedTogether) {
     EXPECT_EQ(poll(), (std::vector<fs::path>{b_, a_}));  // sorted: env.hdr < scene.json
 }
 
+TEST_F(FileWatcherTest, WatchingAnotherSetKeepsTheChangesNotReportedYet) {
+    // The scene file edited, then (before a poll reported it) a dropped HDR takes the environment's place.
+    write(a_, "a, edited");
+    const fs::path dropped = dir_ / "dropped.hdr";
+    write(dropped, "c");
+    watcher_.watch({a_, dropped});
+    EXPECT_TRUE(poll().empty());
+    EXPECT_EQ(poll(), std::vector<fs::path>{a_}) << "the edit before the new set was lost";
+    write(dropped, "c, edited");
+    EXPECT_TRUE(poll().empty());
+    EXPECT_EQ(poll(), std::vector<fs::path>{dropped});
+    write(b_, "b, edited");  // no longer watched
+    EXPECT_TRUE(poll().empty());
+    EXPECT_TRUE(poll().empty());
+}
+
 TEST_F(FileWatcherTest, RemovalAndCreationAreChanges) {
     fs::remove(a_);
     EXPECT_TRUE(poll().empty());

@@ -29,7 +29,8 @@
 #               R after an orbit returns to the starting view; fly forward moves the eye along the view, mouse
 #               look turns it about the eye, and the result equals the headless render of the saved scene
 #   drop        a glTF model and an EXR environment dropped on the window replace the scene's; two models dropped
-#               together are both the scene's; each screenshot matches the headless render of the saved scene
+#               together are both the scene's; each screenshot matches the headless render of the saved scene;
+#               the dropped EXR is watched (editing it re-bakes it), the scene's own is no longer
 #   minimize    under a window manager (twm) the window is iconified and restored: nothing is drawn meanwhile,
 #               and the frames after it are the frames before it
 #   no-display  without DISPLAY/WAYLAND_DISPLAY --window fails with one clear line; headless still works; the
@@ -457,16 +458,32 @@ PY
 drop)
   model=/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf
   env=/usr/share/blender/datafiles/studiolights/world/studio.exr
+  # The scene's own HDR (old.exr) and the one dropped (drop.exr), both copies of $env to edit.
+  cp "$env" old.exr && cp "$env" drop.exr
+  sed 's|"environment": {[^}]*}|"environment": {"hdr": "old.exr"}|; /\$schema/d' "$scene" >scene.json
+  grep -q '"hdr": "old.exr"' scene.json || fail "drop: the test's edit no longer matches $scene"
+  # The dropped HDR is the one watched: editing the old one does nothing (it had re-baked the dropped one),
+  # editing the dropped one re-bakes it (it had been ignored).
   cat >script.json <<JSON
-[{"frame": 2, "drop": ["$model", "$env"]},
+[{"frame": 2, "drop": ["$model", "drop.exr"]},
  {"frame": 4, "orbit": [30, 10]},
  {"frame": 6, "screenshot": "d.png"}, {"frame": 6, "save": "d.json"},
- {"frame": 7, "quit": true}]
+ {"frame": 6, "waitReload": 60}, {"frame": 8, "screenshot": "d2.png"}, {"frame": 8, "save": "d2.json"},
+ {"frame": 9, "quit": true}]
 JSON
-  window_run "drop run" "$scene" --window --size 320x180 --script script.json
+  xvfb "$tool" scene.json --window --size 320x180 --script script.json >out.txt 2>err.txt &
+  pid=$!
+  wait_for d.json || fail "drop: d.json never written: $(tail -3 err.txt)"
+  headless d.json hd.png  # before drop.exr changes
+  cp /usr/share/blender/datafiles/studiolights/world/forest.exr env.tmp && mv env.tmp old.exr
+  sleep 1  # past the watcher's polls, which must not see it
+  cp /usr/share/blender/datafiles/studiolights/world/forest.exr env.tmp && mv env.tmp drop.exr
+  background_done "drop run"
   grep -q "BoxTextured.gltf" d.json || fail "d.json does not name the dropped model: $(head -c 300 d.json)"
-  grep -q "studio.exr" d.json || fail "d.json does not name the dropped environment"
-  headless d.json hd.png && same d.png hd.png
+  grep -q '"hdr": "drop.exr"' d.json || fail "d.json does not name the dropped environment"
+  same d.png hd.png
+  headless d2.json hd2.png && same d2.png hd2.png
+  if "$image_tool" compare d.png d2.png --min-psnr 40 >/dev/null 2>&1; then fail "drop: the edited HDR does not show"; fi
   # Two models dropped together are both the scene's (only the last had been kept), and a save names both.
   second=/usr/share/assimp/models/glTF2/cameras/Cameras.gltf
   cat >two.json <<JSON
