@@ -167,6 +167,12 @@ void Viewer::dropFiles() {
         scene::appendModel(combined, std::move(loaded->model), glm::mat4(1));
         names += (names.empty() ? "" : ", ") + f.string();
     }
+    // The scene file's lights are no model's: they stay, after the dropped models' own (KHR_lights_punctual)
+    // lights, which replace the old models' own, as a scene file naming the dropped models would load them.
+    const size_t modelLights = combined.lights.size();
+    const auto& lights = st_.scene.model.lights;
+    const size_t fileLights = std::min(st_.scene.fileLightsBegin, lights.size());
+    combined.lights.insert(combined.lights.end(), lights.begin() + ptrdiff_t(fileLights), lights.end());
     auto gs = uploadModel(combined);
     if (!gs) {
         st_.sceneStatus = gs.error();
@@ -175,7 +181,7 @@ void Viewer::dropFiles() {
     }
     st_.scene.model = std::move(combined);
     st_.scene.sourceText.clear();  // saving now writes the dropped models, not the old scene's
-    st_.scene.fileLightsBegin = st_.scene.model.lights.size();
+    st_.scene.fileLightsBegin = modelLights;
     droppedModels_.clear();
     for (const fs::path& f : models) droppedModels_.push_back(fs::absolute(f));
     useGpuScene(std::move(*gs));

@@ -28,7 +28,8 @@
 #               the headless render of its save, unmoved, then after P and F),
 #               R after an orbit returns to the starting view; fly forward moves the eye along the view, mouse
 #               look turns it about the eye, and the result equals the headless render of the saved scene
-#   drop        a glTF model and an EXR environment dropped on the window replace the scene's; two models dropped
+#   drop        a glTF model and an EXR environment dropped on the window replace the scene's models (the scene
+#               file's lights stay) and environment; two models dropped
 #               together are both the scene's; each screenshot matches the headless render of the saved scene;
 #               the dropped EXR is watched (editing it re-bakes it), the scene's own is no longer
 #   minimize    under a window manager (twm) the window is iconified and restored: nothing is drawn meanwhile,
@@ -481,6 +482,9 @@ JSON
   background_done "drop run"
   grep -q "BoxTextured.gltf" d.json || fail "d.json does not name the dropped model: $(head -c 300 d.json)"
   grep -q '"hdr": "drop.exr"' d.json || fail "d.json does not name the dropped environment"
+  # The scene file's lights are no model: they stay (the drop had removed them), and a save keeps them.
+  python3 -c 'import json, sys; l = json.load(open(sys.argv[1]))["lights"]; assert len(l) == 1 and l[0]["intensity"] == 2, l' d.json ||
+    fail "d.json does not keep the scene file's light: $(grep -A8 lights d.json)"
   same d.png hd.png
   headless d2.json hd2.png && same d2.png hd2.png
   if "$image_tool" compare d.png d2.png --min-psnr 40 >/dev/null 2>&1; then fail "drop: the edited HDR does not show"; fi
