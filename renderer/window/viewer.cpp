@@ -189,7 +189,7 @@ int Viewer::run() {
             else message("wrote " + p.string());
         pendingScreenshots_.clear();
         ++frame_;
-        if (!waiting_) ++scriptFrame_;
+        if (!scriptHeld_) ++scriptFrame_;
         if (quitAfterFrame_ || (o_.frames > 0 && frame_ >= o_.frames)) break;
     }
     if (!fatal_.empty()) return app::printError(kTool, fatal_);

@@ -149,7 +149,10 @@ private:
     std::optional<interact::InputScript> script_;
     size_t nextEvent_ = 0;
     uint64_t frame_ = 0;
-    uint64_t scriptFrame_ = 0;  // the script's clock: frames rendered while no waitReload holds it
+    // The script's clock: frames rendered while no waitReload, click or drag holds it (scriptHeld_: this frame's
+    // applyScript waited), so that the events after one run in frames of their own, timed from its end.
+    uint64_t scriptFrame_ = 0;
+    bool scriptHeld_ = false;
     bool quit_ = false;         // stop before the next frame
     bool quitAfterFrame_ = false;  // a script's quit: finish this frame (its screenshots) first
     std::vector<fs::path> pendingScreenshots_;

@@ -87,9 +87,11 @@ bool Viewer::nextGestureStep() {
 }
 
 void Viewer::applyScript() {
+    scriptHeld_ = false;
     if (!script_) return;
     if (!gesture_.empty()) {  // a click or drag in progress: one mouse state per frame, the script waits
         nextGestureStep();
+        scriptHeld_ = true;
         return;
     }
     scriptedMouse_.reset();
@@ -99,6 +101,7 @@ void Viewer::applyScript() {
         } else {
             if (Clock::now() > waiting_->second)
                 fatal_ = o_.script.string() + ": waitReload: no reload within the time given";
+            scriptHeld_ = true;
             return;
         }
     }
@@ -170,6 +173,7 @@ void Viewer::applyScript() {
             gesture_.push_back(step(delta, false));
             ++nextEvent_;
             nextGestureStep();
+            scriptHeld_ = true;
             return;
         } else if (const auto* fly = std::get_if<ac::Fly>(&a)) cam.fly(fly->seconds, fly->move, fly->look, st_.flySpeed);
         else if (const auto* save = std::get_if<ac::Save>(&a)) {
@@ -193,6 +197,7 @@ void Viewer::applyScript() {
             const auto ms = std::chrono::milliseconds(int64_t(wait->seconds * 1000.0f));
             waiting_ = std::make_pair(reloadAttempts_, Clock::now() + ms);
             ++nextEvent_;
+            scriptHeld_ = true;
             return;  // the events after it wait for the reload
         }
     }

@@ -21,7 +21,8 @@
 #   panel       clicks on the panel's widgets by label: the wireframe checkbox, the Lights section, the light's
 #               shadows checkbox, drags on the light's azimuth and intensity fields, then the tone mapper combo and its
 #               "agx" entry, the same combo again in the next frame, an MSAA pick saved in the next frame, a
-#               debug view and back to "none"; each screenshot equals the headless
+#               debug view and back to "none", then events timed in the frames after a click (each in its
+#               own frame: the script waits while a click runs); each screenshot equals the headless
 #               render of the scene saved then (with --wireframe), the saved light has no shadows and has turned
 #               about +Y at its elevation, the save has the picked MSAA; an unknown widget fails the run
 #   cameras     C cycles through a model's glTF cameras (each screenshot equals the headless --camera N render, and
@@ -367,7 +368,10 @@ panel)
  {"frame": 17, "save": "p5.json"}, {"frame": 17, "screenshot": "p5.png"},
  {"frame": 18, "click": "debug view"}, {"frame": 19, "click": "debug view/normal"}, {"frame": 20, "screenshot": "p6.png"},
  {"frame": 21, "click": "debug view"}, {"frame": 22, "click": "debug view/none"}, {"frame": 23, "screenshot": "p7.png"},
- {"frame": 24, "quit": true}]
+ {"frame": 24, "click": "Camera"},
+ {"frame": 25, "exposure": 1}, {"frame": 25, "screenshot": "q1.png"}, {"frame": 25, "save": "q1.json"},
+ {"frame": 26, "exposure": 2}, {"frame": 26, "screenshot": "q2.png"},
+ {"frame": 27, "quit": true}]
 JSON
   # The whole panel fits a 1280x720 window (the widgets clicked must be on screen).
   window_run "panel run" "$scene" --window --size 1280x720 --script script.json
@@ -405,6 +409,12 @@ PY
   headless p5.json hp5.png --wireframe && same p5.png hp5.png
   headless p5.json hp6.png --wireframe --debug normal && same p6.png hp6.png
   same p7.png hp5.png
+  # The script waits while a click runs (its clock had gone on counting, and the events of the next frames all
+  # ran in the frame after the click): each frame's events in a frame of their own.
+  headless q1.json hq1.png --wireframe && same q1.png hq1.png
+  if "$image_tool" compare q1.png q2.png --min-psnr 40 >/dev/null 2>&1; then
+    fail "the screenshots of two frames after a click are the same frame"
+  fi
   printf '[{"frame": 2, "click": "no such widget"}]' >bad.json
   xvfb "$tool" "$scene" --window --size 320x180 --script bad.json >out.txt 2>err.txt
   rc=$?
