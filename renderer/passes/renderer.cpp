@@ -156,6 +156,50 @@ vk::GraphicsPipelineDesc compositeDesc(const Loaded& vs, const Loaded& fs, bool 
     return d;
 }
 
+// The visibility pass's (opaque or mask draws). No vertex input: render/vis_vertex.glsl pulls the vertices from
+// the texel buffers.
+vk::GraphicsPipelineDesc visibilityDesc(const Loaded& vs, const Loaded& fs, bool mask, VkSampleCountFlagBits samples) {
+    vk::GraphicsPipelineDesc v;
+    v.vertex = vs.spirv;
+    v.fragment = fs.spirv;
+    v.vertexFile = vs.file;
+    v.fragmentFile = fs.file;
+    v.binds = visibilityBinds(mask);
+    v.name = mask ? "visibility mask" : "visibility opaque";
+    v.colorFormats = {kVisFormat};
+    v.depthFormat = kDepthFormat;
+    v.samples = samples;
+    v.depthTest = v.depthWrite = true;
+    v.dynamicCulling = true;
+    return v;
+}
+
+vk::ComputePipelineDesc classifyDesc(const Loaded& cs) {
+    vk::ComputePipelineDesc c;
+    c.spirv = cs.spirv;
+    c.name = "classify";
+    c.file = cs.file;
+    c.binds = classifyBinds();
+    return c;
+}
+
+// The wireframe overlay over the tone-mapped image (`ldrFormat`).
+vk::GraphicsPipelineDesc wireframeDesc(const Loaded& vs, const Loaded& fs, VkFormat ldrFormat) {
+    vk::GraphicsPipelineDesc w;
+    w.vertex = vs.spirv;
+    w.fragment = fs.spirv;
+    w.vertexFile = vs.file;
+    w.fragmentFile = fs.file;
+    w.binds = wireframeBinds();
+    w.name = "wireframe";
+    w.colorFormats = {ldrFormat};
+    w.polygonMode = VK_POLYGON_MODE_LINE;
+    w.blend = vk::BlendMode::Alpha;
+    w.vertexBindings = gpu::GpuScene::vertexBindings();
+    w.vertexAttributes = gpu::GpuScene::vertexAttributes();
+    return w;
+}
+
 // Making a pipeline variant whose shaders createPipelines (or createVisibilityPipelines) checked cannot fail but
 // for a Vulkan error, which VK_CHECK reports.
 void checked(const Status& s) {
@@ -211,7 +255,7 @@ Status Renderer::init(uint32_t width, uint32_t height, uint32_t msaa, const std:
     p_ = std::move(*pipelines);
     shaderFiles_ = p_.files;
     shaderDir_ = shaderDir;
-    visSupported_ = visibilitySupported();
+    visSupported_ = visibilitySupported(samples_);
 
     createTargets();
     vk::SamplerDesc shadowSampler;
@@ -318,70 +362,74 @@ const vk::Pipeline& Renderer::compositePipeline(CompositeInput input, bool hdr, 
     return p_.composite.emplace(key, checked(vk::createGraphicsPipeline(ctx_, d))).first->second;
 }
 
-Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const std::filesystem::path& dir) const {
-    VisibilityPipelines out;
-    const std::string samples = std::to_string(uint32_t(samples_));
-    // The output image's format is in the shader (an imageLoad needs it: lavapipe has no
-    // shaderStorageImageReadWithoutFormat), so float targets have shaders of their own.
-    const std::string shadeName =
-        "render/shade_" + samples + (floatTargets() ? "_f32" : "") + ".comp";
-    const std::string classifyName = "render/classify_" + samples + ".comp";
+Result<Renderer::VisibilityShaders> Renderer::loadVisibilityShaders(const std::filesystem::path& dir) const {
+    VisibilityShaders out;
     auto visVs = spirv("render/vis.vert", dir, out.files);
     auto visMaskVs = spirv("render/vis_mask.vert", dir, out.files);
     auto visFs = spirv("render/vis.frag", dir, out.files);
     auto visMaskFs = spirv("render/vis_mask.frag", dir, out.files);
-    auto shadeCs = spirv(shadeName.c_str(), dir, out.files);
-    auto classifyCs = spirv(classifyName.c_str(), dir, out.files);
-    for (auto* s : {&visVs, &visMaskVs, &visFs, &visMaskFs, &shadeCs, &classifyCs})
+    for (auto* s : {&visVs, &visMaskVs, &visFs, &visMaskFs})
         if (!*s) return Error{s->error()};
-    // No vertex input: render/vis_vertex.glsl pulls the vertices from the texel buffers.
-    vk::GraphicsPipelineDesc v;
-    v.vertex = visVs->spirv;
-    v.fragment = visFs->spirv;
-    v.vertexFile = visVs->file;
-    v.fragmentFile = visFs->file;
-    v.binds = visibilityBinds(false);
-    v.name = "visibility opaque";
-    v.colorFormats = {kVisFormat};
-    v.depthFormat = kDepthFormat;
-    v.samples = samples_;
-    v.depthTest = v.depthWrite = true;
-    v.dynamicCulling = true;
-    auto visOpaque = vk::createGraphicsPipeline(ctx_, v);
-    if (!visOpaque) return std::move(visOpaque).takeError();
-    v.vertex = visMaskVs->spirv;
-    v.fragment = visMaskFs->spirv;
-    v.vertexFile = visMaskVs->file;
-    v.fragmentFile = visMaskFs->file;
-    v.binds = visibilityBinds(true);
-    v.name = "visibility mask";
-    auto visMask = vk::createGraphicsPipeline(ctx_, v);
-    if (!visMask) return std::move(visMask).takeError();
+    PRISM_TRY(vk::checkGraphicsPipeline(ctx_, visibilityDesc(*visVs, *visFs, false, samples_)));
+    PRISM_TRY(vk::checkGraphicsPipeline(ctx_, visibilityDesc(*visMaskVs, *visMaskFs, true, samples_)));
+    PRISM_TRY(loadShadeShaders(dir, samples_, out.shadeCs, out.classifyCs, out.files));
+    out.visVs = std::move(*visVs);
+    out.visMaskVs = std::move(*visMaskVs);
+    out.visFs = std::move(*visFs);
+    out.visMaskFs = std::move(*visMaskFs);
+    return out;
+}
+
+Status Renderer::loadShadeShaders(const std::filesystem::path& dir, VkSampleCountFlagBits samples, Loaded& shade,
+                                  Loaded& classify, std::vector<std::filesystem::path>& files) const {
+    const std::string count = std::to_string(uint32_t(samples));
+    // The output image's format is in the shader (an imageLoad needs it: lavapipe has no
+    // shaderStorageImageReadWithoutFormat), so float targets have shaders of their own.
+    const std::string shadeName = "render/shade_" + count + (floatTargets() ? "_f32" : "") + ".comp";
+    const std::string classifyName = "render/classify_" + count + ".comp";
+    auto shadeCs = spirv(shadeName.c_str(), dir, files);
+    if (!shadeCs) return std::move(shadeCs).takeError();
+    auto classifyCs = spirv(classifyName.c_str(), dir, files);
+    if (!classifyCs) return std::move(classifyCs).takeError();
     PRISM_TRY(vk::checkComputePipeline(ctx_, shadeDesc(*shadeCs, {})));  // its variants come later
-    vk::ComputePipelineDesc c;
-    c.spirv = classifyCs->spirv;
-    c.name = "classify";
-    c.file = classifyCs->file;
-    c.binds = classifyBinds();
-    auto classify = vk::createComputePipeline(ctx_, c);
+    PRISM_TRY(vk::checkComputePipeline(ctx_, classifyDesc(*classifyCs)));
+    shade = std::move(*shadeCs);
+    classify = std::move(*classifyCs);
+    return {};
+}
+
+Result<Renderer::VisibilityPipelines> Renderer::createVisibilityPipelines(const VisibilityShaders& sh) const {
+    VisibilityPipelines out;
+    auto visOpaque = vk::createGraphicsPipeline(ctx_, visibilityDesc(sh.visVs, sh.visFs, false, samples_));
+    if (!visOpaque) return std::move(visOpaque).takeError();
+    auto visMask = vk::createGraphicsPipeline(ctx_, visibilityDesc(sh.visMaskVs, sh.visMaskFs, true, samples_));
+    if (!visMask) return std::move(visMask).takeError();
+    auto classify = vk::createComputePipeline(ctx_, classifyDesc(sh.classifyCs));
     if (!classify) return std::move(classify).takeError();
     out.visOpaque = std::move(*visOpaque);
     out.visMask = std::move(*visMask);
-    out.shadeCs = std::move(*shadeCs);
+    out.shadeCs = sh.shadeCs;
     out.classify = std::move(*classify);
+    out.files = sh.files;
     return out;
 }
 
 std::string Renderer::ensureVisibilityPipelines() {
     if (vis_) return {};
-    auto vis = createVisibilityPipelines(shaderDir_);
-    if (!vis) return vis.error();
+    // A failure is not tried again (recompiled) every frame: only after the next reload.
+    if (!visError_.empty()) return visError_;
+    Result<VisibilityShaders> shaders = visShaders_ ? Result<VisibilityShaders>(std::move(*visShaders_))
+                                                    : loadVisibilityShaders(shaderDir_);
+    visShaders_.reset();
+    if (!shaders) return visError_ = shaders.error();
+    auto vis = createVisibilityPipelines(*shaders);
+    if (!vis) return visError_ = vis.error();
     vis_ = std::make_unique<VisibilityPipelines>(std::move(*vis));
     addFiles(shaderFiles_, vis_->files);
     return {};
 }
 
-bool Renderer::visibilitySupported() const {
+bool Renderer::visibilitySupported(VkSampleCountFlagBits samples) const {
     const auto& limits = ctx_.properties().limits;
     VkFormatProperties hdr, vis;
     vkGetPhysicalDeviceFormatProperties(ctx_.physicalDevice(), hdrFormat_, &hdr);
@@ -391,46 +439,55 @@ bool Renderer::visibilitySupported() const {
     return limits.standardSampleLocations &&
            need(hdr.optimalTilingFeatures, VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT) &&
            need(vis.optimalTilingFeatures, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT) &&
-           (limits.framebufferColorSampleCounts & samples_) && (limits.sampledImageColorSampleCounts & samples_) &&
-           (limits.sampledImageDepthSampleCounts & samples_);
+           (limits.framebufferColorSampleCounts & samples) && (limits.framebufferDepthSampleCounts & samples) &&
+           (limits.sampledImageColorSampleCounts & samples) && (limits.sampledImageDepthSampleCounts & samples);
 }
 
-Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const std::filesystem::path& dir) const {
-    ExtraPipelines out;
+bool Renderer::wireframeSupported() const {
+    VkPhysicalDeviceFeatures features;
+    vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
+    return features.fillModeNonSolid == VK_TRUE;
+}
+
+Result<Renderer::ExtraShaders> Renderer::loadExtraShaders(const std::filesystem::path& dir) const {
+    ExtraShaders out;
     auto fwdVs = spirv("render/forward.vert", dir, out.files);
     auto fwdDebugFs = spirv("render/forward_debug.frag", dir, out.files);
     auto wireFs = spirv("render/wireframe.frag", dir, out.files);
     for (auto* s : {&fwdVs, &fwdDebugFs, &wireFs})
         if (!*s) return Error{s->error()};
-    PRISM_TRY(createForwardPipelines(ctx_, *fwdVs, *fwdDebugFs, samples_, hdrFormat_, "forward opaque (debug views)",
-                                     "forward blend (debug views)", {}, out.opaqueDebug, out.blendDebug));
+    // The blend variant has the opaque one's shaders and bindings: one check is both's.
+    PRISM_TRY(vk::checkGraphicsPipeline(ctx_, forwardDesc(*fwdVs, *fwdDebugFs, samples_, hdrFormat_, "forward (debug views)")));
+    if (wireframeSupported()) PRISM_TRY(vk::checkGraphicsPipeline(ctx_, wireframeDesc(*fwdVs, *wireFs, ldrFormat_)));
+    out.forwardVs = std::move(*fwdVs);
+    out.debugFs = std::move(*fwdDebugFs);
+    out.wireFs = std::move(*wireFs);
+    return out;
+}
 
-    VkPhysicalDeviceFeatures features;
-    vkGetPhysicalDeviceFeatures(ctx_.physicalDevice(), &features);
-    if (features.fillModeNonSolid) {
-        vk::GraphicsPipelineDesc w;
-        w.vertex = fwdVs->spirv;
-        w.fragment = wireFs->spirv;
-        w.vertexFile = fwdVs->file;
-        w.fragmentFile = wireFs->file;
-        w.binds = wireframeBinds();
-        w.name = "wireframe";
-        w.colorFormats = {ldrFormat_};
-        w.polygonMode = VK_POLYGON_MODE_LINE;
-        w.blend = vk::BlendMode::Alpha;
-        w.vertexBindings = gpu::GpuScene::vertexBindings();
-        w.vertexAttributes = gpu::GpuScene::vertexAttributes();
-        auto wire = vk::createGraphicsPipeline(ctx_, w);
+Result<Renderer::ExtraPipelines> Renderer::createExtraPipelines(const ExtraShaders& sh) const {
+    ExtraPipelines out;
+    PRISM_TRY(createForwardPipelines(ctx_, sh.forwardVs, sh.debugFs, samples_, hdrFormat_, "forward opaque (debug views)",
+                                     "forward blend (debug views)", {}, out.opaqueDebug, out.blendDebug));
+    if (wireframeSupported()) {
+        auto wire = vk::createGraphicsPipeline(ctx_, wireframeDesc(sh.forwardVs, sh.wireFs, ldrFormat_));
         if (!wire) return std::move(wire).takeError();
         out.wireframe = std::move(*wire);
     }
+    out.files = sh.files;
     return out;
 }
 
 std::string Renderer::ensureExtraPipelines() {
     if (extras_) return {};
-    auto extras = createExtraPipelines(shaderDir_);
-    if (!extras) return extras.error();
+    // A failure is not tried again (recompiled) every frame: only after the next reload.
+    if (!extrasError_.empty()) return extrasError_;
+    Result<ExtraShaders> shaders =
+        extraShaders_ ? Result<ExtraShaders>(std::move(*extraShaders_)) : loadExtraShaders(shaderDir_);
+    extraShaders_.reset();
+    if (!shaders) return extrasError_ = shaders.error();
+    auto extras = createExtraPipelines(*shaders);
+    if (!extras) return extrasError_ = extras.error();
     extras_ = std::make_unique<ExtraPipelines>(std::move(*extras));
     addFiles(shaderFiles_, extras_->files);
     return {};
@@ -480,17 +537,37 @@ Status Renderer::resize(uint32_t width, uint32_t height) {
 Status Renderer::reloadShaders(const std::filesystem::path& shaderDir) {
     auto pipelines = createPipelines(shaderDir);
     if (!pipelines) return std::move(pipelines).takeError();
-    // The debug-view, wireframe and visibility pipelines are remade only when they were in use (made on first
-    // use).
+    // Every other shader this renderer may use is compiled and checked too, so that a broken one is this
+    // reload's error rather than a view that later shows the plain image: the debug views' and the wireframe's,
+    // the visibility path's, and the shade and classify shaders of the other sample counts (an MSAA change makes
+    // a renderer of its own from the same folder). Their pipelines are remade now only where they were in use
+    // (made on first use); the others are made from the shaders checked here when first needed.
+    std::vector<std::filesystem::path> files = pipelines->files;
+    auto extraShaders = loadExtraShaders(shaderDir);
+    if (!extraShaders) return std::move(extraShaders).takeError();
+    addFiles(files, extraShaders->files);
+    std::optional<VisibilityShaders> visShaders;
+    if (visSupported_) {
+        auto v = loadVisibilityShaders(shaderDir);
+        if (!v) return std::move(v).takeError();
+        addFiles(files, v->files);
+        visShaders = std::move(*v);
+    }
+    for (VkSampleCountFlagBits other : {VK_SAMPLE_COUNT_1_BIT, VK_SAMPLE_COUNT_2_BIT, VK_SAMPLE_COUNT_4_BIT,
+                                        VK_SAMPLE_COUNT_8_BIT})
+        if (other != samples_ && visibilitySupported(other)) {
+            Loaded shade, classify;
+            PRISM_TRY(loadShadeShaders(shaderDir, other, shade, classify, files));
+        }
     std::unique_ptr<ExtraPipelines> extras;
     if (extras_) {
-        auto e = createExtraPipelines(shaderDir);
+        auto e = createExtraPipelines(*extraShaders);
         if (!e) return std::move(e).takeError();
         extras = std::make_unique<ExtraPipelines>(std::move(*e));
     }
     std::unique_ptr<VisibilityPipelines> vis;
-    if (vis_) {
-        auto v = createVisibilityPipelines(shaderDir);
+    if (vis_ && visShaders) {
+        auto v = createVisibilityPipelines(*visShaders);
         if (!v) return std::move(v).takeError();
         vis = std::make_unique<VisibilityPipelines>(std::move(*v));
     }
@@ -498,10 +575,14 @@ Status Renderer::reloadShaders(const std::filesystem::path& shaderDir) {
     p_ = std::move(*pipelines);
     extras_ = std::move(extras);
     vis_ = std::move(vis);
+    extraShaders_.reset();
+    visShaders_.reset();
+    if (!extras_) extraShaders_ = std::move(*extraShaders);
+    if (!vis_) visShaders_ = std::move(visShaders);
+    extrasError_.clear();
+    visError_.clear();
     shaderDir_ = shaderDir;
-    shaderFiles_ = p_.files;
-    if (extras_) addFiles(shaderFiles_, extras_->files);
-    if (vis_) addFiles(shaderFiles_, vis_->files);
+    shaderFiles_ = std::move(files);
     return {};
 }
 
@@ -629,7 +710,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     bool wireframe = options.wireframe;
     if (debug || wireframe)
         if (std::string e = ensureExtraPipelines(); !e.empty()) {
-            out.warnings.push_back("debug views and wireframe unavailable: " + e);
+            out.unavailable.push_back("debug views and wireframe unavailable: " + e);
             out.pipelineError = e;
             debug = wireframe = false;
         }
@@ -744,7 +825,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     // a broken shader), the frame takes the forward path, with a warning.
     if (useVis)
         if (std::string e = ensureVisibilityPipelines(); !e.empty()) {
-            out.warnings.push_back("visibility path unavailable: " + e);
+            out.unavailable.push_back("visibility path unavailable: " + e);
             out.pipelineError = e;
             useVis = false;
         }

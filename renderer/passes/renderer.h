@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -103,8 +104,10 @@ struct FrameStats {
     uint64_t triangles = 0;
     std::vector<std::string> warnings;
     // Pipelines made on first use that the frame wanted and could not make (a broken shader in a hot-reload
-    // folder): the frame went without them (a warning says so); render() fails with this error.
+    // folder): the frame went without them, as `unavailable` says ("debug views and wireframe unavailable:
+    // ERROR"); render() fails with the error alone.
     std::string pipelineError;
+    std::vector<std::string> unavailable;
 };
 
 class Renderer {
@@ -145,7 +148,10 @@ public:
     // device cannot hold fail with a message and leave the renderer at its old size, still usable.
     Status resize(uint32_t width, uint32_t height);
     // Recompiles every shader from `shaderDir` and swaps the pipelines in; on a compile error the old pipelines
-    // stay and the error ("FILE:LINE: error: ...") is returned. The device must be idle.
+    // stay and the error ("FILE:LINE: error: ...") is returned. Every shader the renderer may use is compiled and
+    // checked, also those of pipelines made on first use that are not in use (the debug views, the wireframe,
+    // the visibility path, other sample counts' shade passes); their pipelines are then made from the shaders
+    // checked here. The device must be idle.
     Status reloadShaders(const std::filesystem::path& shaderDir);
     // Every source file the last compile from a folder read (empty for embedded SPIR-V): what to watch.
     const std::vector<std::filesystem::path>& shaderFiles() const { return shaderFiles_; }
@@ -177,7 +183,12 @@ private:
         std::vector<std::filesystem::path> files;
     };
     // The visibility path's, made on the first frame that takes it (with the forward path's fallback there); the
-    // shade pipelines per surface variant, on first use.
+    // shade pipelines per surface variant, on first use. Made from VisibilityShaders: loaded and checked by a
+    // reload (vk::check*Pipeline, no Vulkan object), or on first use.
+    struct VisibilityShaders {
+        detail::LoadedShader visVs, visMaskVs, visFs, visMaskFs, shadeCs, classifyCs;
+        std::vector<std::filesystem::path> files;
+    };
     struct VisibilityPipelines {
         vk::Pipeline visOpaque, visMask, classify;
         detail::LoadedShader shadeCs;
@@ -186,7 +197,12 @@ private:
     };
     Renderer(vk::Context& ctx) : ctx_(ctx) {}
     Status init(uint32_t width, uint32_t height, uint32_t msaa, const std::filesystem::path& shaderDir);
-    // Made on first use (most frames need neither): forward_debug.frag's variants and the wireframe.
+    // Made on first use (most frames need neither): forward_debug.frag's variants and the wireframe, from
+    // ExtraShaders (loaded and checked by a reload, or on first use).
+    struct ExtraShaders {
+        detail::LoadedShader forwardVs, debugFs, wireFs;
+        std::vector<std::filesystem::path> files;
+    };
     struct ExtraPipelines {
         vk::Pipeline opaqueDebug, blendDebug;
         vk::Pipeline wireframe;  // empty without fillModeNonSolid
@@ -197,11 +213,22 @@ private:
     const vk::Pipeline& forwardPipeline(uint32_t features, bool blend);
     const vk::Pipeline& shadePipeline(uint32_t features);
     const vk::Pipeline& compositePipeline(CompositeInput input, bool hdr, uint32_t toneMapper, uint32_t background);
-    bool visibilitySupported() const;  // the features and formats the visibility path needs
-    Result<VisibilityPipelines> createVisibilityPipelines(const std::filesystem::path& shaderDir) const;
-    std::string ensureVisibilityPipelines();  // empty on success, else the error
-    Result<ExtraPipelines> createExtraPipelines(const std::filesystem::path& shaderDir) const;
-    std::string ensureExtraPipelines();  // empty on success, else the error
+    // The features and formats the visibility path needs at `samples`.
+    bool visibilitySupported(VkSampleCountFlagBits samples) const;
+    bool wireframeSupported() const;  // fillModeNonSolid
+    // Compiled (from `shaderDir`, or embedded when empty) and checked, no Vulkan object made.
+    Result<VisibilityShaders> loadVisibilityShaders(const std::filesystem::path& shaderDir) const;
+    // The shade and classify shaders of a sample count, compiled and checked.
+    Status loadShadeShaders(const std::filesystem::path& shaderDir, VkSampleCountFlagBits samples,
+                            detail::LoadedShader& shade, detail::LoadedShader& classify,
+                            std::vector<std::filesystem::path>& files) const;
+    Result<VisibilityPipelines> createVisibilityPipelines(const VisibilityShaders& shaders) const;
+    // Empty on success, else the error; a first use that failed gives its error again, without compiling, until
+    // the next reload (a frame loop asks every frame).
+    std::string ensureVisibilityPipelines();
+    Result<ExtraShaders> loadExtraShaders(const std::filesystem::path& shaderDir) const;
+    Result<ExtraPipelines> createExtraPipelines(const ExtraShaders& shaders) const;
+    std::string ensureExtraPipelines();  // as ensureVisibilityPipelines
     Status checkSize(uint32_t width, uint32_t height) const;  // 1..the device's framebuffer limits
     void createTargets();
     // The visibility pass and the shade dispatches of record() (`list`: the opaque then mask draws, `rects`
@@ -226,6 +253,10 @@ private:
     Pipelines p_;
     std::unique_ptr<ExtraPipelines> extras_;
     std::unique_ptr<VisibilityPipelines> vis_;
+    // Checked by the last reload while not in use: what their first use makes its pipelines of.
+    std::optional<ExtraShaders> extraShaders_;
+    std::optional<VisibilityShaders> visShaders_;
+    std::string extrasError_, visError_;  // a first use that failed (cleared by a reload that succeeds)
     bool visSupported_ = false;  // visibilitySupported(), once
     std::filesystem::path shaderDir_;  // what the pipelines were compiled from (empty: embedded)
     std::vector<std::filesystem::path> shaderFiles_;

@@ -85,6 +85,15 @@ bool Viewer::drawFrame(bool renderScene) {
         const passes::FrameStats fs = renderer_->record(cmd, slot, s, *gpuScene_, *env_, ro);
         if (frame_ == 0)
             for (const auto& w : fs.warnings) PRISM_WARN("%s: %s", o_.scenePath.string().c_str(), w.c_str());
+        // A pipeline the frame needed and could not make (a broken shader of a view switched on): the frame went
+        // without it. The panel and stderr say so when it starts, not every frame.
+        for (const std::string& u : fs.unavailable)
+            if (std::find(unavailable_.begin(), unavailable_.end(), u) == unavailable_.end()) {
+                st_.shaderStatus = u;
+                st_.shaderError = true;
+                message(u);
+            }
+        unavailable_ = fs.unavailable;
         st_.stats.drawCalls = fs.drawCalls;
         slotShadowsCached_[slot] = fs.shadowMaps > 0 && !fs.shadowsRendered;
         st_.stats.triangles = fs.triangles;

@@ -186,6 +186,7 @@ private:
     std::optional<Clock::time_point> reloadPending_;  // a reload's detection time until its frame is presented
     uint64_t reloadAttempts_ = 0;  // hot reloads tried: shaders, scene file, environment (a script's waitReload)
     bool shadersFromDir_ = false;  // the pipelines were last compiled from o_.shaderDir (not the embedded SPIR-V)
+    std::vector<std::string> unavailable_;  // the last frame's FrameStats::unavailable (reported when new)
     std::optional<std::pair<uint64_t, Clock::time_point>> waiting_;  // waitReload: attempts then, deadline
     std::string fatal_;                                // ends the run with this error (a script timed out)
     std::optional<Clock::time_point> minimizedUntil_;  // a script's minimize: restore the window then

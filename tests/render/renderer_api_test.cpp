@@ -1,6 +1,7 @@
 // The Renderer's interface for the window: resize() gives the same image as a renderer made at that size,
-// reloadShaders() swaps in recompiled pipelines and keeps the old ones on a compile error, and the shadow maps
-// are kept across frames exactly while nothing they depend on changed.
+// reloadShaders() swaps in recompiled pipelines and keeps the old ones on a compile error (also for a shader of
+// a pipeline not in use), a failed first use is not tried again before a reload, and the shadow maps are kept
+// across frames exactly while nothing they depend on changed.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,6 +10,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "passes/debug_views.h"
 #include "render_fixture.h"
 #include "scene/camera.h"
 #include "scene/procedural.h"
@@ -237,6 +239,101 @@ TEST(RendererApi, ReloadShadersSwapsPipelinesAndKeepsTheOldOnesOnError) {
     for (size_t i = 0; i < after.pixels.size(); i += 4) maxRed = std::max(maxRed, after.pixels[i]);
     EXPECT_EQ(maxRed, 0.0f);
     EXPECT_NE(after.pixels, before.pixels);
+}
+
+// A copy of the source shaders to edit, under this test's scratch directory.
+fs::path shaderCopy(const char* name) {
+    const fs::path dir = test::scratchDir(name) / "shaders";
+    fs::remove_all(dir);
+    fs::copy(fs::path(PRISM_SOURCE_DIR) / "shaders", dir, fs::copy_options::recursive);
+    return dir;
+}
+
+std::string readText(const fs::path& p) {
+    std::stringstream text;
+    text << std::ifstream(p).rdbuf();
+    return text.str();
+}
+
+Result<passes::RenderOutput> renderWith(passes::Renderer& r, const scene::Scene& s, const Gpu& g, uint32_t debugView,
+                                        bool wireframe) {
+    passes::RenderOptions ro;
+    ro.debugView = debugView;
+    ro.wireframe = wireframe;
+    return r.render(s, *g.scene, *g.env, ro);
+}
+
+// A reload compiles and checks every shader the renderer may use, not only those of the pipelines in use: a
+// broken debug-view, wireframe or visibility shader (also another sample count's shade pass, which an MSAA
+// change would use) is the reload's error (it had been reported as reloaded, and the view later showed the
+// plain image); the last good pipelines stay, and a view switched on after the failed reload uses them.
+TEST(RendererApi, ReloadChecksTheShadersOfPipelinesNotInUse) {
+    const fs::path dir = shaderCopy("renderer-reload-unused");
+    const scene::Scene s = sphereScene(48, 32);
+    const Gpu g = upload(s);
+    ASSERT_TRUE(g.scene && g.env);
+    auto r = passes::Renderer::create(test::gpu(), 48, 32, 1);
+    ASSERT_TRUE(r.ok()) << r.error();
+    uint32_t normal = 0;
+    ASSERT_TRUE(passes::parseDebugView("normal", normal));
+    ASSERT_EQ(renderLdr(**r, s, g).width, 48u);  // the plain frame: no debug, wireframe or visibility pipeline
+    const Status good = (*r)->reloadShaders(dir);
+    ASSERT_TRUE(good.ok()) << good.error();
+
+    // The visibility path's (the test device has it: VisibilityPath tests), also another sample count's shade
+    // pass (an MSAA pick's).
+    std::vector<std::string> files = {"render/forward_debug.frag", "render/wireframe.frag", "render/vis.frag",
+                                      "render/classify_1.comp"};
+    const auto& limits = test::gpu().properties().limits;
+    if (limits.framebufferColorSampleCounts & limits.framebufferDepthSampleCounts &
+        limits.sampledImageColorSampleCounts & limits.sampledImageDepthSampleCounts & VK_SAMPLE_COUNT_4_BIT)
+        files.push_back("render/shade_4.comp");
+    for (const std::string& name : files) {
+        SCOPED_TRACE(name);
+        const fs::path file = dir / name;
+        const std::string text = readText(file);
+        std::ofstream(file) << text << "\nthis is not GLSL\n";
+        const Status broken = (*r)->reloadShaders(dir);
+        std::ofstream(file) << text;
+        ASSERT_FALSE(broken.ok()) << "a broken " << name << " was reloaded";
+        EXPECT_NE(broken.error().find(fs::path(name).filename().string() + ":"), std::string::npos) << broken.error();
+    }
+    // The views switched on now are made of the last good shaders, those the good reload checked.
+    auto debug = renderWith(**r, s, g, normal, true);
+    ASSERT_TRUE(debug.ok()) << debug.error();
+    auto fromDir = passes::Renderer::create(test::gpu(), 48, 32, 1, dir);
+    ASSERT_TRUE(fromDir.ok()) << fromDir.error();
+    auto expected = renderWith(**fromDir, s, g, normal, true);
+    ASSERT_TRUE(expected.ok()) << expected.error();
+    EXPECT_EQ(debug->ldr.pixels, expected->ldr.pixels);
+}
+
+// A pipeline made on first use that failed (a broken shader in the folder the renderer was made from) gives
+// its error again without compiling until the next reload (a window asks every frame: it had recompiled the
+// shader every frame), and the reload after the fix makes it.
+TEST(RendererApi, AFailedFirstUseIsNotTriedAgainUntilTheNextReload) {
+    const fs::path dir = shaderCopy("renderer-first-use");
+    const fs::path file = dir / "render/forward_debug.frag";
+    const std::string text = readText(file);
+    std::ofstream(file) << text << "\nthis is not GLSL\n";
+    const scene::Scene s = sphereScene(48, 32);
+    const Gpu g = upload(s);
+    ASSERT_TRUE(g.scene && g.env);
+    auto r = passes::Renderer::create(test::gpu(), 48, 32, 1, dir);
+    ASSERT_TRUE(r.ok()) << r.error();
+    uint32_t normal = 0;
+    ASSERT_TRUE(passes::parseDebugView("normal", normal));
+    auto failed = renderWith(**r, s, g, normal, false);
+    ASSERT_FALSE(failed.ok());
+    EXPECT_NE(failed.error().find("forward_debug.frag:"), std::string::npos) << failed.error();
+    std::ofstream(file) << text;  // fixed on disk, not reloaded
+    auto again = renderWith(**r, s, g, normal, false);
+    ASSERT_FALSE(again.ok()) << "the failed pipeline was made again without a reload";
+    EXPECT_EQ(again.error(), failed.error());
+    const Status reload = (*r)->reloadShaders(dir);
+    ASSERT_TRUE(reload.ok()) << reload.error();
+    auto fixed = renderWith(**r, s, g, normal, false);
+    EXPECT_TRUE(fixed.ok()) << fixed.error();
 }
 
 }  // namespace

@@ -13,7 +13,9 @@
 #               the renderer does not bind (wireframe.frag), a vertex output moved off the location its fragment
 #               stage reads (composite.vert); each is refused with a one-line error naming the file and the
 #               last good pipelines keep rendering (the same pixels, no validation message), and the fixes
-#               show; at start, headless and in a window, such a shader fails the run with exit 1 and one line
+#               show; a broken shader of a pipeline not in use (another sample count's shade pass) is refused
+#               too; at start, headless and in a window, such a shader fails the run with exit 1 and one line;
+#               a debug view whose shader is broken says so once, on stderr and in the panel
 #   scene-reload  breaking the scene file (reported; the last good scene stays), editing it (exposure,
 #               background), then replacing its HDR while the window runs: each reload shows in the next
 #               screenshot, which matches the headless render of the file as edited; breaking the HDR is
@@ -228,7 +230,9 @@ reload-checks)
  {"frame": 8, "waitReload": 120}, {"frame": 9, "screenshot": "s3.png"},
  {"frame": 10, "waitReload": 120}, {"frame": 11, "screenshot": "s4.png"},
  {"frame": 12, "waitReload": 120}, {"frame": 13, "screenshot": "s5.png"},
- {"frame": 14, "quit": true}]
+ {"frame": 14, "waitReload": 120}, {"frame": 15, "screenshot": "s6.png"},
+ {"frame": 16, "waitReload": 120}, {"frame": 17, "screenshot": "s7.png"},
+ {"frame": 18, "quit": true}]
 JSON
   xvfb "$tool" "$scene" --window --size 320x180 --script script.json --shader-dir sh >out.txt 2>err.txt &
   pid=$!
@@ -258,6 +262,14 @@ GLSL
   edit $compv s4.png
   cp compv.orig edit.tmp
   edit $compv s5.png
+  # A shader of a pipeline not in use (the shade pass of one sample, a 4x MSAA window's other count, which an
+  # MSAA pick would use) is compiled by a reload too: its error is the reload's (it had been "reloaded").
+  shade1=sh/render/shade_1.comp
+  cp $shade1 shade1.orig
+  { cat shade1.orig; echo "this is not GLSL"; } >edit.tmp
+  edit $shade1 s6.png
+  cp shade1.orig edit.tmp
+  edit $shade1 s7.png
   background_done "reload checks run"
   expect_refused() {  # WHAT PATTERN: one reload refused with an error matching PATTERN
     grep -qE "shader reload failed, keeping the last good pipelines: [^ ]*$2" err.txt ||
@@ -269,7 +281,9 @@ GLSL
     "sh/render/wireframe\.frag: 'extra' \(combined image sampler\) at set 0 binding 13 is not bound by the wireframe pipeline"
   expect_refused "the stage interface" \
     "sh/render/composite[a-z_]*\.frag: input location 0 vec3 'inSky' is not an output of [^ ]*sh/render/composite\.vert \(its outputs: location 3 vec3 'outSky'\)$"
-  [ "$(grep -c "shaders reloaded in" err.txt)" -eq 2 ] || fail "reload checks: expected 2 successful reloads: $(cat err.txt)"
+  expect_refused "the shader of a pipeline not in use" "sh/render/shade_1\.comp:[0-9]+: error"
+  [ "$(grep -c "shaders reloaded in" err.txt)" -eq 3 ] || fail "reload checks: expected 3 successful reloads: $(cat err.txt)"
+  "$image_tool" compare s5.png s6.png --min-psnr inf >/dev/null 2>&1 || fail "reload checks: the shade_1.comp edit changed the image"
   # Refused edits changed nothing on screen; the fixes show.
   "$image_tool" compare s0.png s1.png --min-psnr inf >/dev/null 2>&1 || fail "reload checks: the push-constant edit changed the image"
   "$image_tool" compare s0.png s2.png --min-psnr inf >/dev/null 2>&1 || fail "reload checks: the binding edit changed the image"
@@ -297,6 +311,23 @@ GLSL
   [ "$(wc -l <err.txt)" -eq 1 ] && grep -q "^prism-render: .*sh/render/composite\.vert" err.txt ||
     fail "window start with the composite.vert edit: not one line naming the file: $(cat err.txt)"
   no_validation "window start with the composite.vert edit"
+  # A view switched on whose shader in --shader-dir is broken (made on first use, so the start succeeds):
+  # the frame goes without it, and the panel and stderr say so once (the plain image had shown, unexplained,
+  # and the shader had been compiled again every frame).
+  cp compv.orig $compv
+  debugfs=sh/render/forward_debug.frag
+  cp $debugfs debugfs.orig
+  { cat debugfs.orig; echo "this is not GLSL"; } >$debugfs
+  printf '[{"frame": 1, "debug": "normal"}, {"frame": 6, "quit": true}]' >debug.json
+  window_run "a broken debug view" "$scene" --window --size 160x90 --shader-dir sh --script debug.json --json
+  [ "$(grep -c "debug views and wireframe unavailable: [^ ]*sh/render/forward_debug\.frag:[0-9]*: error" err.txt)" -eq 1 ] ||
+    fail "a broken debug view: not reported once on stderr: $(cat err.txt)"
+  python3 -c '
+import json, re, sys
+s = json.load(open(sys.argv[1]))["status"]
+assert s["shaderError"] and re.match(r"debug views and wireframe unavailable: \S*sh/render/forward_debug\.frag:\d+: error", s["shaders"]), s' out.txt ||
+    fail "a broken debug view: the panel does not say so: $(cat out.txt)"
+  cp debugfs.orig $debugfs
   ;;
 scene-reload)
   world=/usr/share/blender/datafiles/studiolights/world
