@@ -458,7 +458,7 @@ cameras)
 [{"frame": 2, "orbit": [80, 20]}, {"frame": 3, "key": "R"}, {"frame": 4, "screenshot": "start.png"},
  {"frame": 5, "key": "C"}, {"frame": 6, "screenshot": "c0.png"},
  {"frame": 7, "key": "C"}, {"frame": 8, "screenshot": "c1.png"},
- {"frame": 9, "key": "R"}, {"frame": 10, "save": "f0.json"},
+ {"frame": 9, "orbit": [10, 0]}, {"frame": 10, "save": "f0.json"},
  {"frame": 10, "fly": {"move": [0, 0, 1], "look": [0, 0], "seconds": 0.5}}, {"frame": 11, "save": "f1.json"},
  {"frame": 11, "fly": {"move": [0, 0, 0], "look": [100, 0], "seconds": 0.1}},
  {"frame": 12, "screenshot": "f2.png"}, {"frame": 12, "save": "f2.json"},
@@ -478,7 +478,9 @@ JSON
   headless "$model" h.png --size 320x180 && same start.png h.png
   headless "$model" h0.png --size 320x180 --camera 0 && same c0.png h0.png
   headless "$model" h1.png --size 320x180 --camera 1 && same c1.png h1.png
-  # Fly: forward moves the eye along the view; mouse look turns the view about the eye (yaw, 0.003 rad/px).
+  # Fly: forward moves the eye along the view; mouse look turns the view about the eye (yaw, 0.003 rad/px). From
+  # a moved view (saved as a lookAt): camera 1, orthographic with an aspect ratio of its own, saves unmoved as
+  # {"gltf": 1}.
   python3 - f0.json f1.json f2.json <<'PY' || fail "fly mode: $(cat f1.json f2.json)"
 import json, math, sys
 def cam(f):
