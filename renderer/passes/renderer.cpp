@@ -90,14 +90,20 @@ vk::PipelineBinds shadeBinds() {
                  sizeof(gpu::VisPush));
 }
 
-// The forward pass's opaque pipeline (opaque and mask draws write depth).
-vk::GraphicsPipelineDesc forwardDesc(const Loaded& vs, const Loaded& fs, VkSampleCountFlagBits samples, VkFormat hdr,
-                                     const char* name) {
+// A pipeline description with its two stages and their files (for messages) filled in.
+vk::GraphicsPipelineDesc stagesDesc(const Loaded& vs, const Loaded& fs) {
     vk::GraphicsPipelineDesc d;
     d.vertex = vs.spirv;
     d.fragment = fs.spirv;
     d.vertexFile = vs.file;
     d.fragmentFile = fs.file;
+    return d;
+}
+
+// The forward pass's opaque pipeline (opaque and mask draws write depth).
+vk::GraphicsPipelineDesc forwardDesc(const Loaded& vs, const Loaded& fs, VkSampleCountFlagBits samples, VkFormat hdr,
+                                     const char* name) {
+    vk::GraphicsPipelineDesc d = stagesDesc(vs, fs);
     d.binds = forwardBinds();
     d.name = name;
     d.colorFormats = {hdr};
@@ -144,11 +150,7 @@ vk::ComputePipelineDesc shadeDesc(const Loaded& cs, std::vector<uint32_t> consta
 
 vk::GraphicsPipelineDesc compositeDesc(const Loaded& vs, const Loaded& fs, bool hdr, VkFormat ldrFormat,
                                        VkFormat hdrFormat) {
-    vk::GraphicsPipelineDesc d;
-    d.vertex = vs.spirv;
-    d.fragment = fs.spirv;
-    d.vertexFile = vs.file;
-    d.fragmentFile = fs.file;
+    vk::GraphicsPipelineDesc d = stagesDesc(vs, fs);
     d.binds = compositeBinds();
     d.name = hdr ? "composite hdr" : "composite";
     d.colorFormats = {ldrFormat};
@@ -159,11 +161,7 @@ vk::GraphicsPipelineDesc compositeDesc(const Loaded& vs, const Loaded& fs, bool 
 // The visibility pass's (opaque or mask draws). No vertex input: render/vis_vertex.glsl pulls the vertices from
 // the texel buffers.
 vk::GraphicsPipelineDesc visibilityDesc(const Loaded& vs, const Loaded& fs, bool mask, VkSampleCountFlagBits samples) {
-    vk::GraphicsPipelineDesc v;
-    v.vertex = vs.spirv;
-    v.fragment = fs.spirv;
-    v.vertexFile = vs.file;
-    v.fragmentFile = fs.file;
+    vk::GraphicsPipelineDesc v = stagesDesc(vs, fs);
     v.binds = visibilityBinds(mask);
     v.name = mask ? "visibility mask" : "visibility opaque";
     v.colorFormats = {kVisFormat};
@@ -185,11 +183,7 @@ vk::ComputePipelineDesc classifyDesc(const Loaded& cs) {
 
 // The wireframe overlay over the tone-mapped image (`ldrFormat`).
 vk::GraphicsPipelineDesc wireframeDesc(const Loaded& vs, const Loaded& fs, VkFormat ldrFormat) {
-    vk::GraphicsPipelineDesc w;
-    w.vertex = vs.spirv;
-    w.fragment = fs.spirv;
-    w.vertexFile = vs.file;
-    w.fragmentFile = fs.file;
+    vk::GraphicsPipelineDesc w = stagesDesc(vs, fs);
     w.binds = wireframeBinds();
     w.name = "wireframe";
     w.colorFormats = {ldrFormat};
