@@ -183,14 +183,19 @@ uint32_t componentCount(int type) {
 
 Result<FloatArray> readFloats(const tinygltf::Model& model, int index, std::initializer_list<uint32_t> allowed,
                               bool forceNormalized) {
+    // The type first, as for indices: a VEC2 where a VEC3 belongs is the problem, not the bounds its
+    // elements would have at the wrong size.
+    if (index >= 0 && size_t(index) < model.accessors.size()) {
+        const tinygltf::Accessor& a = model.accessors[size_t(index)];
+        if (a.type == TINYGLTF_TYPE_MAT2 || a.type == TINYGLTF_TYPE_MAT3 || a.type == TINYGLTF_TYPE_MAT4)
+            return fail("accessor %d: matrix type where a scalar or vector is expected", index);
+        const uint32_t components = componentCount(a.type);
+        if (components && std::find(allowed.begin(), allowed.end(), components) == allowed.end())
+            return fail("accessor %d: %u components per element are not allowed here", index, components);
+    }
     auto e = layout(model, index);
     if (!e) return std::move(e).takeError();
     const tinygltf::Accessor& a = model.accessors[size_t(index)];
-    if (a.type != TINYGLTF_TYPE_SCALAR && a.type != TINYGLTF_TYPE_VEC2 && a.type != TINYGLTF_TYPE_VEC3 &&
-        a.type != TINYGLTF_TYPE_VEC4)
-        return fail("accessor %d: matrix type where a scalar or vector is expected", index);
-    if (std::find(allowed.begin(), allowed.end(), e->components) == allowed.end())
-        return fail("accessor %d: %u components per element are not allowed here", index, e->components);
     const bool normalized = a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && (a.normalized || forceNormalized);
 
     FloatArray out;

@@ -106,6 +106,27 @@ TEST(GltfAccessors, IndicesOfAnotherTypeAreNamedBeforeTheirBounds) {
     }
 }
 
+// The same for attributes: a POSITION declared VEC4 over a view of 3 VEC3s is named as the wrong type, not
+// as 3 elements of 16 bytes exceeding a 36-byte view; and a MAT4 as a matrix, not by its bounds.
+TEST(GltfAccessors, AttributesOfAnotherTypeAreNamedBeforeTheirBounds) {
+    struct Case {
+        const char* type;
+        const char* problem;
+    };
+    for (const Case& c : {Case{"VEC4", "4 components per element are not allowed here"},
+                          Case{"MAT4", "matrix type where a scalar or vector is expected"}}) {
+        SCOPED_TRACE(c.type);
+        GltfBuilder b;
+        const int pos = b.accessor(b.view(trianglePositions()), kFloat, 3, c.type);
+        b.meshNode({{"attributes", {{"POSITION", pos}}}});
+        const fs::path file = b.write(testDir(), "attr");
+        auto model = importGltf(file);
+        ASSERT_FALSE(model.ok());
+        EXPECT_NE(model.error().find("accessor 0: " + std::string(c.problem)), std::string::npos)
+            << model.error();
+    }
+}
+
 TEST(GltfAccessors, ByteStrideInterleavesAttributes) {
     // One view, 24-byte records: position (12), uv (8), 4 bytes of padding.
     struct Record { float p[3]; float uv[2]; float pad; };
