@@ -5,6 +5,7 @@
 // external files only inside the model's directory tree (tinygltf also tries the current directory), (4) keep
 // images encoded (our loader callback copies the bytes; prism_image decodes them later, in parallel), and (5)
 // turn tinygltf's multi-line error text into one line.
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <string_view>
@@ -136,7 +137,15 @@ Status checkDataUriBuffers(const nlohmann::json& doc) {
         const auto uri = buffer.find("uri"), length = buffer.find("byteLength");
         if (uri == buffer.end() || length == buffer.end()) continue;
         const std::string& text = uri->get_ref<const std::string&>();
-        if (!tinygltf::IsDataURI(text)) continue;  // a file (a data URI of another type is looked for as one)
+        if (!tinygltf::IsDataURI(text)) {
+            // tinygltf looks for any other URI as a file, so a data URI it does not decode (another media type,
+            // not base64) had been reported as a "missing buffer file" named by its whole text.
+            if (text.compare(0, 5, "data:") != 0) continue;
+            const size_t end = text.find(',');
+            return fail("buffer %zu: data URI '%s' is not read (only base64 ones of type "
+                        "application/octet-stream or application/gltf-buffer are)",
+                        i, log::printable(text.substr(0, std::min<size_t>(end == std::string::npos ? 40 : end + 1, 40))).c_str());
+        }
         const size_t bytes = base64DecodedSize(std::string_view(text).substr(text.find(',') + 1));
         const uint64_t byteLength = length->get<uint64_t>();
         if (bytes != byteLength)

@@ -121,6 +121,22 @@ TEST(GltfFiles, DataUriBufferOfTheWrongSize) {
     EXPECT_EQ(bang.error(), (dir / "bang.gltf").string() + ": buffer 0: data URI has 0 bytes, its byteLength is 3");
 }
 
+// A data URI tinygltf does not decode (another media type, or not base64) is named as such: it had been looked
+// for as a file and reported as a "missing buffer file" named by the URI's whole text.
+TEST(GltfFiles, DataUriBufferOfAnotherTypeNamesIt) {
+    const fs::path dir = testDir();
+    for (const char* prefix : {"data:application/x-octets;base64,", "data:application/octet-stream,"}) {
+        SCOPED_TRACE(prefix);
+        writeText(dir / "other.gltf", std::string(R"({"asset": {"version": "2.0"},
+            "buffers": [{"byteLength": 3, "uri": ")") + prefix + R"(AAAA"}]})");
+        auto model = importGltf(dir / "other.gltf");
+        ASSERT_FALSE(model.ok());
+        EXPECT_EQ(model.error(), (dir / "other.gltf").string() + ": buffer 0: data URI '" + prefix +
+                                     "' is not read (only base64 ones of type application/octet-stream or "
+                                     "application/gltf-buffer are)");
+    }
+}
+
 TEST(GltfFiles, MissingFile) {
     auto model = importGltf(testDir() / "nothing.gltf");
     ASSERT_FALSE(model.ok());
