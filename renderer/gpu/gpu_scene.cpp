@@ -68,10 +68,9 @@ std::array<const scene::TextureRef*, kMaterialTextureCount> slots(const scene::M
 // agree on, is "counter-clockwise in UV space (v down)", i.e. the rows above. So
 //   u' =  cos*sx*u + sin*sy*v + ox,   v' = -sin*sx*u + cos*sy*v + oy.
 void writeTransform(Material& rec, uint32_t slot, const scene::TextureRef& ref) {
-    const scene::TextureTransform& t = ref.transform;
-    const float c = std::cos(t.rotation), s = std::sin(t.rotation);
-    rec.uv[2 * slot] = glm::vec4(c * t.scale.x, s * t.scale.y, t.offset.x, float(ref.texCoord));
-    rec.uv[2 * slot + 1] = glm::vec4(-s * t.scale.x, c * t.scale.y, t.offset.y, 0.0f);
+    const glm::mat2 rs = ref.transform.linear();  // R * S, column-major: rs[column][row]
+    rec.uv[2 * slot] = glm::vec4(rs[0][0], rs[1][0], ref.transform.offset.x, float(ref.texCoord));
+    rec.uv[2 * slot + 1] = glm::vec4(rs[0][1], rs[1][1], ref.transform.offset.y, 0.0f);
 }
 
 // The same texture read the same way: one fetch serves both slots.
