@@ -45,6 +45,13 @@ glm::mat4 viewMatrix(const Camera& camera) {
     return view;
 }
 
+bool sameView(const Camera& a, const Camera& b) {
+    if (a.world != b.world || a.projection != b.projection || a.aspectRatio != b.aspectRatio ||
+        a.znear != b.znear || a.zfar != b.zfar)
+        return false;
+    return a.projection == Projection::Orthographic ? a.ymag == b.ymag : a.yfov == b.yfov;
+}
+
 glm::mat4 projectionMatrix(const Camera& camera, float imageAspect) {
     const float aspect = camera.aspectRatio > 0 ? camera.aspectRatio : (imageAspect > 0 ? imageAspect : 1.0f);
     const float n = camera.znear;

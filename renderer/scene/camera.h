@@ -34,6 +34,13 @@ glm::mat4 viewMatrix(const Camera& camera);
 glm::mat4 projectionMatrix(const Camera& camera, float imageAspect);
 inline constexpr float kOrthoDefaultDepth = 1000.0f;
 
+// Whether two cameras give the same picture: the same world, and what projectionMatrix reads of them (the
+// parameter of the projection in use, yfov or ymag; the aspect ratio; the planes). The other projection's
+// parameter does not count: a scene file's perspective camera has the ymag that fits the models' bounds (for the
+// window's switch to orthographic), so an edit of the models, or a save read back without them, is no new view.
+// Names and the lookAt a camera was made from do not count either.
+bool sameView(const Camera& a, const Camera& b);
+
 // A camera at `eye` looking at `target`. `up` only picks the roll; when it is (nearly) parallel to the view
 // direction, the roll continues the one an orbit with theta 0 has near the pole: looking straight down the
 // image's up is -Z, looking straight up it is +Z (for up = +Y). eye == target looks down -Z.

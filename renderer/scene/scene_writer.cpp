@@ -181,10 +181,7 @@ Json cameraJson(const Camera& c, const Bounds& bounds, float imageAspect, const 
 std::optional<Json> gltfCameraJson(const Camera& c, const Model& model, float imageAspect) {
     if (!(c.aspectRatio > 0) || std::abs(c.aspectRatio - imageAspect) <= 1e-3f * imageAspect) return std::nullopt;
     for (size_t k = 0; k < model.cameras.size(); ++k) {
-        const Camera& g = model.cameras[k];
-        if (g.world == c.world && g.projection == c.projection && g.yfov == c.yfov && g.aspectRatio == c.aspectRatio &&
-            g.xmag == c.xmag && g.ymag == c.ymag && g.znear == c.znear && g.zfar == c.zfar)
-            return Json::object({{"gltf", k}});
+        if (sameView(model.cameras[k], c)) return Json::object({{"gltf", k}});
     }
     return std::nullopt;
 }

@@ -57,13 +57,6 @@ inline bool isEnvironmentFile(const fs::path& p) {
 inline bool sameEnvironmentSource(const scene::Environment& a, const scene::Environment& b) {
     return a.source == b.source && a.file == b.file && a.uniform == b.uniform;
 }
-// The same view: placement, near and far, and the parameter of the projection in use. The other one is not
-// compared: a scene file's perspective camera has the ymag that fits the models' bounds (for a switch to
-// orthographic), so an edit of the models, or a save read back without them, is no new camera.
-inline bool sameCamera(const scene::Camera& a, const scene::Camera& b) {
-    if (a.world != b.world || a.projection != b.projection || a.znear != b.znear || a.zfar != b.zfar) return false;
-    return a.projection == scene::Projection::Orthographic ? a.ymag == b.ymag : a.yfov == b.yfov;
-}
 
 class Viewer {
 public:

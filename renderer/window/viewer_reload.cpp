@@ -1,6 +1,8 @@
 // Loading and hot reload (shaders, scene file, environment), dropped files, saving the scene.
 #include "window/viewer_impl.h"
 
+#include "scene/camera.h"
+
 namespace prism::window::detail {
 
 Result<std::unique_ptr<gpu::GpuScene>> Viewer::uploadModel(const scene::Model& model) {
@@ -92,7 +94,7 @@ void Viewer::reloadScene(bool environmentFileChanged) {
         return;
     }
     const scene::Scene& cur = st_.scene;
-    const bool newCamera = !sameCamera(next.camera, fileCamera_);
+    const bool newCamera = !scene::sameView(next.camera, fileCamera_);
     // Compared with what the images were baked from: an environment that failed to load is tried again. The
     // same file, rewritten in the same poll as the scene file, is a new environment too.
     const bool newEnv = !sameEnvironmentSource(next.environment, bakedEnvironment_) || environmentFileChanged;

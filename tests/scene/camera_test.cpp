@@ -195,5 +195,41 @@ TEST(Camera, DefaultNear) {
     EXPECT_GT(defaultNear(0, 0), 0.0f);
 }
 
+// sameView is what the window asks of a reloaded scene file's camera: a glTF camera whose aspect ratio alone
+// changed is a new view (the comparison had ignored it, so the reload kept the old framing), while the other
+// projection's parameter (a perspective camera's ymag, kept for a switch to orthographic) is no change.
+TEST(Camera, SameViewComparesWhatTheProjectionReads) {
+    const Camera a = perspective(lookAtCamera({0, 0, 5}, {0, 0, 0}));
+    EXPECT_TRUE(sameView(a, a));
+    Camera b = a;
+    b.aspectRatio = 2.0f;
+    EXPECT_NE(projectionMatrix(a, 1.0f), projectionMatrix(b, 1.0f));
+    EXPECT_FALSE(sameView(a, b));
+    b = a;
+    b.ymag = 7.0f;
+    b.xmag = 3.0f;
+    b.name = "other";
+    EXPECT_EQ(projectionMatrix(a, 1.5f), projectionMatrix(b, 1.5f));
+    EXPECT_TRUE(sameView(a, b));
+    b = a;
+    b.yfov *= 0.5f;
+    EXPECT_FALSE(sameView(a, b));
+    b = a;
+    b.znear = 0.2f;
+    EXPECT_FALSE(sameView(a, b));
+    b = a;
+    b.world = lookAtCamera({0, 1, 5}, {0, 0, 0}).world;
+    EXPECT_FALSE(sameView(a, b));
+
+    Camera o = a;
+    o.projection = Projection::Orthographic;
+    EXPECT_FALSE(sameView(a, o));
+    Camera o2 = o;
+    o2.yfov = 0.1f;  // not read by an orthographic projection
+    EXPECT_TRUE(sameView(o, o2));
+    o2.ymag = 2.0f;
+    EXPECT_FALSE(sameView(o, o2));
+}
+
 }  // namespace
 }  // namespace prism::scene
