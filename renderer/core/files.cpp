@@ -1,12 +1,14 @@
 #include "core/files.h"
 
 #include <sys/stat.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 
 namespace prism {
@@ -43,8 +45,9 @@ size_t nameMax(const fs::path& target) {
 
 bool nameFits(const fs::path& dir, const std::string& name) { return name.size() <= nameMax(dir / name); }
 
-fs::path siblingPath(const fs::path& target, const std::string& tag) {
-    const std::string suffix = tag + std::to_string(::getpid());
+namespace {
+fs::path siblingPathOf(const fs::path& target, const std::string& tag, long pid) {
+    const std::string suffix = tag + std::to_string(pid);
     const std::string name = target.filename().string();
     const size_t limit = nameMax(target);
     if (name.size() + suffix.size() <= limit) {
@@ -55,6 +58,29 @@ fs::path siblingPath(const fs::path& target, const std::string& tag) {
     const std::string hash = "." + hex64(hash64({reinterpret_cast<const uint8_t*>(name.data()), name.size()}));
     const size_t head = limit > suffix.size() + hash.size() ? limit - suffix.size() - hash.size() : 0;
     return target.parent_path() / (name.substr(0, head) + hash + suffix);
+}
+}  // namespace
+
+fs::path siblingPath(const fs::path& target, const std::string& tag) { return siblingPathOf(target, tag, ::getpid()); }
+
+void removeStaleTemporaries(const fs::path& target, const std::string& tag) {
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string entry = it->path().filename().string();
+        // NAME + tag + digits (or, for a long NAME, its head + hash + tag + digits: checked below).
+        const size_t at = entry.rfind(tag);
+        if (at == std::string::npos || at + tag.size() == entry.size() || entry.size() - at - tag.size() > 9 ||
+            entry.find_first_not_of("0123456789", at + tag.size()) != std::string::npos)
+            continue;
+        const long pid = std::stol(entry.substr(at + tag.size()));
+        if (pid <= 0 || pid == ::getpid() || siblingPathOf(target, tag, pid).filename() != entry) continue;
+        if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask about)
+        struct stat st {};
+        if (::lstat(it->path().c_str(), &st) != 0 || ::time(nullptr) - st.st_mtime < 60) continue;
+        std::error_code ignored;
+        fs::remove_all(it->path(), ignored);
+    }
 }
 
 fs::path followLinks(const fs::path& path) {
@@ -93,7 +119,10 @@ std::string whyNotReplaceable(const fs::path& file) {
 }  // namespace
 
 AtomicFile::AtomicFile(fs::path target)
-    : target_(std::move(target)), file_(followLinks(target_)), temp_(siblingPath(file_, ".tmp.")) {}
+    : target_(std::move(target)), file_(followLinks(target_)) {
+    removeStaleTemporaries(file_, ".tmp.");
+    temp_ = TempPath(siblingPath(file_, ".tmp."));
+}
 
 Status AtomicFile::commit() {
     if (const std::string why = whyNotReplaceable(file_); !why.empty())

@@ -54,6 +54,12 @@ Status probeWritable(const fs::path& target);
 // takes has one.
 fs::path siblingPath(const fs::path& target, const std::string& tag);
 
+// Removes the temporaries of `target` (siblingPath names with `tag`) that a process killed beyond cleaning up
+// (SIGKILL, a crash, power loss) left behind: those whose PID is no live process and which have not changed for
+// a minute (a process in another PID namespace writing there, sharing the directory, keeps its own). Each
+// writer calls it before it makes its own temporary, so a killed bake's `DIR.tmp-PID` goes at the next bake.
+void removeStaleTemporaries(const fs::path& target, const std::string& tag);
+
 // Whether `name` fits the longest file name of `dir` (pathconf NAME_MAX: 255 on the usual Linux file systems).
 bool nameFits(const fs::path& dir, const std::string& name);
 

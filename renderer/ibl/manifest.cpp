@@ -486,7 +486,9 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     }
 
     const fs::path dir = withoutTrailingSlash(out);
-    // Removed on every way out but the last rename, Ctrl+C included (core/temp_paths.h).
+    // Removed on every way out but the last rename, Ctrl+C included (core/temp_paths.h); a killed bake's is
+    // removed here.
+    removeStaleTemporaries(dir, ".tmp-");
     TempPath cleanup(siblingPath(dir, ".tmp-"));
     const fs::path& tmp = cleanup.path();
     std::error_code ec;
@@ -592,6 +594,8 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
             oldLeft(old);
         }
     }
+    // A bake killed between its two renames left the old files as DIR.old-PID; removed once a new DIR is in.
+    removeStaleTemporaries(dir, ".old-");
     if (previewOutside) files.push_back(info.preview.string());
     return files;
 }

@@ -343,6 +343,21 @@ for f in ("specular.ktx2", "irradiance.ktx2", "brdf_lut.ktx2"):
   done
   [ "$killed" -gt 0 ] || fail "no bake was interrupted (the delays are too long for this machine)"
   echo "interrupted bakes: $killed of 21 killed by the signal, the rest done"
+  # A bake killed beyond cleaning up (SIGKILL) leaves DIR.tmp-PID, or DIR.old-PID between its two renames: the
+  # next bake of DIR removes those of dead processes once they are a minute old; a fresh one, one of a live
+  # process and another DIR's stay.
+  local dead
+  dead=$(sh -c 'echo $$')
+  mkdir -p "swap.tmp-$dead/exr" "swap.old-$dead" "swap.tmp-1" "other.tmp-$dead"
+  touch "swap.tmp-$dead/exr/specular.exr"
+  touch -d '2 minutes ago' "swap.tmp-$dead" "swap.old-$dead" "swap.tmp-1" "other.tmp-$dead"
+  expect_ok --lut-only --out swap -q
+  [ ! -e "swap.tmp-$dead" ] && [ ! -e "swap.old-$dead" ] || fail "a killed bake's temporaries stayed: $(ls -d swap.*)"
+  [ -d swap.tmp-1 ] && [ -d "other.tmp-$dead" ] || fail "a live process's or another DIR's temporary was removed"
+  mkdir "swap.tmp-$dead"
+  expect_ok --lut-only --out swap -q
+  [ -d "swap.tmp-$dead" ] || fail "a temporary changed within the last minute was removed"
+  rm -rf "swap.tmp-$dead" swap.tmp-1 "other.tmp-$dead"
 
   # (h) outputs through links: a preview that is the input (through a link) is refused before the bake; one
   # that a link (or a linked path) puts inside DIR goes into the new DIR with the rest, not into the old one.

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -260,6 +261,45 @@ TEST(Files, SiblingNamesFitTheFileSystem) {
     }
     EXPECT_TRUE(nameFits(dir, std::string(255, 'd')));
     EXPECT_FALSE(nameFits(dir, std::string(256, 'd')));
+}
+
+// A writer removes the temporaries of its target that dead processes left (SIGKILL) once they are a minute
+// old, also in the hashed form of a long name; a fresh one, a live process's and another target's stay.
+TEST(Files, AWriterRemovesTheStaleTemporariesOfItsTarget) {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    ASSERT_GT(child, 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    const std::string dead = std::to_string(child);
+    const fs::path dir = scratch("stale").parent_path() / "stale";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path target = dir / "out.png", longTarget = dir / (std::string(250, 'l') + ".png");
+    const fs::path stale = dir / ("out.png.tmp." + dead), fresh = dir / ("out.png.tmp.999999999"),
+                   live = dir / "out.png.tmp.1", other = dir / ("other.png.tmp." + dead);
+    // The long name's temporary of the dead PID: what siblingPath gives it, with the PID's digits in place.
+    const std::string mine = siblingPath(longTarget, ".tmp.").filename().string();
+    const std::string ownPid = std::to_string(::getpid());
+    std::string longName = mine.substr(0, mine.size() - ownPid.size());
+    ASSERT_EQ(longName.size() + ownPid.size(), mine.size());
+    const fs::path longStale = dir / (longName + dead);
+    for (const fs::path& p : {stale, fresh, live, other}) std::ofstream(p) << "partial";
+    const timespec old[2] = {{::time(nullptr) - 120, 0}, {::time(nullptr) - 120, 0}};
+    for (const fs::path& p : {stale, live, other}) ASSERT_EQ(::utimensat(AT_FDCWD, p.c_str(), old, 0), 0) << p;
+    ASSERT_TRUE(writeText(target, "new"));
+    EXPECT_FALSE(fs::exists(stale));
+    EXPECT_TRUE(fs::exists(fresh)) << "changed within the minute (and PID 999999999 is no process)";
+    EXPECT_TRUE(fs::exists(live)) << "PID 1 is alive";
+    EXPECT_TRUE(fs::exists(other)) << "another target's";
+    EXPECT_EQ(textOf(target), "new");
+
+    ASSERT_NE(longName.find(std::string(8, 'l') + "."), std::string::npos) << "hashed: " << longName;
+    std::ofstream(longStale) << "partial";
+    ASSERT_EQ(::utimensat(AT_FDCWD, longStale.c_str(), old, 0), 0) << longStale;
+    ASSERT_TRUE(writeText(longTarget, "long"));
+    EXPECT_FALSE(fs::exists(longStale)) << longStale;
+    fs::remove_all(dir);
 }
 
 // A device is refused at once (reading /dev/zero had never ended); a pipe is read to its end, as `<(command)`.
