@@ -14,9 +14,21 @@ struct Surface {
     float roughness; // perceptual
     float alpha;     // roughness^2
     float specularWeight;  // KHR_materials_specular factor on the dielectric lobe
+    // The dielectric lobe alone (KHR_materials_specular): its F0 (the IOR's, times the specular colour) and its
+    // factor, for the diffuse weight below.
+    vec3 dielectricF0;
+    float dielectricWeight;
 };
 
 vec3 fresnelSchlick(vec3 f0, vec3 f90, float vh) { return f0 + (f90 - f0) * schlickWeight(vh); }
+
+float maxComponent(vec3 c) { return max(c.r, max(c.g, c.b)); }
+
+// What the diffuse lobe loses to the dielectric Fresnel `fd` beyond Appendix B's per-channel 1 - F:
+// KHR_materials_specular weights the base by 1 - max_value(fresnel) ("to avoid inverse colors": a red-tinted
+// specular colour had left the diffuse red-shifted, +26% red under a [0.2, 1, 1] colour). Zero for a grey fd,
+// so a material without a specular colour keeps Appendix B's weighting exactly, intermediate metallic included.
+vec3 colouredFresnelLoss(vec3 fd) { return vec3(maxComponent(fd)) - fd; }
 
 // BRDF * n.l for one light of irradiance `e` (at normal incidence) arriving from unit direction l.
 // `msScale` is the multiple-scattering compensation of the specular lobe, 1 + f0 (1 / Ess - 1) (Filament).
@@ -27,8 +39,10 @@ vec3 shadePunctual(Surface s, vec3 l, vec3 e, vec3 msScale) {
     const float nv = clamp(abs(dot(s.n, s.v)), 1e-4, 1.0);
     const float nh = clamp(dot(s.n, h), 0.0, 1.0);
     const float vh = clamp(dot(s.v, h), 0.0, 1.0);
-    const vec3 f = fresnelSchlick(s.f0, s.f90, vh);
-    const vec3 diffuse = (1.0 - s.specularWeight * f) * s.cDiff * 0.31830988618379067;
+    const float w = schlickWeight(vh);
+    const vec3 f = s.f0 + (s.f90 - s.f0) * w;
+    const vec3 fd = s.dielectricWeight * (s.dielectricF0 + (1.0 - s.dielectricF0) * w);
+    const vec3 diffuse = (1.0 - s.specularWeight * f - colouredFresnelLoss(fd)) * s.cDiff * 0.31830988618379067;
     const vec3 specular = s.specularWeight * f * distributionGgx(nh, s.alpha) *
                           visibilitySmithGgxCorrelated(nl, nv, s.alpha) * msScale;
     return (diffuse + specular) * e * nl;

@@ -264,6 +264,8 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
     s.f90 = vec3(1.0);
     // The specular factor scales the dielectric lobe only (a metal's is 1).
     s.specularWeight = mix(specularWeight, 1.0, metallic);
+    s.dielectricF0 = dielectricF0;
+    s.dielectricWeight = specularWeight;
     s.roughness = roughness;
     s.alpha = roughness * roughness;
 
@@ -315,13 +317,16 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
         const vec3 irr = sh ? max(shIrradiance(envDirection(n)), vec3(0.0))
                             : textureLod(irradianceMap, envDirection(n), 0.0).rgb;
         // Roughness-dependent Fresnel (Fdez-Aguera) on the single-scattering term.
-        const vec3 fr = max(vec3(1.0 - roughness), s.f0) - s.f0;
-        const vec3 kS = s.f0 + fr * pow(1.0 - nv, 5.0);
+        const float fw = pow(1.0 - nv, 5.0);
+        const vec3 kS = s.f0 + (max(vec3(1.0 - roughness), s.f0) - s.f0) * fw;
         const vec3 fssEss = s.specularWeight * (kS * ab.x + ab.y);
         const float ems = 1.0 - (ab.x + ab.y);
         const vec3 fAvg = s.specularWeight * (s.f0 + (1.0 - s.f0) / 21.0);
         const vec3 fmsEms = ems * fssEss * fAvg / (1.0 - fAvg * ems);
-        const vec3 kD = s.cDiff * (1.0 - fssEss - fmsEms);
+        // The dielectric lobe's share, for KHR_materials_specular's max_value weighting of the diffuse.
+        const vec3 kSd = s.dielectricF0 + (max(vec3(1.0 - roughness), s.dielectricF0) - s.dielectricF0) * fw;
+        const vec3 kD = s.cDiff * (1.0 - fssEss - fmsEms -
+                                   colouredFresnelLoss(s.dielectricWeight * (kSd * ab.x + ab.y)));
         const float specAo = specularOcclusion(nv, ao, roughness);
         color += frame.env.x * ((fssEss * ld) * specAo + (fmsEms + kD) * irr * ao);
     }

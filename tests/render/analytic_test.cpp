@@ -104,6 +104,67 @@ TEST(Analytic, LambertianSphereUnderDirectionalLight) {
     std::printf("lambert: %zu pixels, worst abs error %.5f\n", checked, worst);
 }
 
+// KHR_materials_specular: the diffuse lobe is weighted by 1 - max_value(F) of the dielectric Fresnel, not by
+// 1 - F per channel (the extension's normative text, "to avoid inverse colors"). A sphere with a cyan specular
+// colour (F0 = 0.25 * [0.2, 1, 1] at IOR 3), rendered with a white and a black base colour: the difference of
+// the two is the diffuse lobe alone, (1 - max(F(v.h))) E n.l / pi in every channel, under a directional light
+// seen by an orthographic camera (v = +Z); and grey under a uniform environment. Per channel, its red had been
+// 26% too bright at normal incidence.
+TEST(Analytic, AColouredSpecularWeightsTheDiffuseByTheLargestFresnel) {
+    auto render = [](float base, bool sun) {
+        scene::Scene s = test::blankScene(192, 192);
+        scene::Material m;
+        m.baseColorFactor = glm::vec4(glm::vec3(base), 1);
+        m.metallicFactor = 0;
+        m.roughnessFactor = 0.5f;
+        m.ior = 3.0f;
+        m.specularColorFactor = glm::vec3(0.2f, 1.0f, 1.0f);
+        scene::appendModel(s.model, scene::makeSphere(0.9f, 192, m), glm::mat4(1));
+        if (sun) {
+            scene::Light light;
+            light.type = scene::LightType::Directional;
+            light.direction = glm::normalize(glm::vec3(-0.4f, -0.5f, -0.75f));
+            light.intensity = kPi;
+            s.model.lights.push_back(light);
+        } else {
+            s.environment.uniform = glm::vec3(1);
+        }
+        s.camera = test::frontOrtho(1.0f, 5);
+        return test::renderScene(s);
+    };
+    const test::Rendered white = render(1, true), black = render(0, true);
+    ASSERT_FALSE(white.hdr.empty());
+    ASSERT_FALSE(black.hdr.empty());
+    const glm::vec3 l = glm::normalize(glm::vec3(0.4f, 0.5f, 0.75f)), v(0, 0, 1), h = glm::normalize(l + v);
+    const float w = std::pow(1.0f - glm::dot(v, h), 5.0f);
+    float fmax = 0;
+    for (float f0 : {0.05f, 0.25f, 0.25f}) fmax = std::max(fmax, f0 + (1 - f0) * w);
+    size_t checked = 0;
+    for (uint32_t y = 6; y < 192; y += 5)
+        for (uint32_t x = 6; x < 192; x += 5) {
+            const float wx = (float(x) + 0.5f) / 96.0f - 1.0f, wy = 1.0f - (float(y) + 0.5f) / 96.0f;
+            const float rr = (wx * wx + wy * wy) / (0.9f * 0.9f);
+            if (rr > 0.9f) continue;
+            const glm::vec3 n(wx / 0.9f, wy / 0.9f, std::sqrt(1.0f - rr));
+            const float expected = (1 - fmax) * std::max(0.0f, glm::dot(n, l));
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(white.hdr.at(x, y, c) - black.hdr.at(x, y, c), expected, 0.01f * expected + 2e-3f)
+                    << "pixel " << x << "," << y << " channel " << c;
+            ++checked;
+        }
+    EXPECT_GT(checked, 700u);
+    // Image-based lighting: the diffuse difference is grey, within what the multiple-scattering term's colour
+    // adds (< 1%); per channel, red had been ~12% above green.
+    const test::Rendered iblWhite = render(1, false), iblBlack = render(0, false);
+    for (uint32_t y = 40; y < 152; y += 16)
+        for (uint32_t x = 40; x < 152; x += 16) {
+            const float r = iblWhite.hdr.at(x, y, 0) - iblBlack.hdr.at(x, y, 0);
+            const float g = iblWhite.hdr.at(x, y, 1) - iblBlack.hdr.at(x, y, 1);
+            EXPECT_GT(g, 0.5f) << x << "," << y;
+            EXPECT_NEAR(r, g, 0.015f * g) << "pixel " << x << "," << y;
+        }
+}
+
 // Exposure is applied where radiance is shaded, before the half-float targets (whose largest value is 65504):
 // a sun of 3e6 lux on the sphere (radiance up to ~5.7e5) and a background colour of 2e5, at -10 EV, come out
 // at 1/1024 of their radiance. Applied after the targets, as before, they had turned into Inf (EXR) and NaN
