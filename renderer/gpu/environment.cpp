@@ -1,5 +1,6 @@
 #include "gpu/environment.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -116,13 +117,37 @@ std::vector<uint8_t> toHalfBytes(std::span<const float> values, float scale = 1.
     return out;
 }
 
+// The median of the brightest channel of a cube level's lit texels (RGBA floats): what most of the sky is.
+float typicalRadiance(std::span<const float> rgba) {
+    std::vector<float> lit;
+    lit.reserve(rgba.size() / 4);
+    for (size_t i = 0; i + 3 < rgba.size(); i += 4) {
+        const float m = std::max({rgba[i], rgba[i + 1], rgba[i + 2]});
+        if (m > 0.0f && std::isfinite(m)) lit.push_back(m);
+    }
+    if (lit.empty()) return 0.0f;
+    std::nth_element(lit.begin(), lit.begin() + ptrdiff_t(lit.size() / 2), lit.end());
+    return lit[lit.size() / 2];
+}
+
 // The power of two the cubes are divided by so that their largest finite value fits a half float: 1 unless the
 // environment is brighter (an unclipped sun of 1e5-1e9). The shaders multiply it back with the intensity
 // (frame.env.x), so that such a sun keeps its energy; the price is the precision of texels below 6e-5 x scale,
-// which become subnormal halves.
-float radianceScale(float largest) {
+// which become subnormal halves. So the scale stops where the environment's typical (median) texel would fall
+// below half float's smallest normal value: a single texel of 1e12 in a sky of 0.5 had divided that sky down to
+// zeros (a black environment but for one texel). Brighter texels than 65504 x scale then saturate, said in a
+// warning: the sky keeps its precision, the hot texel loses energy.
+float radianceScale(float largest, float typical, const std::string& name) {
     if (!(largest > kHalfMax) || !std::isfinite(largest)) return 1.0f;
-    return std::exp2(std::ceil(std::log2(largest / kHalfMax)));
+    const float needed = std::exp2(std::ceil(std::log2(largest / kHalfMax)));
+    if (!(typical > 0.0f)) return needed;  // nothing but the bright texels: they keep their energy
+    const float allowed = std::max(1.0f, std::exp2(std::floor(std::log2(typical / image::kHalfMinNormal))));
+    if (needed <= allowed) return needed;
+    PRISM_WARN("%s: its brightest texels (up to %.3g) are %.3g times its median (%.3g); above %.3g they saturate "
+               "in the half-float cubes, so that the rest keeps its precision",
+               name.c_str(), double(largest), double(largest / typical), double(typical),
+               double(kHalfMax * allowed));
+    return allowed;
 }
 
 // Level l of a stored cube as RGBA floats in KTX2 order (face, rows).
@@ -201,8 +226,10 @@ void makeSamplers(vk::Context& ctx, GpuEnvironment& out) {
     out.lutSampler = vk::Sampler(ctx, lut);
 }
 
-void uploadDir(vk::Context& ctx, BakeDir& d, GpuEnvironment& out) {
-    out.radianceScale = radianceScale(std::max(largestFinite(d.specular), largestFinite(d.irradiance)));
+void uploadDir(vk::Context& ctx, BakeDir& d, GpuEnvironment& out, const std::string& name) {
+    const float largest = std::max(largestFinite(d.specular), largestFinite(d.irradiance));
+    out.radianceScale =
+        radianceScale(largest, largest > kHalfMax ? typicalRadiance(floatLevel(d.specular, 0)) : 0.0f, name);
     const auto spec = cubeLevels(d.specular, out.radianceScale);
     out.specular = uploadCube(ctx, d.specular.width, spec, "environment specular");
     const auto irr = cubeLevels(d.irradiance, out.radianceScale);
@@ -212,8 +239,10 @@ void uploadDir(vk::Context& ctx, BakeDir& d, GpuEnvironment& out) {
     out.sh9 = d.manifest.irradiance->sh9;
 }
 
-void uploadBake(vk::Context& ctx, const ibl::BakeResult& r, GpuEnvironment& out) {
-    out.radianceScale = radianceScale(std::max(r.specular.largestFinite(), r.irradiance.largestFinite()));
+void uploadBake(vk::Context& ctx, const ibl::BakeResult& r, GpuEnvironment& out, const std::string& name) {
+    const float largest = std::max(r.specular.largestFinite(), r.irradiance.largestFinite());
+    out.radianceScale =
+        radianceScale(largest, largest > kHalfMax ? typicalRadiance(r.specular.levels.at(0)) : 0.0f, name);
     const auto spec = cubeLevels(r.specular, out.radianceScale);
     out.specular = uploadCube(ctx, r.specular.size, spec, "environment specular");
     const auto irr = cubeLevels(r.irradiance, out.radianceScale);
@@ -251,7 +280,7 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
             auto cached = readBakeDir(entry / ibl::kManifestFile, true);
             if (cached) {
                 if (const auto& src = cached->manifest.source) warnShape(src->width, src->height);
-                uploadDir(ctx, *cached, out);
+                uploadDir(ctx, *cached, out, name);
                 out.fromCache = true;
                 out.cacheEntry = entry;
                 out.description = name + " (from the cache " + displayPath(entry) + ")";
@@ -296,7 +325,7 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
             out.description = name + " (" + what + ", cached in " + displayPath(entry) + ")";
         }
     }
-    uploadBake(ctx, *baked, out);
+    uploadBake(ctx, *baked, out, name);
     makeSamplers(ctx, out);
     out.loadMs = msSince(start);
     return out;
@@ -351,7 +380,7 @@ Result<GpuEnvironment> loadUniform(vk::Context& ctx, const glm::vec3& radiance, 
     const uint32_t specSize = config::kUniformSpecularSize;
     const uint32_t mips = ibl::specularMipCount(specSize);
     const uint32_t irrSize = config::kUniformIrradianceSize;
-    out.radianceScale = radianceScale(std::max({radiance.r, radiance.g, radiance.b}));
+    out.radianceScale = radianceScale(std::max({radiance.r, radiance.g, radiance.b}), 0.0f, "uniform environment");
     const float scale = out.radianceScale;
     const uint16_t texel[4] = {saturatedHalf(radiance.r, scale), saturatedHalf(radiance.g, scale),
                                saturatedHalf(radiance.b, scale), saturatedHalf(1.0f)};
@@ -404,7 +433,7 @@ Result<GpuEnvironment> loadEnvironment(vk::Context& ctx, const scene::Environmen
             auto d = readBakeDir(manifest, true);
             if (!d) return std::move(d).takeError();
             GpuEnvironment out;
-            uploadDir(ctx, *d, out);
+            uploadDir(ctx, *d, out, env.file.string());
             out.description = env.file.string() + " (prism-bake output)";
             makeSamplers(ctx, out);
             out.loadMs = msSince(start);

@@ -13,6 +13,7 @@
 namespace prism::image {
 
 inline constexpr float kHalfMax = 65504.0f;  // the largest finite half
+inline constexpr float kHalfMinNormal = 6.103515625e-5f;  // 2^-14, the smallest normal half
 uint16_t floatToHalf(float value);
 float halfToFloat(uint16_t bits);
 // n floats to halves at dst (2 bytes each, host order, no alignment needed), saturating at the largest finite

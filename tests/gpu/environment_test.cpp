@@ -175,6 +175,35 @@ TEST(Environment, HdrIsBakedThenLoadedFromTheCache) {
     EXPECT_NE(other->cacheEntry, first->cacheEntry);
 }
 
+// One texel of 1e12 in a sky of 0.2-1: dividing the cubes by the power of two that fits 1e12 into a half float
+// (2^25) had turned the whole sky into zeros. The scale stops where the sky's median texel stays a normal half;
+// the hot texels saturate, and a warning says so, from a fresh bake and from the cache alike.
+TEST(Environment, OneHotTexelDoesNotDivideTheSkyToZero) {
+    const fs::path dir = test::scratchDir("env-hot");
+    scene::Environment env;
+    env.source = scene::EnvironmentSource::Hdr;
+    env.file = writeTinyHdr(dir, "hot.hdr", 1e12f);
+    for (int pass = 0; pass < 2; ++pass) {
+        SCOPED_TRACE(pass ? "from the cache" : "baked");
+        WarningCapture capture;
+        auto e = loadEnvironment(gpu(), env, cacheIn(dir / "cache"));
+        ASSERT_TRUE(e) << e.error();
+        EXPECT_EQ(e->fromCache, pass == 1);
+        // The sky's median is ~0.5: the largest scale that keeps it normal is 2^12 or 2^13.
+        EXPECT_GE(e->radianceScale, 1024.0f);
+        EXPECT_LE(e->radianceScale, 0.5f / image::kHalfMinNormal);
+        const auto h = readHalves(e->specular, 0);
+        size_t black = 0, texels = h.size() / 4;
+        for (size_t i = 0; i < h.size(); i += 4) black += h[i] == 0 && h[i + 1] == 0 && h[i + 2] == 0;
+        EXPECT_LT(black, texels / 100) << black << " of " << texels << " texels are black";
+        const auto warnings = capture.warnings();
+        bool said = false;
+        for (const std::string& w : warnings) said |= w.find("hot.hdr") != std::string::npos &&
+                                                     w.find("saturate") != std::string::npos;
+        EXPECT_TRUE(said) << "no warning about the saturated texels";
+    }
+}
+
 TEST(Environment, BrokenCacheEntryIsAWarningAndARebake) {
     const fs::path dir = test::scratchDir("env-corrupt");
     scene::Environment env;
