@@ -116,6 +116,7 @@ Status Viewer::init() {
     auto gs = uploadModel(st_.scene.model);
     if (!gs) return std::move(gs).takeError();
     useGpuScene(std::move(*gs));
+    st_.sceneStatus = withDrawNote("");
     PRISM_TRY(loadEnvironment());
     resetCameraFromScene();
 

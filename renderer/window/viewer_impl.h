@@ -70,7 +70,8 @@ private:
     // Uploads a model; the caller swaps it in with useGpuScene() together with the CPU model it came from, so
     // that a failed upload leaves the scene as it was (the two sides always match).
     Result<std::unique_ptr<gpu::GpuScene>> uploadModel(const scene::Model& model);
-    void useGpuScene(std::unique_ptr<gpu::GpuScene> gpuScene);
+    void useGpuScene(std::unique_ptr<gpu::GpuScene> gpuScene);  // also says when the model draws nothing
+    std::string withDrawNote(std::string status) const;  // `status` and, if so, "nothing to draw: ..."
     void watchSceneFiles();  // the scene file and its environment file
     void resetCameraFromScene();  // the camera controller from the scene's camera, also kept as fileCamera_
     Status recreateSwapchain();
@@ -165,6 +166,7 @@ private:
     bool nextGestureStep();  // sets scriptedMouse_ from the next step; false (and fatal_) if its widget is gone
     FileWatcher shaderWatcher_, sceneWatcher_;
     std::vector<fs::path> droppedModels_;  // the models now shown when they came from a drop (for saving)
+    std::string nothingToDraw_;  // "nothing to draw: ..." while the model draws nothing, else empty
     fs::path savePath_;
     size_t nextCamera_ = 0;  // C cycles through the glTF cameras
     // The camera as the scene file gave it, with the command line's overrides (st_.scene.camera follows the

@@ -15,6 +15,15 @@ void Viewer::useGpuScene(std::unique_ptr<gpu::GpuScene> gpuScene) {
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));  // frames in flight may still read the old buffers
     gpuScene_ = std::move(gpuScene);
     st_.flySpeed = std::max(st_.scene.model.bounds().radius(), 1e-3f);  // cross the model in about two seconds
+    // As headless prism-render says it: a window showing the background alone says why.
+    const std::string nothing = scene::nothingToDraw(st_.scene.model);
+    nothingToDraw_ = nothing.empty() ? "" : "nothing to draw: " + nothing;
+    if (!nothing.empty()) message("warning: " + o_.scenePath.string() + ": " + nothingToDraw_);
+}
+
+std::string Viewer::withDrawNote(std::string status) const {
+    if (nothingToDraw_.empty()) return status;
+    return status.empty() ? nothingToDraw_ : status + "; " + nothingToDraw_;
 }
 
 void Viewer::watchSceneFiles() {
@@ -118,7 +127,7 @@ void Viewer::reloadScene(bool environmentFileChanged) {
     watchSceneFiles();
     message("reloaded " + o_.scenePath.string());
     // The panel says both: the scene is the file's, its environment the last good one.
-    st_.sceneStatus = "reloaded " + o_.scenePath.string() + (envFailure.empty() ? "" : "; " + envFailure);
+    st_.sceneStatus = withDrawNote("reloaded " + o_.scenePath.string() + (envFailure.empty() ? "" : "; " + envFailure));
 }
 
 void Viewer::checkReloads() {
@@ -188,7 +197,7 @@ void Viewer::dropFiles() {
     for (const fs::path& f : models) droppedModels_.push_back(fs::absolute(f));
     useGpuScene(std::move(*gs));
     st_.camera.frameAll(st_.scene.model.bounds(), viewport().x / std::max(viewport().y, 1.0f));
-    st_.sceneStatus = "loaded " + names;
+    st_.sceneStatus = withDrawNote("loaded " + names);
 }
 
 Status Viewer::refuseInput(const fs::path& path, bool saving) const {

@@ -627,6 +627,12 @@ import json, sys
 j = json.loads(open(sys.argv[1]).read())
 assert j["frames"] == 2 and "blit + panel" in j["passes"] and j["gpuMs"] > 0, j' out.txt ||
     fail "a two-frame --json run has no timed passes: $(cat out.txt)"
+  # A model that draws nothing is said, as headless prism-render says it: on stderr and in the panel's status.
+  printf '{"asset": {"version": "2.0"}}' >empty.gltf
+  window_run "nothing to draw" empty.gltf --window --size 64x64 --frames 2 --json
+  grep -q "warning: empty.gltf: nothing to draw: no meshes" err.txt || fail "an empty model is not said: $(cat err.txt)"
+  python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))["status"]["scene"]; assert s == "nothing to draw: no meshes", s' out.txt ||
+    fail "the panel's status does not say there is nothing to draw: $(cat out.txt)"
   ;;
 reload-camera)
   world=/usr/share/blender/datafiles/studiolights/world
