@@ -652,6 +652,7 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
     Scene scene;
     scene.file = path;
     auto warnUnknown = [&] {
+        if (options.quiet) return;
         for (const std::string& w : r.warnings()) PRISM_WARN("%s: %s", file.c_str(), w.c_str());
         if (r.unknownKeys().empty()) return;
         std::string keys;

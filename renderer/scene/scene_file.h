@@ -38,6 +38,9 @@ struct LoadOptions {
     // Reads one glTF file; empty: importGltf (scene/gltf.h) with its default options. A caller that wants
     // other GltfOptions passes a lambda; the tests pass a fake.
     std::function<Result<Model>(const fs::path&)> importModel;
+    // No warnings (unknown keys, ...): a re-read of a file whose warnings were already said (the window reads
+    // back the camera it saved).
+    bool quiet = false;
 };
 
 // A .gltf or .glb path (case-insensitive): loadScene reads it as a model, not as a scene file.

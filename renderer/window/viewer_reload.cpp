@@ -233,7 +233,9 @@ scene::Camera Viewer::savedCamera(const scene::Scene& saved, const fs::path& pat
         if (doc.is_object() && doc.contains("camera") && doc["camera"].is_object() && !doc["camera"].contains("gltf")) {
             const nlohmann::json cameraOnly = {
                 {"camera", doc["camera"]}, {"render", {{"width", saved.render.width}, {"height", saved.render.height}}}};
-            if (auto back = scene::parseScene(cameraOnly.dump(), path)) camera = back->camera;
+            scene::LoadOptions quiet;
+            quiet.quiet = true;  // its unknown keys were said when the file was loaded
+            if (auto back = scene::parseScene(cameraOnly.dump(), path, quiet)) camera = back->camera;
         }
     }
     // With the command line's overrides, as a reload applies them (--camera picks one of the model's cameras).

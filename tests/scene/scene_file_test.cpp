@@ -406,6 +406,20 @@ TEST(SceneFile, UnknownKeysGiveOneWarningListingTheirPointers) {
               "/camera/fov, /camera/orbit/distance, /environment/background/a~1b~0c");
 }
 
+// A quiet parse (the window reading back the camera it saved) says nothing: the file's warnings were said when
+// it was loaded (the readback had repeated "unknown keys ignored" after every save).
+TEST(SceneFile, AQuietParseGivesNoWarnings) {
+    LogCapture log;
+    LoadOptions quiet;
+    quiet.quiet = true;
+    auto s = parseScene(R"({"camera": {"fov": 40, "ymag": 2, "lookAt": {"eye": [0, 0, 3], "target": [0, 0, 0]}}})",
+                        "scene.json", quiet);
+    ASSERT_TRUE(s) << s.error();
+    EXPECT_TRUE(log.messages.empty()) << log.messages.front();
+    ASSERT_TRUE(parseScene(R"({"camera": {"fov": 40}})", "scene.json"));
+    EXPECT_EQ(log.messages.size(), 1u) << "a plain parse still warns";
+}
+
 TEST(SceneFile, KeysOfOtherKindsSayTheyDoNotApply) {
     // The black-box findings: each had been "unknown keys ignored".
     const struct {
