@@ -83,6 +83,13 @@ void removeStaleTemporaries(const fs::path& target, const std::string& tag) {
     }
 }
 
+void giveOwner(const fs::path& path, uid_t uid, gid_t gid) {
+    if (::lchown(path.c_str(), uid, gid) != 0) {
+        // Not root: the group alone, where this user belongs to it; else the file stays the user's.
+        [[maybe_unused]] const int ignored = ::lchown(path.c_str(), uid_t(-1), gid);
+    }
+}
+
 fs::path followLinks(const fs::path& path) {
     fs::path p = path;
     for (int hops = 0; hops < 40; ++hops) {
@@ -131,10 +138,7 @@ Status AtomicFile::commit() {
     // (a private 0600 file stays private), as writing it in place would.
     struct stat old {};
     if (::stat(file_.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
-        if (::chown(temp_.path().c_str(), old.st_uid, old.st_gid) != 0) {
-            // Not root: the group alone, where this user belongs to it; else the new file is the user's.
-            [[maybe_unused]] const int ignored = ::chown(temp_.path().c_str(), uid_t(-1), old.st_gid);
-        }
+        giveOwner(temp_.path(), old.st_uid, old.st_gid);
         ::chmod(temp_.path().c_str(), old.st_mode & 07777);
     }
     std::error_code ec;

@@ -1,6 +1,8 @@
 // File helpers shared by every reader and writer. Outputs are never half-written: AtomicFile writes to a
 // temporary name beside the target and renames it over the target only on commit().
 #pragma once
+#include <sys/types.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -43,6 +45,10 @@ bool sameFile(const fs::path& a, const fs::path& b);
 // `path` with its symbolic links followed to the file they name (which need not exist yet): a link's target
 // relative to the link's directory; the path itself when it is no link, or after 40 links (a loop).
 fs::path followLinks(const fs::path& path);
+
+// `path` (not a link's target) owned by uid:gid where this process may give it (root), else by the group alone
+// where this user belongs to it; else unchanged. What a replacement does to keep the replaced file's owner.
+void giveOwner(const fs::path& path, uid_t uid, gid_t gid);
 
 // Whether `target` can be written the way AtomicFile writes it: makes its temporary beside it and removes it,
 // so that a command fails on a bad output path (too long a name, a read-only or virtual file system) before

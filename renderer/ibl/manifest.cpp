@@ -556,6 +556,16 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         if (previewOutside) fs::remove(previewFile, ec);
     };
 
+    // The new DIR and its files keep the old DIR's owner, as a replaced file does (root re-baking a user's DIR
+    // had made it root's, which the user could then not bake into again).
+    if (struct stat old {}; ::stat(dir.c_str(), &old) == 0 && S_ISDIR(old.st_mode)) {
+        giveOwner(tmp, old.st_uid, old.st_gid);
+        for (auto it = fs::recursive_directory_iterator(tmp, ec); !ec && it != fs::recursive_directory_iterator();
+             it.increment(ec))
+            giveOwner(it->path(), old.st_uid, old.st_gid);
+        ec.clear();
+    }
+
     // Swap the new directory in. An existing one is exchanged with it in one step where the file system can;
     // the temporary then holds the old files and goes with `cleanup`. Elsewhere the old directory is moved
     // aside first and removed once the new one is in place (between the two renames DIR is missing).

@@ -377,6 +377,13 @@ for f in ("specular.ktx2", "irradiance.ktx2", "brdf_lut.ktx2"):
   chmod 700 lk
   expect_ok --lut-only --out lk -q
   [ "$(stat -c %a lk)" = 700 ] || fail "a rebake changed DIR's mode 700 to $(stat -c %a lk)"
+  # Root re-baking another user's DIR leaves it, and what it holds, that user's (it had become root's).
+  if [ "$(id -u)" -eq 0 ]; then
+    chown -R 65534:65534 lk
+    expect_ok --lut-only --out lk -q
+    owners=$(stat -c %u:%g lk lk/* | sort -u)
+    [ "$owners" = 65534:65534 ] || fail "a rebake by root changed DIR's owner: $(stat -c '%n %u:%g' lk lk/*)"
+  fi
   # An earlier bake this user may not replace is refused before the work, not after it (run as nobody).
   if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
     mkdir -p shared && chmod 1777 shared
