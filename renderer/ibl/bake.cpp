@@ -515,9 +515,10 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                 .image(1, radiance.levelView(0), VK_IMAGE_LAYOUT_GENERAL)
                 .image(2, specular.levelView(0), VK_IMAGE_LAYOUT_GENERAL)
                 .push(cmd);
-            const uint32_t k = std::clamp(config::kRadianceSupersample * ((env.width + 4 * size - 1) / (4 * size)), 1u, 16u);
-            P.equirect.pushConstants(cmd, gpu::EquirectToCubeParams{size, k,
-                                                                    float(s.rotationDegrees * kPi / 180.0), 0});
+            const uint32_t perTexel = (env.width + 4 * size - 1) / (4 * size);  // source texels per cube texel
+            const uint32_t k = std::clamp(config::kRadianceSupersample * perTexel, 1u, 16u);
+            P.equirect.pushConstants(cmd, gpu::EquirectToCubeParams{size, k, float(s.rotationDegrees * kPi / 180.0),
+                                                                    std::clamp(perTexel, 1u, 16u)});
             vkCmdDispatch(cmd, groups(size), groups(size), 6);
             timer.end(cmd);
 

@@ -2,7 +2,8 @@
 // Resamples the equirect environment into cube mip 0: the radiance cube (the source of every later pass) and
 // mip 0 of the specular output, both float. A radiance
 // texel averages k x k sub-samples over its area, so that small bright sources keep their energy at every
-// level of the pyramid; specular mip 0 is the environment looked up at the texel centre (roughness 0).
+// level of the pyramid; specular mip 0 is the environment (roughness 0): looked up at the texel centre, or
+// averaged over ks x ks lookups where a cube texel spans several source texels (shared/ibl.h).
 // The radiance leaves out the bright texels (they are integrated exactly, see shared/ibl.h): the source marks
 // them with alpha 0, and the lookups filter by hand so that one image gives both sums.
 #include "shared/ibl.h"
@@ -43,6 +44,18 @@ void main() {
             sum += lookup(normalize(cubeDirection(id.z, ab.x, ab.y)), c, s, true);
         }
     }
-    imageStore(specular, ivec3(id), vec4(lookup(cubeTexelDirection(id.z, id.xy, p.size), c, s, false), 1.0));
+    const uint ks = p.specularSubsamples;
+    vec3 mirror = vec3(0.0);
+    if (ks <= 1u) {
+        mirror = lookup(cubeTexelDirection(id.z, id.xy, p.size), c, s, false);
+    } else {
+        for (uint j = 0u; j < ks; ++j)
+            for (uint i = 0u; i < ks; ++i) {
+                const vec2 ab = (vec2(id.xy) + (vec2(i, j) + 0.5) / float(ks)) * (2.0 / float(p.size)) - 1.0;
+                mirror += lookup(normalize(cubeDirection(id.z, ab.x, ab.y)), c, s, false);
+            }
+        mirror *= 1.0 / float(ks * ks);
+    }
+    imageStore(specular, ivec3(id), vec4(mirror, 1.0));
     imageStore(radiance, ivec3(id), vec4(sum * (1.0 / float(k * k)), 1.0));
 }

@@ -32,14 +32,17 @@ struct BrightTexel {
 // equirect_to_cube.comp: set 0 = {0: image2D equirect (rgba32f; alpha 0 marks a bright texel, left out of the
 // radiance), 1: image2DArray radiance (rgba32f), 2: image2DArray specular mip 0 (rgba32f)}. Radiance texels are
 // area averages of k x k bilinear samples (so that the pyramid preserves the environment's integrals); specular
-// mip 0 is the environment itself, one bilinear lookup at the texel centre direction. The radiance pyramid is
+// mip 0 is the environment itself: one bilinear lookup at the texel centre direction where a cube texel is no
+// larger than a source texel (the default size), else the average of ks x ks lookups over the texel, ks the
+// source texels per cube texel rounded up (a sun of one source texel had vanished from mip 0 or come out 6x too
+// bright, by where it fell between the centres, at a --size below the map's own). The radiance pyramid is
 // float, not half: llvmpipe converts half texels in software, and the FIS pass sampled a float pyramid 18%
 // faster (float also holds a sun of 1e5 without the power-of-two scaling a half pyramid needed).
 struct EquirectToCubeParams {
     uint size;            // cube face size in texels
     uint subsamples;      // k: k x k samples per texel (source texels per cube texel, rounded up)
     float rotation;       // radians about +Y applied to the lookup direction
-    uint pad0;
+    uint specularSubsamples;  // ks: ks x ks lookups per specular mip 0 texel (1: the texel centre)
 };
 
 // downsample.comp: set 0 = {0: image2DArray src (level m), 1: image2DArray dst (level m+1)}; 2x2 box filter.

@@ -286,6 +286,31 @@ TEST(BakeExtremes, SunOfOneHundredThousandStaysFiniteAndKeepsItsEnergy) {
     EXPECT_NEAR(baked.x / expected.x, 1.0, 0.005);
 }
 
+// Specular mip 0 at a --size below the map's own (a cube texel spanning 4 source texels): a sun of one texel keeps
+// its energy, wherever it falls between the texel centres. One lookup at each centre had given 6x its energy
+// or none (the black-box bake of a 512x256 map at --size 32), with mip 1 and the irradiance right.
+TEST(BakeExtremes, MirrorMipKeepsASmallSunsEnergyAtASmallSize) {
+    for (uint32_t x : {300u, 301u, 302u, 303u}) {
+        SCOPED_TRACE(x);
+        image::Image env(512, 256, 3, 0.5f);
+        const uint32_t y = 60;
+        for (uint32_t c = 0; c < 3; ++c) env.at(x, y, c) = 1e6f;
+        BakeSettings s;
+        s.specularSize = 32;
+        auto r = bake(gpu(), env, s);
+        ASSERT_TRUE(r) << r.error();
+        const double sun = (1e6 - 0.5) * reference::equirectTexelSolidAngle(int(y), 512, 256);
+        const uint32_t n = r->specular.size;
+        double baked = 0;
+        for (uint32_t f = 0; f < 6; ++f)
+            for (uint32_t j = 0; j < n; ++j)
+                for (uint32_t i = 0; i < n; ++i)
+                    baked += (test::cubeTexel(r->specular.levels[0], n, f, int(i), int(j)).x - 0.5) *
+                             reference::cubeTexelSolidAngle(int(i), int(j), int(n));
+        EXPECT_NEAR(baked / sun, 1.0, 0.2) << "mip 0 holds " << baked / sun << " of the sun";
+    }
+}
+
 }  // namespace
 }  // namespace prism::ibl
 
