@@ -31,18 +31,27 @@ Layout layout(const BakeResult& r) {
 
 float luminance(const float* rgb) { return 0.2126f * rgb[0] + 0.7152f * rgb[1] + 0.0722f * rgb[2]; }
 
-// Mean luminance of the environment: specular mip 0 is the environment itself. A plain texel average (cube
-// texels near face corners cover less solid angle, which does not matter for an exposure).
-float meanLuminance(const BakeResult& r) {
+// The log-average luminance of the environment (Reinhard et al. 2002's key: exp of the mean log), over specular
+// mip 0, the environment itself; black texels count as the dimmest lit one (log 0 is no number). An arithmetic mean had been
+// the sun's: a 1e6 sun of a few texels put the rest of the sheet at 5/255. A plain texel average (cube texels
+// near face corners cover less solid angle, which does not matter for an exposure).
+float keyLuminance(const BakeResult& r) {
     if (r.specular.levels.empty()) return 0.0f;
     const std::vector<float>& level = r.specular.levels[0];
-    double sum = 0.0;
+    double brightest = 0.0, dimmest = HUGE_VAL;  // of the lit, finite texels
+    for (size_t i = 0; i + 3 < level.size(); i += 4)
+        if (const float y = luminance(&level[i]); std::isfinite(y) && y > 0) {
+            brightest = std::max(brightest, double(y));
+            dimmest = std::min(dimmest, double(y));
+        }
+    if (!(brightest > 0)) return 0.0f;
+    double sumLog = 0.0;
     size_t n = 0;
     for (size_t i = 0; i + 3 < level.size(); i += 4, ++n) {
         const float y = luminance(&level[i]);
-        if (std::isfinite(y) && y > 0) sum += y;
+        sumLog += std::log(!std::isfinite(y) ? brightest : y > 0 ? double(y) : dimmest);
     }
-    return n ? float(sum / double(n)) : 0.0f;
+    return float(std::exp(sumLog / double(n)));
 }
 
 float toneMap(float v, float exposure) {
@@ -91,8 +100,8 @@ std::pair<uint32_t, uint32_t> previewSize(const BakeResult& r) {
 image::Image previewImage(const BakeResult& r) {
     const Layout l = layout(r);
     image::Image sheet(l.width(), l.height(), 3, kGapGrey);
-    const float mean = meanLuminance(r);
-    const float exposure = mean > 0 ? kMiddleGrey / mean : 1.0f;
+    const float key = keyLuminance(r);
+    const float exposure = key > 0 ? kMiddleGrey / key : 1.0f;
     uint32_t row = 0;
     if (!r.specular.levels.empty()) {
         for (uint32_t m = 0; m < r.specular.levels.size(); ++m, ++row)

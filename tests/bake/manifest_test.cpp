@@ -576,7 +576,7 @@ TEST(Preview, SheetHasOneRowPerMipPlusIrradianceAndLut) {
     EXPECT_FALSE(writePreview(scratch("preview") / "sheet.jpg", r));
 }
 
-TEST(Preview, ExposurePutsTheMeanLuminanceAtMiddleGrey) {
+TEST(Preview, ExposurePutsTheLogAverageLuminanceAtMiddleGrey) {
     BakeResult r = syntheticResult();
     for (auto& level : r.specular.levels) std::fill(level.begin(), level.end(), 40.0f);  // any constant
     for (auto& level : r.irradiance.levels) std::fill(level.begin(), level.end(), 40.0f);
@@ -585,6 +585,19 @@ TEST(Preview, ExposurePutsTheMeanLuminanceAtMiddleGrey) {
     for (uint32_t row = 0; row < 3; ++row)
         for (uint32_t column = 0; column < 6; ++column)
             EXPECT_NEAR(sheet.at(2 + column * 18 + 5, 2 + row * 18 + 7, 1), expected, 1e-5f) << row << " " << column;
+}
+
+// A sun of a few texels does not black out the sheet: the key is the log-average luminance, which four texels
+// of 1e6 in a sky of 0.5 move by 4% (the arithmetic mean had moved 5000x, the sky then drawn at 0-5/255).
+TEST(Preview, ASmallSunDoesNotDarkenTheSheet) {
+    BakeResult r = syntheticResult();
+    for (auto& level : r.specular.levels) std::fill(level.begin(), level.end(), 0.5f);
+    for (size_t t = 0; t < 4; ++t)
+        for (size_t c = 0; c < 3; ++c) r.specular.levels[0][t * 4 + c] = 1e6f;  // face 0, row 0
+    const image::Image sheet = previewImage(r);
+    const float sky = sheet.at(2 + 1 * 18 + 5, 2 + 7, 1);  // face 1 of mip 0: sky alone
+    EXPECT_GT(sky, srgb(0.16f / 1.16f));
+    EXPECT_LT(sky, srgb(0.18f / 1.18f) + 1e-3f);
 }
 
 TEST(Preview, InsideTheOutputDirectoryItGoesIntoTheNewDirectory) {

@@ -303,7 +303,7 @@ int main(int argc, char** argv) {
     app.add_option("--lut-samples", o.lutSamples, "GGX samples per BRDF LUT texel")
         ->type_name("N")
         ->capture_default_str();
-    app.add_option("--rotate", o.rotate, "Rotate the environment about +Y by DEG degrees")
+    app.add_option("--rotate", o.rotate, "Rotate the environment about +Y by DEG degrees, clockwise seen from above (90: +X goes to +Z)")
         ->type_name("DEG")
         ->capture_default_str();
     app.add_option("--format", o.format, "Specular and irradiance storage format (the LUT is always R16G16_SFLOAT)")
