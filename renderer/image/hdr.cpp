@@ -114,6 +114,16 @@ Result<LoadedImage> decodeHdr(std::span<const uint8_t> bytes, const std::string&
     const bool bottomUp = ySign == '+';
 
     const uint32_t width = uint32_t(w), height = uint32_t(h);
+    // Checked before the image is allocated: a 4 KB file that declares 16384x8192 had made every tool touch
+    // 1.6 GB before it said "truncated". Every scanline takes bytes of the file: a flat one 4 x width, an RLE one
+    // (widths 8..32767) at least its 4-byte header and, for each of the 4 channels, 2 bytes per run of up to 127
+    // texels; a file mixes the two, so the shorter is the bound for each.
+    const uint64_t flatBytes = 4 * uint64_t(width);
+    const uint64_t rleBytes = width >= 8 && width < 0x8000 ? 4 + 4 * 2 * ((uint64_t(width) + 126) / 127) : flatBytes;
+    const uint64_t leastBytes = std::min(flatBytes, rleBytes) * height;
+    if (bytes.size() - pos < leastBytes)
+        return fail("%s: truncated HDR pixel data (%ux%u needs at least %llu bytes, the file has %zu after its header)",
+                    file, width, height, (unsigned long long)leastBytes, bytes.size() - pos);
     LoadedImage result;
     result.image = Image(width, height, 3);
     result.sourceBits = 8;

@@ -37,7 +37,7 @@ uint32_t be32(const uint8_t* p) { return be16(p) << 16 | be16(p + 2); }
 
 // The stored size, read here because stb refuses big images with a vague "unknown image type": PNG's IHDR
 // (always the first chunk), JPEG's first SOFn segment. Returns false if not found (stb then reports the error).
-bool storedSize(std::span<const uint8_t> b, FileFormat format, int64_t& w, int64_t& h) {
+bool storedSize(std::span<const uint8_t> b, FileFormat format, int64_t& w, int64_t& h, size_t* sofAt = nullptr) {
     if (format == FileFormat::Png) {
         if (b.size() < 24 || std::memcmp(b.data() + 12, "IHDR", 4) != 0) return false;
         w = be32(b.data() + 16), h = be32(b.data() + 20);
@@ -54,12 +54,39 @@ bool storedSize(std::span<const uint8_t> b, FileFormat format, int64_t& w, int64
         if (sof) {
             if (pos + 9 > b.size()) return false;
             h = be16(&b[pos + 5]), w = be16(&b[pos + 7]);
+            if (sofAt) *sofAt = pos;
             return true;
         }
         if (marker == 0xd9 || marker == 0xda) return false;  // end of image / start of scan before any frame
         pos += 2 + be16(&b[pos + 2]);
     }
     return false;
+}
+
+// The fewest bytes a JPEG of its frame's size can have (0 when its frame header is not found or is short):
+// every 8x8 block of every component codes at least its DC difference, a Huffman code of at least one bit (in
+// progressive files too: EOB runs skip AC coefficients, never a DC). stb_image pads the coded data with zeros when
+// it runs out, so a small file whose frame header claims 16384x8192 had decoded to 2 GB of grey over 30 s.
+uint64_t jpegLeastBytes(std::span<const uint8_t> b) {
+    int64_t w = 0, h = 0;
+    size_t sof = 0;
+    if (!storedSize(b, FileFormat::Jpeg, w, h, &sof) || sof + 10 > b.size()) return 0;
+    const uint32_t components = b[sof + 9];
+    if (components == 0 || sof + 10 + 3 * size_t(components) > b.size()) return 0;
+    uint32_t hMax = 1, vMax = 1;
+    for (uint32_t c = 0; c < components; ++c) {
+        const uint8_t sampling = b[sof + 10 + 3 * c + 1];
+        hMax = std::max<uint32_t>(hMax, sampling >> 4);
+        vMax = std::max<uint32_t>(vMax, sampling & 15);
+    }
+    uint64_t blocks = 0;
+    for (uint32_t c = 0; c < components; ++c) {
+        const uint8_t sampling = b[sof + 10 + 3 * c + 1];
+        const uint64_t cw = (uint64_t(w) * (sampling >> 4) + hMax - 1) / hMax;
+        const uint64_t ch = (uint64_t(h) * (sampling & 15) + vMax - 1) / vMax;
+        blocks += (cw + 7) / 8 * ((ch + 7) / 8);
+    }
+    return (blocks + 7) / 8;
 }
 
 }  // namespace
@@ -114,6 +141,11 @@ Result<LoadedImage> decodePngJpeg(std::span<const uint8_t> bytes, const std::str
     PRISM_TRY(checkImageSize(name, w, h));
     if (format == FileFormat::Jpeg && !jpegReachesEnd(bytes))
         return fail("%s: truncated JPEG data (the file ends before its end-of-image marker)", file);
+    if (format == FileFormat::Jpeg) {
+        if (const uint64_t least = jpegLeastBytes(bytes); bytes.size() < least)
+            return fail("%s: truncated JPEG data (%dx%d needs at least %llu bytes, the file has %zu)", file, w, h,
+                        (unsigned long long)least, bytes.size());
+    }
     const bool sixteen = format == FileFormat::Png && stbi_is_16_bit_from_memory(bytes.data(), len);
 
     LoadedImage result;

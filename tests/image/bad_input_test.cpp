@@ -1,6 +1,7 @@
 // Bad input never crashes and always gives one line naming the file: missing, empty, wrong magic, absurd sizes,
 // and a little fuzzing (every format truncated at many lengths, bytes flipped). Run it under ASan/UBSan.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <stb_image_write.h>
 #include <zlib.h>
 
@@ -177,23 +178,74 @@ TEST(BadInput, FlippedBytesNeverCrash) {
 
 TEST(BadInput, CorruptHdrScanlines) {
     std::vector<uint8_t> base = test::bytesOf("#?RADIANCE\n\n-Y 1 +X 8\n");
+    // Each padded to the 12 bytes an RLE scanline of width 8 takes at least: shorter, the file is refused as
+    // truncated before its scanline is looked at.
+    const auto padded = [&](std::vector<uint8_t> b) {
+        b.resize(std::max(b.size(), base.size() + 12), 0);
+        return b;
+    };
     std::vector<uint8_t> wrongWidth = base;
     wrongWidth.insert(wrongWidth.end(), {2, 2, 0, 9});
-    expectErrorNaming(decodeImage(wrongWidth, "w.hdr"), "w.hdr", "corrupt HDR scanline 1 (RLE width mismatch)");
+    expectErrorNaming(decodeImage(padded(wrongWidth), "w.hdr"), "w.hdr", "corrupt HDR scanline 1 (RLE width mismatch)");
     std::vector<uint8_t> longRun = base;
     longRun.insert(longRun.end(), {2, 2, 0, 8, 128 + 9, 1});
-    expectErrorNaming(decodeImage(longRun, "r.hdr"), "r.hdr", "corrupt HDR scanline 1 (run too long)");
+    expectErrorNaming(decodeImage(padded(longRun), "r.hdr"), "r.hdr", "corrupt HDR scanline 1 (run too long)");
     std::vector<uint8_t> zero = base;
     zero.insert(zero.end(), {2, 2, 0, 8, 0});
-    expectErrorNaming(decodeImage(zero, "z.hdr"), "z.hdr", "corrupt HDR scanline 1 (bad literal count)");
+    expectErrorNaming(decodeImage(padded(zero), "z.hdr"), "z.hdr", "corrupt HDR scanline 1 (bad literal count)");
     expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 1\n...."), "x.hdr"),
                       "x.hdr", "unsupported HDR pixel format '32-bit_rle_xyze' (only 32-bit_rle_rgbe)");
     expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\n\n-Y 1 -X 1\n...."), "o.hdr"), "o.hdr",
                       "unsupported HDR orientation '-Y 1 -X 1'");
     expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\n\n-Y 1 +X 1 junk\n"), "j.hdr"), "j.hdr",
                       "bad HDR resolution line '-Y 1 +X 1 junk'");
+    // Shorter than the declared size can be (two flat scanlines of width 1 are 8 bytes): refused before the
+    // pixels are allocated.
     expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\n\n-Y 2 +X 1\n\1\1\1\1"), "t.hdr"), "t.hdr",
-                      "truncated HDR pixel data (scanline 2 of 2)");
+                      "truncated HDR pixel data (1x2 needs at least 8 bytes, the file has 4 after its header)");
+    // Long enough for the declared size as RLE (12 bytes a scanline at width 8), but its first scanline is flat
+    // (32 bytes), which leaves nothing for the second.
+    std::vector<uint8_t> flatThenNothing = test::bytesOf("#?RADIANCE\n\n-Y 2 +X 8\n");
+    flatThenNothing.resize(flatThenNothing.size() + 32, 1);
+    expectErrorNaming(decodeImage(flatThenNothing, "f.hdr"), "f.hdr", "truncated HDR pixel data (scanline 2 of 2)");
+}
+
+// A tiny file that declares the largest size: refused from the header and the file's length, without allocating
+// the 1.6 GB image first (under ASan an allocation that size fails the test by itself).
+TEST(BadInput, HdrDeclaringMoreThanTheFileHoldsAllocatesNothing) {
+    std::vector<uint8_t> bytes = test::bytesOf("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 8192 +X 16384\n");
+    bytes.resize(bytes.size() + 4000, 0);
+    const auto peakRssBytes = [] {
+        rusage usage{};
+        getrusage(RUSAGE_SELF, &usage);
+        return size_t(usage.ru_maxrss) * 1024;
+    };
+    const size_t before = peakRssBytes();
+    expectErrorNaming(decodeImage(bytes, "big.hdr"), "big.hdr",
+                      "truncated HDR pixel data (16384x8192 needs at least 8552448 bytes, the file has 4000 after its "
+                      "header)");
+    EXPECT_LT(peakRssBytes() - before, size_t(64) << 20) << "the pixels were allocated before the check";
+
+    // A whole JPEG (its end-of-image marker there) whose frame header is patched to the largest size: stb_image
+    // pads the missing coded blocks with zeros, so it had decoded 2 GB of grey. Each 8x8 block codes at least one
+    // bit.
+    std::vector<uint8_t> rgb(64 * 64 * 3, 100), jpeg;
+    stbi_write_jpg_to_func([](void* ctx, void* data, int n) {
+        auto* out = static_cast<std::vector<uint8_t>*>(ctx);
+        out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + n);
+    }, &jpeg, 64, 64, 3, rgb.data(), 90);
+    bool patched = false;
+    for (size_t i = 2; i + 9 < jpeg.size() && !patched; i += 2 + (size_t(jpeg[i + 2]) << 8 | jpeg[i + 3])) {
+        ASSERT_EQ(jpeg[i], 0xff);
+        if (jpeg[i + 1] == 0xc0) {
+            jpeg[i + 5] = 8192 >> 8, jpeg[i + 6] = 0, jpeg[i + 7] = 16384 >> 8, jpeg[i + 8] = 0;
+            patched = true;
+        }
+    }
+    ASSERT_TRUE(patched) << "no baseline frame header";
+    expectErrorNaming(decodeImage(jpeg, "big.jpg"), "big.jpg", "truncated JPEG data (16384x8192 needs at least 393216 bytes, the file has " +
+                                                        std::to_string(jpeg.size()) + ")");  // 4:2:0: 3 x 2^20 blocks
+    EXPECT_LT(peakRssBytes() - before, size_t(64) << 20) << "the pixels were decoded before the check";
 }
 
 }  // namespace
