@@ -892,6 +892,12 @@ Result<image::Ktx2Texture> readManifestTexture(const fs::path& file, VkFormat fo
         return fail("%s: %ux%u, the manifest says %ux%u", file.c_str(), t->width, t->height, size, size);
     if (t->levelCount() != levels)
         return fail("%s: %u mip levels, the manifest says %u", file.c_str(), t->levelCount(), levels);
+    // A bake writes no NaN or Inf (it clamps its input and saturates its output), so one here is a damaged file:
+    // shaded, each had been a 65504 blotch (or a NaN spreading through the filtering). A scan of the stored bits,
+    // about a millisecond for a 256 cube.
+    if (const auto bad = image::findNonFinite(*t))
+        return fail("%s: level %u face %u holds %llu NaN or Inf samples (a damaged file)", file.c_str(), bad->level,
+                    bad->face, (unsigned long long)bad->samples);
     return t;
 }
 

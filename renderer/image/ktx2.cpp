@@ -9,6 +9,7 @@
 #include <bit>
 #include <cstdio>
 #include <cstring>
+#include <initializer_list>
 #include <numeric>
 
 #include "config.h"
@@ -442,6 +443,43 @@ std::vector<std::span<const uint8_t>> filePieces(const Ktx2Texture& t, const std
 }
 
 }  // namespace
+
+std::optional<NonFiniteImage> findNonFinite(const Ktx2Texture& t) {
+    const FormatInfo* f = findFormat(t.format);
+    if (!f || !f->isFloat) return std::nullopt;
+    // Counts the samples of `n` words whose exponent field (mask) is all ones: Inf or NaN in every IEEE-like
+    // format here.
+    const auto count = [](const uint8_t* p, size_t bytes, auto word, std::initializer_list<uint32_t> masks) {
+        uint64_t bad = 0;
+        using Word = decltype(word);
+        for (size_t i = 0; i + sizeof(Word) <= bytes; i += sizeof(Word)) {
+            Word w;
+            std::memcpy(&w, p + i, sizeof w);
+            for (uint32_t m : masks) bad += (uint32_t(w) & m) == m;
+        }
+        return bad;
+    };
+    for (uint32_t l = 0; l < t.levelCount(); ++l) {
+        const size_t imageBytes = t.imageBytes(l);
+        for (uint32_t i = 0; i < t.layerCount() * t.faces; ++i) {
+            if (size_t(i + 1) * imageBytes > t.levels[l].size()) break;
+            const uint8_t* p = t.levels[l].data() + size_t(i) * imageBytes;
+            uint64_t bad = 0;
+            switch (t.format) {
+                case VK_FORMAT_R16G16B16A16_SFLOAT:
+                case VK_FORMAT_R16G16_SFLOAT: bad = count(p, imageBytes, uint16_t(), {0x7c00u}); break;
+                case VK_FORMAT_R32G32B32A32_SFLOAT: bad = count(p, imageBytes, uint32_t(), {0x7f800000u}); break;
+                // R: bits 0-10, G: 11-21 (11-bit, exponent the top 5), B: 22-31 (10-bit, exponent the top 5).
+                case VK_FORMAT_B10G11R11_UFLOAT_PACK32:
+                    bad = count(p, imageBytes, uint32_t(), {0x1fu << 6, 0x1fu << 17, 0x1fu << 27});
+                    break;
+                default: break;  // E5B9G9R9: an exponent of 31 is a large finite value
+            }
+            if (bad) return NonFiniteImage{l, i / t.faces, i % t.faces, bad};
+        }
+    }
+    return std::nullopt;
+}
 
 Result<std::vector<uint8_t>> encodeKtx2(const Ktx2Texture& t, const std::string& name) {
     std::vector<size_t> offsets;

@@ -66,6 +66,15 @@ Result<Ktx2Texture> buildTexture(VkFormat format, uint32_t layers, uint32_t face
 // One image of a texture, decoded (level, layer, face must be in range).
 Image textureImage(const Ktx2Texture& texture, uint32_t level, uint32_t layer = 0, uint32_t face = 0);
 
+// The first image of a texture (in level, layer, face order) that holds a NaN or an infinity, and how many of its
+// samples do; by the stored bits (half, float, 10- and 11-bit floats), without decoding. RGB9E5 and UNORM formats
+// cannot hold either.
+struct NonFiniteImage {
+    uint32_t level = 0, layer = 0, face = 0;
+    uint64_t samples = 0;
+};
+std::optional<NonFiniteImage> findNonFinite(const Ktx2Texture& texture);
+
 // Checks a texture's shape (format, sizes, faces, level count and byte sizes); errors start with `name`.
 Status validateTexture(const Ktx2Texture& texture, const std::string& name);
 

@@ -430,6 +430,48 @@ TEST(LoadBakeOutput, TextureThatDisagreesWithTheManifestIsAnError) {
     EXPECT_NE(loaded.error().find("specular.ktx2"), std::string::npos) << loaded.error();
 }
 
+// A NaN or an infinity in a bake's cube (a damaged file: no bake writes one) is an error naming the file, level and
+// face, in each float format; it had been read as it was and shaded as a 65504 blotch.
+TEST(LoadBakeOutput, NonFiniteTexelsAreAnError) {
+    for (CubeFormat format : {CubeFormat::Rgba16f, CubeFormat::Rgba32f, CubeFormat::B10g11r11}) {
+        SCOPED_TRACE(cubeFormatName(format));
+        for (bool nan : {true, false}) {
+            const fs::path dir = scratch("nonfinite") / (std::string(cubeFormatName(format)) + (nan ? "-nan" : "-inf"));
+            BakeOutputInfo info = syntheticInfo();
+            info.format = format;
+            ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), info));
+            auto t = image::readKtx2(dir / "specular.ktx2");
+            ASSERT_TRUE(t) << t.error();
+            // The first sample of face 2 of level 1: all ones in its exponent (and a mantissa bit for NaN).
+            const size_t at = 2 * t->imageBytes(1);
+            switch (format) {
+                case CubeFormat::Rgba16f: {
+                    const uint16_t bits = nan ? 0x7e00 : 0x7c00;
+                    std::memcpy(&t->levels[1][at], &bits, 2);
+                    break;
+                }
+                case CubeFormat::Rgba32f: {
+                    const uint32_t bits = nan ? 0x7fc00000u : 0x7f800000u;
+                    std::memcpy(&t->levels[1][at], &bits, 4);
+                    break;
+                }
+                default: {  // B10G11R11: R's 11 bits are 5 exponent, 6 mantissa bits
+                    uint32_t word;
+                    std::memcpy(&word, &t->levels[1][at], 4);
+                    word = (word & ~0x7ffu) | (0x1fu << 6) | (nan ? 1u : 0u);
+                    std::memcpy(&t->levels[1][at], &word, 4);
+                    break;
+                }
+            }
+            ASSERT_TRUE(image::writeKtx2(dir / "specular.ktx2", *t));
+            auto loaded = loadBakeOutput(dir);
+            ASSERT_FALSE(loaded);
+            EXPECT_EQ(loaded.error(), (dir / "specular.ktx2").string() +
+                                          ": level 1 face 2 holds 1 NaN or Inf samples (a damaged file)");
+        }
+    }
+}
+
 // --- Atomicity ---
 
 TEST(BakeOutput, ReplacesAnExistingDirectoryWholesale) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <mutex>
 
 #include "core/log.h"
@@ -15,6 +16,7 @@
 #include "ibl/bake.h"
 #include "ibl/manifest.h"
 #include "image/image.h"
+#include "image/ktx2.h"
 #include "image/pack.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -214,10 +216,25 @@ TEST(Environment, BrokenCacheEntryIsAWarningAndARebake) {
     ASSERT_FALSE(first->fromCache);
     const auto texels = allTexels(*first);
 
-    for (const char* file : {ibl::kSpecularFile, ibl::kManifestFile}) {
-        const fs::path victim = first->cacheEntry / file;
-        const auto size = fs::file_size(victim);
-        fs::resize_file(victim, size / 2);  // truncated (an interrupted copy, a full disk)
+    const fs::path entry = first->cacheEntry;
+    const auto truncate = [&](const char* file) {  // an interrupted copy, a full disk
+        return [&entry, file] { fs::resize_file(entry / file, fs::file_size(entry / file) / 2); };
+    };
+    const std::pair<const char*, std::function<void()>> damages[] = {
+        {"specular.ktx2 truncated", truncate(ibl::kSpecularFile)},
+        {"ibl.json truncated", truncate(ibl::kManifestFile)},
+        // A NaN half in level 0's first texel: read as it was, it had shaded as a 65504 blotch.
+        {"a NaN texel",
+         [&entry] {
+             auto t = image::readKtx2(entry / ibl::kSpecularFile);
+             ASSERT_TRUE(t) << t.error();
+             const uint16_t nan = 0x7e00;
+             std::memcpy(t->levels[0].data(), &nan, 2);
+             ASSERT_TRUE(image::writeKtx2(entry / ibl::kSpecularFile, *t));
+         }},
+    };
+    for (const auto& [file, damage] : damages) {
+        damage();
         WarningCapture capture;
         auto again = loadEnvironment(gpu(), env, cacheIn(dir / "cache"));
         ASSERT_TRUE(again) << again.error();
@@ -225,6 +242,7 @@ TEST(Environment, BrokenCacheEntryIsAWarningAndARebake) {
         const auto warnings = capture.warnings();
         ASSERT_EQ(warnings.size(), 1u) << file;
         EXPECT_NE(warnings[0].find("tiny.hdr"), std::string::npos) << warnings[0];
+        EXPECT_NE(warnings[0].find("broken IBL cache entry"), std::string::npos) << warnings[0];
         EXPECT_NE(warnings[0].find("baking again"), std::string::npos) << warnings[0];
         EXPECT_EQ(allTexels(*again), texels);
         // Re-baked and rewritten: the next load is from the cache again.
@@ -291,6 +309,20 @@ TEST(Environment, IblDirectoryFromPrismBake) {
         EXPECT_EQ(bad, 0u) << "LUT";
     }
     EXPECT_FALSE(fs::exists(dir / "cache"));  // an Ibl source needs no cache
+
+    // A NaN or Inf texel in a user's bake is an error naming the file, level and face (it had shaded as a 65504
+    // blotch); a copy, so the bake above stays whole.
+    fs::copy(dir / "bake", dir / "damaged");
+    auto t = image::readKtx2(dir / "damaged" / ibl::kSpecularFile);
+    ASSERT_TRUE(t) << t.error();
+    const uint16_t inf = 0x7c00;
+    std::memcpy(t->levels[0].data() + 3 * t->imageBytes(0) + 8, &inf, 2);  // face 3, the second texel's red
+    ASSERT_TRUE(image::writeKtx2(dir / "damaged" / ibl::kSpecularFile, *t));
+    env.file = dir / "damaged";
+    auto damaged = loadEnvironment(gpu(), env, cacheIn(dir / "cache"));
+    ASSERT_FALSE(damaged);
+    EXPECT_EQ(damaged.error(), (dir / "damaged" / ibl::kSpecularFile).string() +
+                                   ": level 0 face 3 holds 1 NaN or Inf samples (a damaged file)");
 
     // A --lut-only bake has no cubes.
     ibl::BakeSettings lutOnly;

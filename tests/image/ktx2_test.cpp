@@ -282,5 +282,27 @@ TEST(Ktx2, LevelsInsideTheHeaderAndOneSliceDepthAreRefused) {
     }
 }
 
+// The texture scan for NaN and Inf, by format.
+TEST(Ktx2, FindNonFiniteNamesTheFirstImageAndCountsItsSamples) {
+    for (VkFormat format : {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16_SFLOAT,
+                            VK_FORMAT_B10G11R11_UFLOAT_PACK32, VK_FORMAT_E5B9G9R9_UFLOAT_PACK32}) {
+        SCOPED_TRACE(formatName(format));
+        Ktx2Texture t = makeTexture(format, 8, 0, 6, true);
+        ASSERT_FALSE(findNonFinite(t));
+        // All bits set in face 4 of level 1: every sample is NaN (the shared exponent of RGB9E5 is a number).
+        std::fill_n(t.levels[1].begin() + 4 * t.imageBytes(1), t.imageBytes(1), uint8_t(0xff));
+        const auto found = findNonFinite(t);
+        if (format == VK_FORMAT_E5B9G9R9_UFLOAT_PACK32) {
+            EXPECT_FALSE(found);
+            continue;
+        }
+        ASSERT_TRUE(found);
+        EXPECT_EQ(found->level, 1u);
+        EXPECT_EQ(found->face, 4u);
+        const uint64_t texels = uint64_t(t.levelWidth(1)) * t.levelHeight(1);
+        EXPECT_EQ(found->samples, texels * (format == VK_FORMAT_B10G11R11_UFLOAT_PACK32 ? 3 : formatChannels(format)));
+    }
+}
+
 }  // namespace
 }  // namespace prism::image
