@@ -252,6 +252,18 @@ void uploadBake(vk::Context& ctx, const ibl::BakeResult& r, GpuEnvironment& out,
     out.sh9 = r.sh9;
 }
 
+// Why a cache entry that exists has no manifest to read ("" when it has one or does not exist): a directory
+// whose ibl.json was lost, or a file in its place. The cache replaces such an entry as it does a broken one;
+// left there, prism-bake's writer refused to replace it ("exists and is not a bake directory"), so every render
+// baked again and warned in prism-bake's words.
+std::string entryWithoutManifest(const fs::path& entry) {
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(entry, ec);
+    if (ec || !fs::exists(st) || fs::exists(entry / ibl::kManifestFile, ec)) return "";
+    return entry.string() + (fs::is_directory(st) ? std::string(": has no ") + ibl::kManifestFile
+                                                  : std::string(": is not a directory"));
+}
+
 ibl::BakeSettings bakeSettings(const EnvironmentOptions& o) {
     ibl::BakeSettings s;  // defaults: the sizes the cache signature names
     s.progress = o.progress;
@@ -276,6 +288,7 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
         // The default specular size follows from the source's width, which its content hash already covers.
         entry = cacheRoot / cacheKey(contentHash, bakeSignature(0));
         std::error_code ec;
+        std::string broken = entryWithoutManifest(entry);
         if (fs::exists(entry / ibl::kManifestFile, ec)) {
             auto cached = readBakeDir(entry / ibl::kManifestFile, true);
             if (cached) {
@@ -288,8 +301,11 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
                 out.loadMs = msSince(start);
                 return out;
             }
-            PRISM_WARN("%s: broken IBL cache entry (%s): baking again", name.c_str(), cached.error().c_str());
-            fs::remove_all(entry, ec);  // the cache's own directory: rewritten whole below, whatever it held
+            broken = cached.error();
+        }
+        if (!broken.empty()) {
+            PRISM_WARN("%s: broken IBL cache entry (%s): baking again", name.c_str(), broken.c_str());
+            fs::remove_all(entry, ec);  // the cache's own entry: rewritten whole below, whatever it held
         }
     }
 
@@ -338,15 +354,18 @@ Result<vk::Image> brdfLut(vk::Context& ctx, const EnvironmentOptions& options, d
     if (!cacheRoot.empty()) {
         entry = cacheRoot / ("brdf-lut-" + cacheKey(0, bakeSignature(0)));
         std::error_code ec;
+        std::string broken = entryWithoutManifest(entry);
         if (fs::exists(entry / ibl::kManifestFile, ec)) {
             auto cached = readBakeDir(entry / ibl::kManifestFile, false);
             if (cached && cached->manifest.lutOnly) {
                 fromCache = true;
                 return uploadLut(ctx, cached->lut.width, std::move(cached->lut.levels[0]));
             }
-            PRISM_WARN("%s: broken BRDF LUT cache entry (%s): baking again", entry.c_str(),
-                       cached ? "not a --lut-only bake" : cached.error().c_str());
-            fs::remove_all(entry, ec);  // the cache's own directory: rewritten whole below
+            broken = cached ? "not a --lut-only bake" : cached.error();
+        }
+        if (!broken.empty()) {
+            PRISM_WARN("%s: broken BRDF LUT cache entry (%s): baking again", entry.c_str(), broken.c_str());
+            fs::remove_all(entry, ec);  // the cache's own entry: rewritten whole below
         }
     }
     ibl::BakeSettings s = bakeSettings(options);

@@ -232,6 +232,14 @@ TEST(Environment, BrokenCacheEntryIsAWarningAndARebake) {
              std::memcpy(t->levels[0].data(), &nan, 2);
              ASSERT_TRUE(image::writeKtx2(entry / ibl::kSpecularFile, *t));
          }},
+        // Without its manifest, or a file in its place: it had never been replaced (prism-bake's writer refused
+        // "a directory that is not a bake"), so every load baked again and warned.
+        {"ibl.json gone", [&entry] { fs::remove(entry / ibl::kManifestFile); }},
+        {"a file in its place",
+         [&entry] {
+             fs::remove_all(entry);
+             std::ofstream(entry) << "x";
+         }},
     };
     for (const auto& [file, damage] : damages) {
         damage();

@@ -233,6 +233,21 @@ for run in --no-cache --cache --cache; do  # baked; then baked or cached; then f
   grep -q "warning: wide.hdr: 64x8 is not a 2:1 equirect; baking it stretched to 2:1" err.txt ||
     fail "no warning for a 64x8 equirect ($run): $(cat err.txt)"
 done
+# A cache entry without its ibl.json, or a file in its place, is replaced as a broken one: it had been left,
+# every later render baking again and warning in prism-bake's words ("exists and is not a bake directory").
+for damage in manifest file; do
+  rm -rf entry-cache
+  PRISM_CACHE_DIR=$dir/entry-cache expect_ok wide.json -o wide.png -q
+  entry=$(ls -d entry-cache/ibl/*)
+  if [ $damage = manifest ]; then rm "$entry/ibl.json"; else rm -r "$entry" && : >"$entry"; fi
+  PRISM_CACHE_DIR=$dir/entry-cache expect_ok wide.json -o wide.png
+  grep -q "warning: wide.hdr: broken IBL cache entry ($dir/$entry: .*): baking again" err.txt ||
+    fail "a cache entry without its manifest ($damage): $(cat err.txt)"
+  PRISM_CACHE_DIR=$dir/entry-cache expect_ok wide.json -o wide.png --stats
+  grep -q "environment [0-9]* ms (cached)" err.txt && ! grep -q "broken\|bake directory" err.txt ||
+    fail "the cache entry without its manifest ($damage) was not replaced: $(cat out.txt err.txt)"
+done
+rm -rf entry-cache
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 0x10
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 99999x10
 # 2^32 + 320: sscanf's %u had wrapped it round to 320.
