@@ -549,9 +549,14 @@ Result<Ktx2Texture> decodeKtx2(std::span<const uint8_t> b, const std::string& na
     for (uint32_t l = 0; l < levels; ++l) {
         const size_t at = kHeaderBytes + 24 * size_t(l);
         const uint64_t offset = get64(b, at), length = get64(b, at + 8), uncompressed = get64(b, at + 16);
-        if (length != t.levelBytes(l) || uncompressed != length)
-            return fail("%s: KTX2 level %u has %llu bytes, expected %zu", file, l, (unsigned long long)length,
+        // Each field named on its own: a bad uncompressedByteLength had been reported as "level 0 has 196608
+        // bytes, expected 196608", the byteLength that was right.
+        if (length != t.levelBytes(l))
+            return fail("%s: KTX2 level %u byteLength is %llu, expected %zu", file, l, (unsigned long long)length,
                         t.levelBytes(l));
+        if (uncompressed != length)
+            return fail("%s: KTX2 level %u uncompressedByteLength is %llu, expected %llu (its byteLength: the file is "
+                        "not supercompressed)", file, l, (unsigned long long)uncompressed, (unsigned long long)length);
         if (offset > b.size() || b.size() - offset < length)
             return fail("%s: truncated KTX2 file (level %u lies past the end)", file, l);
         if (offset < dataStart)

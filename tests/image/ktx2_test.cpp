@@ -282,7 +282,25 @@ TEST(Ktx2, LevelsInsideTheHeaderAndOneSliceDepthAreRefused) {
     }
 }
 
-// The texture scan for NaN and Inf, by format.
+// A wrong length in the level index names the field and its value: a bad uncompressedByteLength had been reported
+// as "level 0 has 3072 bytes, expected 3072". Then the texture scan for NaN and Inf, by format.
+TEST(Ktx2, LevelLengthErrorsNameTheField) {
+    const Ktx2Texture t = makeTexture(VK_FORMAT_R16G16B16A16_SFLOAT, 8, 0, 6, false);
+    auto bytes = encodeKtx2(t, "good.ktx2");
+    ASSERT_TRUE(bytes) << bytes.error();
+    const std::string levelBytes = std::to_string(t.levelBytes(0));
+    std::vector<uint8_t> uncompressed = *bytes;
+    uncompressed[80 + 16 + 2] ^= 0xff;  // level 0's uncompressedByteLength, its third byte
+    const uint64_t bad = t.levelBytes(0) ^ (uint64_t(0xff) << 16);
+    EXPECT_EQ(decodeKtx2(uncompressed, "u.ktx2").error(),
+              "u.ktx2: KTX2 level 0 uncompressedByteLength is " + std::to_string(bad) + ", expected " + levelBytes +
+                  " (its byteLength: the file is not supercompressed)");
+    std::vector<uint8_t> length = *bytes;
+    length[80 + 8] ^= 1;  // level 0's byteLength
+    EXPECT_EQ(decodeKtx2(length, "l.ktx2").error(),
+              "l.ktx2: KTX2 level 0 byteLength is " + std::to_string(t.levelBytes(0) ^ 1) + ", expected " + levelBytes);
+}
+
 TEST(Ktx2, FindNonFiniteNamesTheFirstImageAndCountsItsSamples) {
     for (VkFormat format : {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16_SFLOAT,
                             VK_FORMAT_B10G11R11_UFLOAT_PACK32, VK_FORMAT_E5B9G9R9_UFLOAT_PACK32}) {
