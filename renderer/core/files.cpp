@@ -148,11 +148,12 @@ Status AtomicFile::commit() {
     return {};
 }
 
-// The temporary beside `target` could not be made (errno): where the directory refuses it, say so; the file
+// The temporary beside `target` could not be made (`err`, the errno of the failed open: taken by the caller at
+// once, since resolving `target`'s links lstat()s a file that does not exist and had left ENOENT in errno, "No such
+// file or directory" for a directory the user may not write): where the directory refuses it, say so; the file
 // itself may be writable, and "Permission denied" on it sent users looking at its mode.
-Status tempNotCreated(const fs::path& target, const fs::path& resolved) {
-    const int err = errno;
-    const std::string why = osError();
+Status tempNotCreated(const fs::path& target, const fs::path& resolved, int err) {
+    const std::string why = std::strerror(err);
     if (err == EACCES || err == EPERM || err == EROFS) {
         const fs::path dir = resolved.has_parent_path() ? resolved.parent_path() : fs::path(".");
         return fail("%s: cannot write: the directory %s is not writable (the file is replaced by a new one written "
@@ -170,7 +171,10 @@ Status probeWritable(const fs::path& target) {
         return fail("%s: cannot write: %s", target.c_str(), why.c_str());
     AtomicFile file(target);  // never committed: the temporary goes when it does
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
-    if (!f) return tempNotCreated(target, followLinks(target));
+    if (!f) {
+        const int err = errno;
+        return tempNotCreated(target, followLinks(target), err);
+    }
     std::fclose(f);
     return {};
 }
@@ -182,7 +186,10 @@ Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes) {
 Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces) {
     AtomicFile file(path);
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
-    if (!f) return tempNotCreated(path, followLinks(path));
+    if (!f) {
+        const int err = errno;
+        return tempNotCreated(path, followLinks(path), err);
+    }
     bool ok = true;
     for (std::span<const uint8_t> bytes : pieces)
         ok = ok && (bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size());

@@ -264,6 +264,18 @@ std::string entryWithoutManifest(const fs::path& entry) {
                                                   : std::string(": is not a directory"));
 }
 
+// Creates the cache's root for a write. A file system that refuses it (a cache directory of another user's, a
+// read-only mount) is the reason to give, returned: left to the writer, the warning had said that the root "does
+// not exist". Other failures (a file in the way) are left to the writer, whose checks name them.
+std::string cannotCreateCacheRoot(const fs::path& root) {
+    std::error_code ec;
+    fs::create_directories(root, ec);
+    if (ec == std::errc::permission_denied || ec == std::errc::operation_not_permitted ||
+        ec == std::errc::read_only_file_system)
+        return root.string() + ": cannot create the directory: " + ec.message();
+    return "";
+}
+
 ibl::BakeSettings bakeSettings(const EnvironmentOptions& o) {
     ibl::BakeSettings s;  // defaults: the sizes the cache signature names
     s.progress = o.progress;
@@ -321,9 +333,9 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
     char what[64];
     std::snprintf(what, sizeof what, "baked in %.0f ms", out.bakeMs);
     out.description = name + " (" + what + ")";
-    if (!entry.empty()) {
-        std::error_code ec;
-        fs::create_directories(cacheRoot, ec);
+    if (const std::string why = entry.empty() ? "" : cannotCreateCacheRoot(cacheRoot); !why.empty()) {
+        PRISM_WARN("%s: cannot write the IBL cache: %s", name.c_str(), why.c_str());
+    } else if (!entry.empty()) {
         info.generator = "prism environment cache";
         info.specularSize = baked->specular.size;
         info.irradianceSize = baked->irradiance.size;
@@ -374,9 +386,9 @@ Result<vk::Image> brdfLut(vk::Context& ctx, const EnvironmentOptions& options, d
     auto baked = ibl::bake(ctx, image::Image{}, s);
     if (!baked) return fail("BRDF LUT: %s", baked.error().c_str());
     bakeMs = msSince(bakeStart);
-    if (!entry.empty()) {
-        std::error_code ec;
-        fs::create_directories(cacheRoot, ec);
+    if (const std::string why = entry.empty() ? "" : cannotCreateCacheRoot(cacheRoot); !why.empty()) {
+        PRISM_WARN("cannot write the BRDF LUT cache: %s", why.c_str());
+    } else if (!entry.empty()) {
         ibl::BakeOutputInfo info;
         info.generator = "prism environment cache";
         info.lutOnly = true;

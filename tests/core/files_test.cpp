@@ -189,6 +189,36 @@ TEST(Files, AFileInADirectoryThatIsNotWritableNamesTheDirectory) {
     fs::remove_all(dir);
 }
 
+// The same for a file that does not exist yet (a first pipeline cache in another user's directory): the cause is
+// the directory's permission; it had said "No such file or directory", the errno of a later lstat of the new
+// file's name.
+TEST(Files, ANewFileInADirectoryThatIsNotWritableNamesThePermission) {
+    const fs::path dir = scratch("locked-dir-new");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path p = dir / "new.bin";
+    fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                             fs::perms::others_read | fs::perms::others_exec);  // 0755
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        if (::geteuid() == 0 && ::setuid(65534) != 0) ::_exit(3);  // nobody
+        const std::string expected = p.string() + ": cannot write: the directory " + dir.string() +
+                                     " is not writable (the file is replaced by a new one written beside it): "
+                                     "Permission denied";
+        const Status probe = probeWritable(p);
+        const Status write = writeText(p, "new");
+        ::_exit(!probe && probe.error() == expected && !write && write.error() == expected ? 0 : 1);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: not refused, or refused with another message; 3: could not become "
+                                         "an unprivileged user";
+    EXPECT_FALSE(fs::exists(p));
+    fs::remove_all(dir);
+}
+
 TEST(Files, ErrorsNameTheFile) {
     auto missing = readFile("/nonexistent/prism/x.hdr");
     ASSERT_FALSE(missing);

@@ -248,6 +248,19 @@ for damage in manifest file; do
     fail "the cache entry without its manifest ($damage) was not replaced: $(cat out.txt err.txt)"
 done
 rm -rf entry-cache
+# A cache directory this user may not write (root's, run as nobody): the warnings give the permission as the cause
+# (they had said that DIR/ibl "does not exist" and "cannot write: No such file or directory").
+if [ "$(id -u)" = 0 ] && command -v setpriv >/dev/null; then
+  rm -rf rocache nobody && mkdir -p rocache nobody && chmod 755 rocache && chmod 777 nobody
+  chmod 755 "$dir" && chmod 644 wide.hdr wide.json
+  HOME=$dir/nobody PRISM_CACHE_DIR=$dir/rocache setpriv --reuid=65534 --regid=65534 --clear-groups "$tool" \
+    wide.json -o nobody/x.png >out.txt 2>err.txt || fail "render as nobody: $(cat err.txt)"
+  grep -q "wide.hdr: cannot write the IBL cache: $dir/rocache/ibl: cannot create the directory: Permission denied" \
+    err.txt || fail "an IBL cache nobody may write: $(cat err.txt)"
+  grep -q "$dir/rocache/pipelines-.*: cannot write: the directory $dir/rocache is not writable .*: Permission denied" \
+    err.txt || fail "a pipeline cache nobody may write: $(cat err.txt)"
+  rm -rf rocache nobody
+fi
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 0x10
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 99999x10
 # 2^32 + 320: sscanf's %u had wrapped it round to 320.
