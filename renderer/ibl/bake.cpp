@@ -22,6 +22,8 @@ namespace prism::ibl {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Reduced modulo 360 (exactly, in double) before the float radians: those of a large angle lose the angle.
+float rotationRadians(float degrees) { return float(std::fmod(double(degrees), 360.0) * kPi / 180.0); }
 
 bool isPow2(uint32_t v) { return v && !(v & (v - 1)); }
 
@@ -373,7 +375,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
             rgba[i * 4 + 3] = 1.0f;
         }
 
-        const auto brightTexels = splitBright(env, rgba, float(s.rotationDegrees * kPi / 180.0));
+        const auto brightTexels = splitBright(env, rgba, rotationRadians(s.rotationDegrees));
         out.brightTexels = uint32_t(brightTexels.size());
         source = vk::Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, env.width, env.height, 1, 1, false,
                                  VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
@@ -517,7 +519,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                 .push(cmd);
             const uint32_t perTexel = (env.width + 4 * size - 1) / (4 * size);  // source texels per cube texel
             const uint32_t k = std::clamp(config::kRadianceSupersample * perTexel, 1u, 16u);
-            P.equirect.pushConstants(cmd, gpu::EquirectToCubeParams{size, k, float(s.rotationDegrees * kPi / 180.0),
+            P.equirect.pushConstants(cmd, gpu::EquirectToCubeParams{size, k, rotationRadians(s.rotationDegrees),
                                                                     std::clamp(perTexel, 1u, 16u)});
             vkCmdDispatch(cmd, groups(size), groups(size), 6);
             timer.end(cmd);

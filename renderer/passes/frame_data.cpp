@@ -193,7 +193,8 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
 
     // Environment.
     const scene::Environment& e = scene.environment;
-    const float rot = e.rotationDegrees * kPi / 180.0f;
+    // Reduced modulo 360 (exactly, in double) first: float radians of a large angle lose the angle.
+    const float rot = float(std::fmod(double(e.rotationDegrees), 360.0) * (3.14159265358979323846 / 180.0));
     const auto mips = uint32_t(std::min<size_t>(env.roughness.size(), PRISM_MAX_SPECULAR_MIPS));
     // The intensity times the cubes' radiance scale (x multiplies every cube fetch); the SH9 coefficients, which
     // are not scaled, are divided by it (a power of two: exact).

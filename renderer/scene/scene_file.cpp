@@ -480,7 +480,12 @@ void parseEnvironment(Reader& r, const Json& j, const std::string& ptr, Environm
         env.source = EnvironmentSource::Procedural;
     }
     env.intensity = Reader::number(j, ptr, "intensity", env.intensity, kNonNegative);
-    env.rotationDegrees = Reader::number(j, ptr, "rotation", env.rotationDegrees);
+    if (const Json* rotation = Reader::find(j, "rotation")) {
+        Reader::number(*rotation, ptr + "/rotation");  // its errors: not a number, beyond a float
+        // Reduced modulo 360 in double before it becomes a float: the float of 360000090 is 360000096, 6 degrees
+        // off, and the shaders' float maths drifted further (25 dB from 90).
+        env.rotationDegrees = float(std::fmod(rotation->get<double>(), 360.0));
+    }
     if (const Json* i = Reader::find(j, "irradiance"))
         env.irradiance = Reader::choice(*i, ptr + "/irradiance", {"cube", "sh9"}) == "sh9" ? IrradianceSource::Sh9
                                                                                         : IrradianceSource::Cube;

@@ -149,6 +149,12 @@ assert j["source"]["kind"] == "cube" and j["source"]["width"] == 64, j["source"]
 assert m["specular"]["format"] == "E5B9G9R9_UFLOAT_PACK32" and m["specular"]["size"] == 32
 assert m["settings"]["rotationDegrees"] == 90 and m["source"]["kind"] == "cube"
 ' || fail "KTX2 cube input"
+  # The rotation is reduced modulo 360 before it becomes a float (the float of 360000090 is 360000096): the same
+  # cube and manifest settings as 90.
+  expect_ok o1/specular.ktx2 --out fromcube-turns --size 32 --format rgb9e5 --rotate 360000090 -q
+  cmp -s fromcube/specular.ktx2 fromcube-turns/specular.ktx2 || fail "--rotate 360000090 baked another cube than 90"
+  py 'import json; assert json.load(open("fromcube-turns/ibl.json"))["settings"]["rotationDegrees"] == 90' ||
+    fail "--rotate 360000090: $(grep rotationDegrees fromcube-turns/ibl.json)"
 
   # A 2-D KTX2 texture is no environment: the LUT of a --lut-only bake had been baked as a stretched sky.
   expect_ok --lut-only --out lut2d --lut-size 16 --lut-samples 16 -q

@@ -89,6 +89,19 @@ TEST(SceneFile, TheExampleOfTheContractLoads) {
 }
 
 // JSON Schema 2020-12 counts 160.0 and 16e1 as integers (scene.schema.json says "integer"): so does the loader.
+// The environment's rotation is reduced modulo 360 in double as it is read: as a float first, 360000090 was
+// 360000096 (6 degrees off, 25 dB from 90 in the image).
+TEST(SceneFile, EnvironmentRotationIsReducedModulo360) {
+    const std::pair<const char*, float> cases[] = {
+        {"360000090", 90.0f}, {"10000000000", 280.0f}, {"-450", -90.0f}, {"720.5", 0.5f}, {"30", 30.0f}};
+    for (const auto& [text, want] : cases) {
+        const Scene s = mustParse(std::string(R"({"environment": {"uniform": 1, "rotation": )") + text + "}}");
+        EXPECT_EQ(s.environment.rotationDegrees, want) << text;
+    }
+    EXPECT_FALSE(parseScene(R"({"environment": {"rotation": 1e39}})", "scene.json").ok());
+    EXPECT_FALSE(parseScene(R"({"environment": {"rotation": "90"}})", "scene.json").ok());
+}
+
 TEST(SceneFile, IntegersWrittenWithAFractionOrExponentLoad) {
     const Scene s = mustParse(R"({"render": {"width": 160.0, "height": 12e1, "msaa": 4.0},
                                   "models": [{"shape": "sphere", "segments": 1.6e1}]})");

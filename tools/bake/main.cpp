@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <future>
 #include <nlohmann/json.hpp>
@@ -37,7 +38,7 @@ struct Options {
     int64_t irradianceSize = config::kIrradianceSize;
     int64_t lutSize = config::kBrdfLutSize;
     int64_t lutSamples = config::kBrdfLutSamples;
-    float rotate = 0;
+    double rotate = 0;  // double: reduced modulo 360 before it becomes a float (the float of 360000090 is 6 degrees off)
     bool exr = false, lutOnly = false, sheen = false, json = false, quiet = false;
     app::DeviceOptions device;
 };
@@ -65,7 +66,7 @@ Status checkSizes(const Options& o) {
         return fail("--lut-samples %lld: must be from 1 to %d", (long long)o.lutSamples, 1 << 20);
     if (std::isnan(o.rotate)) return fail("--rotate: not a number of degrees");
     // 1e300 parses, but no float holds it ("not a finite number" had been said of it).
-    if (!std::isfinite(o.rotate)) return fail("--rotate: out of range (a float holds up to 3.4e38 degrees)");
+    if (!std::isfinite(float(o.rotate))) return fail("--rotate: out of range (a float holds up to 3.4e38 degrees)");
     return {};
 }
 
@@ -190,7 +191,7 @@ int run(const Options& o, Clock::time_point start) {
     settings.irradianceSize = uint32_t(o.irradianceSize);
     settings.lutSize = uint32_t(o.lutSize);
     settings.lutSamples = uint32_t(o.lutSamples);
-    settings.rotationDegrees = o.rotate;
+    settings.rotationDegrees = float(std::fmod(o.rotate, 360.0));
     settings.lutOnly = o.lutOnly;
     settings.sheen = o.sheen;
     settings.progress = [&progress](const char* stage, float done) { progress.update(stage, done); };
@@ -222,7 +223,7 @@ int run(const Options& o, Clock::time_point start) {
     info.irradianceSize = result->irradiance.size;
     info.lutSize = result->lutSize;
     info.lutSamples = settings.lutSamples;
-    info.rotationDegrees = o.rotate;
+    info.rotationDegrees = settings.rotationDegrees;
     info.lutOnly = o.lutOnly;
     info.sheen = o.sheen;
     info.format = *ibl::parseCubeFormat(o.format);
