@@ -1,6 +1,7 @@
 // OpenEXR through the OpenEXR 3.1 C++ API, from and to memory (so that reads share readFile's errors and
 // writes go through writeFileAtomic). Scanline and tiled files, any compression OpenEXR has, half/float/uint
-// channels; colour from R,G,B(,A) or Y(,A). The first header is checked here before OpenEXR sees it, so that a
+// channels; colour from R,G,B(,A), Y(,A) or luminance/chroma Y,RY,BY(,A); of a multi-part file, the first part
+// with colour channels. The first header is checked here before OpenEXR sees it, so that a
 // huge data window gets the same "absurd image size" error as every other format and allocates nothing.
 #include <Iex.h>
 #include <ImfChannelList.h>
@@ -8,11 +9,17 @@
 #include <ImfHeader.h>
 #include <ImfIO.h>
 #include <ImfInputFile.h>
+#include <ImfInputPart.h>
+#include <ImfMultiPartInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfPartType.h>
+#include <ImfRgbaYca.h>
+#include <ImfStandardAttributes.h>
 
 #include <algorithm>
 #include <cstring>
 #include <mutex>
+#include <type_traits>
 
 #include "config.h"
 #include "core/log.h"
@@ -104,6 +111,133 @@ void limitOpenExr() {
     });
 }
 
+bool hasColour(const Imf::Header& h) {
+    if (h.hasType() && Imf::isDeepData(h.type())) return false;
+    const Imf::ChannelList& c = h.channels();
+    return c.findChannel("R") || c.findChannel("G") || c.findChannel("B") || c.findChannel("Y");
+}
+
+// Luminance/chroma: Y with RY, BY (RgbaOutputFile's WRITE_YCA) and no R, G, B.
+bool isLuminanceChroma(const Imf::ChannelList& c) {
+    return !c.findChannel("R") && !c.findChannel("G") && !c.findChannel("B") && c.findChannel("Y") &&
+           (c.findChannel("RY") || c.findChannel("BY"));
+}
+
+std::string channelNames(const Imf::ChannelList& channels) {
+    std::string have;
+    for (auto it = channels.begin(); it != channels.end(); ++it) have += std::string(have.empty() ? "" : ", ") + it.name();
+    return have.empty() ? "none" : log::printable(have);
+}
+
+// Y, RY and BY of a luminance/chroma image, read into planes of their own (RY and BY as sampled, 2x2 in the files
+// RgbaOutputFile writes), then converted to RGB as OpenEXR's RgbaInputFile converts them (RgbaYca::YCAtoRGBA with
+// the weights of the file's chromaticities, Rec. 709 without). The subsampled chroma is interpolated bilinearly
+// between its samples (RgbaInputFile's own reconstruction filter is internal to it, and works only on 2x2 chroma
+// of a single-part file). Read as Y alone, such a file had been lit grey without a word.
+class LuminanceChroma {
+public:
+    Status insert(Imf::FrameBuffer& fb, const Imf::Header& header, const std::string& name) {
+        dw_ = header.dataWindow();
+        w_ = size_t(int64_t(dw_.max.x) - dw_.min.x + 1), h_ = size_t(int64_t(dw_.max.y) - dw_.min.y + 1);
+        Imf::Chromaticities cr;
+        if (Imf::hasChromaticities(header)) cr = Imf::chromaticities(header);
+        yw_ = Imf::RgbaYca::computeYw(cr);
+        const Imf::ChannelList& list = header.channels();
+        if (const Imf::Channel* y = list.findChannel("Y"); y->xSampling != 1 || y->ySampling != 1)
+            return fail("%s: subsampled EXR channel Y is not supported", name.c_str());
+        y_.assign(w_ * h_, 0.0f);
+        fb.insert("Y", Imf::Slice::Make(Imf::FLOAT, y_.data(), dw_, sizeof(float), sizeof(float) * w_, 1, 1, 0.0));
+        for (Chroma& c : chroma_) {
+            const Imf::Channel* channel = list.findChannel(c.name);
+            if (!channel) continue;  // RY alone or BY alone: the other is 0
+            c.sx = channel->xSampling, c.sy = channel->ySampling;
+            // OpenEXR checks that the data window's origin and size are multiples of the sampling.
+            c.w = w_ / size_t(c.sx), c.h = h_ / size_t(c.sy);
+            if (c.w == 0 || c.h == 0) return fail("%s: corrupt EXR channel %s (sampling)", name.c_str(), c.name);
+            c.values.assign(c.w * c.h, 0.0f);
+            fb.insert(c.name, Imf::Slice::Make(Imf::FLOAT, c.values.data(), dw_, sizeof(float), sizeof(float) * c.w,
+                                               c.sx, c.sy, 0.0));
+        }
+        return {};
+    }
+    // RGB into `out` (`stride` floats a pixel, the data window's pixels in order).
+    void toRgb(float* out, size_t stride) const {
+        for (size_t y = 0; y < h_; ++y)
+            for (size_t x = 0; x < w_; ++x) {
+                const float lum = y_[y * w_ + x];
+                const float ry = chroma_[0].at(x, y), by = chroma_[1].at(x, y);
+                float* p = out + (y * w_ + x) * stride;
+                if (ry == 0.0f && by == 0.0f) {
+                    p[0] = p[1] = p[2] = lum;
+                    continue;
+                }
+                const float r = (ry + 1.0f) * lum, b = (by + 1.0f) * lum;
+                p[0] = r;
+                p[1] = (lum - r * yw_.x - b * yw_.z) / yw_.y;
+                p[2] = b;
+            }
+    }
+
+private:
+    struct Chroma {
+        const char* name;
+        int sx = 1, sy = 1;
+        size_t w = 0, h = 0;
+        std::vector<float> values;  // empty: the channel is absent (0)
+        // Bilinear between the samples, which lie on the pixels whose offsets are multiples of the sampling.
+        float at(size_t x, size_t y) const {
+            if (values.empty()) return 0.0f;
+            const float fx = float(x) / float(sx), fy = float(y) / float(sy);
+            const size_t x0 = std::min(size_t(fx), w - 1), y0 = std::min(size_t(fy), h - 1);
+            const size_t x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+            const float tx = std::min(fx - float(x0), 1.0f), ty = std::min(fy - float(y0), 1.0f);
+            const float top = values[y0 * w + x0] * (1 - tx) + values[y0 * w + x1] * tx;
+            const float bottom = values[y1 * w + x0] * (1 - tx) + values[y1 * w + x1] * tx;
+            return top * (1 - ty) + bottom * ty;
+        }
+    };
+    Imath::Box2i dw_;
+    size_t w_ = 0, h_ = 0;
+    Imath::V3f yw_;
+    std::vector<float> y_;
+    Chroma chroma_[2] = {{"RY"}, {"BY"}};
+};
+
+// Calls read(part) with the part to decode: the file itself when it has one part; of a multi-part file the first
+// part with colour channels, with a warning that says which (part 0 had been read silently, and when it had no
+// colour the error had not mentioned the others). `read` takes an Imf::InputFile or an Imf::InputPart.
+template <class Read>
+std::invoke_result_t<Read&, Imf::InputFile&> withColourPart(std::span<const uint8_t> bytes, const std::string& name,
+                                                            Read&& read) {
+    MemoryIStream stream(bytes, name);
+    const bool multiPart = bytes.size() >= 8 && (uint32_t(le32(bytes.data() + 4)) & 0x1000);
+    if (!multiPart) {
+        Imf::InputFile in(stream);
+        return read(in);
+    }
+    Imf::MultiPartInputFile file(stream);
+    const int parts = file.parts();
+    int chosen = -1;
+    for (int p = 0; p < parts && chosen < 0; ++p)
+        if (hasColour(file.header(p))) chosen = p;
+    const auto partName = [&](int p) {
+        return file.header(p).hasName() ? " '" + log::printable(file.header(p).name()) + "'" : std::string();
+    };
+    if (chosen < 0) {
+        std::string listing;
+        for (int p = 0; p < parts; ++p)
+            listing += (p ? "; part " : "part ") + std::to_string(p) + partName(p) + " has " +
+                       channelNames(file.header(p).channels());
+        return fail("%s: no R, G, B or Y channel in any of the %d parts of the EXR (%s)", name.c_str(), parts,
+                    listing.c_str());
+    }
+    if (parts > 1)
+        PRISM_WARN("%s: a multi-part EXR (%d parts): reading part %d%s, the first with colour channels", name.c_str(),
+                   parts, chosen, partName(chosen).c_str());
+    Imf::InputPart in(file, chosen);
+    return read(in);
+}
+
 Imf::Compression toImf(ExrCompression c) {
     switch (c) {
         case ExrCompression::None: return Imf::NO_COMPRESSION;
@@ -133,64 +267,79 @@ Result<LoadedImage> decodeExr(std::span<const uint8_t> bytes, const std::string&
     PRISM_TRY(checkExrHeader(bytes, name));
     limitOpenExr();
     try {
-        MemoryIStream stream(bytes, name);
-        Imf::InputFile in(stream);
-        const Imf::Header& header = in.header();
-        const Imath::Box2i dw = header.dataWindow();
-        const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
-        PRISM_TRY(checkImageSize(name, w, h));
+        return withColourPart(bytes, name, [&](auto& in) -> Result<LoadedImage> {
+            const Imf::Header& header = in.header();
+            const Imath::Box2i dw = header.dataWindow();
+            const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+            PRISM_TRY(checkImageSize(name, w, h));
 
-        const Imf::ChannelList& channels = header.channels();
-        const char* colourNames[3] = {"R", "G", "B"};
-        bool anyRgb = false;
-        for (const char* c : colourNames) anyRgb |= channels.findChannel(c) != nullptr;
-        const bool grey = !anyRgb && channels.findChannel("Y") != nullptr;
-        if (!anyRgb && !grey) {
-            std::string have;
-            for (auto it = channels.begin(); it != channels.end(); ++it) have += std::string(have.empty() ? "" : ", ") + it.name();
-            return fail("%s: no R, G, B or Y channel in EXR (has: %s)", file, have.empty() ? "none" : log::printable(have).c_str());
-        }
+            const Imf::ChannelList& channels = header.channels();
+            const char* colourNames[3] = {"R", "G", "B"};
+            bool anyRgb = false;
+            for (const char* c : colourNames) anyRgb |= channels.findChannel(c) != nullptr;
+            const bool yca = isLuminanceChroma(channels);
+            const bool grey = !anyRgb && !yca && channels.findChannel("Y") != nullptr;
+            if (!anyRgb && !grey && !yca)
+                return fail("%s: no R, G, B or Y channel in EXR (has: %s)", file, channelNames(channels).c_str());
+            if (anyRgb) {
+                // R and G without B (say) is lit as B = 0: said, not silent.
+                std::string missing;
+                for (const char* c : colourNames)
+                    if (!channels.findChannel(c)) missing += std::string(missing.empty() ? "" : " and ") + c;
+                if (!missing.empty())
+                    PRISM_WARN("%s: EXR has no %s channel (of R, G, B): read as 0", file, missing.c_str());
+            }
 
-        LoadedImage result;
-        result.image = Image(uint32_t(w), uint32_t(h), 4);
-        result.sourceBits = 16;
-        result.sourceFloat = true;
-        Imf::FrameBuffer fb;
-        char* base = reinterpret_cast<char*>(result.image.pixels.data());
-        const size_t xStride = 4 * sizeof(float), yStride = xStride * size_t(w);
-        auto add = [&](const char* channel, int slot, double fill) -> Status {
-            if (const Imf::Channel* c = channels.findChannel(channel)) {
-                if (c->xSampling != 1 || c->ySampling != 1)
-                    return fail("%s: subsampled EXR channel %s is not supported", file, channel);
+            LoadedImage result;
+            result.image = Image(uint32_t(w), uint32_t(h), 4);
+            result.sourceBits = 16;
+            result.sourceFloat = true;
+            Imf::FrameBuffer fb;
+            char* base = reinterpret_cast<char*>(result.image.pixels.data());
+            const size_t xStride = 4 * sizeof(float), yStride = xStride * size_t(w);
+            const auto noteType = [&](const Imf::Channel* c) {
                 if (c->type != Imf::HALF) result.sourceBits = 32;
                 if (c->type == Imf::UINT) result.sourceFloat = false;
+            };
+            auto add = [&](const char* channel, int slot, double fill) -> Status {
+                if (const Imf::Channel* c = channels.findChannel(channel)) {
+                    if (c->xSampling != 1 || c->ySampling != 1)
+                        return fail("%s: subsampled EXR channel %s is not supported", file, channel);
+                    noteType(c);
+                }
+                fb.insert(channel, Imf::Slice::Make(Imf::FLOAT, base + slot * sizeof(float), dw, xStride, yStride, 1, 1, fill));
+                return {};
+            };
+            LuminanceChroma lumChroma;
+            if (yca) {
+                for (const char* c : {"Y", "RY", "BY"})
+                    if (const Imf::Channel* channel = channels.findChannel(c)) noteType(channel);
+                PRISM_TRY(lumChroma.insert(fb, header, name));
+            } else if (grey) {
+                PRISM_TRY(add("Y", 0, 0.0));
+            } else {
+                for (int c = 0; c < 3; ++c) PRISM_TRY(add(colourNames[c], c, 0.0));
             }
-            fb.insert(channel, Imf::Slice::Make(Imf::FLOAT, base + slot * sizeof(float), dw, xStride, yStride, 1, 1, fill));
-            return {};
-        };
-        if (grey) {
-            PRISM_TRY(add("Y", 0, 0.0));
-        } else {
-            for (int c = 0; c < 3; ++c) PRISM_TRY(add(colourNames[c], c, 0.0));
-        }
-        PRISM_TRY(add("A", 3, 1.0));
-        in.setFrameBuffer(fb);
-        in.readPixels(dw.min.y, dw.max.y);
-        if (grey)
-            for (size_t p = 0; p < size_t(w) * size_t(h); ++p)
-                result.image.pixels[p * 4 + 1] = result.image.pixels[p * 4 + 2] = result.image.pixels[p * 4];
-        // The image is the display window (an environment's 2:1 frame, a render's full frame); the data window
-        // holds the stored pixels, which may cover only part of it (a crop) or reach past it (overscan). Outside
-        // it every channel is 0, as OpenEXR defines.
-        const Imath::Box2i disp = header.displayWindow();
-        if (disp != dw) {
-            const int64_t dispW = int64_t(disp.max.x) - disp.min.x + 1, dispH = int64_t(disp.max.y) - disp.min.y + 1;
-            PRISM_TRY(checkImageSize(name, dispW, dispH));
-            Image framed(uint32_t(dispW), uint32_t(dispH), 4, 0.0f);
-            copyOverlap(dw, disp, 4, result.image.pixels.data(), framed.pixels.data());
-            result.image = std::move(framed);
-        }
-        return result;
+            PRISM_TRY(add("A", 3, 1.0));
+            in.setFrameBuffer(fb);
+            in.readPixels(dw.min.y, dw.max.y);
+            if (yca) lumChroma.toRgb(result.image.pixels.data(), 4);
+            if (grey)
+                for (size_t p = 0; p < size_t(w) * size_t(h); ++p)
+                    result.image.pixels[p * 4 + 1] = result.image.pixels[p * 4 + 2] = result.image.pixels[p * 4];
+            // The image is the display window (an environment's 2:1 frame, a render's full frame); the data window
+            // holds the stored pixels, which may cover only part of it (a crop) or reach past it (overscan). Outside
+            // it every channel is 0, as OpenEXR defines.
+            const Imath::Box2i disp = header.displayWindow();
+            if (disp != dw) {
+                const int64_t dispW = int64_t(disp.max.x) - disp.min.x + 1, dispH = int64_t(disp.max.y) - disp.min.y + 1;
+                PRISM_TRY(checkImageSize(name, dispW, dispH));
+                Image framed(uint32_t(dispW), uint32_t(dispH), 4, 0.0f);
+                copyOverlap(dw, disp, 4, result.image.pixels.data(), framed.pixels.data());
+                result.image = std::move(framed);
+            }
+            return result;
+        });
     } catch (const std::exception& e) {
         return fail("%s: cannot read EXR: %s", file, log::printable(e.what()).c_str());
     }
@@ -207,52 +356,68 @@ Result<ExrChannels> decodeExrChannels(std::span<const uint8_t> bytes, const std:
     PRISM_TRY(detail::checkExrHeader(bytes, name));
     detail::limitOpenExr();
     try {
-        detail::MemoryIStream stream(bytes, name);
-        Imf::InputFile in(stream);
-        const Imf::Header& header = in.header();
-        const Imath::Box2i dw = header.dataWindow(), disp = header.displayWindow();
-        const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
-        PRISM_TRY(detail::checkImageSize(name, w, h));
-        const int64_t dispW = int64_t(disp.max.x) - disp.min.x + 1, dispH = int64_t(disp.max.y) - disp.min.y + 1;
-        PRISM_TRY(detail::checkImageSize(name, dispW, dispH));
+        // The part readImage decodes, so that info shows what the tools use.
+        return detail::withColourPart(bytes, name, [&](auto& in) -> Result<ExrChannels> {
+            const Imf::Header& header = in.header();
+            const Imath::Box2i dw = header.dataWindow(), disp = header.displayWindow();
+            const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+            PRISM_TRY(detail::checkImageSize(name, w, h));
+            const int64_t dispW = int64_t(disp.max.x) - disp.min.x + 1, dispH = int64_t(disp.max.y) - disp.min.y + 1;
+            PRISM_TRY(detail::checkImageSize(name, dispW, dispH));
 
-        const Imf::ChannelList& list = header.channels();
-        std::vector<std::string> names;
-        const bool grey = !list.findChannel("R") && !list.findChannel("G") && !list.findChannel("B") &&
-                          list.findChannel("Y");
-        static const std::vector<std::string> kGrey = {"Y", "A"}, kColour = {"R", "G", "B", "A"};
-        for (const std::string& c : grey ? kGrey : kColour)
-            if (list.findChannel(c)) names.push_back(c);
-        for (auto it = list.begin(); it != list.end(); ++it)
-            if (std::find(names.begin(), names.end(), it.name()) == names.end()) names.push_back(it.name());
-
-        ExrChannels out;
-        out.width = uint32_t(dispW), out.height = uint32_t(dispH);
-        std::vector<std::vector<float>> stored(names.size(), std::vector<float>(size_t(w) * size_t(h)));
-        Imf::FrameBuffer fb;
-        for (size_t i = 0; i < names.size(); ++i) {
-            const Imf::Channel* c = list.findChannel(names[i]);
-            if (c->xSampling != 1 || c->ySampling != 1)
-                return fail("%s: subsampled EXR channel %s is not supported", file, log::printable(names[i]).c_str());
-            if (c->type != Imf::HALF) out.sourceBits = 32;
-            if (c->type == Imf::UINT) out.sourceFloat = false;
-            fb.insert(names[i], Imf::Slice::Make(Imf::FLOAT, stored[i].data(), dw, sizeof(float),
-                                                 sizeof(float) * size_t(w), 1, 1, 0.0));
-        }
-        in.setFrameBuffer(fb);
-        in.readPixels(dw.min.y, dw.max.y);
-        // The display window, 0 outside the data window (as decodeExr frames the colour channels).
-        for (size_t i = 0; i < names.size(); ++i) {
-            ExrChannel& channel = out.channels.emplace_back();
-            channel.name = names[i];
-            if (disp == dw) {
-                channel.values = std::move(stored[i]);
-                continue;
+            const Imf::ChannelList& list = header.channels();
+            // Luminance/chroma is shown as the R, G, B it decodes to (readImage's), in place of Y, RY and BY.
+            const bool yca = detail::isLuminanceChroma(list);
+            std::vector<std::string> names;
+            const bool grey = !yca && !list.findChannel("R") && !list.findChannel("G") && !list.findChannel("B") &&
+                              list.findChannel("Y");
+            static const std::vector<std::string> kGrey = {"Y", "A"}, kColour = {"R", "G", "B", "A"};
+            for (const std::string& c : grey ? kGrey : kColour)
+                if (list.findChannel(c) || (yca && c != "A")) names.push_back(c);
+            for (auto it = list.begin(); it != list.end(); ++it) {
+                const std::string n = it.name();
+                if (yca && (n == "Y" || n == "RY" || n == "BY")) continue;
+                if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
             }
-            channel.values.assign(size_t(dispW) * size_t(dispH), 0.0f);
-            detail::copyOverlap(dw, disp, 1, stored[i].data(), channel.values.data());
-        }
-        return out;
+
+            ExrChannels out;
+            out.width = uint32_t(dispW), out.height = uint32_t(dispH);
+            std::vector<std::vector<float>> stored(names.size(), std::vector<float>(size_t(w) * size_t(h)));
+            Imf::FrameBuffer fb;
+            detail::LuminanceChroma lumChroma;
+            if (yca) PRISM_TRY(lumChroma.insert(fb, header, name));
+            for (auto it = list.begin(); it != list.end(); ++it) {
+                if (it.channel().type != Imf::HALF) out.sourceBits = 32;
+                if (it.channel().type == Imf::UINT) out.sourceFloat = false;
+            }
+            for (size_t i = yca ? 3 : 0; i < names.size(); ++i) {
+                const Imf::Channel* c = list.findChannel(names[i]);
+                if (c->xSampling != 1 || c->ySampling != 1)
+                    return fail("%s: subsampled EXR channel %s is not supported", file, log::printable(names[i]).c_str());
+                fb.insert(names[i], Imf::Slice::Make(Imf::FLOAT, stored[i].data(), dw, sizeof(float),
+                                                     sizeof(float) * size_t(w), 1, 1, 0.0));
+            }
+            in.setFrameBuffer(fb);
+            in.readPixels(dw.min.y, dw.max.y);
+            if (yca) {
+                std::vector<float> rgb(size_t(w) * size_t(h) * 3);
+                lumChroma.toRgb(rgb.data(), 3);
+                for (size_t p = 0; p < size_t(w) * size_t(h); ++p)
+                    for (size_t c = 0; c < 3; ++c) stored[c][p] = rgb[p * 3 + c];
+            }
+            // The display window, 0 outside the data window (as decodeExr frames the colour channels).
+            for (size_t i = 0; i < names.size(); ++i) {
+                ExrChannel& channel = out.channels.emplace_back();
+                channel.name = names[i];
+                if (disp == dw) {
+                    channel.values = std::move(stored[i]);
+                    continue;
+                }
+                channel.values.assign(size_t(dispW) * size_t(dispH), 0.0f);
+                detail::copyOverlap(dw, disp, 1, stored[i].data(), channel.values.data());
+            }
+            return out;
+        });
     } catch (const std::exception& e) {
         return fail("%s: cannot read EXR: %s", file, log::printable(e.what()).c_str());
     }

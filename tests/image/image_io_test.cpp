@@ -3,14 +3,20 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfMultiPartOutputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfOutputPart.h>
+#include <ImfPartType.h>
+#include <ImfRgbaFile.h>
 #include <ImfTiledOutputFile.h>
 #include <gtest/gtest.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "image/image.h"
@@ -286,6 +292,141 @@ TEST(Exr, TheImageIsTheDisplayWindow) {
                 EXPECT_EQ(back->image.at(x, y, 3), stored ? 1.0f : 0.0f);
             }
     }
+}
+
+// Writes float channels (name -> value of pixel x, y) as a scanline EXR of w x h; `sampling` for channels
+// subsampled 2x2. Into one part of a multi-part file when `parts` holds more than one set.
+struct ExrPart {
+    std::string name;
+    std::vector<std::pair<std::string, std::function<float(int, int)>>> channels;
+    std::vector<std::string> subsampled;
+};
+void writeExrParts(const fs::path& p, int w, int h, const std::vector<ExrPart>& parts) {
+    std::vector<Imf::Header> headers;
+    std::vector<std::vector<std::vector<float>>> planes(parts.size());
+    std::vector<Imf::FrameBuffer> fbs(parts.size());
+    for (size_t i = 0; i < parts.size(); ++i) {
+        Imf::Header header(w, h);
+        if (parts.size() > 1) {
+            header.setName(parts[i].name);
+            header.setType(Imf::SCANLINEIMAGE);
+        }
+        for (const auto& [name, value] : parts[i].channels) {
+            const bool sub = std::find(parts[i].subsampled.begin(), parts[i].subsampled.end(), name) !=
+                             parts[i].subsampled.end();
+            const int s = sub ? 2 : 1;
+            header.channels().insert(name, Imf::Channel(Imf::FLOAT, s, s));
+            auto& plane = planes[i].emplace_back(size_t(w / s) * size_t(h / s));
+            for (int y = 0; y < h; y += s)
+                for (int x = 0; x < w; x += s) plane[size_t(y / s) * size_t(w / s) + size_t(x / s)] = value(x, y);
+            fbs[i].insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(plane.data()), 4, 4 * size_t(w / s),
+                                           s, s));
+        }
+        headers.push_back(header);
+    }
+    if (parts.size() == 1) {
+        Imf::OutputFile out(p.c_str(), headers[0]);
+        out.setFrameBuffer(fbs[0]);
+        out.writePixels(h);
+        return;
+    }
+    Imf::MultiPartOutputFile out(p.c_str(), headers.data(), int(headers.size()));
+    for (size_t i = 0; i < parts.size(); ++i) {
+        Imf::OutputPart part(out, int(i));
+        part.setFrameBuffer(fbs[i]);
+        part.writePixels(h);
+    }
+}
+
+// Luminance/chroma files (Y, RY, BY: RgbaOutputFile's WRITE_YCA, the chroma 2x2 subsampled; and the same with
+// full-resolution chroma) decode to their RGB: they had been read as Y alone, grey, and info refused the
+// subsampled ones. readImage and decodeExrChannels (info) agree.
+TEST(Exr, LuminanceChromaDecodesToRgb) {
+    const float colour[3] = {0.8f, 0.4f, 0.1f};
+    const fs::path sub = scratch("yca-sub.exr");
+    {
+        const int w = 16, h = 8;
+        std::vector<Imf::Rgba> px(size_t(w) * h, Imf::Rgba(colour[0], colour[1], colour[2], 1.0f));
+        Imf::RgbaOutputFile out(sub.c_str(), Imf::Header(w, h), Imf::WRITE_YCA);
+        out.setFrameBuffer(px.data(), 1, size_t(w));
+        out.writePixels(h);
+    }
+    // Rec. 709 weights (no chromaticities attribute).
+    const float y = 0.2126f * colour[0] + 0.7152f * colour[1] + 0.0722f * colour[2];
+    const fs::path full = scratch("yca-full.exr");
+    writeExrParts(full, 16, 8,
+                  {{"", {{"Y", [&](int, int) { return y; }}, {"RY", [&](int, int) { return (colour[0] - y) / y; }},
+                         {"BY", [&](int, int) { return (colour[2] - y) / y; }}}}});
+    for (const fs::path& p : {sub, full}) {
+        SCOPED_TRACE(p.filename().string());
+        test::LogCatcher log;
+        auto back = readImage(p);
+        ASSERT_TRUE(back) << back.error();
+        EXPECT_TRUE(log.lines().empty()) << log.lines().front();
+        for (uint32_t c = 0; c < 3; ++c)  // half-float chroma in the subsampled file
+            EXPECT_NEAR(back->image.at(5, 3, c), colour[c], 0.01f * colour[c] + 1e-3f) << "channel " << c;
+        auto bytes = readFile(p);
+        ASSERT_TRUE(bytes);
+        auto channels = decodeExrChannels(*bytes, p.string());
+        ASSERT_TRUE(channels) << channels.error();
+        ASSERT_GE(channels->channels.size(), 3u);
+        for (uint32_t c = 0; c < 3; ++c) {
+            EXPECT_EQ(channels->channels[c].name, std::string(1, "RGB"[c]));
+            EXPECT_EQ(channels->channels[c].values[3 * 16 + 5], back->image.at(5, 3, c));
+        }
+    }
+}
+
+// R and G without B is read with B = 0 and a warning naming it (it had been silent).
+TEST(Exr, AMissingColourChannelIsNamed) {
+    const fs::path p = scratch("rg.exr");
+    writeExrParts(p, 8, 4, {{"", {{"R", [](int, int) { return 0.5f; }}, {"G", [](int, int) { return 0.25f; }}}}});
+    test::LogCatcher log;
+    auto back = readImage(p);
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(back->image.at(1, 1, 2), 0.0f);
+    ASSERT_EQ(log.lines().size(), 1u);
+    EXPECT_NE(log.lines()[0].find(p.string() + ": EXR has no B channel (of R, G, B): read as 0"), std::string::npos)
+        << log.lines()[0];
+}
+
+// A multi-part file: the first part with colour channels, with a warning naming it (part 0 had been read
+// silently: a depth part first had been "no R, G, B or Y channel"); none with colour: the error lists every part.
+TEST(Exr, MultiPartFilesUseTheFirstPartWithColour) {
+    const fs::path p = scratch("parts.exr");
+    writeExrParts(p, 8, 4,
+                  {{"depth", {{"Z", [](int, int) { return 1.0f; }}}},
+                   {"beauty", {{"R", [](int, int) { return 0.5f; }}, {"G", [](int, int) { return 0.5f; }},
+                               {"B", [](int, int) { return 0.5f; }}}},
+                   {"other", {{"R", [](int, int) { return 9.0f; }}, {"G", [](int, int) { return 9.0f; }},
+                              {"B", [](int, int) { return 9.0f; }}}}});
+    {
+        test::LogCatcher log;
+        auto back = readImage(p);
+        ASSERT_TRUE(back) << back.error();
+        EXPECT_EQ(back->image.at(2, 2, 0), 0.5f);
+        ASSERT_EQ(log.lines().size(), 1u);
+        EXPECT_NE(log.lines()[0].find(p.string() +
+                                      ": a multi-part EXR (3 parts): reading part 1 'beauty', the first with colour "
+                                      "channels"),
+                  std::string::npos)
+            << log.lines()[0];
+        auto bytes = readFile(p);
+        ASSERT_TRUE(bytes);
+        auto channels = decodeExrChannels(*bytes, p.string());
+        ASSERT_TRUE(channels) << channels.error();
+        ASSERT_EQ(channels->channels.size(), 3u);  // R G B of part 1
+        EXPECT_EQ(channels->channels[0].values[0], 0.5f);
+    }
+    const fs::path none = scratch("no-colour-parts.exr");
+    writeExrParts(none, 8, 4,
+                  {{"depth", {{"Z", [](int, int) { return 1.0f; }}}},
+                   {"mask", {{"M", [](int, int) { return 1.0f; }}, {"N", [](int, int) { return 0.0f; }}}}});
+    test::LogCatcher log;
+    auto back = readImage(none);
+    ASSERT_FALSE(back);
+    EXPECT_EQ(back.error(), none.string() + ": no R, G, B or Y channel in any of the 2 parts of the EXR (part 0 "
+                                            "'depth' has Z; part 1 'mask' has M, N)");
 }
 
 TEST(Exr, BadPixelsAreClampedCountedAndReportedOnce) {
