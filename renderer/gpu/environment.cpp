@@ -285,7 +285,7 @@ ibl::BakeSettings bakeSettings(const EnvironmentOptions& o) {
 // An equirect (from a file or generated) baked, or loaded from the cache entry keyed by `contentHash`.
 // `name` is the source for messages, `info` the manifest's source fields.
 // The equirect is only decoded (`produce`) when there is something to bake: a cache hit reads no source pixels.
-Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<image::Image>()>& produce,
+Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<image::Image>(uint64_t& badPixels)>& produce,
                                   uint64_t contentHash, const std::string& name, ibl::BakeOutputInfo info,
                                   const EnvironmentOptions& options, const Clock::time_point start) {
     // As prism-bake says it; from the cache entry's record of the source too, so every run says it.
@@ -304,7 +304,11 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
         if (fs::exists(entry / ibl::kManifestFile, ec)) {
             auto cached = readBakeDir(entry / ibl::kManifestFile, true);
             if (cached) {
-                if (const auto& src = cached->manifest.source) warnShape(src->width, src->height);
+                if (const auto& src = cached->manifest.source) {
+                    warnShape(src->width, src->height);
+                    if (src->badPixels)  // as decoding the source said it
+                        PRISM_WARN("%s: %u bad pixels (%s)", name.c_str(), src->badPixels, image::kBadPixelRule);
+                }
                 uploadDir(ctx, *cached, out, name);
                 out.fromCache = true;
                 out.cacheEntry = entry;
@@ -321,9 +325,11 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
         }
     }
 
-    auto equirect = produce();
+    uint64_t badPixels = 0;
+    auto equirect = produce(badPixels);
     if (!equirect) return std::move(equirect).takeError();
     info.sourceWidth = equirect->width;
+    info.sourceBadPixels = badPixels;
     info.sourceHeight = equirect->height;
     warnShape(equirect->width, equirect->height);
     const auto bakeStart = Clock::now();
@@ -476,9 +482,10 @@ Result<GpuEnvironment> loadEnvironment(vk::Context& ctx, const scene::Environmen
             if (!bytes) return std::move(bytes).takeError();
             const uint64_t hash = hash64(*bytes);
             const std::string name = env.file.string();
-            auto decode = [&]() -> Result<image::Image> {
+            auto decode = [&](uint64_t& badPixels) -> Result<image::Image> {
                 auto loaded = image::decodeImage(*bytes, name);
                 if (!loaded) return std::move(loaded).takeError();
+                badPixels = loaded->badPixels;
                 // The same input rules as prism-bake (tools/bake/environment.h), except that cube maps are its job.
                 if (loaded->format == image::FileFormat::Png || loaded->format == image::FileFormat::Jpeg)
                     return fail("%s: a %s is display-referred, not radiance: give an .hdr or .exr equirect",
@@ -510,7 +517,7 @@ Result<GpuEnvironment> loadEnvironment(vk::Context& ctx, const scene::Environmen
             info.sourceFile = "procedural studio";
             info.sourceHash = hex64(hash);
             info.sourceKind = "equirect";
-            return bakeOrLoad(ctx, [&]() -> Result<image::Image> { return img; }, hash, "procedural studio", info,
+            return bakeOrLoad(ctx, [&](uint64_t&) -> Result<image::Image> { return img; }, hash, "procedural studio", info,
                               options, start);
         }
     }

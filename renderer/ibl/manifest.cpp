@@ -166,6 +166,9 @@ Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritt
                        {"width", info.sourceWidth},
                        {"height", info.sourceHeight},
                        {"kind", info.sourceKind}};
+        // Only when there were any, so that the manifest of a clean input is as before. The environment cache
+        // reads it back to give the warning a fresh bake gave (a cache hit had said nothing of them).
+        if (info.sourceBadPixels) j["source"]["badPixels"] = info.sourceBadPixels;
     }
     j["conventions"] = conventions();
     if (info.sheen) sheenConventions(j["conventions"], !info.lutOnly);
@@ -744,6 +747,10 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
         PRISM_GET(width, c.count(*src, "/source", "width"));
         PRISM_GET(height, c.count(*src, "/source", "height"));
         s.file = file, s.hash = hash, s.width = width, s.height = height;
+        if (const auto bad = src->find("badPixels"); bad != src->end()) {
+            if (!bad->is_number_unsigned()) return c.error("/source/badPixels", "expected a non-negative integer");
+            s.badPixels = uint32_t(std::min<uint64_t>(bad->get<uint64_t>(), UINT32_MAX));
+        }
         m.source = s;
 
         PRISM_GET(spec, c.object(j, "", "specular"));

@@ -53,6 +53,7 @@ struct BakeOutputInfo {
     std::string sourceFile;  // as the user gave it: never made absolute (determinism across directories)
     std::string sourceHash;  // hex64(hash64(file bytes))
     uint32_t sourceWidth = 0, sourceHeight = 0;
+    uint64_t sourceBadPixels = 0;  // input samples clamped (image::kBadPixelRule); written when not 0
     std::string sourceKind;  // "equirect" or "cube" (a KTX2 cube resampled to an equirect before the bake)
     // Settings actually used (defaults resolved), for the manifest's "settings".
     uint32_t specularSize = 0, irradianceSize = 0, lutSize = 0, lutSamples = 0;
@@ -90,6 +91,7 @@ struct Manifest {
     struct Source {
         std::string file, hash;
         uint32_t width = 0, height = 0;
+        uint32_t badPixels = 0;  // optional key: 0 when absent (saturates at UINT32_MAX)
     };
     std::optional<Source> source;  // absent for --lut-only
     struct Specular {

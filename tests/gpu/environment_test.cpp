@@ -206,6 +206,29 @@ TEST(Environment, OneHotTexelDoesNotDivideTheSkyToZero) {
     }
 }
 
+// The source's bad pixels (NaN, Inf, negative: clamped) are said on a cache hit as on the bake that made the
+// entry (the manifest keeps their count; a hit had said nothing of them).
+TEST(Environment, BadPixelsAreSaidOnACacheHitToo) {
+    const fs::path dir = test::scratchDir("env-bad");
+    image::Image img(64, 32, 3, 0.5f);
+    for (uint32_t x = 0; x < 7; ++x) img.at(x, 3, 0) = std::nanf("");
+    img.at(9, 9, 1) = -1.0f;
+    scene::Environment env;
+    env.source = scene::EnvironmentSource::Hdr;
+    env.file = dir / "bad.exr";
+    ASSERT_TRUE(image::writeExr(env.file, img));
+    for (int pass = 0; pass < 2; ++pass) {
+        SCOPED_TRACE(pass ? "from the cache" : "baked");
+        WarningCapture capture;
+        auto e = loadEnvironment(gpu(), env, cacheIn(dir / "cache"));
+        ASSERT_TRUE(e) << e.error();
+        EXPECT_EQ(e->fromCache, pass == 1);
+        size_t said = 0;
+        for (const std::string& w : capture.warnings()) said += w.find("bad.exr: 8 bad pixels") != std::string::npos;
+        EXPECT_EQ(said, 1u) << "the bad pixels are not said once";
+    }
+}
+
 TEST(Environment, BrokenCacheEntryIsAWarningAndARebake) {
     const fs::path dir = test::scratchDir("env-corrupt");
     scene::Environment env;

@@ -217,6 +217,7 @@ int run(const Options& o, Clock::time_point start) {
         info.sourceHash = env->hash;
         info.sourceWidth = env->width;
         info.sourceHeight = env->height;
+        info.sourceBadPixels = env->badPixels;
         info.sourceKind = env->kind;
     }
     info.specularSize = result->specular.size;
