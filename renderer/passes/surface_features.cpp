@@ -37,6 +37,10 @@ uint32_t drawFeatures(uint32_t frameBits, const gpu::DrawItem& draw, const gpu::
     if ((textures & (1u << gpu::kMaterialTextureNormal)) || normalInAlpha)
         bits |= draw.hasTangents ? gpu::kFeatureTangentFrame : gpu::kFeatureDerivedFrame;
     if (draw.vertexColors) bits |= gpu::kFeatureVertexColor;
+    const glm::vec3 specularColor(material.specularColor);
+    if ((textures & (1u << gpu::kMaterialTextureSpecularColor)) || specularColor.r != specularColor.g ||
+        specularColor.g != specularColor.b)
+        bits |= gpu::kFeatureSpecularColor;
     for (uint32_t s = 0; s < gpu::kMaterialTextureCount; ++s)
         if ((textures & (1u << s)) && material.uv[2 * s].w > 0.5f) bits |= gpu::kFeatureUv1;
     return bits;

@@ -18,6 +18,7 @@ struct Surface {
     // factor, for the diffuse weight below.
     vec3 dielectricF0;
     float dielectricWeight;
+    bool colouredSpecular;  // false: dielectricF0 is grey (no loss below); a specialisation constant
 };
 
 vec3 fresnelSchlick(vec3 f0, vec3 f90, float vh) { return f0 + (f90 - f0) * schlickWeight(vh); }
@@ -41,8 +42,10 @@ vec3 shadePunctual(Surface s, vec3 l, vec3 e, vec3 msScale) {
     const float vh = clamp(dot(s.v, h), 0.0, 1.0);
     const float w = schlickWeight(vh);
     const vec3 f = s.f0 + (s.f90 - s.f0) * w;
-    const vec3 fd = s.dielectricWeight * (s.dielectricF0 + (1.0 - s.dielectricF0) * w);
-    const vec3 diffuse = (1.0 - s.specularWeight * f - colouredFresnelLoss(fd)) * s.cDiff * 0.31830988618379067;
+    vec3 diffuseWeight = 1.0 - s.specularWeight * f;
+    if (s.colouredSpecular)
+        diffuseWeight -= colouredFresnelLoss(s.dielectricWeight * (s.dielectricF0 + (1.0 - s.dielectricF0) * w));
+    const vec3 diffuse = diffuseWeight * s.cDiff * 0.31830988618379067;
     const vec3 specular = s.specularWeight * f * distributionGgx(nh, s.alpha) *
                           visibilitySmithGgxCorrelated(nl, nv, s.alpha) * msScale;
     return (diffuse + specular) * e * nl;

@@ -266,6 +266,7 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
     s.specularWeight = mix(specularWeight, 1.0, metallic);
     s.dielectricF0 = dielectricF0;
     s.dielectricWeight = specularWeight;
+    s.colouredSpecular = feature(kFeatureSpecularColor);
     s.roughness = roughness;
     s.alpha = roughness * roughness;
 
@@ -323,10 +324,11 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
         const float ems = 1.0 - (ab.x + ab.y);
         const vec3 fAvg = s.specularWeight * (s.f0 + (1.0 - s.f0) / 21.0);
         const vec3 fmsEms = ems * fssEss * fAvg / (1.0 - fAvg * ems);
-        // The dielectric lobe's share, for KHR_materials_specular's max_value weighting of the diffuse.
-        const vec3 kSd = s.dielectricF0 + (max(vec3(1.0 - roughness), s.dielectricF0) - s.dielectricF0) * fw;
-        const vec3 kD = s.cDiff * (1.0 - fssEss - fmsEms -
-                                   colouredFresnelLoss(s.dielectricWeight * (kSd * ab.x + ab.y)));
+        vec3 kD = s.cDiff * (1.0 - fssEss - fmsEms);
+        if (s.colouredSpecular) {  // the dielectric lobe's share: KHR_materials_specular's 1 - max(F)
+            const vec3 kSd = s.dielectricF0 + (max(vec3(1.0 - roughness), s.dielectricF0) - s.dielectricF0) * fw;
+            kD -= s.cDiff * colouredFresnelLoss(s.dielectricWeight * (kSd * ab.x + ab.y));
+        }
         const float specAo = specularOcclusion(nv, ao, roughness);
         color += frame.env.x * ((fssEss * ld) * specAo + (fmsEms + kD) * irr * ao);
     }

@@ -33,7 +33,9 @@ PRISM_CONST uint kFeatureNormalInAlpha = 1u << 17;  // shared/material.h kMateri
 // The specular LOD from the frame's per-mip roughness table (a loop over it); clear: the table is prism-bake's
 // roughness = mip / (mips - 1), and the LOD is roughness * (mips - 1).
 PRISM_CONST uint kFeatureMipRoughnessTable = 1u << 18;
-PRISM_CONST uint kFeatureAll = 0x7ffffu;
+// A KHR_materials_specular colour that is not grey (factor or texture): the diffuse weight's 1 - max(F) term.
+PRISM_CONST uint kFeatureSpecularColor = 1u << 19;
+PRISM_CONST uint kFeatureAll = 0xfffffu;
 // Bits 24..28: the frame's punctual light count plus one, so that the light loop has a constant trip count
 // (unrolled: ~2 ms of a 1280x720 DamagedHelmet frame on lavapipe, against a loop over frame.counts.x); 0, as in
 // kFeatureAll: the count is read from the frame.

@@ -325,7 +325,9 @@ TEST(ShaderVariants, DrawFeaturesNameWhatTheDrawAndFrameUse) {
 
     const auto& materials = (*gs)->materialRecords();
     const uint32_t all = passes::drawFeatures(0, draws[0], materials[draws[0].material]);
-    EXPECT_EQ(all, gpu::kFeatureTextures | gpu::kFeatureTangentFrame | gpu::kFeatureVertexColor | gpu::kFeatureUv1);
+    EXPECT_EQ(all, gpu::kFeatureTextures | gpu::kFeatureTangentFrame | gpu::kFeatureVertexColor | gpu::kFeatureUv1 |
+                       gpu::kFeatureSpecularColor)
+        << "a specular colour (its texture, and a factor that is not grey)";
     const uint32_t masked = passes::drawFeatures(0, draws[1], materials[draws[1].material]);
     EXPECT_EQ(masked, (1u << gpu::kMaterialTextureBaseColor) | (1u << gpu::kMaterialTextureNormal) |
                           (1u << gpu::kMaterialTextureMetallicRoughness) | gpu::kFeatureAlphaMask |
@@ -335,6 +337,11 @@ TEST(ShaderVariants, DrawFeaturesNameWhatTheDrawAndFrameUse) {
     EXPECT_EQ(unlit, (1u << gpu::kMaterialTextureBaseColor) | gpu::kFeatureUnlit | gpu::kFeatureVertexColor)
         << "tangents without a normal map are not fetched";
     EXPECT_EQ(passes::drawFeatures(frameBits, draws[3], materials[draws[3].material]), frameBits);
+    gpu::Material tinted = materials[draws[3].material];
+    tinted.specularColor = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+    EXPECT_EQ(passes::drawFeatures(0, draws[3], tinted) & gpu::kFeatureSpecularColor, 0u) << "a grey factor";
+    tinted.specularColor = glm::vec4(0.5f, 0.6f, 0.5f, 1.0f);
+    EXPECT_NE(passes::drawFeatures(0, draws[3], tinted) & gpu::kFeatureSpecularColor, 0u) << "a tinted factor";
 
     // Four distinct keys: each draw its own within the limit, their union for all beyond it.
     const auto own = passes::featureKeys(draws, materials, frameBits, 4);
