@@ -156,19 +156,9 @@ TEST(Files, AReadOnlyFileIsRefusedNotReplaced) {
     fs::remove_all(dir);
 }
 
-// A file anyone may write, in a directory this user may not write: refused (the file is replaced by a rename,
-// which needs the directory), and the message names the directory; it had said only "Permission denied", of a
-// file that was writable. As an unprivileged user in a child process.
-TEST(Files, AFileInADirectoryThatIsNotWritableNamesTheDirectory) {
-    const fs::path dir = scratch("locked-dir");
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    const fs::path p = dir / "out.png";
-    ASSERT_TRUE(writeText(p, "keep me"));
-    fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::group_write |
-                           fs::perms::others_read | fs::perms::others_write);
-    fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
-                             fs::perms::others_read | fs::perms::others_exec);  // 0755
+// probeWritable(p) and a write of p, run as nobody (from root) in a child process: both must be refused with the
+// message that names dir's permission.
+void expectRefusedAsNobody(const fs::path& dir, const fs::path& p) {
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
@@ -185,6 +175,22 @@ TEST(Files, AFileInADirectoryThatIsNotWritableNamesTheDirectory) {
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 0) << "1: not refused, or refused with another message; 3: could not become "
                                          "an unprivileged user";
+}
+
+// A file anyone may write, in a directory this user may not write: refused (the file is replaced by a rename,
+// which needs the directory), and the message names the directory; it had said only "Permission denied", of a
+// file that was writable. As an unprivileged user in a child process.
+TEST(Files, AFileInADirectoryThatIsNotWritableNamesTheDirectory) {
+    const fs::path dir = scratch("locked-dir");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path p = dir / "out.png";
+    ASSERT_TRUE(writeText(p, "keep me"));
+    fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::group_write |
+                           fs::perms::others_read | fs::perms::others_write);
+    fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                             fs::perms::others_read | fs::perms::others_exec);  // 0755
+    expectRefusedAsNobody(dir, p);
     EXPECT_EQ(textOf(p), "keep me");
     fs::remove_all(dir);
 }
@@ -199,22 +205,7 @@ TEST(Files, ANewFileInADirectoryThatIsNotWritableNamesThePermission) {
     const fs::path p = dir / "new.bin";
     fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                              fs::perms::others_read | fs::perms::others_exec);  // 0755
-    const pid_t child = ::fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-        if (::geteuid() == 0 && ::setuid(65534) != 0) ::_exit(3);  // nobody
-        const std::string expected = p.string() + ": cannot write: the directory " + dir.string() +
-                                     " is not writable (the file is replaced by a new one written beside it): "
-                                     "Permission denied";
-        const Status probe = probeWritable(p);
-        const Status write = writeText(p, "new");
-        ::_exit(!probe && probe.error() == expected && !write && write.error() == expected ? 0 : 1);
-    }
-    int status = 0;
-    ASSERT_EQ(::waitpid(child, &status, 0), child);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: not refused, or refused with another message; 3: could not become "
-                                         "an unprivileged user";
+    expectRefusedAsNobody(dir, p);
     EXPECT_FALSE(fs::exists(p));
     fs::remove_all(dir);
 }

@@ -89,6 +89,19 @@ EnvironmentOptions cacheIn(const fs::path& dir) {
     return o;
 }
 
+// Loads `env` twice with the cache in `cache`: baked, then from the cache; check(environment, warnings) each time.
+template <class Check>
+void bakedThenCached(const scene::Environment& env, const fs::path& cache, Check&& check) {
+    for (int pass = 0; pass < 2; ++pass) {
+        SCOPED_TRACE(pass ? "from the cache" : "baked");
+        WarningCapture capture;
+        auto e = loadEnvironment(gpu(), env, cacheIn(cache));
+        ASSERT_TRUE(e) << e.error();
+        EXPECT_EQ(e->fromCache, pass == 1);
+        check(*e, capture.warnings());
+    }
+}
+
 TEST(Environment, UniformIsExactEverywhere) {
     const fs::path dir = test::scratchDir("env-uniform");
     scene::Environment env;
@@ -185,25 +198,19 @@ TEST(Environment, OneHotTexelDoesNotDivideTheSkyToZero) {
     scene::Environment env;
     env.source = scene::EnvironmentSource::Hdr;
     env.file = writeTinyHdr(dir, "hot.hdr", 1e12f);
-    for (int pass = 0; pass < 2; ++pass) {
-        SCOPED_TRACE(pass ? "from the cache" : "baked");
-        WarningCapture capture;
-        auto e = loadEnvironment(gpu(), env, cacheIn(dir / "cache"));
-        ASSERT_TRUE(e) << e.error();
-        EXPECT_EQ(e->fromCache, pass == 1);
+    bakedThenCached(env, dir / "cache", [](const GpuEnvironment& e, const std::vector<std::string>& warnings) {
         // The sky's median is ~0.5: the largest scale that keeps it normal is 2^12 or 2^13.
-        EXPECT_GE(e->radianceScale, 1024.0f);
-        EXPECT_LE(e->radianceScale, 0.5f / image::kHalfMinNormal);
-        const auto h = readHalves(e->specular, 0);
+        EXPECT_GE(e.radianceScale, 1024.0f);
+        EXPECT_LE(e.radianceScale, 0.5f / image::kHalfMinNormal);
+        const auto h = readHalves(e.specular, 0);
         size_t black = 0, texels = h.size() / 4;
         for (size_t i = 0; i < h.size(); i += 4) black += h[i] == 0 && h[i + 1] == 0 && h[i + 2] == 0;
         EXPECT_LT(black, texels / 100) << black << " of " << texels << " texels are black";
-        const auto warnings = capture.warnings();
         bool said = false;
         for (const std::string& w : warnings) said |= w.find("hot.hdr") != std::string::npos &&
                                                      w.find("saturate") != std::string::npos;
         EXPECT_TRUE(said) << "no warning about the saturated texels";
-    }
+    });
 }
 
 // The source's bad pixels (NaN, Inf, negative: clamped) are said on a cache hit as on the bake that made the
@@ -217,16 +224,11 @@ TEST(Environment, BadPixelsAreSaidOnACacheHitToo) {
     env.source = scene::EnvironmentSource::Hdr;
     env.file = dir / "bad.exr";
     ASSERT_TRUE(image::writeExr(env.file, img));
-    for (int pass = 0; pass < 2; ++pass) {
-        SCOPED_TRACE(pass ? "from the cache" : "baked");
-        WarningCapture capture;
-        auto e = loadEnvironment(gpu(), env, cacheIn(dir / "cache"));
-        ASSERT_TRUE(e) << e.error();
-        EXPECT_EQ(e->fromCache, pass == 1);
+    bakedThenCached(env, dir / "cache", [](const GpuEnvironment&, const std::vector<std::string>& warnings) {
         size_t said = 0;
-        for (const std::string& w : capture.warnings()) said += w.find("bad.exr: 8 bad pixels") != std::string::npos;
+        for (const std::string& w : warnings) said += w.find("bad.exr: 8 bad pixels") != std::string::npos;
         EXPECT_EQ(said, 1u) << "the bad pixels are not said once";
-    }
+    });
 }
 
 TEST(Environment, BrokenCacheEntryIsAWarningAndARebake) {
