@@ -92,14 +92,39 @@ Result<LoadedImage> decodeHdr(std::span<const uint8_t> bytes, const std::string&
     std::string line;
     if (!nextLine(bytes, pos, line) || line.rfind("#?", 0) != 0)
         return fail("%s: not a Radiance HDR file (bad first line)", file);
+    // EXPOSURE= and COLORCORR= say what has been multiplied into the pixels, cumulatively (the Radiance file
+    // format): the radiance is the stored value divided by their product. They had been ignored, so a file saved
+    // at EXPOSURE=2 lit twice as bright.
+    double exposure = 1.0;
+    double colorCorr[3] = {1.0, 1.0, 1.0};
     for (;;) {
         if (!nextLine(bytes, pos, line)) return fail("%s: truncated HDR header", file);
         if (line.empty()) break;
         if (line.rfind("FORMAT=", 0) == 0) {
             if (line != "FORMAT=32-bit_rle_rgbe")
                 return fail("%s: unsupported HDR pixel format '%.40s' (only 32-bit_rle_rgbe)", file, log::printable(line.substr(7)).c_str());
+        } else if (line.rfind("EXPOSURE=", 0) == 0) {
+            double e = 0;
+            int consumed = 0;
+            if (std::sscanf(line.c_str() + 9, " %lf %n", &e, &consumed) != 1 || size_t(consumed) != line.size() - 9 ||
+                !(e > 0) || !std::isfinite(e))
+                return fail("%s: bad HDR header line '%.40s' (EXPOSURE= takes a positive number)", file,
+                            log::printable(line).c_str());
+            exposure *= e;
+        } else if (line.rfind("COLORCORR=", 0) == 0) {
+            double c[3] = {0, 0, 0};
+            int consumed = 0;
+            if (std::sscanf(line.c_str() + 10, " %lf %lf %lf %n", &c[0], &c[1], &c[2], &consumed) != 3 ||
+                size_t(consumed) != line.size() - 10 || !(c[0] > 0 && c[1] > 0 && c[2] > 0) ||
+                !std::isfinite(c[0] * c[1] * c[2]))
+                return fail("%s: bad HDR header line '%.40s' (COLORCORR= takes three positive numbers)", file,
+                            log::printable(line).c_str());
+            for (int k = 0; k < 3; ++k) colorCorr[k] *= c[k];
         }
     }
+    for (double f : {exposure, exposure * colorCorr[0], exposure * colorCorr[1], exposure * colorCorr[2]})
+        if (!(f >= 1e-30 && f <= 1e30))
+            return fail("%s: the HDR header's EXPOSURE/COLORCORR multiply to %g, beyond 1e-30..1e30", file, f);
     // (FORMAT= is optional: RGBE is the default.)
     if (!nextLine(bytes, pos, line)) return fail("%s: truncated HDR header (no resolution line)", file);
     char ySign = 0, xSign = 0, yAxis = 0, xAxis = 0;
@@ -108,8 +133,21 @@ Result<LoadedImage> decodeHdr(std::span<const uint8_t> bytes, const std::string&
     if (std::sscanf(line.c_str(), "%c%c %lld %c%c %lld%n", &ySign, &yAxis, &h, &xSign, &xAxis, &w, &consumed) != 6 ||
         size_t(consumed) != line.size() || yAxis != 'Y' || xAxis != 'X' || (ySign != '-' && ySign != '+') ||
         (xSign != '-' && xSign != '+'))
-        return fail("%s: bad HDR resolution line '%.40s'", file, log::printable(line).c_str());
-    if (xSign != '+') return fail("%s: unsupported HDR orientation '%.40s'", file, log::printable(line).c_str());
+    {
+        // The other legal forms (X first: a transposed image; -X: mirrored) are named as such.
+        char a = 0, b = 0, c = 0, d = 0;
+        long long m = 0, n = 0;
+        int used = 0;
+        const bool legal = std::sscanf(line.c_str(), "%c%c %lld %c%c %lld%n", &a, &b, &m, &c, &d, &n, &used) == 6 &&
+                           size_t(used) == line.size() && (a == '-' || a == '+') && (c == '-' || c == '+') &&
+                           ((b == 'Y' && d == 'X') || (b == 'X' && d == 'Y'));
+        if (!legal) return fail("%s: bad HDR resolution line '%.40s'", file, log::printable(line).c_str());
+        return fail("%s: unsupported HDR orientation '%.40s' (only -Y H +X W and +Y H +X W)", file,
+                    log::printable(line).c_str());
+    }
+    if (xSign != '+')
+        return fail("%s: unsupported HDR orientation '%.40s' (only -Y H +X W and +Y H +X W)", file,
+                    log::printable(line).c_str());
     PRISM_TRY(checkImageSize(name, w, h));
     const bool bottomUp = ySign == '+';
 
@@ -168,6 +206,11 @@ Result<LoadedImage> decodeHdr(std::span<const uint8_t> bytes, const std::string&
             const uint8_t* p = &rgbe[size_t(x) * 4];
             for (uint32_t c = 0; c < 3; ++c) out[x * 3 + c] = rgbeComponent(p[c], p[3]);
         }
+    }
+    if (exposure != 1.0 || colorCorr[0] != 1.0 || colorCorr[1] != 1.0 || colorCorr[2] != 1.0) {
+        const float scale[3] = {float(1.0 / (exposure * colorCorr[0])), float(1.0 / (exposure * colorCorr[1])),
+                                float(1.0 / (exposure * colorCorr[2]))};
+        for (size_t i = 0; i < result.image.pixels.size(); ++i) result.image.pixels[i] *= scale[i % 3];
     }
     return result;
 }

@@ -196,9 +196,16 @@ TEST(BadInput, CorruptHdrScanlines) {
     expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 1\n...."), "x.hdr"),
                       "x.hdr", "unsupported HDR pixel format '32-bit_rle_xyze' (only 32-bit_rle_rgbe)");
     expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\n\n-Y 1 -X 1\n...."), "o.hdr"), "o.hdr",
-                      "unsupported HDR orientation '-Y 1 -X 1'");
+                      "unsupported HDR orientation '-Y 1 -X 1' (only -Y H +X W and +Y H +X W)");
     expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\n\n-Y 1 +X 1 junk\n"), "j.hdr"), "j.hdr",
                       "bad HDR resolution line '-Y 1 +X 1 junk'");
+    // A transposed image (X first) is a legal resolution line: named as an orientation not read, not as a bad line.
+    expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\n\n+X 1 -Y 1\n...."), "t.hdr"), "t.hdr",
+                      "unsupported HDR orientation '+X 1 -Y 1' (only -Y H +X W and +Y H +X W)");
+    expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\nEXPOSURE=abc\n\n-Y 1 +X 1\n...."), "e.hdr"), "e.hdr",
+                      "bad HDR header line 'EXPOSURE=abc' (EXPOSURE= takes a positive number)");
+    expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\nCOLORCORR=1 0 1\n\n-Y 1 +X 1\n...."), "c.hdr"),
+                      "c.hdr", "bad HDR header line 'COLORCORR=1 0 1' (COLORCORR= takes three positive numbers)");
     // Shorter than the declared size can be (two flat scanlines of width 1 are 8 bytes): refused before the
     // pixels are allocated.
     expectErrorNaming(decodeImage(test::bytesOf("#?RADIANCE\n\n-Y 2 +X 1\n\1\1\1\1"), "t.hdr"), "t.hdr",

@@ -532,6 +532,18 @@ TEST(Hdr, ReadsHandWrittenFlatAndRleScanlines) {
     EXPECT_EQ(c->image.at(0, 1), 1.0f);
 }
 
+// EXPOSURE= and COLORCORR= say what was multiplied into the stored values, cumulatively (the Radiance file
+// format): the radiance read is the stored value divided by their product. They had been ignored.
+TEST(Hdr, ExposureAndColorCorrectionAreDividedOut) {
+    const std::vector<uint8_t> pixel = {128, 64, 32, 129};  // (1, 0.5, 0.25) as stored
+    std::vector<uint8_t> file =
+        test::bytesOf("#?RADIANCE\nEXPOSURE=2\nFORMAT=32-bit_rle_rgbe\nEXPOSURE= 2.0\nCOLORCORR=1 2 0.5\n\n-Y 1 +X 1\n");
+    file.insert(file.end(), pixel.begin(), pixel.end());
+    auto a = decodeImage(file, "exposed.hdr");
+    ASSERT_TRUE(a) << a.error();
+    EXPECT_EQ(a->image.pixels, (std::vector<float>{1.0f / 4, 0.5f / 8, 0.25f / 2}));
+}
+
 // A header saved with Windows line ends (CR LF) reads as the same image; a CR inside a line is still an error.
 TEST(Hdr, HeaderWithWindowsLineEndsReads) {
     const std::vector<uint8_t> pixels = {128, 64, 32, 129, 255, 0, 0, 136};
