@@ -96,6 +96,13 @@ window_run() {
   [ "$rc" -eq 0 ] || fail "$what: exit $rc: $(tail -5 err.txt)"
   no_validation "$what"
 }
+# scene_status REGEX WHAT: the panel's scene status in the last --json run's out.txt matches REGEX whole (Python re).
+scene_status() {
+  python3 -c '
+import json, re, sys
+s = json.load(open(sys.argv[1]))["status"]["scene"]
+assert re.fullmatch(sys.argv[2], s), s' out.txt "$1" || fail "$2: $(cat out.txt)"
+}
 # background_done WHAT: waits for the window run in the background ($pid), which must have exited 0 without
 # validation messages.
 background_done() {
@@ -368,11 +375,8 @@ JSON
   same r3.png r2.png
   grep -q "environment reload failed, keeping the last one: .*env.exr" err.txt ||
     fail "scene reload: the broken HDR was not reported: $(cat err.txt)"
-  python3 -c '
-import json, re, sys
-s = json.load(open(sys.argv[1]))["status"]["scene"]
-assert re.fullmatch(r"environment reload failed, keeping the last one: .*env\.exr.*", s), s' out.txt ||
-    fail "scene reload: the panel does not show the broken HDR: $(cat out.txt)"
+  scene_status 'environment reload failed, keeping the last one: .*env\.exr.*' \
+    "scene reload: the panel does not show the broken HDR"
   same r0.png h0.png
   "$image_tool" compare rb.png r0.png --min-psnr inf >/dev/null 2>&1 || fail "a broken scene file changed the image"
   grep -q "scene reload failed, keeping the last good scene: .*scene.json" err.txt ||
@@ -631,8 +635,7 @@ assert j["frames"] == 2 and "blit + panel" in j["passes"] and j["gpuMs"] > 0, j'
   printf '{"asset": {"version": "2.0"}}' >empty.gltf
   window_run "nothing to draw" empty.gltf --window --size 64x64 --frames 2 --json
   grep -q "warning: empty.gltf: nothing to draw: no meshes" err.txt || fail "an empty model is not said: $(cat err.txt)"
-  python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))["status"]["scene"]; assert s == "nothing to draw: no meshes", s' out.txt ||
-    fail "the panel's status does not say there is nothing to draw: $(cat out.txt)"
+  scene_status 'nothing to draw: no meshes' "the panel's status does not say there is nothing to draw"
   ;;
 reload-camera)
   world=/usr/share/blender/datafiles/studiolights/world
@@ -708,11 +711,8 @@ PY
   grep -q "environment reload failed, keeping the last one: .*env2.exr" err.txt ||
     fail "the broken HDR rewritten with the scene file was not reported: $(cat err.txt)"
   # The panel says so too (its status had said "reloaded scene.json" alone).
-  python3 -c '
-import json, re, sys
-s = json.load(open(sys.argv[1]))["status"]["scene"]
-assert re.fullmatch(r"reloaded scene\.json; environment reload failed, keeping the last one: .*env2\.exr.*", s), s' out.txt ||
-    fail "the panel does not show the environment's failure: $(cat out.txt)"
+  scene_status 'reloaded scene\.json; environment reload failed, keeping the last one: .*env2\.exr.*' \
+    "the panel does not show the environment's failure"
   # The command line's overrides win over the file on a reload too, and --camera's camera is the file's camera:
   # an edit of the file keeps the view moved to (the reload had dropped the flags and reset the view).
   cams() {  # INTENSITY: a scene of a model with glTF cameras, replaced in one rename
