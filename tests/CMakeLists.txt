@@ -4,7 +4,8 @@
 include(GoogleTest)
 
 # prism_add_test(NAME [GPU] SOURCES ... LIBS ... [LABELS ...]): one gtest executable, its tests discovered by
-# CTest. GPU tests get the validation-net main (tests/support); the others get gtest_main.
+# CTest. GPU tests get the validation-net main (tests/support); the others get gtest_main. All of them get the
+# scratch folders of tests/support/scratch.h.
 function(prism_add_test name)
   cmake_parse_arguments(T "GPU" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -14,7 +15,7 @@ function(prism_add_test name)
   else()
     target_link_libraries(${name} PRIVATE GTest::gtest_main)
   endif()
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest prism_warnings)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} prism_test_scratch GTest::gtest prism_warnings)
   target_compile_definitions(${name} PRIVATE PRISM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              PRISM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

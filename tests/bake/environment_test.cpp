@@ -1,21 +1,16 @@
 // prism-bake's input loader: the KTX2 cube -> equirect resampling against the Vulkan face table, and the
 // shape rules (too small refused, non-2:1 accepted with a warning, LDR refused).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 
 #include "environment.h"
+#include "scratch.h"
 
 namespace prism::bake {
 namespace {
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("prism-bake-env-test-" + std::to_string(::getpid())) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using prism::test::scratchDir;
 
 // A cube whose face f is the constant f + 1, except that +X holds its column index s (to check orientation).
 image::Ktx2Texture testCube(uint32_t n) {
@@ -59,7 +54,7 @@ TEST(CubeToEquirect, FacesLandWhereTheConventionsPutThem) {
 }
 
 TEST(LoadEnvironment, CubeIsResampledAndHashed) {
-    const fs::path dir = scratch("cube");
+    const fs::path dir = scratchDir("cube");
     ASSERT_TRUE(image::writeKtx2(dir / "c.ktx2", testCube(4)));
     auto env = loadEnvironment((dir / "c.ktx2").string());
     ASSERT_TRUE(env) << env.error();
@@ -73,7 +68,7 @@ TEST(LoadEnvironment, CubeIsResampledAndHashed) {
 
 // A 2-D KTX2 texture is no environment (a bake's brdf_lut.ktx2 had been baked as a stretched sky), nor an array.
 TEST(LoadEnvironment, TwoDimensionalKtx2IsRefused) {
-    const fs::path dir = scratch("ktx2-2d");
+    const fs::path dir = scratchDir("ktx2-2d");
     auto flat = image::buildTexture(VK_FORMAT_R16G16_SFLOAT, 0, 1, {{image::Image(16, 8, 2, 0.5f)}}, "flat");
     ASSERT_TRUE(flat) << flat.error();
     ASSERT_TRUE(image::writeKtx2(dir / "lut.ktx2", *flat));
@@ -94,7 +89,7 @@ TEST(LoadEnvironment, TwoDimensionalKtx2IsRefused) {
 }
 
 TEST(LoadEnvironment, ShapeRules) {
-    const fs::path dir = scratch("shapes");
+    const fs::path dir = scratchDir("shapes");
     ASSERT_TRUE(image::writeHdr(dir / "tiny.hdr", image::Image(1, 1, 3, 1.0f)));
     ASSERT_TRUE(image::writeHdr(dir / "narrow.hdr", image::Image(7, 4, 3, 1.0f)));
     ASSERT_TRUE(image::writeHdr(dir / "square.hdr", image::Image(16, 16, 3, 1.0f)));

@@ -16,6 +16,7 @@
 #include "image/ktx2.h"
 #include "image/pack.h"
 #include "test_result.h"
+#include "scratch.h"
 
 namespace prism::ibl {
 namespace {
@@ -24,12 +25,7 @@ using test::syntheticInfo;
 using test::syntheticResult;
 using Json = nlohmann::json;
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("prism-bake-test-" + std::to_string(::getpid())) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using prism::test::scratchDir;
 
 std::string slurp(const fs::path& p) {
     std::ifstream f(p, std::ios::binary);
@@ -99,7 +95,7 @@ TEST(BakeOutput, EveryFormatRoundTripsAtItsPrecision) {
                                                    {CubeFormat::B10g11r11, 1.0 / 32}};
     for (auto [format, tolerance] : cases) {
         SCOPED_TRACE(cubeFormatName(format));
-        const fs::path dir = scratch("formats") / cubeFormatName(format);
+        const fs::path dir = scratchDir("formats") / cubeFormatName(format);
         BakeOutputInfo info = syntheticInfo();
         info.format = format;
         auto files = writeBakeOutput(dir, r, info);
@@ -127,7 +123,7 @@ TEST(BakeOutput, EveryFormatRoundTripsAtItsPrecision) {
 }
 
 TEST(BakeOutput, DirectoryHoldsTheManifestAndThreeTexturesOfTheRightShape) {
-    const fs::path dir = scratch("shape") / "out";
+    const fs::path dir = scratchDir("shape") / "out";
     auto files = writeBakeOutput(dir, syntheticResult(), syntheticInfo());
     ASSERT_TRUE(files) << files.error();
     EXPECT_EQ(*files, (std::vector<std::string>{"brdf_lut.ktx2", "ibl.json", "irradiance.ktx2", "specular.ktx2"}));
@@ -159,7 +155,7 @@ TEST(BakeOutput, DirectoryHoldsTheManifestAndThreeTexturesOfTheRightShape) {
 // user looks, not the temporary DIR.tmp-PID it was being written to, and leaves neither behind. In a child
 // process, since the limit is process-wide.
 TEST(BakeOutput, AFailedWriteNamesTheFileInTheOutputDirectory) {
-    const fs::path root = scratch("full");
+    const fs::path root = scratchDir("full");
     const fs::path dir = root / "out";
     int pipeFds[2];
     ASSERT_EQ(::pipe(pipeFds), 0);
@@ -191,7 +187,7 @@ TEST(BakeOutput, AFailedWriteNamesTheFileInTheOutputDirectory) {
 }
 
 TEST(BakeOutput, ManifestHasTheIssueKeysAndConventions) {
-    const fs::path dir = scratch("keys") / "out";
+    const fs::path dir = scratchDir("keys") / "out";
     ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));
     const Json j = Json::parse(slurp(dir / "ibl.json"));
     EXPECT_EQ(j["version"], 1);
@@ -222,7 +218,7 @@ TEST(BakeOutput, ManifestHasTheIssueKeysAndConventions) {
 }
 
 TEST(BakeOutput, EverythingButTimingsIsByteIdenticalAcrossWrites) {
-    const fs::path root = scratch("determinism");
+    const fs::path root = scratchDir("determinism");
     BakeOutputInfo a = syntheticInfo(), b = syntheticInfo();
     b.wallMs = 999.0;
     BakeResult rb = syntheticResult();
@@ -240,7 +236,7 @@ TEST(BakeOutput, EverythingButTimingsIsByteIdenticalAcrossWrites) {
 }
 
 TEST(BakeOutput, ExrFilesCoverEveryFaceAndMip) {
-    const fs::path dir = scratch("exr") / "out";
+    const fs::path dir = scratchDir("exr") / "out";
     BakeOutputInfo info = syntheticInfo();
     info.exr = true;
     const BakeResult r = syntheticResult();
@@ -266,7 +262,7 @@ TEST(BakeOutput, ExrFilesCoverEveryFaceAndMip) {
 }
 
 TEST(BakeOutput, LutOnlyWritesTheLutAndAManifestWithoutSource) {
-    const fs::path dir = scratch("lutonly") / "out";
+    const fs::path dir = scratchDir("lutonly") / "out";
     BakeResult r;
     r.lutSize = 8;
     r.lut = syntheticResult().lut;
@@ -296,7 +292,7 @@ struct Broken {
 };
 
 TEST(ReadManifest, ErrorsNameTheFileAndTheJsonPath) {
-    const fs::path dir = scratch("broken") / "out";
+    const fs::path dir = scratchDir("broken") / "out";
     ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));
     const std::string good = slurp(dir / "ibl.json");
     const Broken cases[] = {
@@ -387,7 +383,7 @@ TEST(ReadManifest, ErrorsNameTheFileAndTheJsonPath) {
 // A hand-edited manifest whose object repeats a key: one warning naming the keys by JSON pointer, and the
 // manifest loads as before (the last value of each); the file as written has no warning.
 TEST(ReadManifest, KeysGivenTwiceAreOneWarningAndTheLastValueIsUsed) {
-    const fs::path dir = scratch("twice") / "out";
+    const fs::path dir = scratchDir("twice") / "out";
     ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));
     struct Warnings {
         std::vector<std::string> lines;
@@ -418,7 +414,7 @@ TEST(ReadManifest, KeysGivenTwiceAreOneWarningAndTheLastValueIsUsed) {
 }
 
 TEST(LoadBakeOutput, TextureThatDisagreesWithTheManifestIsAnError) {
-    const fs::path dir = scratch("disagree") / "out";
+    const fs::path dir = scratchDir("disagree") / "out";
     ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));
     fs::copy_file(dir / "irradiance.ktx2", dir / "specular.ktx2", fs::copy_options::overwrite_existing);
     auto loaded = loadBakeOutput(dir);
@@ -436,7 +432,7 @@ TEST(LoadBakeOutput, NonFiniteTexelsAreAnError) {
     for (CubeFormat format : {CubeFormat::Rgba16f, CubeFormat::Rgba32f, CubeFormat::B10g11r11}) {
         SCOPED_TRACE(cubeFormatName(format));
         for (bool nan : {true, false}) {
-            const fs::path dir = scratch("nonfinite") / (std::string(cubeFormatName(format)) + (nan ? "-nan" : "-inf"));
+            const fs::path dir = scratchDir("nonfinite") / (std::string(cubeFormatName(format)) + (nan ? "-nan" : "-inf"));
             BakeOutputInfo info = syntheticInfo();
             info.format = format;
             ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), info));
@@ -475,7 +471,7 @@ TEST(LoadBakeOutput, NonFiniteTexelsAreAnError) {
 // --- Atomicity ---
 
 TEST(BakeOutput, ReplacesAnExistingDirectoryWholesale) {
-    const fs::path dir = scratch("replace") / "out";
+    const fs::path dir = scratchDir("replace") / "out";
     fs::create_directories(dir);
     ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));  // an earlier bake, and what another
     spit(dir / "sheen_lut.ktx2", "old");                                     // (a --sheen one) left beside it
@@ -492,7 +488,7 @@ TEST(BakeOutput, ReplacesAnExistingDirectoryWholesale) {
 }
 
 TEST(BakeOutput, FailuresLeaveNoOutputAndNoTemporaries) {
-    const fs::path root = scratch("failures");
+    const fs::path root = scratchDir("failures");
     spit(root / "file.txt", "x");
     auto r = writeBakeOutput(root / "file.txt" / "out", syntheticResult(), syntheticInfo());
     ASSERT_FALSE(r);
@@ -525,7 +521,7 @@ TEST(BakeOutput, FailuresLeaveNoOutputAndNoTemporaries) {
 }
 
 TEST(CheckOutputDirectory, AcceptsNewEmptyOrBakeDirectoriesOnly) {
-    const fs::path root = scratch("check");
+    const fs::path root = scratchDir("check");
     EXPECT_TRUE(checkOutputDirectory(root / "new"));
     EXPECT_FALSE(fs::exists(root / "new"));  // the probe is removed again
     EXPECT_TRUE(leftovers(root / "new").empty());
@@ -602,7 +598,7 @@ TEST(Preview, SheetHasOneRowPerMipPlusIrradianceAndLut) {
     const BakeResult r = syntheticResult();
     // cell 16, gap 2: 6 columns; rows = 2 specular mips + irradiance + LUT.
     EXPECT_EQ(previewSize(r), (std::pair<uint32_t, uint32_t>{6 * 16 + 7 * 2, 4 * 16 + 5 * 2}));
-    const fs::path file = scratch("preview") / "sheet.png";
+    const fs::path file = scratchDir("preview") / "sheet.png";
     ASSERT_TRUE(writePreview(file, r));
     auto img = image::readImage(file);
     ASSERT_TRUE(img) << img.error();
@@ -615,7 +611,7 @@ TEST(Preview, SheetHasOneRowPerMipPlusIrradianceAndLut) {
     EXPECT_NEAR(img->image.at(2, lutY, 0), 0.0f, 1e-6f);
     EXPECT_NEAR(img->image.at(2, lutY, 1), 63 / 255.0f, 1e-6f);  // B of texel 0 = 63/256
     EXPECT_NEAR(img->image.at(2 + 15, lutY, 0), 7 / 64.0f, 0.5f / 255);  // texel 7: A = 7/64
-    EXPECT_FALSE(writePreview(scratch("preview") / "sheet.jpg", r));
+    EXPECT_FALSE(writePreview(scratchDir("preview") / "sheet.jpg", r));
 }
 
 TEST(Preview, ExposurePutsTheLogAverageLuminanceAtMiddleGrey) {
@@ -643,7 +639,7 @@ TEST(Preview, ASmallSunDoesNotDarkenTheSheet) {
 }
 
 TEST(Preview, InsideTheOutputDirectoryItGoesIntoTheNewDirectory) {
-    const fs::path dir = scratch("preview-inside") / "out";
+    const fs::path dir = scratchDir("preview-inside") / "out";
     BakeOutputInfo info = syntheticInfo();
     info.preview = dir / "preview.png";
     auto files = writeBakeOutput(dir, syntheticResult(), info);
@@ -675,7 +671,7 @@ BakeResult withSheen(BakeResult r) {
 }
 
 TEST(BakeOutput, SheenProductsRoundTripAndAreAbsentWithoutSheen) {
-    const fs::path root = scratch("sheen");
+    const fs::path root = scratchDir("sheen");
     BakeOutputInfo info = syntheticInfo();
     info.sheen = true;
     info.exr = true;
@@ -768,7 +764,7 @@ TEST(Preview, SheenAddsOneRowPerSheenMipAndTheSheenLut) {
 // texture at fault, and never crashes (the asan preset also checks for undefined behaviour, such as a shift by a
 // mip count of 33).
 TEST(LoadBakeOutput, EveryNumberAtItsEdgesLoadsOrIsAnError) {
-    const fs::path dir = scratch("numbers") / "out";
+    const fs::path dir = scratchDir("numbers") / "out";
     BakeOutputInfo info = syntheticInfo();
     info.sheen = true;
     ASSERT_TRUE(writeBakeOutput(dir, withSheen(syntheticResult()), info));

@@ -8,18 +8,15 @@
 #include <fstream>
 
 #include "core/files.h"
+#include "scratch.h"
 
 namespace prism {
 namespace {
 
-fs::path scratch(const char* name) {
-    fs::path dir = fs::temp_directory_path() / ("prism-core-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return dir / name;
-}
+using test::scratchFile;
 
 TEST(Files, AtomicWriteThenRead) {
-    const fs::path p = scratch("a.bin");
+    const fs::path p = scratchFile("a.bin");
     std::vector<uint8_t> bytes = {1, 2, 3, 250};
     ASSERT_TRUE(writeFileAtomic(p, bytes));
     auto back = readFile(p);
@@ -31,7 +28,7 @@ TEST(Files, AtomicWriteThenRead) {
 }
 
 TEST(Files, UncommittedAtomicFileLeavesNothing) {
-    const fs::path p = scratch("never.bin");
+    const fs::path p = scratchFile("never.bin");
     fs::path temp;
     {
         AtomicFile f(p);
@@ -55,7 +52,7 @@ Status writeText(const fs::path& p, const std::string& text) {
 // Replacing a file through a symbolic link writes the file it names (a scene file kept as a link into a
 // repository stays a link), also through a chain of relative links.
 TEST(Files, ReplacingALinkWritesTheFileItNames) {
-    const fs::path dir = scratch("links");
+    const fs::path dir = scratchFile("links");
     fs::remove_all(dir);
     fs::create_directories(dir / "real");
     ASSERT_TRUE(writeText(dir / "real" / "scene.json", "old"));
@@ -85,7 +82,7 @@ TEST(Files, ReplacingALinkWritesTheFileItNames) {
 
 // A FIFO (or a device: a link named x.png to /dev/null) is not replaced by a regular file.
 TEST(Files, ANonRegularFileIsRefusedNotReplaced) {
-    const fs::path dir = scratch("special");
+    const fs::path dir = scratchFile("special");
     fs::remove_all(dir);
     fs::create_directories(dir);
     ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0644), 0);
@@ -104,7 +101,7 @@ TEST(Files, ANonRegularFileIsRefusedNotReplaced) {
 // Rewritten by root, a file keeps its owner and group (as writing it in place would), not root's.
 TEST(Files, ReplacingAFileKeepsItsOwner) {
     if (::geteuid() != 0) GTEST_SKIP() << "only root may give a file to another user";
-    const fs::path p = scratch("owned.json");
+    const fs::path p = scratchFile("owned.json");
     ASSERT_TRUE(writeText(p, "theirs"));
     ASSERT_EQ(::chown(p.c_str(), 65534, 65534), 0);
     ASSERT_TRUE(writeText(p, "still theirs"));
@@ -117,7 +114,7 @@ TEST(Files, ReplacingAFileKeepsItsOwner) {
 
 // The replacement keeps the permission bits of the file it replaces.
 TEST(Files, ReplacingAFileKeepsItsPermissions) {
-    const fs::path p = scratch("private.json");
+    const fs::path p = scratchFile("private.json");
     ASSERT_TRUE(writeText(p, "secret"));
     fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write);
     ASSERT_TRUE(writeText(p, "still secret"));
@@ -130,7 +127,7 @@ TEST(Files, ReplacingAFileKeepsItsPermissions) {
 // itself would succeed (the directory is writable), so this is the writer's own check. Run as an unprivileged
 // user in a child process, since root may write a read-only file.
 TEST(Files, AReadOnlyFileIsRefusedNotReplaced) {
-    const fs::path dir = scratch("shared-dir");
+    const fs::path dir = scratchFile("shared-dir");
     fs::remove_all(dir);
     fs::create_directories(dir);
     fs::permissions(dir, fs::perms::all);  // 0777: anyone may rename into it
@@ -181,7 +178,7 @@ void expectRefusedAsNobody(const fs::path& dir, const fs::path& p) {
 // which needs the directory), and the message names the directory; it had said only "Permission denied", of a
 // file that was writable. As an unprivileged user in a child process.
 TEST(Files, AFileInADirectoryThatIsNotWritableNamesTheDirectory) {
-    const fs::path dir = scratch("locked-dir");
+    const fs::path dir = scratchFile("locked-dir");
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path p = dir / "out.png";
@@ -199,7 +196,7 @@ TEST(Files, AFileInADirectoryThatIsNotWritableNamesTheDirectory) {
 // the directory's permission; it had said "No such file or directory", the errno of a later lstat of the new
 // file's name.
 TEST(Files, ANewFileInADirectoryThatIsNotWritableNamesThePermission) {
-    const fs::path dir = scratch("locked-dir-new");
+    const fs::path dir = scratchFile("locked-dir-new");
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path p = dir / "new.bin";
@@ -222,13 +219,13 @@ TEST(Files, ErrorsNameTheFile) {
 // The probe of an output leaves nothing behind, and fails as the write itself would: a name too long for the file
 // system, a missing directory.
 TEST(Files, ProbingAnOutputLeavesNothingAndFailsAsTheWriteWould) {
-    const fs::path ok = scratch("probe.png");
+    const fs::path ok = scratchFile("probe.png");
     ASSERT_TRUE(probeWritable(ok));
     EXPECT_FALSE(fs::exists(ok));
     for (auto& e : fs::directory_iterator(ok.parent_path()))
         EXPECT_EQ(e.path().string().find("probe.png"), std::string::npos) << e.path();
 
-    const fs::path tooLong = scratch((std::string(300, 'a') + ".png").c_str());
+    const fs::path tooLong = scratchFile(std::string(300, 'a') + ".png");
     const Status probe = probeWritable(tooLong);
     ASSERT_FALSE(probe);
     EXPECT_NE(probe.error().find("cannot write: File name too long"), std::string::npos) << probe.error();
@@ -237,7 +234,7 @@ TEST(Files, ProbingAnOutputLeavesNothingAndFailsAsTheWriteWould) {
     EXPECT_EQ(probe.error(), write.error());
 
     // A name the file system takes, too long to take the temporary's ".tmp.PID" too: written all the same.
-    const fs::path longest = scratch((std::string(251, 'b') + ".png").c_str());
+    const fs::path longest = scratchFile(std::string(251, 'b') + ".png");
     ASSERT_TRUE(probeWritable(longest));
     ASSERT_TRUE(writeFileAtomic(longest, std::vector<uint8_t>{7, 8}));
     auto back = readFile(longest);
@@ -250,7 +247,7 @@ TEST(Files, ProbingAnOutputLeavesNothingAndFailsAsTheWriteWould) {
     fs::remove(longest);
 
     // A directory of the target's name: refused by the probe, as the rename over it would be after the work.
-    const fs::path dir = scratch("dir.png");
+    const fs::path dir = scratchFile("dir.png");
     fs::create_directories(dir);
     const Status directory = probeWritable(dir);
     ASSERT_FALSE(directory);
@@ -268,7 +265,7 @@ TEST(Files, ProbingAnOutputLeavesNothingAndFailsAsTheWriteWould) {
 TEST(Files, SiblingNamesFitTheFileSystem) {
     const std::string pid = std::to_string(::getpid());
     EXPECT_EQ(siblingPath("/x/ibl", ".tmp-"), fs::path("/x/ibl.tmp-" + pid));
-    const fs::path dir = scratch("unused").parent_path();
+    const fs::path dir = scratchFile("unused").parent_path();
     const fs::path a = siblingPath(dir / (std::string(250, 'c') + "1"), ".tmp-");
     const fs::path b = siblingPath(dir / (std::string(250, 'c') + "2"), ".tmp-");
     EXPECT_NE(a, b);
@@ -293,7 +290,7 @@ TEST(Files, AWriterRemovesTheStaleTemporariesOfItsTarget) {
     int status = 0;
     ASSERT_EQ(::waitpid(child, &status, 0), child);
     const std::string dead = std::to_string(child);
-    const fs::path dir = scratch("stale").parent_path() / "stale";
+    const fs::path dir = scratchFile("stale").parent_path() / "stale";
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path target = dir / "out.png", longTarget = dir / (std::string(250, 'l') + ".png");

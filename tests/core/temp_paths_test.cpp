@@ -10,16 +10,12 @@
 
 #include "core/files.h"
 #include "core/temp_paths.h"
+#include "scratch.h"
 
 namespace prism {
 namespace {
 
-fs::path scratchDir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("prism-temp-test-" + std::to_string(::getpid())) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using prism::test::scratchDir;
 
 void touch(const fs::path& p) { std::ofstream(p) << "partial"; }
 

@@ -19,7 +19,7 @@ std::vector<glm::vec2> uvsOf(const std::vector<T>& raw, int componentType, bool 
     const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
     const int uv = b.accessor(b.view(raw), componentType, 3, "VEC2", normalized);
     b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}}});
-    auto model = importGltf(b.write(testDir(), "uv"));
+    auto model = importGltf(b.write(testScratchDir(), "uv"));
     EXPECT_TRUE(model.ok()) << (model.ok() ? "" : model.error());
     std::vector<glm::vec2> out;
     if (model.ok())
@@ -74,7 +74,7 @@ TEST(GltfAccessors, IndicesOfEveryUnsignedType) {
         if (type == kUShort) idx = b.data(std::vector<uint16_t>(want.begin(), want.end()), type, "SCALAR", 1);
         if (type == kUInt) idx = b.data(want, type, "SCALAR", 1);
         b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", idx}});
-        auto model = importGltf(b.write(testDir(), "idx"));
+        auto model = importGltf(b.write(testScratchDir(), "idx"));
         ASSERT_TRUE(model.ok()) << model.error();
         EXPECT_EQ(model->meshes[0].primitives[0].indices, want) << "componentType " << type;
     }
@@ -99,7 +99,7 @@ TEST(GltfAccessors, IndicesOfAnotherTypeAreNamedBeforeTheirBounds) {
         const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, kFloat, "VEC3", 3);
         const int idx = b.accessor(b.view(std::vector<uint16_t>{0, 1, 2, 2, 1, 3}), c.componentType, 6, c.type);
         b.meshNode({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
-        const fs::path file = b.write(testDir(), "idx");
+        const fs::path file = b.write(testScratchDir(), "idx");
         auto model = importGltf(file);
         ASSERT_FALSE(model.ok());
         EXPECT_EQ(model.error(), file.string() + ": mesh 0 primitive 0: indices: accessor 1: " + c.problem);
@@ -119,7 +119,7 @@ TEST(GltfAccessors, AttributesOfAnotherTypeAreNamedBeforeTheirBounds) {
         GltfBuilder b;
         const int pos = b.accessor(b.view(trianglePositions()), kFloat, 3, c.type);
         b.meshNode({{"attributes", {{"POSITION", pos}}}});
-        const fs::path file = b.write(testDir(), "attr");
+        const fs::path file = b.write(testScratchDir(), "attr");
         auto model = importGltf(file);
         ASSERT_FALSE(model.ok());
         EXPECT_NE(model.error().find("accessor 0: " + std::string(c.problem)), std::string::npos)
@@ -137,7 +137,7 @@ TEST(GltfAccessors, ByteStrideInterleavesAttributes) {
     const int pos = b.accessor(v, kFloat, 3, "VEC3");
     const int uv = b.accessor(v, kFloat, 3, "VEC2", false, 12);
     b.meshNode({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}});
-    auto model = importGltf(b.write(testDir(), "stride"));
+    auto model = importGltf(b.write(testScratchDir(), "stride"));
     ASSERT_TRUE(model.ok()) << model.error();
     // No NORMAL: flat normals unweld, but the single triangle keeps its corner order.
     const auto& verts = model->meshes[0].primitives[0].vertices;
@@ -158,7 +158,7 @@ TEST(GltfAccessors, SparseSubstitutesIntoABufferView) {
                                        {"indices", {{"bufferView", sparseIdx}, {"componentType", kUShort}}},
                                        {"values", {{"bufferView", sparseVal}}}};
     b.meshNode({{"attributes", {{"POSITION", pos}}}, {"mode", 5}});  // strip: 2 triangles
-    auto model = importGltf(b.write(testDir(), "sparse"));
+    auto model = importGltf(b.write(testScratchDir(), "sparse"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& verts = model->meshes[0].primitives[0].vertices;  // unwelded: triangles (0,1,2), (1,3,2)
     ASSERT_EQ(verts.size(), 6u);
@@ -178,7 +178,7 @@ TEST(GltfAccessors, SparseWithoutBufferViewStartsFromZeros) {
                                       {"indices", {{"bufferView", sparseIdx}, {"componentType", kUByte}}},
                                       {"values", {{"bufferView", sparseVal}}}};
     b.meshNode({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}});
-    auto model = importGltf(b.write(testDir(), "zeros"));
+    auto model = importGltf(b.write(testScratchDir(), "zeros"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& verts = model->meshes[0].primitives[0].vertices;
     EXPECT_EQ(verts[0].uv0, glm::vec2(0));
@@ -196,7 +196,7 @@ TEST(GltfAccessors, SparseIndexOutOfRangeIsAnError) {
                                        {"indices", {{"bufferView", sparseIdx}, {"componentType", kUByte}}},
                                        {"values", {{"bufferView", sparseVal}}}};
     b.meshNode({{"attributes", {{"POSITION", pos}}}});
-    const fs::path file = b.write(testDir(), "bad");
+    const fs::path file = b.write(testScratchDir(), "bad");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() + ": mesh 0 primitive 0: POSITION: accessor 0: sparse index 3 >= count 3");
@@ -207,7 +207,7 @@ TEST(GltfAccessors, AccessorPastItsBufferViewIsAnError) {
     const int v = b.view(trianglePositions());
     const int pos = b.accessor(v, kFloat, 4, "VEC3");  // 48 bytes in a 36-byte view
     b.meshNode({{"attributes", {{"POSITION", pos}}}});
-    const fs::path file = b.write(testDir(), "bad");
+    const fs::path file = b.write(testScratchDir(), "bad");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() +
@@ -221,7 +221,7 @@ TEST(GltfAccessors, BufferViewPastItsBufferIsAnError) {
     b.j["bufferViews"][v]["byteLength"] = 400;
     const int pos = b.accessor(v, kFloat, 3, "VEC3");
     b.meshNode({{"attributes", {{"POSITION", pos}}}});
-    const fs::path file = b.write(testDir(), "bad");
+    const fs::path file = b.write(testScratchDir(), "bad");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find(": mesh 0 primitive 0: POSITION: accessor 0: bufferView 0 (offset 0, length 400) "
@@ -234,7 +234,7 @@ TEST(GltfAccessors, HugeCountWithoutBufferViewIsRefusedBeforeAllocating) {
     GltfBuilder b;
     const int pos = b.accessor(-1, kFloat, size_t(1) << 40, "VEC3");
     b.meshNode({{"attributes", {{"POSITION", pos}}}});
-    auto model = importGltf(b.write(testDir(), "huge"));
+    auto model = importGltf(b.write(testScratchDir(), "huge"));
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find("accessor 0: absurd count 1099511627776"), std::string::npos) << model.error();
 }
@@ -244,7 +244,7 @@ TEST(GltfAccessors, StrideSmallerThanTheElementIsAnError) {
     const int v = b.view(trianglePositions(), 8);
     const int pos = b.accessor(v, kFloat, 3, "VEC3");
     b.meshNode({{"attributes", {{"POSITION", pos}}}});
-    auto model = importGltf(b.write(testDir(), "stride"));
+    auto model = importGltf(b.write(testScratchDir(), "stride"));
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find("invalid byteStride 8 for 12-byte elements"), std::string::npos) << model.error();
 }

@@ -39,7 +39,7 @@ void expectQuad(const Result<scene::Model>& model) {
 }
 
 TEST(GltfFiles, DataUriExternalBinAndGlbGiveTheSameModel) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     GltfBuilder b = quad();
     expectQuad(importGltf(b.write(dir, "uri", GltfBuilder::Buffers::DataUri)));
     expectQuad(importGltf(b.write(dir, "ext", GltfBuilder::Buffers::External)));
@@ -49,7 +49,7 @@ TEST(GltfFiles, DataUriExternalBinAndGlbGiveTheSameModel) {
 // The model lists the files it was made from (an output must not replace them): the glTF and its external
 // buffer; a GLB or a data URI is the one file.
 TEST(GltfFiles, TheModelListsTheFilesItWasReadFrom) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     GltfBuilder b = quad();
     const fs::path ext = b.write(dir, "files-ext", GltfBuilder::Buffers::External);
     auto model = importGltf(ext);
@@ -66,7 +66,7 @@ TEST(GltfFiles, TheModelListsTheFilesItWasReadFrom) {
 }
 
 TEST(GltfFiles, ExternalBufferWithUrlEncodedName) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     GltfBuilder b = quad();
     writeBytes(dir / "my data.bin", b.bin);
     // The URI of "my data.bin" is "my%20data.bin" (URIs are percent-encoded).
@@ -77,7 +77,7 @@ TEST(GltfFiles, ExternalBufferWithUrlEncodedName) {
 }
 
 TEST(GltfFiles, MissingBufferFile) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     const fs::path file = quad().write(dir, "model", GltfBuilder::Buffers::External);
     fs::remove(dir / "model.bin");
     auto model = importGltf(file);
@@ -86,7 +86,7 @@ TEST(GltfFiles, MissingBufferFile) {
 }
 
 TEST(GltfFiles, BufferFileOfTheWrongSize) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     GltfBuilder b = quad();
     const fs::path file = b.write(dir, "model", GltfBuilder::Buffers::External);
     writeBytes(dir / "model.bin", std::vector<uint8_t>(8, 0));
@@ -99,7 +99,7 @@ TEST(GltfFiles, BufferFileOfTheWrongSize) {
 // A data-URI buffer whose decoded size is not its byteLength is said as an external file's is (tinygltf's own
 // message had quoted the base64 and named no size), one byte more or less than the data, or none at all.
 TEST(GltfFiles, DataUriBufferOfTheWrongSize) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     GltfBuilder b = quad();
     const size_t size = b.bin.size();
     for (size_t byteLength : {size + 1, size - 1, size * 2}) {
@@ -124,7 +124,7 @@ TEST(GltfFiles, DataUriBufferOfTheWrongSize) {
 // A data URI tinygltf does not decode (another media type, or not base64) is named as such: it had been looked
 // for as a file and reported as a "missing buffer file" named by the URI's whole text.
 TEST(GltfFiles, DataUriBufferOfAnotherTypeNamesIt) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     for (const char* prefix : {"data:application/x-octets;base64,", "data:application/octet-stream,"}) {
         SCOPED_TRACE(prefix);
         writeText(dir / "other.gltf", std::string(R"({"asset": {"version": "2.0"},
@@ -138,14 +138,14 @@ TEST(GltfFiles, DataUriBufferOfAnotherTypeNamesIt) {
 }
 
 TEST(GltfFiles, MissingFile) {
-    auto model = importGltf(testDir() / "nothing.gltf");
+    auto model = importGltf(testScratchDir() / "nothing.gltf");
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find("nothing.gltf: "), std::string::npos);
     EXPECT_EQ(model.error().find('\n'), std::string::npos);
 }
 
 TEST(GltfFiles, DamagedGlbsAreErrors) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     const std::vector<uint8_t> good = readBytes(quad().write(dir, "good", GltfBuilder::Buffers::Glb));
     auto expectError = [&](std::vector<uint8_t> bytes, const std::string& what) {
         writeBytes(dir / "bad.glb", bytes);
@@ -174,7 +174,7 @@ TEST(GltfFiles, RequiredUnsupportedExtensionIsAnError) {
     GltfBuilder b = quad();
     b.j["extensionsUsed"] = {"KHR_texture_transform", "KHR_draco_mesh_compression"};
     b.j["extensionsRequired"] = {"KHR_texture_transform", "KHR_draco_mesh_compression"};
-    const fs::path file = b.write(testDir(), "draco");
+    const fs::path file = b.write(testScratchDir(), "draco");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() + ": required extension KHR_draco_mesh_compression is not supported");
@@ -185,7 +185,7 @@ TEST(GltfFiles, OptionalUnsupportedExtensionsGiveOneWarning) {
     b.j["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_lights_punctual", "KHR_materials_sheen"};
     b.j["extensionsRequired"] = {"KHR_lights_punctual"};
     LogCapture log;
-    const fs::path file = b.write(testDir(), "opt");
+    const fs::path file = b.write(testScratchDir(), "opt");
     expectQuad(importGltf(file));
     ASSERT_EQ(log.warnings.size(), 1u);
     EXPECT_EQ(log.warnings[0], file.string() + ": extensions not supported, rendered without them: "
@@ -203,7 +203,7 @@ TEST(GltfFiles, KeysGivenTwiceAreOneWarning) {
     b.j["asset"]["generator"] = "last";
     b.j["materials"] = json::array({{{"alphaModa", "OPAQUE"}, {"alphaMode", "MASK"}}});
     b.j["meshes"][0]["primitives"][0]["material"] = 0;
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     for (auto buffers : {GltfBuilder::Buffers::DataUri, GltfBuilder::Buffers::External, GltfBuilder::Buffers::Glb}) {
         const fs::path file = b.write(dir, "twice", buffers);
         {
@@ -233,7 +233,7 @@ TEST(GltfFiles, KeysGivenTwiceAreOneWarning) {
 }
 
 TEST(GltfFiles, Gltf1IsRefused) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     writeText(dir / "old.gltf", R"({"asset": {"version": "1.0"}, "scene": "defaultScene", "scenes": {}})");
     auto model = importGltf(dir / "old.gltf");
     ASSERT_FALSE(model.ok());
@@ -244,7 +244,7 @@ TEST(GltfFiles, Gltf1IsRefused) {
 // A 2.1 asset without one, or with 2.0, loads (minor versions only add what older readers may ignore); one that
 // needs 2.1 or anything other than 2.0 is refused, naming it. "version": "2.1", "minVersion": "2.1" had loaded.
 TEST(GltfFiles, AMinVersionOtherThan20IsRefused) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     for (const char* minVersion : {"", "2.0", "02.00"}) {
         SCOPED_TRACE(minVersion);
         GltfBuilder b = quad();
@@ -265,7 +265,7 @@ TEST(GltfFiles, AMinVersionOtherThan20IsRefused) {
 }
 
 TEST(GltfFiles, MalformedJsonIsAOneLineError) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     for (const char* text : {"", "{", "[1, 2]", "{\"asset\": {}}", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": 5}",
                              "{\"asset\": {\"version\": \"2.0\"}, \"accessors\": [{\"count\": -1}]}", "\x89PNG"}) {
         writeText(dir / "bad.gltf", text);
@@ -283,7 +283,7 @@ TEST(GltfFiles, MalformedJsonIsAOneLineError) {
 // A broken data URI of a big model: the message quotes its start, not megabytes of base64. (tinygltf's message
 // quotes it whole; a byteLength of 0 passes the size check, and tinygltf refuses the empty data itself.)
 TEST(GltfFiles, ABadDataUriIsQuotedShort) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     const std::string uri = "data:application/octet-stream;base64," + std::string(100000, '!');
     writeText(dir / "uri.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 0, "uri": ")" + uri +
                                     R"("}]})");
@@ -296,7 +296,7 @@ TEST(GltfFiles, ABadDataUriIsQuotedShort) {
 
 TEST(GltfFiles, ExternalFilesResolveOnlyAgainstTheModelDirectory) {
     // A buffer named like a file in the current directory must not be found there.
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     GltfBuilder b = quad();
     writeBytes(fs::current_path() / "cwd_only.bin", b.bin);
     GltfBuilder g = b;
@@ -311,7 +311,7 @@ TEST(GltfFiles, ExternalFilesResolveOnlyAgainstTheModelDirectory) {
 TEST(GltfFiles, MutatedFilesNeverCrash) {
     // Deterministic byte mutations of a valid GLB (JSON and BIN) and of a .gltf: each must import or fail with
     // a one-line error; a crash or hang fails the test run.
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     GltfBuilder b = quad();
     for (auto mode : {GltfBuilder::Buffers::Glb, GltfBuilder::Buffers::DataUri}) {
         const std::vector<uint8_t> good = readBytes(b.write(dir, "good", mode));

@@ -1,10 +1,6 @@
 #include "gltf_builder.h"
 
-#include <unistd.h>
-
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 namespace prism::test {
 
@@ -35,17 +31,6 @@ void writeBytes(const fs::path& path, const std::vector<uint8_t>& bytes) {
 void writeText(const fs::path& path, const std::string& text) {
     std::ofstream f(path, std::ios::binary);
     f << text;
-}
-
-fs::path testDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    // Under the temporary directory, not the working directory: a test binary run from a checkout must not leave
-    // files in it.
-    fs::path dir = fs::temp_directory_path() / ("prism-gltf-test-" + std::to_string(::getpid())) /
-                   (std::string(info->test_suite_name()) + "." + info->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
 }
 
 GltfBuilder::GltfBuilder() {

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scratch.h"
+
 namespace prism::test {
 
 namespace fs = std::filesystem;
@@ -21,8 +23,6 @@ std::string base64(const std::vector<uint8_t>& bytes);
 std::vector<uint8_t> readBytes(const fs::path& path);
 void writeBytes(const fs::path& path, const std::vector<uint8_t>& bytes);
 void writeText(const fs::path& path, const std::string& text);
-// A fresh directory named after the running test (under the test's working directory).
-fs::path testDir();
 
 class GltfBuilder {
 public:

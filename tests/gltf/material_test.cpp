@@ -33,7 +33,7 @@ GltfBuilder withTriangle(int material) {
 }
 
 TEST(GltfMaterials, MetallicRoughnessWithEveryTextureAndExtension) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     writeBytes(dir / "a.png", twoPixelPng(dir));
     GltfBuilder b = withTriangle(0);
     b.j["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_ior",
@@ -134,7 +134,7 @@ TEST(GltfMaterials, MetallicRoughnessWithEveryTextureAndExtension) {
 }
 
 TEST(GltfMaterials, DefaultsAndSlotFlags) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     writeBytes(dir / "a.png", twoPixelPng(dir));
     GltfBuilder b = withTriangle(0);
     b.j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "a.png"}}});
@@ -159,7 +159,7 @@ TEST(GltfMaterials, DefaultsAndSlotFlags) {
 }
 
 TEST(GltfMaterials, ImagesFromBufferViewDataUriAndFile) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     const std::vector<uint8_t> png8 = twoPixelPng(dir), png16 = twoPixelPng(dir, 16);
     writeBytes(dir / "file.png", png8);
     GltfBuilder b = withTriangle(0);
@@ -187,7 +187,7 @@ TEST(GltfMaterials, ImagesFromBufferViewDataUriAndFile) {
 }
 
 TEST(GltfMaterials, GreyImagesAreReplicatedToRgb) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     image::Image grey(1, 1, 1, 0.2f);
     ASSERT_TRUE(image::writePng(dir / "g.png", grey).ok());
     GltfBuilder b = withTriangle(0);
@@ -206,7 +206,7 @@ TEST(GltfMaterials, UnsupportedTextureSourcesAreDroppedWithAWarning) {
     b.j["textures"] = json::array({{{"extensions", {{"EXT_texture_webp", {{"source", 0}}}}}}});
     b.j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
     LogCapture log;
-    auto model = importGltf(b.write(testDir(), "webp"));
+    auto model = importGltf(b.write(testScratchDir(), "webp"));
     ASSERT_TRUE(model.ok()) << model.error();
     EXPECT_FALSE(model->materials[0].baseColor.valid());
     EXPECT_TRUE(model->textures.empty());
@@ -220,7 +220,7 @@ TEST(GltfMaterials, UnsupportedTextureSourcesAreDroppedWithAWarning) {
 TEST(GltfMaterials, TextureWithoutAnySourceIsAnError) {
     GltfBuilder b = withTriangle(-1);
     b.j["textures"] = json::array({json::object()});
-    const fs::path file = b.write(testDir(), "nosource");
+    const fs::path file = b.write(testScratchDir(), "nosource");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() + ": texture 0 has no source image");
@@ -231,7 +231,7 @@ TEST(GltfMaterials, MissingImageFileIsAnError) {
     b.j["images"] = json::array({{{"uri", "gone.png"}}});
     b.j["textures"] = json::array({{{"source", 0}}});
     b.j["materials"] = json::array({{{"emissiveTexture", {{"index", 0}}}}});
-    const fs::path file = b.write(testDir(), "gone");
+    const fs::path file = b.write(testScratchDir(), "gone");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() + ": missing image file 'gone.png'");
@@ -243,7 +243,7 @@ TEST(GltfMaterials, CorruptImageIsAnError) {
     b.j["images"] = json::array({{{"uri", "data:image/png;base64," + base64(junk)}}});
     b.j["textures"] = json::array({{{"source", 0}}});
     b.j["materials"] = json::array({{{"emissiveTexture", {{"index", 0}}}}});
-    const fs::path file = b.write(testDir(), "junk");
+    const fs::path file = b.write(testScratchDir(), "junk");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error().rfind(file.string() + ": image 0 'image 0': ", 0), 0u) << model.error();
@@ -266,7 +266,7 @@ TEST(GltfMaterials, DataUriImagesOfAnotherTypeNameIt) {
         b.j["images"] = json::array({{{"uri", uri}}});
         b.j["textures"] = json::array({{{"source", 0}}});
         b.j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
-        const fs::path file = b.write(testDir(), "uri");
+        const fs::path file = b.write(testScratchDir(), "uri");
         auto model = importGltf(file);
         ASSERT_FALSE(model.ok()) << uri;
         EXPECT_EQ(model.error(), file.string() + ": image 0 'image 0': " + problem);
@@ -275,7 +275,7 @@ TEST(GltfMaterials, DataUriImagesOfAnotherTypeNameIt) {
 
 TEST(GltfMaterials, MaterialIndexOutOfRangeIsAnError) {
     GltfBuilder b = withTriangle(3);
-    auto model = importGltf(b.write(testDir(), "mat"));
+    auto model = importGltf(b.write(testScratchDir(), "mat"));
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find("mesh 0 primitive 0: material 3 does not exist"), std::string::npos);
 }
@@ -304,7 +304,7 @@ TEST(GltfMaterials, FactorsOutOfRangeAreErrors) {
         {{{"extensions", {{"KHR_materials_specular", {{"specularColorFactor", {1, -1, 1}}}}}}},
          "material 0: specularColorFactor[1] -1: expected a number >= 0"},
     };
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     writeBytes(dir / "a.png", twoPixelPng(dir));
     for (const Case& c : cases) {
         GltfBuilder b = withTriangle(0);

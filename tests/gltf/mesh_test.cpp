@@ -19,7 +19,7 @@ json fiveVertexPrimitive(GltfBuilder& b, int mode) {
 TEST(GltfMesh, TriangleStripBecomesAListWithAlternatingWinding) {
     GltfBuilder b;
     b.meshNode(fiveVertexPrimitive(b, 5));
-    auto model = importGltf(b.write(testDir(), "strip"));
+    auto model = importGltf(b.write(testScratchDir(), "strip"));
     ASSERT_TRUE(model.ok()) << model.error();
     // glTF: strip triangle i = {v_i, v_{i+1+i%2}, v_{i+2-i%2}}.
     EXPECT_EQ(model->meshes[0].primitives[0].indices, (std::vector<uint32_t>{0, 1, 2, 1, 3, 2, 2, 3, 4}));
@@ -28,7 +28,7 @@ TEST(GltfMesh, TriangleStripBecomesAListWithAlternatingWinding) {
 TEST(GltfMesh, TriangleFanBecomesAList) {
     GltfBuilder b;
     b.meshNode(fiveVertexPrimitive(b, 6));
-    auto model = importGltf(b.write(testDir(), "fan"));
+    auto model = importGltf(b.write(testScratchDir(), "fan"));
     ASSERT_TRUE(model.ok()) << model.error();
     // glTF: fan triangle i = {v_{i+1}, v_{i+2}, v_0}.
     EXPECT_EQ(model->meshes[0].primitives[0].indices, (std::vector<uint32_t>{1, 2, 0, 2, 3, 0, 3, 4, 0}));
@@ -39,7 +39,7 @@ TEST(GltfMesh, IndexedStripUsesTheIndexOrder) {
     json prim = fiveVertexPrimitive(b, 5);
     prim["indices"] = b.data(std::vector<uint16_t>{4, 3, 2, 1}, kUShort, "SCALAR", 1);
     b.meshNode(prim);
-    auto model = importGltf(b.write(testDir(), "strip"));
+    auto model = importGltf(b.write(testScratchDir(), "strip"));
     ASSERT_TRUE(model.ok()) << model.error();
     EXPECT_EQ(model->meshes[0].primitives[0].indices, (std::vector<uint32_t>{4, 3, 2, 3, 1, 2}));
 }
@@ -49,7 +49,7 @@ TEST(GltfMesh, NonIndexedTrianglesGetSequentialIndices) {
     const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1}, kFloat, "VEC3", 3);
     const int nrm = b.data(std::vector<float>(18, 0.0f), kFloat, "VEC3", 3);
     b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}});
-    auto model = importGltf(b.write(testDir(), "list"));
+    auto model = importGltf(b.write(testScratchDir(), "list"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& p = model->meshes[0].primitives[0];
     EXPECT_EQ(p.indices, (std::vector<uint32_t>{0, 1, 2, 3, 4, 5}));
@@ -67,7 +67,7 @@ TEST(GltfMesh, MissingNormalsGiveFlatNormalsOnUnweldedVertices) {
     const int pos = b.data(p, kFloat, "VEC3", 3);
     const int idx = b.data(std::vector<uint8_t>{0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}, kUByte, "SCALAR", 1);
     b.meshNode({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
-    auto model = importGltf(b.write(testDir(), "tet"));
+    auto model = importGltf(b.write(testScratchDir(), "tet"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& prim = model->meshes[0].primitives[0];
     ASSERT_EQ(prim.vertices.size(), 12u);  // one vertex per corner
@@ -105,7 +105,7 @@ TEST(GltfMesh, NonIndexedCornersThatAreTheSameVertexBecomeOne) {
     for (int i = 0; i < 9; ++i) n.insert(n.end(), {0, 0, 1});
     n[3 * 6 + 1] = 1;  // vertex 6: the corner (1, 1, 0) again, with a normal (0, 1, 1)
     b.meshNode({{"attributes", {{"POSITION", b.data(p, kFloat, "VEC3", 3)}, {"NORMAL", b.data(n, kFloat, "VEC3", 3)}}}});
-    auto model = importGltf(b.write(testDir(), "weld"));
+    auto model = importGltf(b.write(testScratchDir(), "weld"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& prim = model->meshes[0].primitives[0];
     EXPECT_EQ(prim.vertices.size(), 7u);  // 9 corners: (0,0,0) and (1,1,0) of the quad each once
@@ -126,7 +126,7 @@ TEST(GltfMesh, FlatNormalsShareTheVerticesOfCoplanarNeighbours) {
                                       2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
     b.meshNode({{"attributes", {{"POSITION", b.data(p, kFloat, "VEC3", 3)}}},
                 {"indices", b.data(idx, kUByte, "SCALAR", 1)}});
-    auto model = importGltf(b.write(testDir(), "cube"));
+    auto model = importGltf(b.write(testScratchDir(), "cube"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& prim = model->meshes[0].primitives[0];
     EXPECT_EQ(prim.vertices.size(), 24u);
@@ -151,7 +151,7 @@ TEST(GltfMesh, VertexColoursFromNormalizedIntegersAndFloats) {
     b.meshNode({{"attributes", {{"POSITION", pos}, {"COLOR_0", c4}}}});
     const int cf = b.data(std::vector<float>{0.5f, 0.25f, 1, 0.75f, 0, 0, 0, 0, 0, 0, 0, 0}, kFloat, "VEC4", 4);
     b.meshNode({{"attributes", {{"POSITION", pos}, {"COLOR_0", cf}}}});
-    auto model = importGltf(b.write(testDir(), "colors"));
+    auto model = importGltf(b.write(testScratchDir(), "colors"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& v0 = model->meshes[0].primitives[0].vertices;
     EXPECT_EQ(v0[0].color, glm::vec4(1, 0, 0.2f, 1));  // RGB: alpha 1
@@ -172,7 +172,7 @@ TEST(GltfMesh, PointsAndLinesAreSkippedWithOneWarning) {
                                                               {{"attributes", {{"POSITION", pos}}}}})}}});
     b.j["nodes"] = json::array({{{"mesh", 0}}});
     LogCapture log;
-    auto model = importGltf(b.write(testDir(), "lines"));
+    auto model = importGltf(b.write(testScratchDir(), "lines"));
     ASSERT_TRUE(model.ok()) << model.error();
     ASSERT_EQ(model->meshes[0].primitives.size(), 1u);  // the triangle
     EXPECT_EQ(model->meshes[0].primitives[0].indices.size(), 3u);
@@ -185,7 +185,7 @@ TEST(GltfMesh, IndexBeyondTheVertexCountIsAnError) {
     const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
     const int idx = b.data(std::vector<uint16_t>{0, 1, 7}, kUShort, "SCALAR", 1);
     b.meshNode({{"attributes", {{"POSITION", pos}}}, {"indices", idx}});
-    const fs::path file = b.write(testDir(), "bad");
+    const fs::path file = b.write(testScratchDir(), "bad");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() + ": mesh 0 primitive 0: indices: accessor 1 has index 7 >= vertex count 3");
@@ -196,7 +196,7 @@ TEST(GltfMesh, AttributeCountMismatchIsAnError) {
     const int pos = b.data(trianglePositions(), kFloat, "VEC3", 3);
     const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
     b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}});
-    auto model = importGltf(b.write(testDir(), "bad"));
+    auto model = importGltf(b.write(testScratchDir(), "bad"));
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find("NORMAL: accessor 1 has 2 elements, POSITION has 3"), std::string::npos)
         << model.error();
@@ -208,7 +208,7 @@ TEST(GltfMesh, GivenTangentsAreKept) {
     const int nrm = b.data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3", 3);
     const int tan = b.data(std::vector<float>{0, 2, 0, -1, 0, 1, 0, -1, 0, 1, 0, 1}, kFloat, "VEC4", 4);
     b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TANGENT", tan}}}});
-    auto model = importGltf(b.write(testDir(), "tan"));
+    auto model = importGltf(b.write(testScratchDir(), "tan"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& p = model->meshes[0].primitives[0];
     EXPECT_TRUE(p.hasTangents);
@@ -227,7 +227,7 @@ TEST(GltfMesh, HugeAndTinyNormalsAndTangentsKeepTheirDirection) {
     b.meshNode({{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TANGENT", tan}}}});
     const std::vector<float> big = {0, 0, 0, 0, 1e19f, 0, 0, 0, 1e19f};  // in the YZ plane, facing +X
     b.meshNode({{"attributes", {{"POSITION", b.data(big, kFloat, "VEC3", 3)}}}});
-    auto model = importGltf(b.write(testDir(), "sizes"));
+    auto model = importGltf(b.write(testScratchDir(), "sizes"));
     ASSERT_TRUE(model.ok()) << model.error();
     const auto& p = model->meshes[0].primitives[0];
     EXPECT_EQ(p.vertices[0].normal, glm::vec3(1, 0, 0));

@@ -34,7 +34,7 @@ TEST(GltfScene, HierarchyComposesTrsAndMatrices) {
                             {"children", {1}}, {"name", "parent"}});
     b.j["nodes"].push_back({{"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1}}, {"mesh", 0}, {"name", "kid"}});
     b.j["scenes"] = json::array({{{"nodes", {0}}}});
-    auto model = importGltf(b.write(testDir(), "tree"));
+    auto model = importGltf(b.write(testScratchDir(), "tree"));
     ASSERT_TRUE(model.ok()) << model.error();
     ASSERT_EQ(model->instances.size(), 1u);
     const scene::Instance& inst = model->instances[0];
@@ -65,14 +65,14 @@ TEST(GltfScene, NonAffineNodeMatricesAreErrors) {
                      "node 0 'bent': matrix is not affine: its last row is 0, 0.25, 0, 1, expected 0, 0, 0, 1"}}) {
         GltfBuilder b = withTriangle();
         b.j["nodes"].push_back({{"matrix", matrix}, {"mesh", 0}, {"name", "bent"}});
-        const fs::path file = b.write(testDir(), "bent");
+        const fs::path file = b.write(testScratchDir(), "bent");
         auto model = importGltf(file);
         ASSERT_FALSE(model.ok()) << matrix.dump();
         EXPECT_EQ(model.error(), file.string() + ": " + message);
     }
     GltfBuilder b = withTriangle();
     b.j["nodes"].push_back({{"matrix", {1, 0, 0, 1e-7, 0, 1, 0, 0, 0, 0, 1, -1e-7, 0, 0, 5, 1.0000001}}, {"mesh", 0}});
-    auto model = importGltf(b.write(testDir(), "noise"));
+    auto model = importGltf(b.write(testScratchDir(), "noise"));
     ASSERT_TRUE(model.ok()) << model.error();
     const glm::mat4& m = model->instances[0].world;
     EXPECT_EQ(glm::vec4(m[0][3], m[1][3], m[2][3], m[3][3]), glm::vec4(0, 0, 0, 1));
@@ -82,7 +82,7 @@ TEST(GltfScene, NegativeScaleIsKeptAndMirrored) {
     GltfBuilder b = withTriangle();
     b.j["nodes"].push_back({{"scale", {-1, 1, 1}}, {"mesh", 0}});
     b.j["nodes"].push_back({{"scale", {-1, -1, 1}}, {"mesh", 0}});  // two flips: a rotation, not mirrored
-    auto model = importGltf(b.write(testDir(), "mirror"));
+    auto model = importGltf(b.write(testScratchDir(), "mirror"));
     ASSERT_TRUE(model.ok()) << model.error();
     ASSERT_EQ(model->instances.size(), 2u);
     EXPECT_EQ(model->instances[0].world[0][0], -1.0f);
@@ -95,13 +95,13 @@ TEST(GltfScene, DefaultSceneIsChosenOverSceneZero) {
     for (int i = 0; i < 3; ++i) b.j["nodes"].push_back({{"mesh", 0}, {"name", "n" + std::to_string(i)}});
     b.j["scenes"] = json::array({{{"nodes", {0}}}, {{"nodes", {1, 2}}}});
     b.j["scene"] = 1;
-    auto model = importGltf(b.write(testDir(), "scenes"));
+    auto model = importGltf(b.write(testScratchDir(), "scenes"));
     ASSERT_TRUE(model.ok()) << model.error();
     ASSERT_EQ(model->instances.size(), 2u);
     EXPECT_EQ(model->instances[0].node, "n1");
     EXPECT_EQ(model->instances[1].node, "n2");
     b.j.erase("scene");
-    model = importGltf(b.write(testDir(), "scene0"));
+    model = importGltf(b.write(testScratchDir(), "scene0"));
     ASSERT_TRUE(model.ok());
     ASSERT_EQ(model->instances.size(), 1u);
     EXPECT_EQ(model->instances[0].node, "n0");
@@ -112,7 +112,7 @@ TEST(GltfScene, WithoutScenesEveryRootNodeIsUsed) {
     b.j["nodes"].push_back({{"mesh", 0}, {"children", {1}}, {"translation", {1, 0, 0}}});
     b.j["nodes"].push_back({{"mesh", 0}, {"translation", {1, 0, 0}}});
     b.j["nodes"].push_back({{"mesh", 0}});
-    auto model = importGltf(b.write(testDir(), "roots"));
+    auto model = importGltf(b.write(testScratchDir(), "roots"));
     ASSERT_TRUE(model.ok()) << model.error();
     ASSERT_EQ(model->instances.size(), 3u);  // roots 0 and 2, child 1 once
     EXPECT_EQ(model->instances[1].world[3].x, 2.0f);
@@ -123,7 +123,7 @@ TEST(GltfScene, CyclesAreErrors) {
     b.j["nodes"].push_back({{"children", {1}}});
     b.j["nodes"].push_back({{"children", {0}}, {"mesh", 0}});
     b.j["scenes"] = json::array({{{"nodes", {0}}}});
-    const fs::path file = b.write(testDir(), "cycle");
+    const fs::path file = b.write(testScratchDir(), "cycle");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() + ": node 0 is reached twice (a cycle or a shared child)");
@@ -138,7 +138,7 @@ TEST(GltfScene, CamerasWithTheirNodeTransforms) {
                                    {"orthographic", {{"xmag", 2}, {"ymag", 3}, {"znear", 0}, {"zfar", 50}}}}});
     b.j["nodes"].push_back({{"camera", 0}, {"translation", {0, 1, 5}}, {"scale", {3, 3, 3}}});
     b.j["nodes"].push_back({{"camera", 1}, {"rotation", {0, 1, 0, 0}}});  // 180 deg about +Y
-    auto model = importGltf(b.write(testDir(), "cams"));
+    auto model = importGltf(b.write(testScratchDir(), "cams"));
     ASSERT_TRUE(model.ok()) << model.error();
     ASSERT_EQ(model->cameras.size(), 2u);
     const scene::Camera& p = model->cameras[0];
@@ -176,7 +176,7 @@ TEST(GltfScene, AnOrthographicCameraSpansXmagByYmag) {
                                        {"orthographic", {{"xmag", c.xmag}, {"ymag", c.ymag}, {"znear", 0.1},
                                                          {"zfar", 100}}}}});
         b.j["nodes"].push_back({{"camera", 0}, {"translation", {0, 0, 5}}});
-        auto model = importGltf(b.write(testDir(), "ortho"));
+        auto model = importGltf(b.write(testScratchDir(), "ortho"));
         ASSERT_TRUE(model.ok()) << model.error();
         ASSERT_EQ(model->cameras.size(), 1u);
         const scene::Camera& cam = model->cameras[0];
@@ -204,7 +204,7 @@ TEST(GltfScene, APositionalLightBeyondTheWorldReachIsAnError) {
         b.j["extensions"]["KHR_lights_punctual"]["lights"] = json::array({light});
         b.j["nodes"].push_back(
             {{"translation", {0, 2e18, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
-        const fs::path file = b.write(testDir(), std::string("farlight-") + type);
+        const fs::path file = b.write(testScratchDir(), std::string("farlight-") + type);
         auto model = importGltf(file);
         if (std::string(type) == "directional") {
             EXPECT_TRUE(model.ok()) << model.error();
@@ -235,7 +235,7 @@ TEST(GltfScene, PunctualLightsWithNodeTransforms) {
     b.j["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
     b.j["nodes"].push_back({{"translation", {0, 4, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 2}}}}}});
     LogCapture log;
-    auto model = importGltf(b.write(testDir(), "lights"));
+    auto model = importGltf(b.write(testScratchDir(), "lights"));
     ASSERT_TRUE(model.ok()) << model.error();
     EXPECT_TRUE(log.warnings.empty());
     ASSERT_EQ(model->lights.size(), 3u);
@@ -268,7 +268,7 @@ TEST(GltfScene, HugeNodeScalesAndQuaternionsKeepTheirDirection) {
     b.j["nodes"].push_back({{"scale", {1e20, 1e20, 1e20}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
     b.j["nodes"].push_back({{"rotation", {0, 1e20, 0, 0}}, {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
     b.j["nodes"].push_back({{"rotation", {0, 1e-30, 0, 0}}, {"mesh", 0}});
-    auto model = importGltf(b.write(testDir(), "huge"));
+    auto model = importGltf(b.write(testScratchDir(), "huge"));
     ASSERT_TRUE(model.ok()) << model.error();
     ASSERT_EQ(model->lights.size(), 2u);
     const glm::vec3 down = model->lights[0].direction, turned = model->lights[1].direction;
@@ -318,7 +318,7 @@ TEST(GltfScene, CamerasOutsideTheirRangesAreErrors) {
         GltfBuilder b = withTriangle();
         b.j["cameras"] = json::array({c.camera});
         b.j["nodes"].push_back({{"camera", 0}});
-        const fs::path file = b.write(testDir(), "badcam");
+        const fs::path file = b.write(testScratchDir(), "badcam");
         auto model = importGltf(file);
         ASSERT_FALSE(model.ok()) << c.camera.dump();
         EXPECT_EQ(model.error(), file.string() + ": " + c.message);
@@ -327,7 +327,7 @@ TEST(GltfScene, CamerasOutsideTheirRangesAreErrors) {
     GltfBuilder b = withTriangle();
     b.j["cameras"] = json::array({persp});
     b.j["nodes"].push_back({{"camera", 0}, {"translation", {0, 0, 1e20}}});
-    const fs::path file = b.write(testDir(), "farcam");
+    const fs::path file = b.write(testScratchDir(), "farcam");
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() + ": camera 0 'lens': its node places it at 1e+20 in world space, beyond the "
@@ -338,7 +338,7 @@ TEST(GltfScene, CamerasOutsideTheirRangesAreErrors) {
                                    with(with(ortho, "orthographic", "xmag", 1e-6), "orthographic", "ymag", 1e18)});
     ok.j["nodes"].push_back({{"camera", 0}, {"translation", {0, 0, 1e18}}});
     ok.j["nodes"].push_back({{"camera", 1}});
-    auto limits = importGltf(ok.write(testDir(), "limits"));
+    auto limits = importGltf(ok.write(testScratchDir(), "limits"));
     ASSERT_TRUE(limits.ok()) << limits.error();
     ASSERT_EQ(limits->cameras.size(), 2u);
     EXPECT_FLOAT_EQ(limits->cameras[0].znear, 1e-6f);
@@ -360,7 +360,7 @@ TEST(GltfScene, CameraNodeScaleIsDroppedMirroringToo) {
     b.j["nodes"].push_back({{"scale", {-1, 1, 1}}, {"children", {int(std::size(scales)) + 1}}});
     b.j["nodes"].push_back({{"camera", 0}, {"translation", {-1, 2, 3}}, {"rotation", {0, -s, 0, s}}});
     b.j["scenes"] = json::array({{{"nodes", {0, 1, 2, 3, 4, 5, 6}}}});
-    auto model = importGltf(b.write(testDir(), "scaledcams"));
+    auto model = importGltf(b.write(testScratchDir(), "scaledcams"));
     ASSERT_TRUE(model.ok()) << model.error();
     ASSERT_EQ(model->cameras.size(), std::size(scales) + 1);
     const glm::mat4 want = glm::translate(glm::mat4(1), glm::vec3(1, 2, 3)) *
@@ -405,7 +405,7 @@ TEST(GltfScene, PunctualLightsOutOfRangeAreErrors) {
         b.j["extensionsUsed"] = {"KHR_lights_punctual"};
         b.j["extensions"]["KHR_lights_punctual"]["lights"] = json::array({c.light});
         b.j["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
-        auto model = importGltf(b.write(testDir(), "badlight"));
+        auto model = importGltf(b.write(testScratchDir(), "badlight"));
         ASSERT_FALSE(model.ok()) << c.light.dump();
         EXPECT_NE(model.error().find(c.message), std::string::npos) << model.error();
     }

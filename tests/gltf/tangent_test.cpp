@@ -159,7 +159,7 @@ TEST(GltfTangents, CurvedSurfaceTangentsAreOrthogonalToTheirNormals) {
 
 // Import: tangents are generated exactly when a material has a normal texture and TANGENT is absent.
 TEST(GltfTangents, GeneratedOnImportForNormalMappedPrimitives) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     ASSERT_TRUE(image::writePng(dir / "n.png", image::Image(2, 2, 3, 0.5f)).ok());
     GltfBuilder b;
     const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0}, kFloat, "VEC3", 3);
@@ -196,7 +196,7 @@ glm::vec3 mappedNormal(const Vertex& v, glm::vec3 tn) {
 // along -Y, -v' = u along +X); (-a, b, c) under a scale of [-1, 1] (u' = -u grows along -X, -v' along +Y).
 // The tangents had ignored the transform: every case gave (a, b, c).
 TEST(GltfTangents, GeneratedOnImportThroughTheNormalTextureTransform) {
-    const fs::path dir = testDir();
+    const fs::path dir = testScratchDir();
     ASSERT_TRUE(image::writePng(dir / "n.png", image::Image(2, 2, 3, 0.5f)).ok());
     GltfBuilder b;
     const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, kFloat, "VEC3", 3);

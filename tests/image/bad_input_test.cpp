@@ -17,7 +17,7 @@
 namespace prism::image {
 namespace {
 
-using test::scratch;
+using test::scratchFile;
 
 void expectErrorNaming(const Result<LoadedImage>& r, const std::string& name, const std::string& what = "") {
     ASSERT_FALSE(r) << name << " should not load";
@@ -30,10 +30,10 @@ void expectErrorNaming(const Result<LoadedImage>& r, const std::string& name, co
 
 TEST(BadInput, MissingEmptyAndWrongMagic) {
     expectErrorNaming(readImage("/nonexistent/prism/sky.exr"), "/nonexistent/prism/sky.exr");
-    const fs::path empty = scratch("empty.hdr");
+    const fs::path empty = scratchFile("empty.hdr");
     test::writeBytes(empty, {});
     expectErrorNaming(readImage(empty), empty.string(), "empty file");
-    const fs::path text = scratch("text.png");
+    const fs::path text = scratchFile("text.png");
     test::writeBytes(text, test::bytesOf("hello, not a picture"));
     expectErrorNaming(readImage(text), text.string(), "not a PNG file (wrong magic number)");
     expectErrorNaming(decodeImage(test::bytesOf("GIF89a...."), "x.gif"), "x.gif",
@@ -46,7 +46,7 @@ TEST(BadInput, MissingEmptyAndWrongMagic) {
 
 TEST(BadInput, AbsurdSizesAreRefusedBeforeAllocating) {
     const std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n";
-    const fs::path hdrPath = scratch("huge.hdr");
+    const fs::path hdrPath = scratchFile("huge.hdr");
     test::writeBytes(hdrPath, test::bytesOf(hdr));
     expectErrorNaming(readImage(hdrPath), hdrPath.string(), "absurd image size 100000x100000");
     expectErrorNaming(decodeImage(test::bytesOf("#?RGBE\n\n-Y 0 +X 5\n"), "zero.hdr"), "zero.hdr", "absurd image size 5x0");
@@ -59,7 +59,7 @@ TEST(BadInput, AbsurdSizesAreRefusedBeforeAllocating) {
     ktx.resize(12 + sizeof header);
     std::memcpy(ktx.data() + 12, header, sizeof header);
     ktx.resize(ktx.size() + 64);
-    const fs::path ktxPath = scratch("huge.ktx2");
+    const fs::path ktxPath = scratchFile("huge.ktx2");
     test::writeBytes(ktxPath, ktx);
     expectErrorNaming(readImage(ktxPath), ktxPath.string(), "absurd image size 1073741824x5");
     std::memcpy(ktx.data() + 20, "\x10\0\0\0", 4);  // width 16 now; layers 2^31
@@ -79,8 +79,8 @@ TEST(BadInput, AbsurdSizesAreRefusedBeforeAllocating) {
     expectErrorNaming(decodeImage(jpeg, "huge.jpg"), "huge.jpg", "absurd image size 60000x60000");
 
     // EXR with its dataWindow patched to 100000 wide.
-    ASSERT_TRUE(writeExr(scratch("small.exr"), Image(4, 4, 3, 1.0f)));
-    std::vector<uint8_t> exr = *readFile(scratch("small.exr"));
+    ASSERT_TRUE(writeExr(scratchFile("small.exr"), Image(4, 4, 3, 1.0f)));
+    std::vector<uint8_t> exr = *readFile(scratchFile("small.exr"));
     const char key[] = "dataWindow\0box2i";
     auto it = std::search(exr.begin(), exr.end(), key, key + sizeof key);
     ASSERT_NE(it, exr.end());
@@ -99,21 +99,21 @@ std::vector<std::pair<std::string, std::vector<uint8_t>>> sampleFiles() {
     std::vector<std::pair<std::string, std::vector<uint8_t>>> files;
     auto add = [&](const std::string& name, Status written) {
         EXPECT_TRUE(written) << name;
-        files.emplace_back(name, *readFile(scratch(name)));
+        files.emplace_back(name, *readFile(scratchFile(name)));
     };
-    add("fuzz.hdr", writeHdr(scratch("fuzz.hdr"), img));  // RLE scanlines (width 24)
-    add("fuzz-flat.hdr", writeHdr(scratch("fuzz-flat.hdr"), downsample2x(downsample2x(img))));
-    add("fuzz8.png", writePng(scratch("fuzz8.png"), img));
-    add("fuzz16.png", writePng(scratch("fuzz16.png"), img, {.bits = 16}));
-    add("fuzz-half.exr", writeExr(scratch("fuzz-half.exr"), img));
-    add("fuzz-piz.exr", writeExr(scratch("fuzz-piz.exr"), img, {.half = false, .compression = ExrCompression::Piz}));
-    add("fuzz-rle.exr", writeExr(scratch("fuzz-rle.exr"), img, {.half = true, .compression = ExrCompression::Rle}));
+    add("fuzz.hdr", writeHdr(scratchFile("fuzz.hdr"), img));  // RLE scanlines (width 24)
+    add("fuzz-flat.hdr", writeHdr(scratchFile("fuzz-flat.hdr"), downsample2x(downsample2x(img))));
+    add("fuzz8.png", writePng(scratchFile("fuzz8.png"), img));
+    add("fuzz16.png", writePng(scratchFile("fuzz16.png"), img, {.bits = 16}));
+    add("fuzz-half.exr", writeExr(scratchFile("fuzz-half.exr"), img));
+    add("fuzz-piz.exr", writeExr(scratchFile("fuzz-piz.exr"), img, {.half = false, .compression = ExrCompression::Piz}));
+    add("fuzz-rle.exr", writeExr(scratchFile("fuzz-rle.exr"), img, {.half = true, .compression = ExrCompression::Rle}));
     std::vector<std::vector<Image>> levels;
     for (Image level = Image(8, 8, 4, 0.5f);; level = downsample2x(level)) {
         levels.push_back(std::vector<Image>(6, level));
         if (level.width == 1) break;
     }
-    add("fuzz.ktx2", writeKtx2(scratch("fuzz.ktx2"), *buildTexture(VK_FORMAT_E5B9G9R9_UFLOAT_PACK32, 0, 6, levels)));
+    add("fuzz.ktx2", writeKtx2(scratchFile("fuzz.ktx2"), *buildTexture(VK_FORMAT_E5B9G9R9_UFLOAT_PACK32, 0, 6, levels)));
     std::vector<uint8_t> rgb(24 * 10 * 3, 100), jpeg;
     stbi_write_jpg_to_func([](void* ctx, void* data, int n) {
         auto* out = static_cast<std::vector<uint8_t>*>(ctx);

@@ -26,7 +26,7 @@
 namespace prism::image {
 namespace {
 
-using test::scratch;
+using test::scratchFile;
 
 Image ramp(uint32_t w, uint32_t h, uint32_t c, float scale, uint32_t levels) {
     Image img(w, h, c);
@@ -45,7 +45,7 @@ Image randomImage(uint32_t w, uint32_t h, uint32_t c, uint32_t seed, float lo, f
 TEST(Png, EightBitRoundTripIsExactForEveryChannelCount) {
     for (uint32_t c = 1; c <= 4; ++c) {
         const Image img = ramp(13, 7, c, 1.0f, 255);
-        const fs::path p = scratch("rt8_" + std::to_string(c) + ".png");
+        const fs::path p = scratchFile("rt8_" + std::to_string(c) + ".png");
         ASSERT_TRUE(writePng(p, img));
         auto back = readImage(p);
         ASSERT_TRUE(back) << back.error();
@@ -61,7 +61,7 @@ TEST(Png, EightBitRoundTripIsExactForEveryChannelCount) {
 TEST(Png, SixteenBitRoundTripIsExact) {
     for (uint32_t c : {1u, 3u, 4u}) {
         const Image img = ramp(9, 5, c, 1.0f, 65535);
-        const fs::path p = scratch("rt16_" + std::to_string(c) + ".png");
+        const fs::path p = scratchFile("rt16_" + std::to_string(c) + ".png");
         ASSERT_TRUE(writePng(p, img, {.bits = 16}));
         auto back = readImage(p);
         ASSERT_TRUE(back) << back.error();
@@ -73,7 +73,7 @@ TEST(Png, SixteenBitRoundTripIsExact) {
 TEST(Png, ChunksAreWellFormed) {
     // Structure check independent of the reader: signature, IHDR fields, CRCs, IEND last.
     Image img = ramp(3, 2, 4, 1.0f, 65535);
-    const fs::path p = scratch("chunks.png");
+    const fs::path p = scratchFile("chunks.png");
     ASSERT_TRUE(writePng(p, img, {.bits = 16}));
     auto bytes = readFile(p);
     ASSERT_TRUE(bytes);
@@ -99,7 +99,7 @@ TEST(Png, ChunksAreWellFormed) {
 TEST(Png, SrgbEncodeAndDecode) {
     Image img(2, 1, 4);
     img.pixels = {0.5f, 0.2f, 1.0f, 0.5f, 0.0f, 0.0031f, 0.8f, 1.0f};
-    const fs::path p = scratch("srgb.png");
+    const fs::path p = scratchFile("srgb.png");
     ASSERT_TRUE(writePng(p, img, {.bits = 8, .srgbEncode = true}));
     auto raw = readImage(p);
     ASSERT_TRUE(raw);
@@ -138,7 +138,7 @@ TEST(Exr, FloatRoundTripIsExactForEveryCompression) {
     const Image img = randomImage(37, 19, 4, 1, 0.0f, 1000.0f);
     for (ExrCompression c : {ExrCompression::None, ExrCompression::Rle, ExrCompression::Zips, ExrCompression::Zip,
                              ExrCompression::Piz}) {
-        const fs::path p = scratch("float" + std::to_string(int(c)) + ".exr");
+        const fs::path p = scratchFile("float" + std::to_string(int(c)) + ".exr");
         ASSERT_TRUE(writeExr(p, img, {.half = false, .compression = c}));
         auto back = readImage(p);
         ASSERT_TRUE(back) << back.error();
@@ -149,7 +149,7 @@ TEST(Exr, FloatRoundTripIsExactForEveryCompression) {
 
 TEST(Exr, HalfRoundTripIsHalfExact) {
     const Image img = randomImage(20, 11, 4, 2, 0.0f, 70000.0f);  // includes values that overflow to Inf
-    const fs::path p = scratch("half.exr");
+    const fs::path p = scratchFile("half.exr");
     ASSERT_TRUE(writeExr(p, img, {.half = true, .compression = ExrCompression::Piz}));
     test::LogCatcher logs;
     auto back = readImage(p);
@@ -171,8 +171,8 @@ TEST(Exr, HalfRoundTripIsHalfExact) {
 
 TEST(Exr, RgbGetsAlphaOneAndGreyIsReplicated) {
     const Image rgb = randomImage(8, 4, 3, 3, 0.0f, 4.0f);
-    ASSERT_TRUE(writeExr(scratch("rgb.exr"), rgb, {.half = false}));
-    auto back = readImage(scratch("rgb.exr"));
+    ASSERT_TRUE(writeExr(scratchFile("rgb.exr"), rgb, {.half = false}));
+    auto back = readImage(scratchFile("rgb.exr"));
     ASSERT_TRUE(back);
     ASSERT_EQ(back->image.channels, 4u);
     for (uint32_t y = 0; y < 4; ++y)
@@ -181,15 +181,15 @@ TEST(Exr, RgbGetsAlphaOneAndGreyIsReplicated) {
             EXPECT_EQ(back->image.at(x, y, 3), 1.0f);
         }
     const Image grey = randomImage(5, 3, 1, 4, 0.0f, 2.0f);
-    ASSERT_TRUE(writeExr(scratch("y.exr"), grey, {.half = false}));
-    auto g = readImage(scratch("y.exr"));
+    ASSERT_TRUE(writeExr(scratchFile("y.exr"), grey, {.half = false}));
+    auto g = readImage(scratchFile("y.exr"));
     ASSERT_TRUE(g) << g.error();
     for (uint32_t y = 0; y < 3; ++y)
         for (uint32_t x = 0; x < 5; ++x) {
             for (uint32_t c = 0; c < 3; ++c) EXPECT_EQ(g->image.at(x, y, c), grey.at(x, y));
             EXPECT_EQ(g->image.at(x, y, 3), 1.0f);
         }
-    auto asGrey = readImage(scratch("y.exr"), {.channels = 1});
+    auto asGrey = readImage(scratchFile("y.exr"), {.channels = 1});
     ASSERT_TRUE(asGrey);
     EXPECT_EQ(asGrey->image.channels, 1u);
     EXPECT_NEAR(asGrey->image.at(2, 1), grey.at(2, 1), 1e-6f);
@@ -200,7 +200,7 @@ TEST(Exr, ExtraChannelsAreWritten) {
     ExrOptions options{.half = false};
     options.extra.push_back({"Z", std::vector<float>(24)});
     for (size_t i = 0; i < 24; ++i) options.extra[0].values[i] = float(i) * 0.5f;
-    const fs::path p = scratch("extra.exr");
+    const fs::path p = scratchFile("extra.exr");
     ASSERT_TRUE(writeExr(p, img, options));
     Imf::InputFile in(p.c_str());
     ASSERT_NE(in.header().channels().findChannel("Z"), nullptr);
@@ -214,7 +214,7 @@ TEST(Exr, ExtraChannelsAreWritten) {
     ASSERT_TRUE(back);
     EXPECT_EQ(back->image.at(5, 3, 2), img.at(5, 3, 2));
     options.extra[0].name = "G";
-    EXPECT_FALSE(writeExr(scratch("clash.exr"), img, options));
+    EXPECT_FALSE(writeExr(scratchFile("clash.exr"), img, options));
 }
 
 TEST(Exr, ReadsTiledFilesWithAnOffsetDataWindow) {
@@ -228,7 +228,7 @@ TEST(Exr, ReadsTiledFilesWithAnOffsetDataWindow) {
     header.setTileDescription(Imf::TileDescription(8, 8, Imf::ONE_LEVEL));
     std::vector<float> rgb(size_t(w) * h * 3);
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = float(i);
-    const fs::path p = scratch("tiled.exr");
+    const fs::path p = scratchFile("tiled.exr");
     {
         Imf::TiledOutputFile out(p.c_str(), header);
         Imf::FrameBuffer fb;
@@ -267,7 +267,7 @@ TEST(Exr, TheImageIsTheDisplayWindow) {
                 float* px = &rgb[(size_t(y) * w + x) * 3];
                 px[0] = float(dw.min.x + x + 1), px[1] = float(dw.min.y + y + 1), px[2] = 7.0f;
             }
-        const fs::path p = scratch("display-window.exr");
+        const fs::path p = scratchFile("display-window.exr");
         {
             Imf::OutputFile out(p.c_str(), header);
             Imf::FrameBuffer fb;
@@ -343,7 +343,7 @@ void writeExrParts(const fs::path& p, int w, int h, const std::vector<ExrPart>& 
 // subsampled ones. readImage and decodeExrChannels (info) agree.
 TEST(Exr, LuminanceChromaDecodesToRgb) {
     const float colour[3] = {0.8f, 0.4f, 0.1f};
-    const fs::path sub = scratch("yca-sub.exr");
+    const fs::path sub = scratchFile("yca-sub.exr");
     {
         const int w = 16, h = 8;
         std::vector<Imf::Rgba> px(size_t(w) * h, Imf::Rgba(colour[0], colour[1], colour[2], 1.0f));
@@ -353,7 +353,7 @@ TEST(Exr, LuminanceChromaDecodesToRgb) {
     }
     // Rec. 709 weights (no chromaticities attribute).
     const float y = 0.2126f * colour[0] + 0.7152f * colour[1] + 0.0722f * colour[2];
-    const fs::path full = scratch("yca-full.exr");
+    const fs::path full = scratchFile("yca-full.exr");
     writeExrParts(full, 16, 8,
                   {{"", {{"Y", [&](int, int) { return y; }}, {"RY", [&](int, int) { return (colour[0] - y) / y; }},
                          {"BY", [&](int, int) { return (colour[2] - y) / y; }}}}});
@@ -379,7 +379,7 @@ TEST(Exr, LuminanceChromaDecodesToRgb) {
 
 // R and G without B is read with B = 0 and a warning naming it (it had been silent).
 TEST(Exr, AMissingColourChannelIsNamed) {
-    const fs::path p = scratch("rg.exr");
+    const fs::path p = scratchFile("rg.exr");
     writeExrParts(p, 8, 4, {{"", {{"R", [](int, int) { return 0.5f; }}, {"G", [](int, int) { return 0.25f; }}}}});
     test::LogCatcher log;
     auto back = readImage(p);
@@ -393,7 +393,7 @@ TEST(Exr, AMissingColourChannelIsNamed) {
 // A multi-part file: the first part with colour channels, with a warning naming it (part 0 had been read
 // silently: a depth part first had been "no R, G, B or Y channel"); none with colour: the error lists every part.
 TEST(Exr, MultiPartFilesUseTheFirstPartWithColour) {
-    const fs::path p = scratch("parts.exr");
+    const fs::path p = scratchFile("parts.exr");
     writeExrParts(p, 8, 4,
                   {{"depth", {{"Z", [](int, int) { return 1.0f; }}}},
                    {"beauty", {{"R", [](int, int) { return 0.5f; }}, {"G", [](int, int) { return 0.5f; }},
@@ -418,7 +418,7 @@ TEST(Exr, MultiPartFilesUseTheFirstPartWithColour) {
         ASSERT_EQ(channels->channels.size(), 3u);  // R G B of part 1
         EXPECT_EQ(channels->channels[0].values[0], 0.5f);
     }
-    const fs::path none = scratch("no-colour-parts.exr");
+    const fs::path none = scratchFile("no-colour-parts.exr");
     writeExrParts(none, 8, 4,
                   {{"depth", {{"Z", [](int, int) { return 1.0f; }}}},
                    {"mask", {{"M", [](int, int) { return 1.0f; }}, {"N", [](int, int) { return 0.0f; }}}}});
@@ -438,7 +438,7 @@ TEST(Exr, BadPixelsAreClampedCountedAndReportedOnce) {
     img.at(0, 1, 0) = -2.0f;
     img.at(0, 1, 1) = -3.0f;  // same pixel as above: counted once
     img.at(2, 1, 0) = 3e38f;  // finite, but past what a bake can sum (kMaxPixelValue)
-    const fs::path p = scratch("bad.exr");
+    const fs::path p = scratchFile("bad.exr");
     ASSERT_TRUE(writeExr(p, img, {.half = false}));
     test::LogCatcher logs;
     auto back = readImage(p);
@@ -565,7 +565,7 @@ TEST(Hdr, WriterRoundTripsAndStbAgrees) {
         Image img = randomImage(w, 6, 3, w, 0.0f, 50.0f);
         for (uint32_t x = 0; x < w; ++x) img.at(x, 2, 0) = img.at(x, 2, 1) = img.at(x, 2, 2) = 3.0f;  // runs
         img.at(1, 1, 0) = 1000.0f;
-        const fs::path p = scratch("rt" + std::to_string(w) + ".hdr");
+        const fs::path p = scratchFile("rt" + std::to_string(w) + ".hdr");
         ASSERT_TRUE(writeHdr(p, img));
         auto back = readImage(p);
         ASSERT_TRUE(back) << back.error();
@@ -608,13 +608,13 @@ TEST(Helpers, ConvertChannelsAndDownsample) {
 
 TEST(Dispatch, ByContentNotExtension) {
     const Image img = ramp(4, 4, 3, 1.0f, 255);
-    ASSERT_TRUE(writePng(scratch("really_png.exr"), img));
-    auto back = readImage(scratch("really_png.exr"));
+    ASSERT_TRUE(writePng(scratchFile("really_png.exr"), img));
+    auto back = readImage(scratchFile("really_png.exr"));
     ASSERT_TRUE(back) << back.error();
     EXPECT_EQ(back->format, FileFormat::Png);
-    ASSERT_TRUE(writeImage(scratch("w.hdr"), img));
-    EXPECT_EQ(readImage(scratch("w.hdr"))->format, FileFormat::Hdr);
-    auto bad = writeImage(scratch("w.bmp"), img);
+    ASSERT_TRUE(writeImage(scratchFile("w.hdr"), img));
+    EXPECT_EQ(readImage(scratchFile("w.hdr"))->format, FileFormat::Hdr);
+    auto bad = writeImage(scratchFile("w.bmp"), img);
     ASSERT_FALSE(bad);
     EXPECT_NE(bad.error().find("w.bmp"), std::string::npos);
 }

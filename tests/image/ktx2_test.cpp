@@ -13,7 +13,7 @@
 namespace prism::image {
 namespace {
 
-using test::scratch;
+using test::scratchFile;
 
 Image randomImage(uint32_t w, uint32_t h, uint32_t c, uint32_t seed) {
     std::mt19937 rng(seed);
@@ -51,7 +51,7 @@ TEST(Ktx2, WriteThenReadIsIdenticalForEveryFormatAndShape) {
         for (const Shape& shape : kShapes) {
             SCOPED_TRACE(std::string(formatName(format)) + " " + shape.name);
             const Ktx2Texture t = makeTexture(format, shape.size, shape.layers, shape.faces, shape.mips);
-            const fs::path p = scratch(std::string(formatName(format)) + "-" + shape.name + ".ktx2");
+            const fs::path p = scratchFile(std::string(formatName(format)) + "-" + shape.name + ".ktx2");
             ASSERT_TRUE(writeKtx2(p, t));
             auto back = readKtx2(p);
             ASSERT_TRUE(back) << back.error();
@@ -197,7 +197,7 @@ TEST(Ktx2, TexelsUseThePackers) {
 TEST(Ktx2, KeyValuesAreSortedAndKept) {
     Ktx2Texture t = makeTexture(VK_FORMAT_R16G16_SFLOAT, 4, 0, 1, false);
     t.keyValues = {{"prism.source", "sky.exr"}, {"KTXorientation", "rd"}};
-    const fs::path p = scratch("kv.ktx2");
+    const fs::path p = scratchFile("kv.ktx2");
     ASSERT_TRUE(writeKtx2(p, t));
     auto back = readKtx2(p);
     ASSERT_TRUE(back);
@@ -223,7 +223,7 @@ TEST(Ktx2, PackedLevelsBuildTheSameCubeAndFile) {
         ASSERT_TRUE(byLevel) << byLevel.error();
         EXPECT_EQ(byLevel->levels, byImage.levels) << formatName(format);
 
-        const fs::path path = scratch("pieces.ktx2");
+        const fs::path path = scratchFile("pieces.ktx2");
         ASSERT_TRUE(writeKtx2(path, *byLevel));
         auto file = readFile(path);
         auto memory = encodeKtx2(*byLevel, "cube.ktx2");
@@ -254,8 +254,8 @@ TEST(Ktx2, InvalidTexturesAreRefusedWithTheName) {
     auto mismatched = buildTexture(VK_FORMAT_R16G16_SFLOAT, 0, 1, {{Image(4, 4, 2)}, {Image(3, 2, 2)}}, "m.ktx2");
     ASSERT_FALSE(mismatched);
     EXPECT_EQ(mismatched.error(), "m.ktx2: level 1 image is 3x2, expected 2x2");
-    EXPECT_FALSE(writeKtx2(scratch("never.ktx2"), t));
-    EXPECT_FALSE(fs::exists(scratch("never.ktx2")));
+    EXPECT_FALSE(writeKtx2(scratchFile("never.ktx2"), t));
+    EXPECT_FALSE(fs::exists(scratchFile("never.ktx2")));
     EXPECT_EQ(parseFormat("VK_FORMAT_E5B9G9R9_UFLOAT_PACK32"), VK_FORMAT_E5B9G9R9_UFLOAT_PACK32);
     EXPECT_EQ(parseFormat("B10G11R11_UFLOAT_PACK32"), VK_FORMAT_B10G11R11_UFLOAT_PACK32);
     EXPECT_FALSE(parseFormat("R8_UNORM"));

@@ -1,7 +1,5 @@
-// Helpers for prism_image's tests: a scratch directory per test binary, byte files, and a log catcher.
+// Helpers for prism_image's tests: scratch files (tests/support/scratch.h), byte files, and a log catcher.
 #pragma once
-#include <unistd.h>
-
 #include <cstdint>
 #include <fstream>
 #include <mutex>
@@ -10,14 +8,11 @@
 
 #include "core/files.h"
 #include "core/log.h"
+#include "scratch.h"
 
 namespace prism::image::test {
 
-inline fs::path scratch(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("prism-image-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return dir / name;
-}
+using prism::test::scratchFile;
 
 inline void writeBytes(const fs::path& path, const std::vector<uint8_t>& bytes) {
     std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));

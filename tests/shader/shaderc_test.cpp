@@ -10,6 +10,7 @@
 #include "core/files.h"
 #include "shader/embed_writer.h"
 #include "test_util.h"
+#include "scratch.h"
 
 namespace prism::shader {
 namespace {
@@ -36,11 +37,6 @@ ToolRun runShaderc(const std::string& args) {
     return r;
 }
 
-fs::path scratch() {
-    fs::path dir = fs::temp_directory_path() / ("prism-shaderc-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return dir;
-}
 
 std::string slurp(const fs::path& p) {
     std::ifstream in(p);
@@ -50,7 +46,7 @@ std::string slurp(const fs::path& p) {
 }
 
 TEST(Shaderc, WritesSourceDepfileAndSpirv) {
-    const fs::path dir = scratch();
+    const fs::path dir = prism::test::scratchRoot();
     const fs::path cpp = dir / "pattern.cpp", dep = dir / "pattern.d", spv = dir / "pattern.spv";
     const ToolRun r = runShaderc((shadersDir() / "test/pattern.comp").string() + " -o " + cpp.string() +
                              " --name test/pattern.comp -I " + shadersDir().string() + " --depfile " + dep.string() +
@@ -76,7 +72,7 @@ TEST(Shaderc, WritesSourceDepfileAndSpirv) {
 }
 
 TEST(Shaderc, BrokenShaderExitsOneWithFileAndLine) {
-    const fs::path dir = scratch();
+    const fs::path dir = prism::test::scratchRoot();
     const fs::path cpp = dir / "broken.cpp";
     const ToolRun r = runShaderc(data("broken/main.comp").string() + " -o " + cpp.string() + " --depfile " +
                              (dir / "broken.d").string());

@@ -1,7 +1,6 @@
 #include "gpu_test.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <memory>
@@ -12,13 +11,6 @@ namespace detail {
 int g_expectDepth = 0;
 uint64_t g_expected = 0;  // messages that arrived inside ExpectValidationMessages scopes
 }  // namespace detail
-
-std::filesystem::path scratchDir(const std::string& name) {
-    auto dir = std::filesystem::temp_directory_path() / ("prism-test-" + std::to_string(::getpid())) / name;
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
-}
 
 namespace {
 std::unique_ptr<vk::Context> g_ctx;

@@ -2,11 +2,12 @@
 #pragma once
 #include <filesystem>
 
+#include "scratch.h"
 #include "vk/context.h"
 
 namespace prism::test {
 
-// The process-wide context: validation layer on, pipeline cache in a per-process temporary directory.
+// The process-wide context: validation layer on, pipeline cache in the process's scratch root (scratch.h).
 // Created on first use; a failure to create it fails the calling test with the reason.
 vk::Context& gpu();
 
@@ -22,8 +23,5 @@ public:
 private:
     uint64_t start_;
 };
-
-// A fresh empty directory under the system temp dir, unique to this process and name.
-std::filesystem::path scratchDir(const std::string& name);
 
 }  // namespace prism::test
