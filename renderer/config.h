@@ -109,14 +109,24 @@ inline constexpr float kShadowPcfOffset = 1.0f;
 // stores the caster nearest the light as the LARGEST depth, so the bias pushes casters away from the light.
 inline constexpr float kShadowBiasConstant = -2.0f;
 inline constexpr float kShadowBiasSlope = -2.5f;
-// The visibility path costs about the same per covered pixel whatever the mesh (~0.4-0.5 us on lavapipe, more
-// than a forward fragment); the forward pass grows with the triangles, since lavapipe shades a 4x4 block for
-// every triangle touching it. A frame takes the visibility path when its opaque and mask draws have at least
-// this many triangles per pixel of their screen rectangles. Measured (prism-render --bench, 1280x720, 4x,
-// GPU ms, visibility against forward): DamagedHelmet framed (0.068 triangles per pixel) 84-97 against 125-137;
-// at orbit radius 6 (0.157) 51 against 92; at radius 1.5 (0.017) 345 against 276; the default scene (0.043)
-// 240-268 against 185. The threshold sits between the default scene and the framed helmet.
-inline constexpr double kVisibilityMinTrianglesPerPixel = 0.055;
+// Which path a frame takes (RenderOptions::path auto): each opaque or mask draw's cost on either path is
+// estimated from the pixels A of its screen rectangle and its triangles T, in units of an untextured forward
+// fragment (~75 ns on lavapipe in the hour measured), and summed over the draws; the cheaper sum wins. lavapipe
+// shades a 4x4 block for every triangle touching it, so the forward pass grows with T, the more so when the
+// blocks run a textured shader; the visibility path's compute shading costs ~3 forward fragments a pixel.
+//   forward:    A + T x (textured ? 44 : 10.7)
+//   visibility: A x (textured ? 3.0 : 2.7) + T x (textured ? 3.8 : 2.0)
+// So a textured draw takes the visibility path above ~0.05 triangles a pixel, an untextured one above ~0.2.
+// Fitted (prism-render --bench, 1280x720, 4 samples, GPU ms of one busy hour, forward against visibility) on the
+// default scene's floor (2 triangles over 490k pixels: 36.5 against 98) and its 25 spheres (55k triangles over
+// 375k: 72 against 83); textured: DamagedHelmet framed (15.5k triangles over 226k: 67 against 54),
+// NormalTangentTest (7.8k over 217k: 40.7 against 49.8), WaterBottle (4.5k over 177k: 31.6 against 47) and
+// CesiumMan (4.7k over 91k: 15-22 against 19-20). The estimates' ratios are within 0.05 of the measured ones for
+// the helmet, NormalTangentTest and WaterBottle, and they order the helmet at orbit radius 6 (forward 92 ms
+// against 51) and 1.5 (276 against 345) as measured.
+inline constexpr double kForwardPixelCost = 1.0, kForwardTriangleCost = 10.7, kForwardTexturedTriangleCost = 44.0;
+inline constexpr double kVisibilityPixelCost = 2.7, kVisibilityTexturedPixelCost = 3.0,
+                        kVisibilityTriangleCost = 2.0, kVisibilityTexturedTriangleCost = 3.8;
 
 // The most surface variants (shaders/shared/features.h) a frame's draws get their own pipelines for; beyond it
 // every draw shares the union of their features. Each variant is one more LLVM compile on lavapipe on the first

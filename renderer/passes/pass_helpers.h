@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include "config.h"
 #include "gpu/gpu_scene.h"
 #include "shared/frame.h"
 
@@ -85,24 +86,60 @@ inline void setCulling(VkCommandBuffer cmd, const gpu::DrawItem& d) {
     vkCmdSetFrontFace(cmd, d.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
 }
 
-// The pixels a draw can cover: its world bounds projected, 2 pixels wider (samples lie inside their pixel); the
-// whole image when a corner is behind the eye.
+// The pixels a draw can cover: its world bounds projected, 2 pixels wider (samples lie inside their pixel). The
+// box is clipped to the plane just in front of the eye first, so that a ground plane reaching behind the camera
+// still gives the rows it can cover instead of the whole image: every corner in front is projected, and every
+// edge that crosses the plane adds its crossing, which projects far outside the image on the side that the
+// edge's part in front reaches towards.
 inline VkRect2D screenRect(const scene::Bounds& b, const glm::mat4& viewProj, uint32_t width, uint32_t height) {
-    glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    const VkRect2D whole{{0, 0}, {width, height}};
+    constexpr float kInFront = 1e-6f;  // clip w: points nearer are not drawn (the near plane is further)
+    glm::vec4 c[8];
     for (int i = 0; i < 8; ++i) {
         const glm::vec3 corner((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z);
-        const glm::vec4 c = viewProj * glm::vec4(corner, 1.0f);
-        if (!(c.w > 1e-6f)) return {{0, 0}, {width, height}};
-        const glm::vec2 pixel = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(width, height);
+        c[i] = viewProj * glm::vec4(corner, 1.0f);
+    }
+    glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    bool any = false;
+    auto add = [&](const glm::vec4& p) {
+        const glm::vec2 pixel = (glm::vec2(p) / p.w * 0.5f + 0.5f) * glm::vec2(width, height);
         lo = glm::min(lo, pixel);
         hi = glm::max(hi, pixel);
+        any = true;
+    };
+    for (int i = 0; i < 8; ++i) {
+        if (c[i].w >= kInFront) add(c[i]);
+        for (int axis = 1; axis < 8; axis <<= 1) {  // the edges from corner i to the corner across each axis
+            const int j = i | axis;
+            if (j == i) continue;
+            const float wi = c[i].w, wj = c[j].w;
+            if ((wi >= kInFront) == (wj >= kInFront)) continue;
+            glm::vec4 crossing = glm::mix(c[i], c[j], (kInFront - wi) / (wj - wi));
+            crossing.w = kInFront;
+            add(crossing);
+        }
     }
+    if (!any) return {{0, 0}, {0, 0}};  // wholly behind the eye
+    if (!std::isfinite(lo.x) || !std::isfinite(lo.y) || !std::isfinite(hi.x) || !std::isfinite(hi.y)) return whole;
     const float x0 = std::clamp(std::floor(lo.x) - 2.0f, 0.0f, float(width));
     const float y0 = std::clamp(std::floor(lo.y) - 2.0f, 0.0f, float(height));
     const float x1 = std::clamp(std::ceil(hi.x) + 2.0f, 0.0f, float(width));
     const float y1 = std::clamp(std::ceil(hi.y) + 2.0f, 0.0f, float(height));
     return {{int32_t(x0), int32_t(y0)}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
 }
+
+// The estimated costs of the two shading paths for a frame's opaque and mask draws (config.h says how), added a
+// draw at a time from its screen rectangle, triangles and whether its material samples textures.
+struct PathCosts {
+    double forward = 0, visibility = 0;
+    void add(const VkRect2D& rect, uint64_t triangles, bool textured) {
+        const double pixels = double(rect.extent.width) * rect.extent.height, t = double(triangles);
+        forward += pixels * config::kForwardPixelCost +
+                   t * (textured ? config::kForwardTexturedTriangleCost : config::kForwardTriangleCost);
+        visibility += pixels * (textured ? config::kVisibilityTexturedPixelCost : config::kVisibilityPixelCost) +
+                      t * (textured ? config::kVisibilityTexturedTriangleCost : config::kVisibilityTriangleCost);
+    }
+};
 
 // The smallest rectangle holding every non-empty one; an empty one when there is none.
 inline VkRect2D boundingRect(std::span<const VkRect2D> rects) {

@@ -802,19 +802,25 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     // --- the resolved image: the visibility path, or the forward pass ---
     uint64_t visTriangles = 0;
     for (uint32_t i : opaque) visTriangles += draws[i].indexCount / 3;
-    // Which path is faster depends on the triangles per covered pixel (config::kVisibilityMinTrianglesPerPixel);
-    // the draws' screen rectangles bound the covered pixels.
+    // Which path is faster depends on the triangles per covered pixel and on the materials (config.h's path
+    // costs); the draws' screen rectangles bound the covered pixels.
     std::vector<VkRect2D> visRects;
-    double visArea = 0;
-    for (uint32_t i : opaque) {
-        visRects.push_back(screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_));
-        visArea += double(visRects.back().extent.width) * visRects.back().extent.height;
-    }
+    for (uint32_t i : opaque) visRects.push_back(screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_));
+    // What any draw can cover. Outside it the image holds the clear (transparent black), which the composite
+    // does not read: only the background goes there. The forward pass clears and draws inside it alone.
+    std::vector<VkRect2D> drawnRects = visRects;
+    for (uint32_t i : blend) drawnRects.push_back(screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_));
+    const VkRect2D drawn = boundingRect(drawnRects);
     const bool visAllowed =
         visSupported_ && gs.hasTexelViews() && !debug && blend.empty() && visTriangles <= kMaxVisTriangles;
+    PathCosts costs;
+    for (size_t k = 0; k < opaque.size(); ++k) {
+        const gpu::DrawItem& d = draws[opaque[k]];
+        const bool textured = (gs.materialRecords()[d.material].flags.z & gpu::kFeatureTextures) != 0u;
+        costs.add(visRects[k], d.indexCount / 3, textured);
+    }
     bool useVis = visAllowed && (options.path == ShadingPath::Visibility ||
-                                 (options.path == ShadingPath::Auto &&
-                                  double(visTriangles) >= config::kVisibilityMinTrianglesPerPixel * visArea));
+                                 (options.path == ShadingPath::Auto && costs.visibility < costs.forward));
     // Its pipelines are made on the first frame that takes it; if they fail to compile (a hot-reload folder with
     // a broken shader), the frame takes the forward path, with a warning.
     if (useVis)
@@ -852,11 +858,13 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
         ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // the background is composited later
         const VkRenderingAttachmentInfo da = depthAttachment(depth_.view(), VK_ATTACHMENT_STORE_OP_DONT_CARE);
-        const VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
+        VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
+        ri.renderArea = unionRect(drawnRects, width_, height_);
 
         timer.begin(cmd, "forward");
         vkCmdBeginRendering(cmd, &ri);
         setViewport(cmd, width_, height_);
+        vkCmdSetScissor(cmd, 0, 1, &ri.renderArea);
         bindGeometry(cmd, gs);
         auto drawList = [&](bool blended, const std::vector<uint32_t>& list) {
             const vk::Pipeline* bound = nullptr;
@@ -934,16 +942,11 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
             vkCmdDraw(cmd, 3, 1, 0, 0);
         }
     };
-    if (useVis) {
-        // Outside the draws' rectangles the resolved image holds the shade pass's clear (transparent black):
-        // the background alone goes there, without reading it.
-        const VkRect2D drawn = boundingRect(visRects);
-        if (drawn.extent.width > 0) composite(CompositeInput::Resolved, std::span(&drawn, 1));
-        composite(CompositeInput::None, bandsAround(drawn, width_, height_));
-    } else {
-        const VkRect2D all{{0, 0}, {width_, height_}};
-        composite(readMsaa ? CompositeInput::Msaa : CompositeInput::Resolved, std::span(&all, 1));
-    }
+    // Outside the draws' rectangles the image holds no geometry (the forward pass did not even clear there): the
+    // background alone goes there, without reading it.
+    if (drawn.extent.width > 0)
+        composite(readMsaa ? CompositeInput::Msaa : CompositeInput::Resolved, std::span(&drawn, 1));
+    composite(CompositeInput::None, bandsAround(drawn, width_, height_));
     vkCmdEndRendering(cmd);
     if (wireframe) {
         vk::imageBarrier(cmd, ldr_,

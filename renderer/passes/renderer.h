@@ -6,7 +6,7 @@
 //              back to front, premultiplied alpha, depth test without writes; with MSAA the samples are stored
 //              and the composite averages them (a resolve pass of its own cost lavapipe more)
 //   or, when the frame has no BLEND draw and no debug view and its meshes are fine for their size on screen
-//   (RenderOptions::path, config::kVisibilityMinTrianglesPerPixel):
+//   (RenderOptions::path; config.h's path costs):
 //   visibility OPAQUE then MASK draws, storing per sample which triangle it sees (render/vis.frag), MSAA
 //   shade      compute, per draw: classify the pixels of its screen rectangle with its samples into a list,
 //              then shade each listed pixel's surfaces once with the forward pass's code, weighted by their
