@@ -43,7 +43,8 @@ using app::peakRssMb;
 
 struct Options {
     std::string scene, output, size, tonemap, camera, debug, layers;
-    int64_t msaa = -1;
+    int64_t msaa = 0;
+    bool msaaSet = false;  // any value given, -1 too (it had been the "not given" value)
     float exposure = 0;
     bool exposureSet = false;
     int64_t bench = 0;
@@ -74,7 +75,7 @@ Status applyOverrides(const Options& o, scene::Scene& s) {
         s.render.width = w;
         s.render.height = h;
     }
-    if (o.msaa != -1) {
+    if (o.msaaSet) {
         if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8)
             return fail("--msaa %lld: expected 1, 2, 4 or 8", (long long)o.msaa);
         s.render.msaa = uint32_t(o.msaa);
@@ -140,7 +141,7 @@ int runWindow(const Options& o) {
                                    std::string(name) + " is for headless rendering, not --window (the window "
                                                        "writes --screenshot, F12 and Ctrl+S; --json prints its statistics)",
                                    app::kExitUsage);
-    auto loaded = scene::loadScene(o.scene);
+    auto loaded = scene::loadScene(o.scene, {.cameraReplaced = !o.camera.empty()});
     if (!loaded) return app::printError(kTool, loaded.error());
     scene::Scene s = std::move(*loaded);
     if (Status st = applyOverrides(o, s); !st) return app::printError(kTool, st.error(), app::kExitUsage);
@@ -176,6 +177,7 @@ int runWindow(const Options& o) {
     vo.path = shadingPath(o.path);
     vo.device = o.device;
     vo.overrides = [o](scene::Scene& reloaded) { return applyOverrides(o, reloaded); };
+    vo.cameraReplaced = !o.camera.empty();
     return window::runViewer(vo, std::move(s));
 }
 
@@ -197,7 +199,7 @@ int run(const Options& o, Clock::time_point start) {
         return c;
     });
     const auto sceneStart = Clock::now();
-    auto loaded = scene::loadScene(o.scene);
+    auto loaded = scene::loadScene(o.scene, {.cameraReplaced = !o.camera.empty()});
     const double sceneMs = msSince(sceneStart);
     if (!loaded) return app::printError(tool, loaded.error());
     scene::Scene s = std::move(*loaded);
@@ -343,7 +345,8 @@ int run(const Options& o, Clock::time_point start) {
     if (o.bench > 0) {
         std::vector<double> sorted = frameMs;
         std::sort(sorted.begin(), sorted.end());
-        const double median = sorted[sorted.size() / 2];
+        const size_t mid = sorted.size() / 2;
+        const double median = sorted.size() % 2 ? sorted[mid] : 0.5 * (sorted[mid - 1] + sorted[mid]);
         for (auto& p : passSum) p.ms /= double(frameMs.size());
         if (o.json) {
             nlohmann::ordered_json j;
@@ -401,7 +404,7 @@ int run(const Options& o, Clock::time_point start) {
             std::fprintf(stderr, "  wall       %8.0f ms, peak RSS %.0f MB\n", wallMs, peakRssMb());
         }
     }
-    if (!o.quiet && !o.json) std::fprintf(stderr, "%s: wrote %s (%ux%u)\n", kTool, output.string().c_str(),
+    if (!o.quiet && !o.json) std::fprintf(stderr, "%s: wrote %s (%ux%u)\n", kTool, log::printable(output.string()).c_str(),
                                           s.render.width, s.render.height);
     return 0;
 }
@@ -429,7 +432,8 @@ int main(int argc, char** argv) {
                    "default: the scene's render.output, else SCENE-NAME.png")
         ->check(app::nonEmpty());
     app.add_option("--size", o.size, "Image size WIDTHxHEIGHT (default: the scene's, else 1280x720)");
-    app.add_option("--msaa", o.msaa, "Samples per pixel: 1, 2, 4 or 8 (default: the scene's, else 4)");
+    app.add_option("--msaa", o.msaa, "Samples per pixel: 1, 2, 4 or 8 (default: the scene's, else 4)")
+        ->each([&](const std::string&) { o.msaaSet = true; });
     app.add_option("--exposure", o.exposure, "Exposure in EV (radiance x 2^EV; default: the scene's, else 0)")
         ->each([&](const std::string&) { o.exposureSet = true; });
     app.add_option("--tonemap", o.tonemap, "aces | khronos-neutral | agx | reinhard | none (default: the scene's, "
@@ -474,7 +478,7 @@ int main(int argc, char** argv) {
         Status st = app::printDeviceList(stdout, o.json);
         return st ? 0 : app::printError(kTool, st.error());
     }
-    if (o.scene.empty()) return app::printError(kTool, "scene is required (see --help)", app::kExitUsage);
+    if (o.scene.empty()) return app::printError(kTool, "scene is required", app::kExitUsage);
     try {
         return run(o, start);
     } catch (const vk::OutOfMemory& e) {  // an image the device cannot hold, a system out of RAM (vk/check.h)

@@ -234,10 +234,11 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
     for (size_t i = 0; i < scene.model.lights.size(); ++i) {
         const scene::Light& l = scene.model.lights[i];
         if (n == PRISM_MAX_LIGHTS) {
-            char msg[128];
-            std::snprintf(msg, sizeof msg, "%zu lights: only the first %d are rendered", scene.model.lights.size(),
-                          PRISM_MAX_LIGHTS);
-            out.warnings.push_back(msg);
+            std::string names;
+            for (size_t k = i; k < scene.model.lights.size(); ++k)
+                names += (names.empty() ? "'" : ", '") + scene.model.lights[k].name + "'";
+            out.warnings.push_back(std::to_string(scene.model.lights.size()) + " lights: only the first " +
+                                   std::to_string(PRISM_MAX_LIGHTS) + " are rendered; left out: " + names);
             break;
         }
         gpu::Light& g = f.lights[n++];

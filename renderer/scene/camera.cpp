@@ -122,8 +122,8 @@ float frameDistance(float radius, float yfov, float aspect) {
 }
 
 float defaultNear(float distance, float radius) {
-    float n = distance > radius ? std::max((distance - radius) * 0.25f, distance * 1e-3f) : radius * 1e-3f;
-    return std::max(n, 1e-4f);
+    const float gap = std::max(distance - radius, 0.0f);
+    return std::max({gap * 0.25f, std::max(distance, radius) * 1e-6f, kMinCameraNear});
 }
 
 Camera frameBounds(const Bounds& bounds, float aspect, float yfov, float thetaDeg, float phiDeg) {

@@ -63,21 +63,28 @@ inline constexpr float kDefaultFovYDeg = 45.0f;
 // The limits of a camera's numbers, for scene files and glTF cameras alike (the largest is kMaxWorldCoordinate,
 // for the eye, near and far, and magnifications: squared distances beyond it leave float's range and a near or
 // far of 1e20 rendered flat grey).
-//   near >= kMinCameraNear: the composite pass reconstructs the sky's view rays at 1000 x near in front of the
-//     eye (clip depth 1e-3); a near of 1e-10 put that point within float rounding of the eye (a wrong sky) and
-//     geometry was clipped. At 1e-6 the point lies 1e-3 away, far above the rounding of eye coordinates.
+//   near >= kMinCameraNear: a near of 1e-10 clipped geometry and broke the sky (whose rays the composite then
+//     unprojected from a point 1000 x near in front of the eye; render/composite.vert no longer does).
 //   ymag, xmag >= kMinCameraMagnification: an ymag of 1e-9 rendered a broken image (a view 1e-9 high is below
 //     float's resolution of positions of order 1).
+//   yfov >= kMinCameraFovY (1e-4 degrees), for the same reason: a fovY of 1e-9 degrees drew half the image as
+//     background, 1e-6 a few percent.
+//   a glTF camera's aspectRatio within [kMinCameraAspect, 1 / kMinCameraAspect] when given: 1e-30 drew half.
 inline constexpr float kMinCameraNear = 1e-6f;
 inline constexpr float kMinCameraMagnification = 1e-6f;
+inline constexpr float kMinCameraFovYDeg = 1e-4f;
+inline constexpr float kMinCameraFovY = kMinCameraFovYDeg * 0.017453292519943295f;
+inline constexpr float kMinCameraAspect = 1e-6f;
 
 // Distance from the centre at which a sphere of `radius` just fits (times kFrameMargin) both the vertical field
 // yfov (radians) and the horizontal field that yfov and `aspect` give.
 float frameDistance(float radius, float yfov, float aspect);
 
 // Near plane for an eye `distance` from the centre of a bounding sphere of `radius`: a quarter of the gap to the
-// sphere (at least 1/1000 of the distance), or 1/1000 of the radius when the eye is inside it. With reversed Z
-// a small near costs no precision, so this errs small; the far plane of a perspective camera is infinite.
+// sphere, and at least a millionth of the larger of the two (the whole of it when the eye is inside the sphere,
+// where a model may be at any distance: 1/1000 of the radius had clipped a cube 0.95 in front of the eye above a
+// 2000-unit floor). With reversed Z and a float depth buffer a small near costs no depth precision; the far
+// plane of a perspective camera is infinite.
 float defaultNear(float distance, float radius);
 
 // The default view of `bounds` (empty bounds: a unit sphere at the origin): orbit about the centre at

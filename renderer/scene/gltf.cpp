@@ -124,12 +124,16 @@ Result<Camera> convertCamera(const tinygltf::Camera& c, size_t index, const glm:
     std::string problem;
     if (c.type == "perspective") {
         const auto& p = c.perspective;
-        char yfov[96];
-        std::snprintf(yfov, sizeof yfov, "perspective.yfov %.9g: expected a number in (0, pi)", p.yfov);
-        problem = first({p.yfov > 0 && p.yfov < kPi ? "" : yfov,
+        char yfov[112];
+        std::snprintf(yfov, sizeof yfov, "perspective.yfov %.9g: expected a number in [%.3g, pi)", p.yfov,
+                      double(kMinCameraFovY));
+        problem = first({p.yfov >= kMinCameraFovY && p.yfov < kPi ? "" : yfov,
                          outside(p.znear, kMinCameraNear, maxDistance, "perspective.znear"),
                          p.zfar == 0 ? "" : outside(p.zfar, p.znear, maxDistance, "perspective.zfar", true, "znear"),
-                         p.aspectRatio < 0 ? "negative aspectRatio" : ""});
+                         p.aspectRatio < 0 ? "negative aspectRatio"
+                         : p.aspectRatio == 0 ? ""  // absent (tinygltf reads an absent one as 0)
+                                              : outside(p.aspectRatio, kMinCameraAspect, 1.0 / kMinCameraAspect,
+                                                        "perspective.aspectRatio")});
         out.projection = Projection::Perspective;
         out.yfov = float(p.yfov);
         out.aspectRatio = float(p.aspectRatio);  // 0 (absent): the output image's

@@ -155,7 +155,7 @@ public:
     static float toFloat(const Json& j, const std::string& pointer) {
         if (!j.is_number()) bad(pointer, "expected number");
         const double d = j.get<double>();
-        if (!std::isfinite(float(d))) bad(pointer, "number out of range");
+        if (!std::isfinite(float(d))) bad(pointer, "number " + j.dump() + " is beyond single precision's range (about 3.4e38)");
         return float(d);
     }
     static float number(const Json& j, const std::string& pointer, const Range& r = kAny) {
@@ -561,7 +561,7 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
     const Bounds bounds = model.bounds();
     const glm::vec3 centre = bounds.empty() ? glm::vec3(0) : bounds.center();
     const float radius = bounds.empty() || bounds.radius() <= 0 ? 1.0f : bounds.radius();
-    const float fovDeg = Reader::number(j, ptr, "fovY", kDefaultFovYDeg, Range{0, 180, true, true});
+    const float fovDeg = Reader::number(j, ptr, "fovY", kDefaultFovYDeg, Range{kMinCameraFovYDeg, 180, false, true});
     const float yfov = glm::radians(fovDeg);
 
     Camera c;
@@ -612,6 +612,9 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
             const float dist = Reader::number(*o, op, "radius", frameDistance(radius, yfov, aspect),
                                               Range{0, kMaxWorldCoordinate, true, false});
             c = orbitCamera(target, theta, phi, dist);
+            // A radius below the target's float resolution puts the eye on the target (lookAt refuses that).
+            if (!(glm::length(glm::vec3(c.world[3]) - target) >= 0.5f * dist))
+                bad(op + "/radius", number(dist) + " is below the float resolution of the target's coordinates");
         } else {
             c = frameBounds(bounds, aspect, yfov);
         }
@@ -677,7 +680,8 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
             }
         }
         const float aspect = float(scene.render.width) / float(scene.render.height);
-        if (const Json* j = Reader::find(doc, "camera")) scene.camera = parseCamera(r, *j, "/camera", scene.model, aspect);
+        const Json* camera = Reader::find(doc, "camera");
+        if (camera && !options.cameraReplaced) scene.camera = parseCamera(r, *camera, "/camera", scene.model, aspect);
         else scene.camera = frameBounds(scene.model.bounds(), aspect);
         if (const Json* j = Reader::find(doc, "environment")) parseEnvironment(r, *j, "/environment", scene.environment);
         scene.fileLightsBegin = scene.model.lights.size();

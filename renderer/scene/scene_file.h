@@ -41,6 +41,9 @@ struct LoadOptions {
     // No warnings (unknown keys, ...): a re-read of a file whose warnings were already said (the window reads
     // back the camera it saved).
     bool quiet = false;
+    // The caller replaces the camera (prism-render --camera): the file's camera is not read, so that a glTF
+    // camera it names need not exist and its warnings are not given.
+    bool cameraReplaced = false;
 };
 
 // A .gltf or .glb path (case-insensitive): loadScene reads it as a model, not as a scene file.

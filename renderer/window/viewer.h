@@ -40,6 +40,7 @@ struct ViewerOptions {
     // the scene passed to runViewer and again to each reload of the scene file, so that the flags win over the
     // file then too. Empty: none. An error fails that reload (the last good scene stays).
     std::function<Status(scene::Scene&)> overrides;
+    bool cameraReplaced = false;  // --camera: reloads do not read the file's camera (scene::LoadOptions)
 };
 
 // Runs the viewer until the window closes (or `frames` / a script's quit). `scene` is loaded with the command

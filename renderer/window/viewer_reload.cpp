@@ -81,7 +81,7 @@ void Viewer::reloadShaders(Clock::time_point detected) {
 
 void Viewer::reloadScene(bool environmentFileChanged) {
     ++reloadAttempts_;
-    auto loaded = scene::loadScene(o_.scenePath);
+    auto loaded = scene::loadScene(o_.scenePath, {.cameraReplaced = o_.cameraReplaced});
     if (!loaded) {
         st_.sceneStatus = loaded.error();
         message("scene reload failed, keeping the last good scene: " + loaded.error());

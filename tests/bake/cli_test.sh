@@ -54,6 +54,9 @@ usage_checks() {
   expect_error 2 "--frobnicate" - -- "$studio" --out x --frobnicate
   expect_error 2 "--format" - -- "$studio" --out x --format rgb8
   expect_error 2 "--size" - -- "$studio" --out x --size lots
+  # -1 had been the "not given" value: it baked at the automatic size.
+  expect_error 2 "--size -1: must be a power of two from 8 to 4096" - -- "$studio" --out x --size -1
+  expect_error 2 "--size 0: must be a power of two from 8 to 4096" - -- "$studio" --out x --size 0
   expect_error 2 "--out: empty value" - -- "$studio" --out ""
   expect_error 2 "ENV: empty value" - -- "" --out x
   expect_error 2 "--preview: empty value" x -- --lut-only --out x --preview ""

@@ -297,9 +297,13 @@ TEST(GltfScene, CamerasOutsideTheirRangesAreErrors) {
         return c;
     };
     const Case cases[] = {
-        {with(persp, "perspective", "yfov", 4), "camera 0 'lens': perspective.yfov 4: expected a number in (0, pi)"},
-        {with(persp, "perspective", "yfov", 3.1415927), "camera 0 'lens': perspective.yfov 3.1415927: expected a number in (0, pi)"},
-        {with(persp, "perspective", "yfov", 0), "camera 0 'lens': perspective.yfov 0: expected a number in (0, pi)"},
+        {with(persp, "perspective", "yfov", 4), "camera 0 'lens': perspective.yfov 4: expected a number in [1.75e-06, pi)"},
+        {with(persp, "perspective", "yfov", 3.1415927), "camera 0 'lens': perspective.yfov 3.1415927: expected a number in [1.75e-06, pi)"},
+        {with(persp, "perspective", "yfov", 0), "camera 0 'lens': perspective.yfov 0: expected a number in [1.75e-06, pi)"},
+        // 1e-9 had drawn half the image as background, an aspectRatio of 1e-30 half of it too.
+        {with(persp, "perspective", "yfov", 1e-9), "camera 0 'lens': perspective.yfov 1e-09: expected a number in [1.75e-06, pi)"},
+        {with(persp, "perspective", "aspectRatio", 1e-30),
+         "camera 0 'lens': perspective.aspectRatio 1e-30: expected a number in [1e-06, 1e+06]"},
         {with(persp, "perspective", "znear", 1e-10),
          "camera 0 'lens': perspective.znear 1e-10: expected a number in [1e-06, 1e+18]"},
         {with(persp, "perspective", "znear", 1e20),

@@ -156,7 +156,7 @@ TEST(InputScript, MalformedEventsNameTheirPointer) {
         {R"({"frame": 0, "a/b": 1})", "/events/0/a~1b: unknown key (an event has \"frame\" and one of: orbit, "
                                       "arcball, pan, zoom, resize, debug, key, screenshot, save, exposure, "
                                       "tonemap, quit, drop, waitReload, minimize, capture, click, drag, fly)"},
-        {R"({"frame": 0, "exposure": 1e300})", "/events/0/exposure: number out of range"},
+        {R"({"frame": 0, "exposure": 1e300})", "/events/0/exposure: number 1e+300 is beyond single precision's range (about 3.4e38)"},
         {R"({"frame": 0, "drop": []})", "/events/0/drop: expected [\"file\", ...]"},
         {R"({"frame": 0, "drop": ["a.glb", 3]})", "/events/0/drop/1: expected non-empty string"},
         {R"({"frame": 0, "waitReload": 0})", "/events/0/waitReload: expected seconds in (0, 3600]"},

@@ -28,6 +28,7 @@ if [ "$mode" = usage ]; then
   [ "$rc" -eq 0 ] && grep -qx 'prism-render [0-9][0-9.]*' out.txt && [ ! -s err.txt ] ||
     fail "--version: exit $rc: $(cat out.txt err.txt)"
   expect_error 2 "scene is required (see --help)" - --
+  [ "$(grep -o "see --help" err.txt | wc -l)" -eq 1 ] || fail "the hint given twice: $(cat err.txt)"
   expect_error 2 "scene is required (see --help)" - -- --json
   expect_error 2 "--nope" - -- --nope x.json
   expect_error 2 "--output: given 2 times (once at most)" - -- x.json -o a.png -o b.png
@@ -107,6 +108,10 @@ PY
 expect_ok twins.gltf -o twins.png --size 32x32 --camera a
 grep -q "warning: --camera a: 2 cameras have this name: using the first, index 0" err.txt ||
   fail "--camera with a name two cameras have: $(cat err.txt)"
+# --camera replaces the scene file's camera, which is then not read: a glTF camera it names need not exist.
+printf '{"models": [{"gltf": "twins.gltf"}], "camera": {"gltf": "nope"}}' >cam-replaced.json
+expect_ok cam-replaced.json -o cam-replaced.png --size 32x32 --camera 1
+! grep -q "warning\|nope" err.txt || fail "--camera over a scene camera: $(cat err.txt)"
 # A glTF camera's node scale is dropped: mirrored ([-1, 1, 1] had turned the view round to the sky) or uniform, the
 # camera renders as the unscaled one.
 python3 - "$assimp/cameras" <<'PY'
@@ -169,6 +174,19 @@ assert set(j["passes"]) >= {"shade", "composite"} and "shadow" not in j["passes"
 assert j["shadowFrames"] == 0, j
 assert j["wallMs"] > 0 and j["peakRssMb"] > 0, j
 PY
+# The median of an even count is the mean of the middle two (of 2 frames it had been the larger).
+expect_ok "$scene" -o k.png --size 64x36 --bench 2 --json
+python3 - out.txt <<'PY' || fail "--bench 2 --json median: $(cat out.txt)"
+import json, sys
+f = json.load(open(sys.argv[1]))["frameMs"]
+assert abs(f["median"] - 0.5 * (f["min"] + f["max"])) < 1e-9, f
+PY
+# The summary line writes a file name's control bytes as \x1b, as the errors and warnings do.
+expect_ok "$scene" -o "esc$(printf '\033')x.png" --size 16x16 --msaa 1
+grep -qF 'wrote esc\x1bx.png (16x16)' err.txt && ! grep -q "$(printf '\033')" err.txt ||
+  fail "the summary line printed a raw escape byte: $(od -c err.txt | head -3)"
+# -1 had been the "not given" value: the scene's samples were used.
+expect_error 2 "--msaa -1: expected 1, 2, 4 or 8 (see --help)" m.png -- "$scene" -o m.png --msaa -1
 expect_ok "$scene" -o k.png --size 64x36 --bench 3 --json --no-shadow-cache
 python3 - out.txt <<'PY' || fail "--bench --json --no-shadow-cache: $(cat out.txt)"
 import json, sys

@@ -138,6 +138,28 @@ TEST(Shadows, CastersPastTheLimitShareOneWarning) {
     EXPECT_EQ(fd.warnings[0], want);
 }
 
+// Lights past PRISM_MAX_LIGHTS are left out, named in one warning (it had given their count alone).
+TEST(Lights, LightsPastTheLimitAreNamed) {
+    scene::Scene s = test::blankScene(16, 16);
+    s.model = scene::makeSphere(0.5f, 8);
+    for (int i = 0; i < PRISM_MAX_LIGHTS + 2; ++i) {
+        scene::Light l;
+        l.type = scene::LightType::Point;
+        l.name = "lamp" + std::to_string(i);
+        s.model.lights.push_back(l);
+    }
+    s.camera = scene::lookAtCamera({0, 0, 3}, {0, 0, 0});
+    passes::FrameOptions fo;
+    fo.width = fo.height = 16;
+    const passes::FrameData fd = passes::buildFrame(s, {}, fo);
+    EXPECT_EQ(fd.frame.counts.x, uint32_t(PRISM_MAX_LIGHTS));
+    ASSERT_EQ(fd.warnings.size(), 1u);
+    EXPECT_EQ(fd.warnings[0], std::to_string(PRISM_MAX_LIGHTS + 2) + " lights: only the first " +
+                                  std::to_string(PRISM_MAX_LIGHTS) + " are rendered; left out: 'lamp" +
+                                  std::to_string(PRISM_MAX_LIGHTS) + "', 'lamp" + std::to_string(PRISM_MAX_LIGHTS + 1) +
+                                  "'");
+}
+
 TEST(Lights, RangeWindowFollowsTheKhrFormula) {
     for (float range : {0.0f, 3.0f}) {
         scene::Scene s = test::blankScene(64, 64);

@@ -190,8 +190,10 @@ TEST(Camera, FrameBoundsFitsTheBoundingSphere) {
 
 TEST(Camera, DefaultNear) {
     EXPECT_FLOAT_EQ(defaultNear(10, 2), 2.0f);           // a quarter of the gap
-    EXPECT_FLOAT_EQ(defaultNear(10, 9.999f), 0.01f);     // at least 1/1000 of the distance
-    EXPECT_FLOAT_EQ(defaultNear(1, 20), 0.02f);          // inside: 1/1000 of the radius
+    EXPECT_NEAR(defaultNear(10, 9.999f), 0.00025f, 1e-6f);  // a quarter of a small gap too: nothing is nearer
+    EXPECT_FLOAT_EQ(defaultNear(10, 10), 1e-5f);         // at least a millionth of the distance
+    EXPECT_FLOAT_EQ(defaultNear(1, 2000), 2e-3f);        // inside: a millionth of the radius, so that a model
+                                                         // 0.95 in front of the eye above a 2000 floor is drawn
     EXPECT_GT(defaultNear(0, 0), 0.0f);
 }
 

@@ -44,7 +44,7 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         {R"({"render": {"width": "1280"}})", "scene.json: /render/width: expected integer"},
         {R"({"render": {"msaa": 3}})", "scene.json: /render/msaa: must be 1, 2, 4 or 8, got 3"},
         {R"({"render": {"exposure": "high"}})", "scene.json: /render/exposure: expected number"},
-        {R"({"render": {"exposure": 1e300}})", "scene.json: /render/exposure: number out of range"},
+        {R"({"render": {"exposure": 1e300}})", "scene.json: /render/exposure: number 1e+300 is beyond single precision's range (about 3.4e38)"},
         // 2^200 is no float: the picture would be NaN (config::kMaxExposureEv)
         {R"({"render": {"exposure": 200}})", "scene.json: /render/exposure: must be in [-64, 64], got 200"},
         {R"({"render": {"tonemap": "filmic"}})",
@@ -123,8 +123,10 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         // camera
         {R"({"camera": {"type": "fisheye"}})",
          "scene.json: /camera/type: unknown value 'fisheye' (allowed: perspective, orthographic)"},
-        {R"({"camera": {"fovY": 180}})", "scene.json: /camera/fovY: must be in (0, 180), got 180"},
-        {R"({"camera": {"fovY": 0}})", "scene.json: /camera/fovY: must be in (0, 180), got 0"},
+        {R"({"camera": {"fovY": 180}})", "scene.json: /camera/fovY: must be in [0.0001, 180), got 180"},
+        {R"({"camera": {"fovY": 0}})", "scene.json: /camera/fovY: must be in [0.0001, 180), got 0"},
+        // 1e-9 degrees had drawn half the image as background.
+        {R"({"camera": {"fovY": 1e-9}})", "scene.json: /camera/fovY: must be in [0.0001, 180), got 1e-09"},
         {R"({"camera": {"type": "orthographic", "ymag": 0}})", "scene.json: /camera/ymag: must be in [1e-06, 1e+18], got 0"},
         {R"({"camera": {"near": 0}})", "scene.json: /camera/near: must be in [1e-06, 1e+18], got 0"},
         // Limits where float maths breaks: a near of 1e-10 rendered a wrong sky and clipped geometry, an ymag of
@@ -155,6 +157,9 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         {R"({"camera": {"lookAt": {"eye": [0, 0, 1], "up": [0, 0, 0]}}})",
          "scene.json: /camera/lookAt/up: must not be the zero vector"},
         {R"({"camera": {"orbit": {"radius": 0}}})", "scene.json: /camera/orbit/radius: must be in (0, 1e+18], got 0"},
+        // The eye had landed on the target: only the background, with "no model is in the camera's view".
+        {R"({"camera": {"orbit": {"target": [0, 0, 3], "radius": 1e-10}}})",
+         "scene.json: /camera/orbit/radius: 1e-10 is below the float resolution of the target's coordinates"},
         {R"({"camera": {"orbit": {"phi": 190}}})", "scene.json: /camera/orbit/phi: must be in [0, 180], got 190"},
         {R"({"camera": {"orbit": {"theta": "north"}}})", "scene.json: /camera/orbit/theta: expected number"},
         {R"({"camera": {"orbit": [0, 90, 3]}})", "scene.json: /camera/orbit: expected object"},

@@ -294,6 +294,16 @@ TEST(SceneFile, NoCameraFramesTheBoundsForTheRenderAspect) {
     }
 }
 
+// The default near plane leaves a model in front of an eye inside the bounds drawn: a cube 0.95 in front of the
+// eye above a 2000-unit floor had been clipped by a near of 1.41 (1/1000 of the bounds' radius).
+TEST(SceneFile, TheDefaultNearKeepsAModelCloseToAnEyeInsideTheBounds) {
+    const Scene s = mustParse(R"({"models": [{"shape": "plane", "size": 2000, "translation": [0, -1, 0]},
+                                             {"shape": "cube", "size": 0.5}],
+                                  "camera": {"lookAt": {"eye": [0, 0, 1.2], "target": [0, 0, 0]}}})");
+    EXPECT_LT(s.camera.znear, 0.95f * 0.01f);
+    EXPECT_GE(s.camera.znear, kMinCameraNear);
+}
+
 TEST(SceneFile, OrthographicCamera) {
     const Scene fit = mustParse(R"({"models": [{"shape": "cube", "size": 2}], "camera": {"type": "orthographic"}})");
     EXPECT_EQ(fit.camera.projection, Projection::Orthographic);

@@ -34,7 +34,8 @@ constexpr const char* kTool = "prism-bake";
 
 struct Options {
     std::string env, out, preview, format = "rgba16f";
-    int64_t size = -1;  // -1: automatic (0 is an error, not "automatic")
+    int64_t size = 0;
+    bool sizeSet = false;  // absent: automatic (0 and -1 given are errors)
     int64_t irradianceSize = config::kIrradianceSize;
     int64_t lutSize = config::kBrdfLutSize;
     int64_t lutSamples = config::kBrdfLutSamples;
@@ -56,7 +57,7 @@ bool isPow2(int64_t v) { return v > 0 && !(v & (v - 1)); }
 
 // Size options are checked here, before any file or GPU work; ibl::validateSettings checks the ranges again.
 Status checkSizes(const Options& o) {
-    if (o.size != -1 && (!isPow2(o.size) || o.size < config::kSpecularMinSize || o.size > config::kSpecularMaxSize))
+    if (o.sizeSet && (!isPow2(o.size) || o.size < config::kSpecularMinSize || o.size > config::kSpecularMaxSize))
         return fail("--size %lld: must be a power of two from %u to %u", (long long)o.size, config::kSpecularMinSize,
                     config::kSpecularMaxSize);
     if (!isPow2(o.irradianceSize) || o.irradianceSize > 512)
@@ -187,7 +188,7 @@ int run(const Options& o, Clock::time_point start) {
     }
 
     ibl::BakeSettings settings;
-    settings.specularSize = o.size == -1 ? 0 : uint32_t(o.size);
+    settings.specularSize = o.sizeSet ? uint32_t(o.size) : 0;
     settings.irradianceSize = uint32_t(o.irradianceSize);
     settings.lutSize = uint32_t(o.lutSize);
     settings.lutSamples = uint32_t(o.lutSamples);
@@ -295,6 +296,7 @@ int main(int argc, char** argv) {
     app.add_option("--size", o.size,
                    "Specular mip-0 face size, a power of two from 8 to 4096 [default: ENV width / 4 rounded to a "
                    "power of two, 256 for a 1k map; the face size for a cube]")
+        ->each([&](const std::string&) { o.sizeSet = true; })
         ->type_name("N");
     app.add_option("--irradiance-size", o.irradianceSize, "Irradiance cube face size, a power of two up to 512")
         ->type_name("N")

@@ -271,7 +271,7 @@ int compare(const std::string& pathA, const std::string& pathB, const CompareOpt
     std::snprintf(details, sizeof details, "max diff %.4f, %zu of %zu pixels differ%s%s", total.maxAbs,
                   total.differingPixels, diff->pixels, diff->worst.empty() ? "" : "; most in ", diff->worst.c_str());
     if (!pass) {
-        std::fprintf(stderr, "%s: %s: PSNR %.1f dB < %.1f dB (%s)\n", kTool, names.c_str(),
+        std::fprintf(stderr, "%s: %s: PSNR %.1f dB < %.1f dB (%s)\n", kTool, log::printable(names).c_str(),
                      total.psnr, opt.minPsnr, details);
         return 1;
     }
