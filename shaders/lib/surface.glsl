@@ -44,6 +44,9 @@ struct SurfaceInput {
     bool hasTangents;
     vec3 dpdx, dpdy;    // world position per pixel step in x and y
     vec4 duvdx, duvdy;  // both uv sets per pixel step
+#ifdef PRISM_DEBUG_VIEWS
+    vec3 coveredPos;    // worldPos at a sample the surface covers (the depth view)
+#endif
 };
 
 bool hasTexture(Material material, uint slot) {
@@ -238,7 +241,7 @@ vec4 shadeSurfaceUnexposed(Material material, SurfaceInput si, out bool discarde
         else if (debugView == kDebugMetallic) c = vec3(metallic);
         else if (debugView == kDebugOcclusion) c = vec3(ao);
         else if (debugView == kDebugEmissive) c = emissive;
-        else if (debugView == kDebugDepth) c = vec3(-(frame.view * vec4(si.worldPos, 1.0)).z);
+        else if (debugView == kDebugDepth) c = vec3(-(frame.view * vec4(si.coveredPos, 1.0)).z);
         else if (debugView == kDebugWorldNormal) c = n;
         else if (debugView == kDebugTangentNormal) c = tangentNormal;
         return vec4(c * baseColor.a, baseColor.a);

@@ -14,6 +14,12 @@ layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec4 inTangent;
 layout(location = 3) in vec4 inUv;
 layout(location = 4) in vec4 inColor;
+#ifdef PRISM_DEBUG_VIEWS
+// The position at a covered sample, for the depth view: at the pixel centre, which a silhouette's triangle may
+// not cover, the position is extrapolated off the surface (a sphere's rim pixels had shown depths past its
+// centre). Only the depth view reads it; the rest shades at the centre, as the image does.
+layout(location = 5) centroid in vec3 inWorldPosCentroid;
+#endif
 
 layout(location = 0) out vec4 outColor;
 
@@ -27,6 +33,9 @@ void main() {
     si.uv = inUv;
     si.color = inColor;
     si.frontFacing = gl_FrontFacing;
+#ifdef PRISM_DEBUG_VIEWS
+    si.coveredPos = inWorldPosCentroid;
+#endif
     si.hasTangents = (draw.flags & kDrawHasTangents) != 0u;
     si.dpdx = dFdx(inWorldPos);
     si.dpdy = dFdy(inWorldPos);

@@ -17,11 +17,14 @@ layout(location = 1) out vec3 outNormal;
 layout(location = 2) out vec4 outTangent;
 layout(location = 3) out vec4 outUv;  // xy = TEXCOORD_0, zw = TEXCOORD_1
 layout(location = 4) out vec4 outColor;
+// The position again, which the debug views' fragment stage reads with centroid interpolation (forward.glsl).
+layout(location = 5) out vec3 outWorldPosAgain;
 
 void main() {
     const vec4 world = draw.world * vec4(inPosition, 1.0);
     const mat3 normalMatrix = mat3(draw.normal0.xyz, draw.normal1.xyz, draw.normal2.xyz);
     outWorldPos = world.xyz;
+    outWorldPosAgain = world.xyz;
     outNormal = normalMatrix * inNormal;
     // Tangents transform with the model matrix (they lie in the surface); the sign flips with a mirror.
     const float mirror = (draw.flags & kDrawMirrored) != 0u ? -1.0 : 1.0;

@@ -97,6 +97,35 @@ TEST(DebugViews, WorldNormalsAreTheSignedNormalsOfTheSphere) {
     EXPECT_GT(hi.y, 0.8f);
 }
 
+// With 4 samples the depth of a pixel on a silhouette is the mean over its covered samples of depths on the
+// surface: a unit sphere 6 in front of the eye spans view depths 5 to 35/6 (its rim). The depth had been taken at
+// the pixel centre, extrapolated past the rim off the triangle (6.45, beyond the sphere's centre).
+TEST(DebugViews, DepthAtMsaaSilhouettesLiesOnTheSurface) {
+    scene::Scene s = test::blankScene(160, 160);
+    s.render.msaa = 4;
+    scene::appendModel(s.model, scene::makeSphere(1.0f, 96), glm::mat4(1));
+    s.camera = scene::lookAtCamera({0, 0, 6}, {0, 0, 0});
+    s.camera.yfov = glm::radians(30.0f);
+    const test::Rendered r = renderView(s, gpu::kDebugDepth);
+    ASSERT_FALSE(r.hdr.empty());
+    float lo = 1e30f, hi = 0;
+    size_t edges = 0;
+    for (uint32_t y = 0; y < r.hdr.height; ++y)
+        for (uint32_t x = 0; x < r.hdr.width; ++x) {
+            const float a = r.hdr.at(x, y, 3);
+            if (a <= 0) continue;
+            if (a < 1) ++edges;
+            const float depth = r.hdr.at(x, y, 0) / a;
+            lo = std::min(lo, depth);
+            hi = std::max(hi, depth);
+        }
+    EXPECT_GT(edges, 100u);
+    EXPECT_GT(lo, 5.0f - 0.01f);
+    // The mesh's rim facets reach a ring (3.75 degrees of latitude) past the true rim: depth up to 5.898; half-float
+    // texels are 1/256 apart at 4..8.
+    EXPECT_LT(hi, 5.898f + 0.01f);
+}
+
 TEST(DebugViews, DataViewsShowTheirValuesWithoutExposureOrToneCurve) {
     // A base-colour view under ACES at +2 EV: the PNG holds the base colour, sRGB-encoded (it had been the
     // colour times 4 through ACES, 0.93 for 0.5).
