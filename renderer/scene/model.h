@@ -154,6 +154,7 @@ struct Light {
     float range = 0;                // 0 = infinite
     float innerConeAngle = 0, outerConeAngle = 0.7853981633974483f;  // radians (spot)
     bool castShadows = false;
+    bool operator==(const Light&) const = default;
 };
 
 enum class Projection : uint32_t { Perspective, Orthographic };
@@ -169,6 +170,7 @@ struct Camera {
     // view): a saved scene writes them as they are, so that loading it gives this `world` bit for bit. Unset
     // for glTF cameras (the writer then derives a lookAt from `world`, within float rounding).
     std::optional<std::array<glm::vec3, 3>> lookAt;
+    bool operator==(const Camera&) const = default;
 };
 
 struct Model {

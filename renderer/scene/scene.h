@@ -37,6 +37,7 @@ struct Environment {
     // The diffuse image-based light: the baked irradiance cube, or the bake's nine SH coefficients (order 2,
     // Ramamoorthi & Hanrahan 2001), evaluated per pixel without a texture fetch.
     IrradianceSource irradiance = IrradianceSource::Cube;
+    bool operator==(const Environment&) const = default;
 };
 
 enum class ToneMapper : uint32_t { Aces = 0, KhronosNeutral = 1, Agx = 2, Reinhard = 3, None = 4 };
@@ -49,6 +50,7 @@ struct RenderSettings {
     float exposure = 0;         // EV: radiance is multiplied by 2^exposure before tone mapping (and in EXR)
     ToneMapper tonemap = ToneMapper::KhronosNeutral;
     fs::path output;            // empty: chosen by the caller (-o)
+    bool operator==(const RenderSettings&) const = default;
 };
 
 struct Scene {

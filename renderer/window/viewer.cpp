@@ -164,7 +164,13 @@ int Viewer::run() {
         checkReloads();
         if (!fatal_.empty()) return app::printError(kTool, fatal_);
         if (quit_) break;
-        if (!drawFrame(true)) continue;
+        FrameInputs inputs = frameInputs();
+        const bool render = !haveImage_ || !lastRendered_ || *lastRendered_ != inputs;
+        if (!drawFrame(render)) continue;
+        if (render) {
+            lastRendered_ = std::move(inputs);
+            ++renderedFrames_;
+        }
         lastFrame_ = now;
         if (frame_ > 0) {
             st_.stats.frameMs.push_back(dt * 1000.0f);
@@ -216,6 +222,7 @@ int Viewer::run() {
         std::sort(sorted.begin(), sorted.end());
         nlohmann::ordered_json j;
         j["frames"] = frame_;
+        j["renderedFrames"] = renderedFrames_;  // the others showed the last image again (nothing had changed)
         j["frameMs"] = {{"median", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
                         {"min", sorted.empty() ? 0.0 : sorted.front()},
                         {"max", sorted.empty() ? 0.0 : sorted.back()}};

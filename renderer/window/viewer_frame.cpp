@@ -50,6 +50,11 @@ void Viewer::takeTimings(uint32_t slot) {
     slotUsed_[slot] = false;
 }
 
+Viewer::FrameInputs Viewer::frameInputs() const {
+    return {st_.camera.camera(), st_.scene.environment, st_.scene.render, st_.scene.model.lights, st_.debugView,
+            st_.wireframe};
+}
+
 bool Viewer::drawFrame(bool renderScene) {
     if (!swapchain_->valid()) return false;
     const uint32_t slot = uint32_t(frame_ % kSlots);
@@ -211,7 +216,7 @@ bool Viewer::drawFrame(bool renderScene) {
             }
         }
     }
-    return renderScene;
+    return true;
 }
 
 Status Viewer::screenshot(const fs::path& path) {

@@ -76,7 +76,8 @@ private:
     void resetCameraFromScene();  // the camera controller from the scene's camera, also kept as fileCamera_
     Status recreateSwapchain();
     // One frame: acquire, record (scene unless renderScene is false: the last image is shown again, for
-    // progress frames during a bake), copy (or blit) into the swapchain image, UI, submit, present. False when the window cannot present now.
+    // progress frames during a bake and frames whose inputs did not change), copy (or blit) into the swapchain
+    // image, UI, submit, present. False when the window cannot present now.
     bool drawFrame(bool renderScene);
     // The renderer's byte order for this swapchain, and whether a frame goes into it as a copy (same size and
     // order) rather than a blit (scaled after a resize the device refused, or another format).
@@ -130,6 +131,22 @@ private:
     // panel.
     std::unique_ptr<vk::GpuTimer> presentTimers_[kSlots];
     bool haveImage_ = false;  // the renderer's image holds a frame (progress frames can show it again)
+    // What a frame's picture depends on besides the GPU objects: a frame whose inputs equal those of the last
+    // rendered one shows that image again instead of rendering it anew (a still view had kept lavapipe
+    // redrawing the same picture on both cores). Replacing a GPU object the frame uses (the scene upload, the
+    // environment, the pipelines) resets lastRendered_; a new renderer or size clears haveImage_.
+    struct FrameInputs {
+        scene::Camera camera;
+        scene::Environment environment;
+        scene::RenderSettings render;
+        std::vector<scene::Light> lights;
+        uint32_t debugView = 0;
+        bool wireframe = false;
+        bool operator==(const FrameInputs&) const = default;
+    };
+    FrameInputs frameInputs() const;
+    std::optional<FrameInputs> lastRendered_;
+    uint64_t renderedFrames_ = 0;  // frames that rendered the scene (--json's renderedFrames)
 
     // Input.
     std::vector<std::pair<int, int>> keys_;  // (key, mods) presses since the last frame

@@ -14,6 +14,7 @@ Result<std::unique_ptr<gpu::GpuScene>> Viewer::uploadModel(const scene::Model& m
 void Viewer::useGpuScene(std::unique_ptr<gpu::GpuScene> gpuScene) {
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));  // frames in flight may still read the old buffers
     gpuScene_ = std::move(gpuScene);
+    lastRendered_.reset();
     st_.flySpeed = std::max(st_.scene.model.bounds().radius(), 1e-3f);  // cross the model in about two seconds
     // As headless prism-render says it: a window showing the background alone says why.
     const std::string nothing = scene::nothingToDraw(st_.scene.model);
@@ -51,6 +52,7 @@ Status Viewer::loadEnvironment() {
     if (!env) return std::move(env).takeError();
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
     env_ = std::make_unique<gpu::GpuEnvironment>(std::move(*env));
+    lastRendered_.reset();
     bakedEnvironment_ = st_.scene.environment;
     return {};
 }
@@ -67,6 +69,7 @@ void Viewer::reloadShaders(Clock::time_point detected) {
     }
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
     ++reloadAttempts_;
+    lastRendered_.reset();  // a failed reload may still have replaced some pipelines
     if (Status s = renderer_->reloadShaders(o_.shaderDir); !s) {
         st_.shaderStatus = s.error();
         st_.shaderError = true;

@@ -169,6 +169,14 @@ p = j["passes"]
 assert "blit + panel" in p and "composite" in p and all(v >= 0 for v in p.values()), p
 assert abs(j["gpuMs"] - sum(p.values())) < 1e-6 * max(1.0, j["gpuMs"]), j' out.txt ||
     fail "scripted run: --json frameMs is not min <= median <= max, or passes lack the window's blit + panel, or gpuMs is not their sum: $(cat out.txt)"
+  # A frame whose inputs are those of the last rendered one shows that image again: 9 frames change the view
+  # or the size (0, 2, 3, 4, 8, 9, 12, 14, 15), a resize may take one more; the rest (H, nothing) do not render.
+  python3 -c '
+import json, sys
+t = open(sys.argv[1]).read()
+j = json.loads(t[t.index("{"):t.rindex("}") + 1])
+assert 9 <= j["renderedFrames"] <= 13, j["renderedFrames"]' out.txt ||
+    fail "scripted run: renderedFrames is not 9..13 of 18: $(cat out.txt)"
   [ "$(size_of a.png)" = 320x180 ] || fail "a.png is $(size_of a.png), expected 320x180"
   [ "$(size_of b.png)" = 256x144 ] || fail "b.png is $(size_of b.png), expected 256x144 (after the resize)"
   [ "$(size_of c.png)" = 320x180 ] || fail "c.png is $(size_of c.png), expected 320x180 (after 1x1 and back)"
@@ -179,6 +187,12 @@ assert abs(j["gpuMs"] - sum(p.values())) < 1e-6 * max(1.0, j["gpuMs"]), j' out.t
   if "$image_tool" compare win-a.png a.png --min-psnr inf >/dev/null 2>&1; then fail "the panel is not drawn over the window"; fi
   headless b.json hb.png --debug normal && same b.png hb.png
   headless c.json hc.png && same c.png hc.png
+  # A still view renders once; an orbit every frame renders every frame.
+  window_run "a still view" "$scene" --window --size 160x90 --frames 12 --json
+  grep -q '"renderedFrames":1,' out.txt || fail "a still view rendered more than once: $(cat out.txt)"
+  python3 -c 'import json; print(json.dumps([{"frame": f, "orbit": [5, 0]} for f in range(1, 12)]))' >orbit.json
+  window_run "an orbit every frame" "$scene" --window --size 160x90 --frames 12 --script orbit.json --json
+  grep -q '"renderedFrames":12,' out.txt || fail "an orbit every frame skipped frames: $(cat out.txt)"
   # The input moved the camera: the first screenshot is not the scene file's own view.
   headless "$scene" h0.png --size 320x180
   if "$image_tool" compare a.png h0.png --min-psnr 40 >/dev/null 2>&1; then fail "orbit/zoom/pan left the view unchanged"; fi
