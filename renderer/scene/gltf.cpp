@@ -130,10 +130,9 @@ Result<Camera> convertCamera(const tinygltf::Camera& c, size_t index, const glm:
         problem = first({p.yfov >= kMinCameraFovY && p.yfov < kPi ? "" : yfov,
                          outside(p.znear, kMinCameraNear, maxDistance, "perspective.znear"),
                          p.zfar == 0 ? "" : outside(p.zfar, p.znear, maxDistance, "perspective.zfar", true, "znear"),
-                         p.aspectRatio < 0 ? "negative aspectRatio"
-                         : p.aspectRatio == 0 ? ""  // absent (tinygltf reads an absent one as 0)
-                                              : outside(p.aspectRatio, kMinCameraAspect, 1.0 / kMinCameraAspect,
-                                                        "perspective.aspectRatio")});
+                         p.aspectRatio == 0 ? ""  // absent (tinygltf reads it as 0; a 0 written is refused before)
+                                            : outside(p.aspectRatio, kMinCameraAspect, 1.0 / kMinCameraAspect,
+                                                      "perspective.aspectRatio")});
         out.projection = Projection::Perspective;
         out.yfov = float(p.yfov);
         out.aspectRatio = float(p.aspectRatio);  // 0 (absent): the output image's

@@ -194,6 +194,10 @@ Status camera(const json& c, const std::string& w) {
     PRISM_TRY(child(c, "perspective", w,
                     {{"aspectRatio", Kind::Number}, {"yfov", Kind::Number, 0, true}, {"zfar", Kind::Number},
                      {"znear", Kind::Number, 0, true}}));
+    // The schema's exclusiveMinimum 0, checked here: tinygltf reads an aspectRatio of 0 as an absent one.
+    if (const auto p = c.find("perspective"); p != c.end())
+        if (const auto a = p->find("aspectRatio"); a != p->end() && !(a->get<double>() > 0))
+            return fail("%s.perspective.aspectRatio: %g is not greater than 0", w.c_str(), a->get<double>());
     return child(c, "orthographic", w,
                  {{"xmag", Kind::Number, 0, true}, {"ymag", Kind::Number, 0, true}, {"zfar", Kind::Number, 0, true},
                   {"znear", Kind::Number, 0, true}});

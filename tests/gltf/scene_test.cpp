@@ -304,6 +304,9 @@ TEST(GltfScene, CamerasOutsideTheirRangesAreErrors) {
         {with(persp, "perspective", "yfov", 1e-9), "camera 0 'lens': perspective.yfov 1e-09: expected a number in [1.75e-06, pi)"},
         {with(persp, "perspective", "aspectRatio", 1e-30),
          "camera 0 'lens': perspective.aspectRatio 1e-30: expected a number in [1e-06, 1e+06]"},
+        // tinygltf reads 0 as absent (the image's aspect): the schema's exclusive minimum is checked before it.
+        {with(persp, "perspective", "aspectRatio", 0), "cameras[0].perspective.aspectRatio: 0 is not greater than 0"},
+        {with(persp, "perspective", "aspectRatio", -1), "cameras[0].perspective.aspectRatio: -1 is not greater than 0"},
         {with(persp, "perspective", "znear", 1e-10),
          "camera 0 'lens': perspective.znear 1e-10: expected a number in [1e-06, 1e+18]"},
         {with(persp, "perspective", "znear", 1e20),
