@@ -24,6 +24,10 @@ std::string jsonErrorMessage(const std::string& exceptionWhat) {
     return what;
 }
 
+std::string floatRangeMessage(const std::string& written) {
+    return "number " + written + " is beyond single precision's range (about 3.4e38)";
+}
+
 std::string jsonPointerKey(const std::string& key) {
     std::string out;
     for (char c : key) {

@@ -12,6 +12,10 @@ namespace prism {
 // Other texts lose their bracketed id. Always one line.
 std::string jsonErrorMessage(const std::string& exceptionWhat);
 
+// A number the file writes as `written` (its JSON text) that a float cannot hold: "number 1e39 is beyond single
+// precision's range (about 3.4e38)", the same in every reader that takes floats.
+std::string floatRangeMessage(const std::string& written);
+
 // A key as a JSON pointer token (RFC 6901: "~" is written "~0" and "/" "~1").
 std::string jsonPointerKey(const std::string& key);
 

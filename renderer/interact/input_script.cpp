@@ -42,7 +42,7 @@ std::string joined(const std::vector<std::string_view>& names) {
 float number(const Json& j, const std::string& pointer) {
     if (!j.is_number()) bad(pointer, "expected number");
     const double d = j.get<double>();
-    if (!std::isfinite(float(d))) bad(pointer, "number " + j.dump() + " is beyond single precision's range (about 3.4e38)");
+    if (!std::isfinite(float(d))) bad(pointer, floatRangeMessage(j.dump()));
     return float(d);
 }
 
