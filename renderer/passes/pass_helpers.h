@@ -155,10 +155,11 @@ inline VkRect2D boundingRect(std::span<const VkRect2D> rects) {
     return {{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
 }
 
-// boundingRect, or the whole image when there is nothing (a render area must not be empty).
-inline VkRect2D unionRect(std::span<const VkRect2D> rects, uint32_t width, uint32_t height) {
+// A pass's render area over the rectangles: boundingRect, or one pixel when there is none, since a render area
+// must not be empty and a pass that draws nothing need not clear more (nothing reads outside the rectangles).
+inline VkRect2D renderAreaOver(std::span<const VkRect2D> rects) {
     const VkRect2D r = boundingRect(rects);
-    return r.extent.width == 0 ? VkRect2D{{0, 0}, {width, height}} : r;
+    return r.extent.width == 0 ? VkRect2D{{0, 0}, {1, 1}} : r;
 }
 
 // The rest of a width x height image around a rectangle inside it, as up to four non-empty bands (the rows

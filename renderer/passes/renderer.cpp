@@ -725,9 +725,16 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     // Draw order: opaque, then mask (front to back would help early-z; the order inside a class is the
     // model's), then blend back to front by the distance of each draw's bounds centre from the eye.
     const auto& draws = gs.draws();
+    // Each draw's screen rectangle (its world box projected, conservatively). A draw with an empty one lies
+    // outside the image or wholly behind the eye: the camera's passes leave it out (the shadow pass keeps every
+    // caster, since one outside the view may shadow what is in it).
+    std::vector<VkRect2D> onScreen(draws.size());
+    for (uint32_t i = 0; i < draws.size(); ++i)
+        onScreen[i] = screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_);
     std::vector<uint32_t> opaque, blend;
     for (uint32_t i = 0; i < draws.size(); ++i)
-        (draws[i].alphaMode == scene::AlphaMode::Blend ? blend : opaque).push_back(i);
+        if (onScreen[i].extent.width > 0 && onScreen[i].extent.height > 0)
+            (draws[i].alphaMode == scene::AlphaMode::Blend ? blend : opaque).push_back(i);
     std::stable_sort(opaque.begin(), opaque.end(), [&](uint32_t a, uint32_t b) {
         return draws[a].alphaMode < draws[b].alphaMode;
     });
@@ -805,11 +812,11 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     // Which path is faster depends on the triangles per covered pixel and on the materials (config.h's path
     // costs); the draws' screen rectangles bound the covered pixels.
     std::vector<VkRect2D> visRects;
-    for (uint32_t i : opaque) visRects.push_back(screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_));
+    for (uint32_t i : opaque) visRects.push_back(onScreen[i]);
     // What any draw can cover. Outside it the image holds the clear (transparent black), which the composite
     // does not read: only the background goes there. The forward pass clears and draws inside it alone.
     std::vector<VkRect2D> drawnRects = visRects;
-    for (uint32_t i : blend) drawnRects.push_back(screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_));
+    for (uint32_t i : blend) drawnRects.push_back(onScreen[i]);
     const VkRect2D drawn = boundingRect(drawnRects);
     const bool visAllowed =
         visSupported_ && gs.hasTexelViews() && !debug && blend.empty() && visTriangles <= kMaxVisTriangles;
@@ -859,7 +866,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // the background is composited later
         const VkRenderingAttachmentInfo da = depthAttachment(depth_.view(), VK_ATTACHMENT_STORE_OP_DONT_CARE);
         VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
-        ri.renderArea = unionRect(drawnRects, width_, height_);
+        ri.renderArea = renderAreaOver(drawnRects);
 
         timer.begin(cmd, "forward");
         vkCmdBeginRendering(cmd, &ri);

@@ -71,7 +71,7 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::G
     // Only the draws' rectangles are cleared and drawn: classify and shade read nothing outside them, and
     // nothing else reads these images (on lavapipe the clear of a 1280x720 frame's 4 samples costs ~3 ms).
     VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
-    ri.renderArea = unionRect(rects, width_, height_);
+    ri.renderArea = renderAreaOver(rects);
     vkCmdBeginRendering(cmd, &ri);
     setViewport(cmd, width_, height_);
     vkCmdSetScissor(cmd, 0, 1, &ri.renderArea);

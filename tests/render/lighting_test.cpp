@@ -1,7 +1,7 @@
 // Lights, shadows and alpha modes against what they must produce: a blocker's shadow is dark where the
 // geometry says and lit (to the analytic value) outside it, for a directional and a spot light; the spot cone
 // and the KHR range window follow their formulas; BLEND layers composite in depth order whatever the model
-// order; MASK cuts at the cutoff.
+// order; MASK cuts at the cutoff; a draw outside the view is not drawn but shadows what is in it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -71,6 +71,42 @@ TEST(Shadows, DirectionalBlockerCastsItsShadowWhereTheLightSays) {
     // shadow's near edge (x = 1.5 - 0.5/cos45 ... ) inward; check a point 0.4 inside the near edge.
     const glm::vec2 nearEdgeInside = floorPixel(s.camera, {1.5f - 0.5f * std::sqrt(2.0f) + 0.15f, 0, 0}, 256);
     EXPECT_LT(redAt(r.hdr, nearEdgeInside), 0.1f * lit);
+}
+
+// A draw outside the camera's view is left out of the camera's passes, on both shading paths, but still casts
+// its shadow into the view; a view with nothing in it draws nothing and shows the background.
+TEST(Culling, DrawsOutsideTheViewAreSkippedYetCastTheirShadows) {
+    scene::Scene s = test::blankScene(128, 128);
+    scene::appendModel(s.model, scene::makePlane(8.0f, lambert(0.5f)), glm::mat4(1));
+    // The blocker spans x in [-2.5, -1.5], outside the view's |x| < 1; the light at 45 degrees in x puts its
+    // shadow's centre at x = 0, the image's centre.
+    scene::appendModel(s.model, scene::makeSphere(0.5f, 24, lambert(0.5f)), glm::translate(glm::mat4(1), {-2, 2, 0}));
+    scene::Light light = test::shadowedSun({1, -1, 0}, 2.0f);
+    s.model.lights.push_back(light);
+    s.camera = topDown(1.0f);
+    const float lit = 0.5f / kPi * light.intensity * std::sqrt(0.5f);
+    for (passes::ShadingPath path : {passes::ShadingPath::Forward, passes::ShadingPath::Visibility}) {
+        passes::RenderOptions ro;
+        ro.path = path;
+        test::Rendered r = test::renderScene(s, false, ro);
+        ASSERT_FALSE(r.hdr.empty());
+        EXPECT_EQ(r.output.drawCalls, 1u) << "the blocker outside the view was drawn";
+        EXPECT_LT(redAt(r.hdr, floorPixel(s.camera, {0, 0, 0}, 128)), 0.02f * lit) << "its shadow is missing";
+        EXPECT_NEAR(redAt(r.hdr, floorPixel(s.camera, {0, 0, 0.9f}, 128)), lit, 0.01f * lit);
+    }
+    // Nothing in view: the camera looks up, away from both.
+    s.camera = scene::lookAtCamera({0, 10, 0}, {0, 20, 0}, {0, 0, -1});
+    for (passes::ShadingPath path : {passes::ShadingPath::Forward, passes::ShadingPath::Visibility}) {
+        passes::RenderOptions ro;
+        ro.path = path;
+        test::Rendered r = test::renderScene(s, false, ro);
+        ASSERT_FALSE(r.hdr.empty());
+        EXPECT_EQ(r.output.drawCalls, 0u);
+        float maxAlpha = 0;
+        for (uint32_t y = 0; y < 128; ++y)
+            for (uint32_t x = 0; x < 128; ++x) maxAlpha = std::max(maxAlpha, r.hdr.at(x, y, 3));
+        EXPECT_EQ(maxAlpha, 0.0f) << "geometry in an image of the transparent background alone";
+    }
 }
 
 TEST(Shadows, SpotLightConeAndBlocker) {
