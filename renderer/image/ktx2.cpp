@@ -539,7 +539,11 @@ Result<Ktx2Texture> decodeKtx2(std::span<const uint8_t> b, const std::string& na
     if (b.size() < indexEnd) return fail("%s: truncated KTX2 level index", file);
     if (dfdLength < 28 || uint64_t(dfdOffset) + dfdLength > b.size() || get32(b, dfdOffset) != dfdLength)
         return fail("%s: corrupt KTX2 data format descriptor", file);
-    if (uint64_t(kvdOffset) + kvdLength > b.size()) return fail("%s: corrupt KTX2 key/value data", file);
+    if (uint64_t(kvdOffset) + kvdLength > b.size() || (kvdLength == 0 && kvdOffset != 0))
+        return fail("%s: corrupt KTX2 key/value data", file);
+    // Scheme 0 has no supercompression global data, and an absent block has offset 0 (KTX2 3.7).
+    if (get64(b, 64) != 0 || get64(b, 72) != 0)
+        return fail("%s: corrupt KTX2 file (supercompression global data in a file that is not supercompressed)", file);
     // The file's order: header, level index, descriptor, key/value data, then the levels. Data that overlaps what
     // comes before it (a level at offset 0, inside the header) is corrupt, not texels.
     if (dfdOffset < indexEnd || (kvdLength && kvdOffset < uint64_t(dfdOffset) + dfdLength))

@@ -282,6 +282,24 @@ TEST(Ktx2, LevelsInsideTheHeaderAndOneSliceDepthAreRefused) {
     }
 }
 
+// The header's optional blocks: a key/value block of length 0 has offset 0, and a file that is not supercompressed
+// has no supercompression global data (KTX2 3.7); a reader had taken either.
+TEST(Ktx2, AbsentBlocksWithAnOffsetOrGlobalDataAreRefused) {
+    const Ktx2Texture t = makeTexture(VK_FORMAT_R16G16B16A16_SFLOAT, 8, 0, 6, false);
+    auto bytes = encodeKtx2(t, "good.ktx2");
+    ASSERT_TRUE(bytes) << bytes.error();
+    const std::string sgd = "g.ktx2: corrupt KTX2 file (supercompression global data in a file that is not supercompressed)";
+    for (const size_t at : {size_t(64), size_t(72)}) {  // sgdByteOffset, sgdByteLength
+        std::vector<uint8_t> g = *bytes;
+        g[at] = 16;
+        EXPECT_EQ(decodeKtx2(g, "g.ktx2").error(), sgd) << at;
+    }
+    std::vector<uint8_t> kvd = *bytes;
+    std::memset(kvd.data() + 56, 0, 8);  // no key/value data...
+    kvd[56] = 200;                       // ...at an offset
+    EXPECT_EQ(decodeKtx2(kvd, "k.ktx2").error(), "k.ktx2: corrupt KTX2 key/value data");
+}
+
 // A wrong length in the level index names the field and its value: a bad uncompressedByteLength had been reported
 // as "level 0 has 3072 bytes, expected 3072". Then the texture scan for NaN and Inf, by format.
 TEST(Ktx2, LevelLengthErrorsNameTheField) {
