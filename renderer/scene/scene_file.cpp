@@ -542,16 +542,36 @@ void parseLights(Reader& r, const Json& j, const std::string& ptr, std::vector<L
     }
 }
 
+// The glTF camera that "gltf" (a name or an index, at JSON pointer `gp`) picks from the models' cameras.
+Camera pickGltfCamera(const Json& g, const std::string& gp, const Model& model, Reader& r) {
+    std::string names;
+    for (const Camera& cam : model.cameras) names += (names.empty() ? "" : ", ") + ("'" + cam.name + "'");
+    const std::string have = model.cameras.empty() ? "the models have no cameras"
+                                                   : "the models have " + std::to_string(model.cameras.size()) +
+                                                         ": " + names;
+    if (g.is_string()) {
+        const std::string name = g.get<std::string>();
+        size_t named = 0;
+        const int64_t found = findCamera(model, name, &named);
+        if (found < 0) bad(gp, "no camera named '" + name + "' (" + have + ")");
+        if (named > 1)
+            r.warn(gp, std::to_string(named) + " cameras are named '" + name + "': using the first, index " +
+                           std::to_string(found));
+        return model.cameras[size_t(found)];
+    }
+    if (!Reader::isInteger(g)) bad(gp, "expected string (a camera name) or integer (an index)");
+    const int64_t index = Reader::asInteger(g);
+    if (index < 0 || size_t(index) >= model.cameras.size()) bad(gp, "no camera " + std::to_string(index) + " (" + have + ")");
+    return model.cameras[size_t(index)];
+}
+
 // The camera, after the models (placements default to their bounds, "gltf" picks one of their cameras).
 Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model& model, float aspect) {
     Reader::expectObject(j, ptr);
     const Json* typeJson = Reader::find(j, "type");
     const std::string type =
         typeJson ? Reader::choice(*typeJson, ptr + "/type", {"perspective", "orthographic"}) : "perspective";
-    const bool ortho = type == "orthographic";
-    Keys allowed = kCameraKeys;  // the other projection's parameter counts as unknown
-    allowed.erase(std::find(allowed.begin(), allowed.end(), ortho ? "fovY" : "ymag"));
-    r.checkKeys(j, ptr, allowed, kCameraKeys, ortho ? "an orthographic camera" : "a perspective camera");
+    bool ortho = type == "orthographic";
 
     std::vector<std::string_view> placements;
     for (const char* k : {"lookAt", "orbit", "gltf"})
@@ -561,34 +581,19 @@ Camera parseCamera(Reader& r, const Json& j, const std::string& ptr, const Model
     const Bounds bounds = model.bounds();
     const glm::vec3 centre = bounds.empty() ? glm::vec3(0) : bounds.center();
     const float radius = bounds.empty() || bounds.radius() <= 0 ? 1.0f : bounds.radius();
+
+    Camera c;
+    const Json* g = Reader::find(j, "gltf");
+    if (g) c = pickGltfCamera(*g, ptr + "/gltf", model, r);
+    // Without "type", a glTF camera keeps its own projection, and its parameter is the one that may be overridden.
+    if (g && !typeJson) ortho = c.projection == Projection::Orthographic;
+    Keys allowed = kCameraKeys;  // the other projection's parameter counts as unknown
+    allowed.erase(std::find(allowed.begin(), allowed.end(), ortho ? "fovY" : "ymag"));
+    r.checkKeys(j, ptr, allowed, kCameraKeys, ortho ? "an orthographic camera" : "a perspective camera");
     const float fovDeg = Reader::number(j, ptr, "fovY", kDefaultFovYDeg, Range{kMinCameraFovYDeg, 180, false, true});
     const float yfov = glm::radians(fovDeg);
 
-    Camera c;
-    if (const Json* g = Reader::find(j, "gltf")) {
-        const std::string gp = ptr + "/gltf";
-        std::string names;
-        for (const Camera& cam : model.cameras) names += (names.empty() ? "" : ", ") + ("'" + cam.name + "'");
-        const std::string have = model.cameras.empty() ? "the models have no cameras"
-                                                       : "the models have " + std::to_string(model.cameras.size()) +
-                                                             ": " + names;
-        if (g->is_string()) {
-            const std::string name = g->get<std::string>();
-            size_t named = 0;
-            const int64_t found = findCamera(model, name, &named);
-            if (found < 0) bad(gp, "no camera named '" + name + "' (" + have + ")");
-            if (named > 1)
-                r.warn(gp, std::to_string(named) + " cameras are named '" + name + "': using the first, index " +
-                               std::to_string(found));
-            c = model.cameras[size_t(found)];
-        } else if (Reader::isInteger(*g)) {
-            const int64_t index = Reader::asInteger(*g);
-            if (index < 0 || size_t(index) >= model.cameras.size())
-                bad(gp, "no camera " + std::to_string(index) + " (" + have + ")");
-            c = model.cameras[size_t(index)];
-        } else {
-            bad(gp, "expected string (a camera name) or integer (an index)");
-        }
+    if (g) {
         // The keys given beside "gltf" override the glTF camera's projection.
         if (typeJson) c.projection = ortho ? Projection::Orthographic : Projection::Perspective;
         if (Reader::find(j, "fovY")) c.yfov = yfov;

@@ -339,6 +339,49 @@ TEST(SceneFile, GltfCamerasByNameOrIndexWithOverrides) {
     EXPECT_FLOAT_EQ(byIndex.camera.znear, 0.25f);
 }
 
+// Without "type", the parameter beside "gltf" is the glTF camera's own projection's: an orthographic camera's ymag
+// takes effect (it had been ignored with a warning that called the camera perspective) and fovY is the key of the
+// other projection; with "type", the projection switches and takes its parameter.
+TEST(SceneFile, GltfCameraOverridesFollowItsOwnProjection) {
+    ScratchDir dir;
+    dir.write("m.glb", "x");
+    FakeGltf fake;
+    fake.sideOrthographic = true;
+    auto load = [&](const std::string& camera) {
+        const fs::path f = dir.write("scene.json", R"({"models": [{"gltf": "m.glb"}], "camera": )" + camera + "}");
+        auto s = loadScene(f, fake.options());
+        EXPECT_TRUE(s.ok()) << s.error();
+        return s.ok() ? std::move(*s) : Scene{};
+    };
+    {
+        LogCapture log;
+        const Scene s = load(R"({"gltf": "side", "ymag": 3})");
+        EXPECT_EQ(s.camera.projection, Projection::Orthographic);
+        EXPECT_FLOAT_EQ(s.camera.ymag, 3.0f);
+        EXPECT_TRUE(log.messages.empty()) << log.messages[0];
+    }
+    {
+        LogCapture log;
+        const Scene s = load(R"({"gltf": "side", "fovY": 20})");
+        EXPECT_EQ(s.camera.projection, Projection::Orthographic);
+        EXPECT_FLOAT_EQ(s.camera.ymag, 2.0f);
+        ASSERT_EQ(log.messages.size(), 1u);
+        EXPECT_EQ(log.messages[0], (dir.path() / "scene.json").string() +
+                                       ": /camera/fovY: does not apply to an orthographic camera; ignored");
+    }
+    {
+        LogCapture log;
+        const Scene s = load(R"({"gltf": "front", "ymag": 3})");
+        EXPECT_EQ(s.camera.projection, Projection::Perspective);
+        ASSERT_EQ(log.messages.size(), 1u);
+        EXPECT_EQ(log.messages[0], (dir.path() / "scene.json").string() +
+                                       ": /camera/ymag: does not apply to a perspective camera; ignored");
+    }
+    const Scene switched = load(R"({"gltf": "side", "type": "perspective", "fovY": 20})");
+    EXPECT_EQ(switched.camera.projection, Projection::Perspective);
+    EXPECT_NEAR(switched.camera.yfov, glm::radians(20.0f), kEps);
+}
+
 TEST(SceneFile, LightsConvertDegreesAndKeepUnits) {
     const Scene s = mustParse(R"({"lights": [
       {"type": "spot", "position": [1, 2, 3], "direction": [0, -2, 0], "intensity": 800, "range": 12,

@@ -64,6 +64,7 @@ private:
 struct FakeGltf {
     std::vector<fs::path> calls;
     float sideAspect = 0;  // the "side" camera's aspectRatio (0: the image's)
+    bool sideOrthographic = false;  // "side" orthographic, ymag 2, instead of perspective
     LoadOptions options() {
         LoadOptions o;
         o.importModel = [this](const fs::path& path) -> Result<Model> {
@@ -76,6 +77,12 @@ struct FakeGltf {
             Camera side = front;
             side.name = "side";
             side.aspectRatio = sideAspect;
+            if (sideOrthographic) {
+                side.projection = Projection::Orthographic;
+                side.ymag = 2.0f;
+                side.xmag = 2.0f;
+                side.zfar = 100.0f;
+            }
             side.world = glm::mat4(glm::vec4(0, 0, -1, 0), glm::vec4(0, 1, 0, 0), glm::vec4(1, 0, 0, 0),
                                    glm::vec4(5, 0, 0, 1));
             m.cameras = {front, side};
