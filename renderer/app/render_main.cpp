@@ -235,6 +235,9 @@ int run(const Options& o, Clock::time_point start) {
         return app::printError(tool, "--exr-layers needs an .exr output", app::kExitUsage);
     if (o.exrFloat && format != image::FileFormat::Exr)
         return app::printError(tool, "--exr-float needs an .exr output", app::kExitUsage);
+    // The overlay is drawn over the tone-mapped image; an EXR holds radiance, which it had left unchanged in silence.
+    if (o.wireframe && format != image::FileFormat::Png)
+        return app::printError(tool, "--wireframe needs a .png output", app::kExitUsage);
     {
         const fs::path dir = output.has_parent_path() ? output.parent_path() : fs::path(".");
         std::error_code ec;
@@ -462,7 +465,7 @@ int main(int argc, char** argv) {
     app.add_option("--shader-dir", o.shaderDir, "--window: GLSL folder to hot-reload from (default: "
                                                 "$PRISM_SHADER_DIR, else this build's shaders/)")
         ->check(app::nonEmpty());
-    app.add_flag("--wireframe", o.wireframe, "Draw every triangle edge over the image (as the window's overlay)");
+    app.add_flag("--wireframe", o.wireframe, "Draw every triangle edge over the PNG (as the window's overlay)");
     app.add_flag("--no-vsync", o.noVsync, "--window: present without waiting for vertical blank");
     app.add_flag("--no-shadow-cache", o.noShadowCache,
                  "Render the shadow maps every frame, even when the view, lights and scene are unchanged (benchmarks)");

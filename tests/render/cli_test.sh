@@ -326,6 +326,8 @@ expect_error 1 "--screenshot $long.png: cannot write: File name too long" - -- "
 expect_error 1 "--screenshot no/such/dir/s.png: cannot write: No such file or directory" - -- "$scene" --window \
   --screenshot no/such/dir/s.png
 expect_error 2 "--exr-float needs an .exr output" out.png -- "$scene" -o out.png --exr-float
+# The overlay is drawn over the PNG: with an EXR it had been accepted and changed nothing.
+expect_error 2 "--wireframe needs a .png output" out.exr -- "$scene" -o out.exr --wireframe
 expect_error 2 "--debug" out.png -- "$scene" -o out.png --debug sepia
 # The window's own input errors come before any window opens (no display needed).
 printf '[{"frame": 1, "orbt": [1, 2]}]' > bad-script.json
