@@ -206,12 +206,8 @@ uint64_t clampBadPixels(Image& image) {
         bool pixelBad = false;
         for (uint32_t k = 0; k < c && i + k < image.pixels.size(); ++k) {
             float& v = image.pixels[i + k];
-            // !(v >= 0) catches NaN as well as negatives.
-            if (!(v >= 0.0f) || std::isinf(v)) {
-                v = 0.0f;
-                pixelBad = true;
-            } else if (v > kMaxPixelValue) {
-                v = kMaxPixelValue;
+            if (isBadSample(v)) {
+                v = std::isfinite(v) && v > 0.0f ? kMaxPixelValue : 0.0f;  // a huge sample: the largest kept
                 pixelBad = true;
             }
         }

@@ -136,6 +136,9 @@ inline constexpr float kMaxPixelValue = 1e20f;
 // What clampBadPixels does, for the warnings that count them.
 inline constexpr const char* kBadPixelRule = "NaN/Inf/negative clamped to 0, above 1e20 to 1e20";
 
+// A sample clampBadPixels changes: NaN, +-Inf, negative, or above kMaxPixelValue (!(v >= 0) catches NaN too).
+inline bool isBadSample(float v) { return !(v >= 0.0f) || v > kMaxPixelValue; }
+
 // Sets NaN, +-Inf and negative samples to 0 and those above kMaxPixelValue to it; returns how many pixels had
 // at least one such sample.
 uint64_t clampBadPixels(Image& image);

@@ -137,13 +137,15 @@ j = json.load(open(sys.argv[1]))
 assert j["channels"] == 7 and j["channelNames"] == ["R", "G", "B", "A", "N.X", "Z", "albedo.R"], j["channelNames"]
 z = j["stats"][5]
 assert z["name"] == "Z" and z["min"] == 3 and z["max"] == 7 and z["mean"] == 5, z
-assert j["stats"][4]["min"] == -1 and j["badPixels"] == 0 and j["negativePixels"] == 1, j
+# N.X = -1 is a negative sample: a bad pixel to a bake, which clamps it, though not a NaN or Inf.
+assert j["stats"][4]["min"] == -1 and j["badPixels"] == 1 and j["nonFinitePixels"] == 0 and j["negativePixels"] == 1, j
 PY
 expect_ok info layers.exr
 grep -q "^  Z: min 3 max 7 mean 5" out.txt || fail "info layers.exr: no Z: $(cat out.txt)"
 grep -q "^  albedo.R: min 0.5 max 0.5" out.txt || fail "info layers.exr: no albedo.R: $(cat out.txt)"
-# Finite values beyond 1e20 are the file's (an --exr-float render at --exposure 64 holds them): not "bad
-# pixels" clamped to 1e20; only NaN and Inf are bad, and no warning.
+# Finite values beyond 1e20 are the file's (an --exr-float render at --exposure 64 holds them): info shows them
+# as they are, without a warning, and counts them, as the NaN, the Inf and the negative sample, among the pixels a
+# bake would clamp (badPixels, the count of the bake's warning), the NaN and Inf ones apart.
 write_exr big.exr 3 1 R=2.7e20,1,nan G=1,inf,1 B=1,1,-2
 expect_ok info big.exr --json
 [ ! -s err.txt ] || fail "info big.exr warned: $(cat err.txt)"
@@ -153,10 +155,11 @@ j = json.load(open(sys.argv[1]))
 r, g, b = j["stats"][:3]
 assert abs(r["max"] - 2.7e20) < 1e14 and r["nonFinite"] == 1 and r["mean"] > 1e20, r
 assert g["max"] == 1 and g["nonFinite"] == 1 and b["min"] == -2, (g, b)
-assert j["badPixels"] == 2 and j["negativePixels"] == 1, j
+assert j["badPixels"] == 3 and j["nonFinitePixels"] == 2 and j["negativePixels"] == 1, j
 PY
 expect_ok info big.exr
-grep -q "^  bad pixels (NaN/Inf): 2" out.txt && grep -q "^  R: min 1 max 2.7e+20" out.txt ||
+grep -q "^  bad pixels (NaN/Inf/negative clamped to 0, above 1e20 to 1e20 when a bake or a render reads it): 3" out.txt &&
+  grep -q "^  pixels with a NaN or Inf sample: 2" out.txt && grep -q "^  R: min 1 max 2.7e+20" out.txt ||
   fail "info big.exr: $(cat out.txt)"
 
 # --- compare ---
@@ -221,7 +224,7 @@ for out in kept.exr kept.ktx2; do
   else expect_ok convert bad.exr $out --format R32G32B32A32_SFLOAT; fi
   [ ! -s err.txt ] || fail "convert bad.exr $out warned: $(cat err.txt)"
   expect_ok info $out --json
-  python3 -c 'import json, sys; j = json.load(open("out.txt")); assert j["badPixels"] == 1 and j["negativePixels"] == 1, j' ||
+  python3 -c 'import json, sys; j = json.load(open("out.txt")); assert j["badPixels"] == 2 and j["nonFinitePixels"] == 1 and j["negativePixels"] == 1, j' ||
     fail "convert bad.exr $out did not keep the NaN and the negative sample: $(cat out.txt)"
 done
 expect_ok convert bad.exr clamped.ktx2 --format B10G11R11_UFLOAT_PACK32

@@ -100,17 +100,20 @@ int info(const std::string& path, bool json) {
     const size_t pixels = size_t(width) * height;
     std::vector<ChannelStats> stats;
     for (size_t c = 0; c < names.size(); ++c) stats.push_back(statistics(names[c], planes[c], pixels, stride));
-    // Pixels with a NaN or Inf sample (bad in any image), and with a negative one (legal in a float file, as
-    // below-black colour or a signed normal; reported apart).
-    uint64_t badPixels = 0, negativePixels = 0;
+    // Pixels a bake or a render clamps when it reads the file (image::isBadSample: the count their warnings and
+    // ibl.json's badPixels give), and of those the ones with a NaN or Inf sample (bad in any image) and with a
+    // negative one (legal in a float file, as below-black colour or a signed normal). The statistics are of the
+    // file's own values.
+    uint64_t badPixels = 0, nonFinitePixels = 0, negativePixels = 0;
     for (size_t p = 0; p < pixels; ++p) {
-        bool bad = false, negative = false;
+        bool bad = false, nonFinite = false, negative = false;
         for (size_t c = 0; c < planes.size(); ++c) {
             const float v = planes[c][p * stride];
-            bad |= !std::isfinite(v);
+            bad |= image::isBadSample(v);
+            nonFinite |= !std::isfinite(v);
             negative |= v < 0.0f;
         }
-        badPixels += bad, negativePixels += negative;
+        badPixels += bad, nonFinitePixels += nonFinite, negativePixels += negative;
     }
     if (json) {
         nlohmann::json j;
@@ -123,6 +126,7 @@ int info(const std::string& path, bool json) {
         j["sourceBits"] = sourceBits;
         j["sourceFloat"] = sourceFloat;
         j["badPixels"] = badPixels;
+        j["nonFinitePixels"] = nonFinitePixels;
         j["negativePixels"] = negativePixels;
         // min, max and mean of the finite samples (null when there are none).
         for (const ChannelStats& s : stats)
@@ -143,7 +147,9 @@ int info(const std::string& path, bool json) {
     if (texture)
         std::printf("  KTX2 %s: %u levels, %u faces, %u layers (statistics of level 0, layer 0, face 0)\n",
                     formatName(texture->format), texture->levelCount(), texture->faces, texture->layers);
-    std::printf("  bad pixels (NaN/Inf): %llu\n", (unsigned long long)badPixels);
+    std::printf("  bad pixels (%s when a bake or a render reads it): %llu\n", image::kBadPixelRule,
+                (unsigned long long)badPixels);
+    if (nonFinitePixels) std::printf("  pixels with a NaN or Inf sample: %llu\n", (unsigned long long)nonFinitePixels);
     if (negativePixels) std::printf("  pixels with a negative sample: %llu\n", (unsigned long long)negativePixels);
     for (const ChannelStats& s : stats) {
         std::printf("  %s: min %g max %g mean %g", log::printable(s.name).c_str(), s.min, s.max, s.mean);
