@@ -85,6 +85,10 @@ expect_ok convert good.hdr good.ktx2 --format E5B9G9R9_UFLOAT_PACK32 --mips
 expect_ok info good.ktx2 --json
 grep -q '"levels": 2' out.txt || fail "info good.ktx2: expected 2 levels: $(cat out.txt)"
 grep -q '"vkFormat": "E5B9G9R9_UFLOAT_PACK32"' out.txt || fail "info good.ktx2: format missing: $(cat out.txt)"
+# Not an array (layerCount 0): one layer, as convert --layer counts them (info had said 0 layers).
+grep -q '"layers": 1' out.txt && grep -q '"array": false' out.txt || fail "info good.ktx2: expected 1 layer, no array: $(cat out.txt)"
+expect_ok info good.ktx2
+grep -q "^  KTX2 E5B9G9R9_UFLOAT_PACK32: 2 levels, 1 face, 1 layer (statistics" out.txt || fail "info good.ktx2: $(cat out.txt)"
 expect_ok convert good.ktx2 back.hdr
 grep -q "^prism-image: warning: good.ktx2 holds 2 level(s), 1 layer(s) and 1 face(s): converting level 0" err.txt ||
   fail "convert of a mip chain did not say which level it wrote: $(cat err.txt)"

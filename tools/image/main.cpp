@@ -136,7 +136,9 @@ int info(const std::string& path, bool json) {
             j["vkFormat"] = formatName(texture->format);
             j["levels"] = texture->levelCount();
             j["faces"] = texture->faces;
-            j["layers"] = texture->layers;
+            // KTX2's layerCount 0 is a texture that is not an array: one layer, as convert --layer counts them.
+            j["layers"] = std::max(texture->layers, 1u);
+            j["array"] = texture->layers > 0;
         }
         // A channel name need not be UTF-8: replaced, not an exception.
         std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
@@ -144,9 +146,12 @@ int info(const std::string& path, bool json) {
     }
     std::printf("%s: %s, %ux%u, %zu channels, %u-bit %s\n", path.c_str(), formatName(format), width, height,
                 names.size(), sourceBits, sourceFloat ? "float" : "integer");
-    if (texture)
-        std::printf("  KTX2 %s: %u levels, %u faces, %u layers (statistics of level 0, layer 0, face 0)\n",
-                    formatName(texture->format), texture->levelCount(), texture->faces, texture->layers);
+    if (texture) {
+        auto count = [](uint32_t n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); };
+        std::printf("  KTX2 %s: %s, %s, %s%s (statistics of level 0, layer 0, face 0)\n", formatName(texture->format),
+                    count(texture->levelCount(), "level").c_str(), count(texture->faces, "face").c_str(),
+                    count(std::max(texture->layers, 1u), "layer").c_str(), texture->layers > 0 ? ", an array" : "");
+    }
     std::printf("  bad pixels (%s when a bake or a render reads it): %llu\n", image::kBadPixelRule,
                 (unsigned long long)badPixels);
     if (nonFinitePixels) std::printf("  pixels with a NaN or Inf sample: %llu\n", (unsigned long long)nonFinitePixels);
