@@ -183,8 +183,10 @@ Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes) {
     return writeFileAtomic(path, std::span(&bytes, 1));
 }
 
-Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces) {
-    AtomicFile file(path);
+namespace {
+
+Status writePieces(AtomicFile& file, std::span<const std::span<const uint8_t>> pieces) {
+    const fs::path& path = file.target();
     FILE* f = std::fopen(file.tempPath().c_str(), "wb");
     if (!f) {
         const int err = errno;
@@ -197,6 +199,16 @@ Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uin
     const std::string why = ok ? "" : osError();
     std::fclose(f);
     if (!ok) return fail("%s: write failed: %s", path.c_str(), why.c_str());
+    return {};
+}
+
+}  // namespace
+
+Status writeStaged(AtomicFile& file, std::span<const uint8_t> bytes) { return writePieces(file, std::span(&bytes, 1)); }
+
+Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces) {
+    AtomicFile file(path);
+    PRISM_TRY(writePieces(file, pieces));
     return file.commit();
 }
 

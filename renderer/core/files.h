@@ -70,6 +70,9 @@ void removeStaleTemporaries(const fs::path& target, const std::string& tag);
 bool nameFits(const fs::path& dir, const std::string& name);
 
 // Writes bytes to path atomically; or the pieces, one after another.
+// Writes `bytes` into the temporary of `file` without committing it: the caller renames it into place later, as
+// the bake does with a preview outside its directory once the directory is in.
+Status writeStaged(AtomicFile& file, std::span<const uint8_t> bytes);
 Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes);
 Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces);
 

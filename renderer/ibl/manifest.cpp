@@ -13,6 +13,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "core/files.h"
@@ -550,14 +551,16 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     files.push_back(kManifestFile);
     std::sort(files.begin(), files.end());
 
-    bool previewOutside = false;
+    // A preview outside DIR is written beside it now but renamed into place only once the new DIR is: a signal
+    // or an error before that removes it and leaves the old preview with the old bake (it had been renamed in
+    // first, so that a SIGTERM during the swap left the old bake beside the new bake's preview).
+    std::optional<AtomicFile> previewOutside;
     if (!info.preview.empty() && !previewInside) {
-        PRISM_TRY(writePreview(info.preview, r));
-        previewOutside = true;
+        auto png = encodePreview(info.preview, r);
+        if (!png) return std::move(png).takeError();
+        previewOutside.emplace(info.preview);
+        PRISM_TRY(writeStaged(*previewOutside, *png));
     }
-    auto dropPreview = [&] {
-        if (previewOutside) fs::remove(previewFile, ec);
-    };
 
     // The new DIR and its files keep the old DIR's owner, as a replaced file does (root re-baking a user's DIR
     // had made it root's, which the user could then not bake into again).
@@ -589,16 +592,13 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
         if (hadOld) {
             fs::remove_all(old, ec);
             fs::rename(dir, old, ec);
-            if (ec) {
-                dropPreview();
+            if (ec)
                 return fail("%s: cannot replace the existing directory: %s", out.c_str(), ec.message().c_str());
-            }
         }
         fs::rename(tmp, dir, ec);
         if (ec) {
             const std::string why = ec.message();
             if (hadOld) fs::rename(old, dir, ec);
-            dropPreview();
             return fail("%s: cannot move the new output into place: %s", out.c_str(), why.c_str());
         }
         cleanup.release();
@@ -609,7 +609,10 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     }
     // A bake killed between its two renames left the old files as DIR.old-PID; removed once a new DIR is in.
     removeStaleTemporaries(dir, ".old-");
-    if (previewOutside) files.push_back(info.preview.string());
+    if (previewOutside) {
+        PRISM_TRY(previewOutside->commit());
+        files.push_back(info.preview.string());
+    }
     return files;
 }
 

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/files.h"
+#include "image/codecs.h"
+
 namespace prism::ibl {
 
 namespace {
@@ -117,11 +120,17 @@ image::Image previewImage(const BakeResult& r) {
     return sheet;
 }
 
-Status writePreview(const fs::path& path, const BakeResult& r) {
+Result<std::vector<uint8_t>> encodePreview(const fs::path& path, const BakeResult& r) {
     if (r.specular.levels.empty() && r.lut.empty()) return fail("%s: nothing to preview", path.c_str());
     if (image::formatFromExtension(path) != image::FileFormat::Png)
         return fail("%s: the preview is a PNG (give a .png name)", path.c_str());
-    return image::writePng(path, previewImage(r));
+    return image::detail::encodePng(previewImage(r), {}, path.string());
+}
+
+Status writePreview(const fs::path& path, const BakeResult& r) {
+    auto bytes = encodePreview(path, r);
+    if (!bytes) return std::move(bytes).takeError();
+    return writeFileAtomic(path, *bytes);
 }
 
 }  // namespace prism::ibl

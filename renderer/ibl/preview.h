@@ -22,6 +22,8 @@ inline constexpr uint32_t kPreviewMaxCell = 256;  // cells of bigger cubes are n
 image::Image previewImage(const BakeResult& result);
 // Its size for a bake, without making it: {width, height}.
 std::pair<uint32_t, uint32_t> previewSize(const BakeResult& result);
+// The sheet as PNG bytes, named `path` in its errors (which must end in .png).
+Result<std::vector<uint8_t>> encodePreview(const fs::path& path, const BakeResult& result);
 Status writePreview(const fs::path& path, const BakeResult& result);
 
 }  // namespace prism::ibl

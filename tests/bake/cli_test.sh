@@ -405,6 +405,24 @@ for f in ("specular.ktx2", "irradiance.ktx2", "brdf_lut.ktx2"):
     [ -z "$(leftovers 'shared/rootbake.tmp-*')" ] || fail "nobody's refused bake left a temporary"
   fi
 
+  # A preview outside DIR is renamed into place after DIR is: a SIGTERM the moment it is replaced finds the new
+  # bake in DIR (the preview had gone in first, and such a signal left the old bake beside the new one's preview).
+  expect_ok small.hdr --out pvref --size 8 --preview pvref.png -q
+  expect_ok --lut-only --out pv --preview pv.png -q
+  python3 - "$tool" small.hdr --out pv --size 8 --preview pv.png -q <<'PY' || fail "the preview watcher failed"
+import os, signal, subprocess, sys, time
+inode = os.stat("pv.png").st_ino
+p = subprocess.Popen(sys.argv[1:], preexec_fn=lambda: signal.signal(signal.SIGTERM, signal.SIG_DFL))
+while p.poll() is None:
+    if os.stat("pv.png").st_ino != inode:
+        p.send_signal(signal.SIGTERM)
+        break
+    time.sleep(0.0002)
+p.wait()
+PY
+  grep -q '"file": *"[^"]*small.hdr"' pv/ibl.json && cmp -s pv.png pvref.png ||
+    fail "a bake stopped as its preview was replaced left DIR and the preview apart: $(grep '"file"' pv/ibl.json)"
+
   # (e) no Vulkan driver: one line that says so, no output.
   VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json \
     expect_error 1 "Vulkan" nodev -- small.hdr --out nodev --size 8
