@@ -10,6 +10,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <functional>
 
 namespace prism {
 
@@ -63,24 +64,39 @@ fs::path siblingPathOf(const fs::path& target, const std::string& tag, long pid)
 
 fs::path siblingPath(const fs::path& target, const std::string& tag) { return siblingPathOf(target, tag, ::getpid()); }
 
-void removeStaleTemporaries(const fs::path& target, const std::string& tag) {
-    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+namespace {
+
+// Removes the entries of `dir` named NAME + tag + PID that `ours(entry, pid)` accepts, once no process has that
+// PID and they have not changed for a minute.
+void removeStale(const fs::path& dir, const std::string& tag,
+                 const std::function<bool(const std::string& entry, long pid)>& ours) {
     std::error_code ec;
     for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
         const std::string entry = it->path().filename().string();
-        // NAME + tag + digits (or, for a long NAME, its head + hash + tag + digits: checked below).
         const size_t at = entry.rfind(tag);
         if (at == std::string::npos || at + tag.size() == entry.size() || entry.size() - at - tag.size() > 9 ||
             entry.find_first_not_of("0123456789", at + tag.size()) != std::string::npos)
             continue;
         const long pid = std::stol(entry.substr(at + tag.size()));
-        if (pid <= 0 || pid == ::getpid() || siblingPathOf(target, tag, pid).filename() != entry) continue;
+        if (pid <= 0 || pid == ::getpid() || !ours(entry, pid)) continue;
         if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask about)
         struct stat st {};
         if (::lstat(it->path().c_str(), &st) != 0 || ::time(nullptr) - st.st_mtime < 60) continue;
         std::error_code ignored;
         fs::remove_all(it->path(), ignored);
     }
+}
+
+}  // namespace
+
+void removeStaleTemporaries(const fs::path& target, const std::string& tag) {
+    // NAME + tag + digits (or, for a long NAME, its head + hash + tag + digits): the names target's would have.
+    removeStale(target.has_parent_path() ? target.parent_path() : fs::path("."), tag,
+                [&](const std::string& entry, long pid) { return siblingPathOf(target, tag, pid).filename() == entry; });
+}
+
+void removeStaleTemporariesIn(const fs::path& dir, const std::string& tag) {
+    removeStale(dir, tag, [](const std::string&, long) { return true; });
 }
 
 void giveOwner(const fs::path& path, uid_t uid, gid_t gid) {

@@ -299,6 +299,9 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
     if (!cacheRoot.empty()) {
         // The default specular size follows from the source's width, which its content hash already covers.
         entry = cacheRoot / cacheKey(contentHash, bakeSignature(0));
+        // What killed bakes of any entry left (a hit writes nothing, so its own entry's sweep never comes).
+        removeStaleTemporariesIn(cacheRoot, ".tmp-");
+        removeStaleTemporariesIn(cacheRoot, ".old-");
         std::error_code ec;
         std::string broken = entryWithoutManifest(entry);
         if (fs::exists(entry / ibl::kManifestFile, ec)) {

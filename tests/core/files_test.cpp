@@ -320,6 +320,36 @@ TEST(Files, AWriterRemovesTheStaleTemporariesOfItsTarget) {
     fs::remove_all(dir);
 }
 
+// The sweep of a whole folder (the IBL cache, where a hit writes nothing and so never sweeps its entry): every
+// NAME + tag + dead PID a minute old goes, directories too; a fresh one, a live process's and another tag's stay.
+TEST(Files, AFolderSweepRemovesEveryStaleTemporary) {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    ASSERT_GT(child, 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    const std::string dead = std::to_string(child);
+    const fs::path dir = scratchFile("sweep").parent_path() / "sweep";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path a = dir / ("0123abcd.tmp-" + dead), b = dir / ("ffee.tmp-" + dead), fresh = dir / "99.tmp-999999999",
+                   live = dir / "77.tmp-1", otherTag = dir / ("0123abcd.old-" + dead), entry = dir / "0123abcd";
+    fs::create_directories(a / "exr");
+    std::ofstream(a / "exr" / "x.exr") << "partial";
+    for (const fs::path& p : {b, fresh, live, otherTag}) std::ofstream(p) << "partial";
+    fs::create_directories(entry);
+    const timespec old[2] = {{::time(nullptr) - 120, 0}, {::time(nullptr) - 120, 0}};
+    for (const fs::path& p : {a, b, live, otherTag, entry}) ASSERT_EQ(::utimensat(AT_FDCWD, p.c_str(), old, 0), 0) << p;
+    removeStaleTemporariesIn(dir, ".tmp-");
+    EXPECT_FALSE(fs::exists(a));
+    EXPECT_FALSE(fs::exists(b));
+    EXPECT_TRUE(fs::exists(fresh)) << "changed within the minute";
+    EXPECT_TRUE(fs::exists(live)) << "PID 1 is alive";
+    EXPECT_TRUE(fs::exists(otherTag)) << "another tag's";
+    EXPECT_TRUE(fs::exists(entry)) << "no temporary";
+    fs::remove_all(dir);
+}
+
 // A device is refused at once (reading /dev/zero had never ended); a pipe is read to its end, as `<(command)`.
 TEST(Files, DevicesAreRefusedAndPipesRead) {
     auto device = readFile("/dev/zero");
