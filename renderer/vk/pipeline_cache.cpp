@@ -50,6 +50,8 @@ PipelineCache::PipelineCache(Context& ctx, std::filesystem::path dir) : ctx_(ctx
             if (headerMatches(*data, p)) {
                 initial = std::move(*data);
                 loaded_ = true;
+                loadedHash_ = hash64(initial);
+                loadedSize_ = initial.size();
             } else {
                 PRISM_WARN("%s: pipeline cache is corrupt or from another driver; rebuilding it", file_.c_str());
             }
@@ -64,6 +66,7 @@ PipelineCache::PipelineCache(Context& ctx, std::filesystem::path dir) : ctx_(ctx
         info.initialDataSize = 0;
         info.pInitialData = nullptr;
         loaded_ = false;
+        loadedSize_ = 0;
         VK_CHECK(vkCreatePipelineCache(ctx.device(), &info, nullptr, &cache_));
     }
 }
@@ -79,6 +82,9 @@ Status PipelineCache::save() {
     std::vector<uint8_t> data(size);
     VK_CHECK(vkGetPipelineCacheData(ctx_.device(), cache_, &size, data.data()));
     data.resize(size);
+    // Unchanged since it was read (every pipeline was a hit; on lavapipe the data is its header alone): no
+    // write, so a read-only cache that holds everything is no warning on every run.
+    if (loaded_ && size == loadedSize_ && hash64(data) == loadedHash_) return {};
     std::error_code ec;
     std::filesystem::create_directories(file_.parent_path(), ec);
     if (ec) return fail("%s: cannot create pipeline cache directory: %s", file_.parent_path().c_str(), ec.message().c_str());

@@ -34,6 +34,8 @@ private:
     VkPipelineCache cache_ = VK_NULL_HANDLE;
     std::filesystem::path file_;
     bool loaded_ = false;
+    uint64_t loadedHash_ = 0;  // of the data read from file_, when loaded_
+    size_t loadedSize_ = 0;
 };
 
 }  // namespace prism::vk

@@ -1,5 +1,7 @@
 // Pipelines built from reflected SPIR-V: a compute round trip, a raster round trip checked against the
 // rasterization rules, and the on-disk pipeline cache.
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -349,11 +351,19 @@ TEST(PipelineCache, SavedLoadedAndRebuiltWhenCorrupt) {
     ASSERT_TRUE(std::filesystem::exists(file)) << file;
     // lavapipe in Mesa 22.3 stores only the header (it has no pipeline cache of its own); GPU drivers add data.
     EXPECT_GE(std::filesystem::file_size(file), sizeof(VkPipelineCacheHeaderVersionOne));
+    // A run that adds nothing leaves the file as it was, not rewritten (in a read-only cache directory every run
+    // had warned that it could not write it).
+    const auto inodeOf = [](const std::filesystem::path& f) {
+        struct stat st {};
+        return ::stat(f.c_str(), &st) == 0 ? st.st_ino : ino_t(0);
+    };
+    const ino_t written = inodeOf(file);
     {
         auto ctx = Context::create(o);
         ASSERT_TRUE(ctx) << ctx.error();
         EXPECT_TRUE((*ctx)->pipelineCacheLoaded());
     }
+    EXPECT_EQ(inodeOf(file), written) << "an unchanged pipeline cache was written again";
     std::ofstream(file, std::ios::binary | std::ios::trunc) << "garbage that is not a pipeline cache header.....";
     std::vector<std::string> warnings;
     auto previous = log::setSink([&](log::Level l, std::string_view m) {
