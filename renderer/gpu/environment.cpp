@@ -264,6 +264,18 @@ std::string entryWithoutManifest(const fs::path& entry) {
                                                   : std::string(": is not a directory"));
 }
 
+// An entry this user may not read (another user's, a chmod 000): warned of, and then baked without the cache
+// (its manifest had been called missing, and the write that followed refused the entry in prism-bake's words).
+bool unreadableEntry(const fs::path& entry, const std::string& name) {
+    std::error_code ec;
+    if (fs::exists(entry / ibl::kManifestFile, ec) || !ec || ec == std::errc::no_such_file_or_directory ||
+        ec == std::errc::not_a_directory || ec == std::errc::too_many_symbolic_link_levels)
+        return false;  // readable, or damaged in a way the entry's rewrite mends
+    PRISM_WARN("%s: cannot read the IBL cache entry %s: %s; baking without the cache", name.c_str(), entry.c_str(),
+               ec.message().c_str());
+    return true;
+}
+
 // Creates the cache's root for a write. A file system that refuses it (a cache directory of another user's, a
 // read-only mount) is the reason to give, returned: left to the writer, the warning had said that the root "does
 // not exist". Other failures (a file in the way) are left to the writer, whose checks name them.
@@ -303,8 +315,9 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
         removeStaleTemporariesIn(cacheRoot, ".tmp-");
         removeStaleTemporariesIn(cacheRoot, ".old-");
         std::error_code ec;
-        std::string broken = entryWithoutManifest(entry);
-        if (fs::exists(entry / ibl::kManifestFile, ec)) {
+        if (unreadableEntry(entry, name)) entry.clear();
+        std::string broken = entry.empty() ? "" : entryWithoutManifest(entry);
+        if (!entry.empty() && fs::exists(entry / ibl::kManifestFile, ec)) {
             auto cached = readBakeDir(entry / ibl::kManifestFile, true);
             if (cached) {
                 if (const auto& src = cached->manifest.source) {
@@ -375,8 +388,9 @@ Result<vk::Image> brdfLut(vk::Context& ctx, const EnvironmentOptions& options, d
     if (!cacheRoot.empty()) {
         entry = cacheRoot / ("brdf-lut-" + cacheKey(0, bakeSignature(0)));
         std::error_code ec;
-        std::string broken = entryWithoutManifest(entry);
-        if (fs::exists(entry / ibl::kManifestFile, ec)) {
+        if (unreadableEntry(entry, "the BRDF LUT")) entry.clear();
+        std::string broken = entry.empty() ? "" : entryWithoutManifest(entry);
+        if (!entry.empty() && fs::exists(entry / ibl::kManifestFile, ec)) {
             auto cached = readBakeDir(entry / ibl::kManifestFile, false);
             if (cached && cached->manifest.lutOnly) {
                 fromCache = true;

@@ -277,6 +277,16 @@ if [ "$(id -u)" = 0 ] && command -v setpriv >/dev/null; then
     err.txt || fail "an IBL cache nobody may write: $(cat err.txt)"
   grep -q "$dir/rocache/pipelines-.*: cannot write: the directory $dir/rocache is not writable .*: Permission denied" \
     err.txt || fail "a pipeline cache nobody may write: $(cat err.txt)"
+  # An entry nobody may read (mode 000): one warning that says so, then a bake without the cache (it had said the
+  # entry had no ibl.json, and then that it was no bake directory, on every run).
+  rm -rf rocache && mkdir -p rocache && chmod 777 rocache
+  PRISM_CACHE_DIR=$dir/rocache expect_ok wide.json -o wide.png -q
+  entry=$(ls -d rocache/ibl/*) && chmod 000 "$entry" && chmod 777 rocache/ibl
+  HOME=$dir/nobody PRISM_CACHE_DIR=$dir/rocache setpriv --reuid=65534 --regid=65534 --clear-groups "$tool" \
+    wide.json -o nobody/y.png >out.txt 2>err.txt || fail "render as nobody with an unreadable entry: $(cat err.txt)"
+  grep -q "wide.hdr: cannot read the IBL cache entry $dir/$entry: Permission denied; baking without the cache" err.txt &&
+    ! grep -q "ibl.json\|bake directory" err.txt || fail "an IBL cache entry nobody may read: $(cat err.txt)"
+  chmod 755 "$entry"
   rm -rf rocache nobody
 fi
 expect_error 2 "--size" out.png -- "$scene" -o out.png --size 0x10
