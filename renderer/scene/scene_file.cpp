@@ -675,6 +675,8 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
     try {
         Reader::expectObject(doc, "");
         r.checkKeys(doc, "", kRootKeys);
+        // The schema's reference, for editors; not read, but a string as the schema says (5 had passed).
+        if (const Json* j = Reader::find(doc, "$schema")) Reader::string(*j, "/$schema");
         // Render first: the framing needs the aspect. Then models, whose bounds and cameras the camera needs.
         if (const Json* j = Reader::find(doc, "render")) parseRender(r, *j, "/render", scene.render);
         if (const Json* j = Reader::find(doc, "models")) {

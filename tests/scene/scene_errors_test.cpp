@@ -163,6 +163,7 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         {R"({"camera": {"orbit": {"phi": 190}}})", "scene.json: /camera/orbit/phi: must be in [0, 180], got 190"},
         {R"({"camera": {"orbit": {"theta": "north"}}})", "scene.json: /camera/orbit/theta: expected number"},
         {R"({"camera": {"orbit": [0, 90, 3]}})", "scene.json: /camera/orbit: expected object"},
+        {R"({"$schema": 5})", "scene.json: /$schema: expected string"},
         {R"({"camera": {"gltf": "hero"}})", "scene.json: /camera/gltf: no camera named 'hero' (the models have no cameras)"},
         {R"({"camera": {"gltf": 0}})", "scene.json: /camera/gltf: no camera 0 (the models have no cameras)"},
         {R"({"camera": {"gltf": true}})",
