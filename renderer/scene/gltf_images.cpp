@@ -97,6 +97,10 @@ Status decodeOne(const Loaded& loaded, int source, TextureImage& out) {
         bytes = loaded.encoded[size_t(source)];
         if (bytes.empty()) {
             if (src.uri.compare(0, 5, "data:") == 0) return Error{unreadDataUri(name, src.uri)};
+            // Found but not read (tinygltf skips such an image): why, as the reader said it.
+            for (const auto& [path, why] : loaded.readErrors)
+                if (std::filesystem::path(path).filename() == std::filesystem::path(src.uri).filename())
+                    return fail("image file '%s': %s", src.uri.c_str(), why.c_str());
             return fail("missing image file '%s'", src.uri.c_str());
         }
     }

@@ -26,6 +26,9 @@ struct Loaded {
     // bufferView are empty here and read from the view (after its bounds are checked).
     std::vector<std::vector<uint8_t>> encoded;
     std::vector<std::filesystem::path> files;  // the external files read (buffers, images)
+    // The external files that could not be read, with why ("empty file", "Permission denied"): an image's is
+    // said when it is decoded (tinygltf only skips it).
+    std::vector<std::pair<std::string, std::string>> readErrors;
 };
 
 // The extensions this importer implements beyond the core spec (gltf.cpp).

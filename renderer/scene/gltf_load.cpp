@@ -64,6 +64,7 @@ bool keepEncoded(tinygltf::Image* image, const int index, std::string*, std::str
 struct FileAccess {
     std::string base;
     std::vector<std::filesystem::path>* found;
+    std::vector<std::pair<std::string, std::string>>* readErrors;
 };
 
 // External files: only paths under the model's directory (the URI is joined to it), never the current
@@ -74,6 +75,27 @@ bool fileExistsUnderBase(const std::string& path, void* user) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return false;
     access.found->push_back(path);
+    return true;
+}
+
+// Reads a file tinygltf asks for with this project's reader, whose reasons (an empty file, a permission) it keeps:
+// tinygltf's own had said "File open error" alone, and an unreadable image had been called missing.
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    const FileAccess& access = *static_cast<const FileAccess*>(user);
+    auto bytes = readFile(path);
+    std::string why;
+    if (!bytes) {
+        why = bytes.error();
+        if (why.compare(0, path.size() + 2, path + ": ") == 0) why = why.substr(path.size() + 2);
+    } else if (bytes->empty()) {
+        why = "empty file";
+    }
+    if (!why.empty()) {
+        access.readErrors->emplace_back(path, why);
+        if (err) *err += "File read error : " + path + " : " + why + "\n";
+        return false;
+    }
+    out->assign(bytes->begin(), bytes->end());
     return true;
 }
 
@@ -100,6 +122,13 @@ std::string translate(const std::string& err, const std::string& base) {
     constexpr std::string_view notFound = "File not found : ";
     if (line.compare(0, notFound.size(), notFound) == 0)
         return "missing buffer file '" + line.substr(notFound.size()) + "'";
+    // readWholeFile's "File read error : PATH : why", after tinygltf's own "File read error : URI : ".
+    constexpr std::string_view readError = "File read error : ";
+    if (line.compare(0, readError.size(), readError) == 0) {
+        const std::string rest = line.substr(line.rfind(readError) + readError.size());
+        const size_t sep = rest.rfind(" : ");
+        if (sep != std::string::npos) return "buffer file '" + relative(rest.substr(0, sep)) + "': " + rest.substr(sep + 3);
+    }
     constexpr std::string_view mismatch = "File size mismatch : ";
     if (line.compare(0, mismatch.size(), mismatch) == 0) {
         // "File size mismatch : PATH, requestedBytes N, but got M"
@@ -254,8 +283,8 @@ Result<Loaded> load(const std::filesystem::path& path) {
     Loaded out;
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(&keepEncoded, &out.encoded);
-    FileAccess access{base, &out.files};
-    tinygltf::FsCallbacks fsCallbacks{&fileExistsUnderBase, &tinygltf::ExpandFilePath, &tinygltf::ReadWholeFile,
+    FileAccess access{base, &out.files, &out.readErrors};
+    tinygltf::FsCallbacks fsCallbacks{&fileExistsUnderBase, &tinygltf::ExpandFilePath, &readWholeFile,
                                       &tinygltf::WriteWholeFile, &access};
     parser.SetFsCallbacks(fsCallbacks);
 

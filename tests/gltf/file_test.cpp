@@ -85,6 +85,15 @@ TEST(GltfFiles, MissingBufferFile) {
     EXPECT_EQ(model.error(), file.string() + ": missing buffer file 'model.bin'");
 }
 
+TEST(GltfFiles, EmptyBufferFileSaysSo) {
+    const fs::path dir = testScratchDir();
+    const fs::path file = quad().write(dir, "model", GltfBuilder::Buffers::External);
+    writeBytes(dir / "model.bin", {});
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": buffer file 'model.bin': empty file");
+}
+
 TEST(GltfFiles, BufferFileOfTheWrongSize) {
     const fs::path dir = testScratchDir();
     GltfBuilder b = quad();

@@ -1,4 +1,6 @@
 // Materials, textures, samplers, images and the material/texture extensions.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <utility>
@@ -235,6 +237,29 @@ TEST(GltfMaterials, MissingImageFileIsAnError) {
     auto model = importGltf(file);
     ASSERT_FALSE(model.ok());
     EXPECT_EQ(model.error(), file.string() + ": missing image file 'gone.png'");
+}
+
+// An image file that is there but cannot be read says why, as a buffer file does (both had been reported as
+// missing, or in tinygltf's "File open error"). Not readable is checked as a non-root user only (root reads it).
+TEST(GltfMaterials, AnEmptyOrUnreadableImageFileSaysWhy) {
+    GltfBuilder b = withTriangle(0);
+    b.j["images"] = json::array({{{"uri", "empty.png"}}});
+    b.j["textures"] = json::array({{{"source", 0}}});
+    b.j["materials"] = json::array({{{"emissiveTexture", {{"index", 0}}}}});
+    const fs::path dir = testScratchDir();
+    const fs::path file = b.write(dir, "empty");
+    writeText(dir / "empty.png", "");
+    auto model = importGltf(file);
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), file.string() + ": image file 'empty.png': empty file");
+    if (::geteuid() != 0) {
+        writeText(dir / "empty.png", "x");
+        fs::permissions(dir / "empty.png", fs::perms::none);
+        model = importGltf(file);
+        fs::permissions(dir / "empty.png", fs::perms::owner_all);
+        ASSERT_FALSE(model.ok());
+        EXPECT_EQ(model.error(), file.string() + ": image file 'empty.png': Permission denied");
+    }
 }
 
 TEST(GltfMaterials, CorruptImageIsAnError) {
