@@ -178,6 +178,7 @@ assert m["settings"]["rotationDegrees"] == 90 and m["source"]["kind"] == "cube"
 import json
 j = json.load(open("out.txt")); m = json.load(open("lut/ibl.json"))
 assert j["lutSize"] == 32 and j["input"] is None and m["source"] is None and m["brdfLut"]["size"] == 32
+assert j["format"] is None, j["format"]  # no cube (it had said "rgba16f", a --format it refuses)
 assert "specular" not in m and m["settings"]["lutOnly"] is True
 ' || fail "--lut-only outputs"
 

@@ -120,7 +120,7 @@ void printJson(const Options& o, const bake::Environment* env, const ibl::BakeRe
         j["input"] = nullptr;
     }
     j["out"] = o.out;
-    j["format"] = o.format;
+    j["format"] = o.lutOnly ? nlohmann::json() : nlohmann::json(o.format);  // a LUT-only bake writes no cube
     if (env) {
         j["size"] = r.specular.size;
         j["mips"] = r.specular.levels.size();
