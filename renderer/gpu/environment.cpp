@@ -82,18 +82,19 @@ Result<BakeDir> readBakeDir(const fs::path& manifestPath, bool cubes) {
     if (cubes) {
         if (m.lutOnly || !m.specular || !m.irradiance)
             return fail("%s: has no specular/irradiance (a --lut-only bake)", manifestPath.c_str());
-        auto spec =
-            ibl::readManifestTexture(m.specular->file, m.specular->format, 6, m.specular->size, m.specular->mipCount);
+        auto spec = ibl::readManifestTexture(m.specular->file, m.specular->format, 6, m.specular->size,
+                                             m.specular->mipCount, m.specular->hash);
         if (!spec) return std::move(spec).takeError();
         out.specular = std::move(*spec);
         if (m.specular->roughness.size() != m.specular->mipCount)
             return fail("%s: %zu roughness values for %u specular mips", manifestPath.c_str(),
                         m.specular->roughness.size(), m.specular->mipCount);
-        auto irr = ibl::readManifestTexture(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1);
+        auto irr = ibl::readManifestTexture(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1,
+                                            m.irradiance->hash);
         if (!irr) return std::move(irr).takeError();
         out.irradiance = std::move(*irr);
     }
-    auto lut = ibl::readManifestTexture(m.brdfLut.file, m.brdfLut.format, 1, m.brdfLut.size, 1);
+    auto lut = ibl::readManifestTexture(m.brdfLut.file, m.brdfLut.format, 1, m.brdfLut.size, 1, m.brdfLut.hash);
     if (!lut) return std::move(lut).takeError();
     out.lut = std::move(*lut);
     return out;

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <map>
 #include <optional>
 #include <nlohmann/json.hpp>
 
@@ -154,7 +155,10 @@ void sheenConventions(Json& c, bool cube) {
                     "albedo, base layer scaled by 1 - max3(sheenColor) * E(n.v)";
 }
 
-Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritten, double writeMs) {
+// `hashes`: hex64(hash64) of each written texture, by file name (readManifestTexture checks them).
+Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritten, double writeMs,
+                  const std::map<std::string, std::string>& hashes) {
+    auto hashOf = [&](const char* file) { return hashes.at(file); };
     const char* formatName = image::formatName(vkFormat(info.format));
     Json j;
     j["version"] = kManifestVersion;
@@ -177,6 +181,7 @@ Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritt
         Json samples = Json::array();
         for (uint32_t n : r.samplesPerMip) samples.push_back(n);
         j["specular"] = {{"file", kSpecularFile},
+                         {"hash", hashOf(kSpecularFile)},
                          {"format", formatName},
                          {"size", r.specular.size},
                          {"mipCount", r.specular.levels.size()},
@@ -189,9 +194,14 @@ Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritt
         }
         Json sh = Json::array();
         for (const auto& c : r.sh9) sh.push_back({shortest(c[0]), shortest(c[1]), shortest(c[2])});
-        j["irradiance"] = {{"file", kIrradianceFile}, {"format", formatName}, {"size", r.irradiance.size}, {"sh9", sh}};
+        j["irradiance"] = {{"file", kIrradianceFile},
+                           {"hash", hashOf(kIrradianceFile)},
+                           {"format", formatName},
+                           {"size", r.irradiance.size},
+                           {"sh9", sh}};
     }
     j["brdfLut"] = {{"file", kBrdfLutFile},
+                    {"hash", hashOf(kBrdfLutFile)},
                     {"format", image::formatName(kBrdfLutFormat)},
                     {"size", r.lutSize},
                     {"samples", info.lutSamples}};
@@ -201,6 +211,7 @@ Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritt
             for (uint32_t n : r.sheenComputeSize) compute.push_back(n);
             for (uint32_t n : r.sheenSourceSize) source.push_back(n);
             j["sheen"] = {{"file", kSheenFile},
+                          {"hash", hashOf(kSheenFile)},
                           {"format", formatName},
                           {"size", r.sheen.size},
                           {"mipCount", r.sheen.levels.size()},
@@ -210,6 +221,7 @@ Json manifestJson(const BakeResult& r, const BakeOutputInfo& info, bool exrWritt
                           {"sourceSize", source}};    // informative: radiance level convolved
         }
         j["sheenLut"] = {{"file", kSheenLutFile},
+                         {"hash", hashOf(kSheenLutFile)},
                          {"format", image::formatName(kSheenLutFormat)},
                          {"size", r.sheenLutSize},
                          {"quadrature", std::to_string(PRISM_SHEEN_LUT_THETA) + " Gauss-Legendre x " +
@@ -543,7 +555,14 @@ Result<std::vector<std::string>> writeBakeOutput(const fs::path& out, const Bake
     }
     const double writeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::string text;
-    pretty(text, manifestJson(r, info, info.exr, writeMs), 0);
+    std::map<std::string, std::string> hashes;
+    for (const std::string& f : files) {
+        if (f.size() < 5 || f.compare(f.size() - 5, 5, ".ktx2") != 0) continue;
+        auto bytes = readFile(tmp / f);
+        if (!bytes) return std::move(bytes).takeError();
+        hashes[f] = hex64(hash64(*bytes));
+    }
+    pretty(text, manifestJson(r, info, info.exr, writeMs, hashes), 0);
     text += "\n";
     PRISM_TRY(inOutputDir(
         writeFileAtomic(tmp / kManifestFile, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())), tmp,
@@ -697,6 +716,15 @@ public:
         return *f;
     }
     // A file name inside the bake directory that exists there.
+    // The optional "hash" of a product's file: 16 lowercase hex digits (core/files.h hex64), "" when absent.
+    Result<std::string> fileHash(const Json& parent, const std::string& pointer) const {
+        const auto it = parent.find("hash");
+        if (it == parent.end()) return std::string();
+        const bool ok = it->is_string() && it->get_ref<const std::string&>().size() == 16 &&
+                        it->get_ref<const std::string&>().find_first_not_of("0123456789abcdef") == std::string::npos;
+        if (!ok) return error(pointer + "/hash", "expected 16 lowercase hex digits");
+        return it->get<std::string>();
+    }
     Result<fs::path> file(const Json& parent, const std::string& pointer, const char* key, const fs::path& dir) const {
         auto s = string(parent, pointer, key);
         if (!s) return std::move(s).takeError();
@@ -774,7 +802,8 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
         if (samples.size() != mipCount)
             return c.error("/specular/samplesPerMip", "has " + std::to_string(samples.size()) + " values for " +
                                                           std::to_string(mipCount) + " mips");
-        sp.file = specFile, sp.format = specFormat, sp.size = specSize, sp.mipCount = mipCount;
+        PRISM_GET(specHash, c.fileHash(*spec, "/specular"));
+        sp.file = specFile, sp.hash = specHash, sp.format = specFormat, sp.size = specSize, sp.mipCount = mipCount;
         sp.roughness = roughness, sp.samplesPerMip = samples;
         m.specular = sp;
 
@@ -792,7 +821,8 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
             return c.error("/irradiance/sh9", "expected 9 [r, g, b] arrays of numbers (each within the float range)");
         for (size_t i = 0; i < 9; ++i)
             for (size_t k = 0; k < 3; ++k) ir.sh9[i][k] = (*sh)[i][k].get<float>();
-        ir.file = irrFile, ir.format = irrFormat, ir.size = irrSize;
+        PRISM_GET(irrHash, c.fileHash(*irr, "/irradiance"));
+        ir.file = irrFile, ir.hash = irrHash, ir.format = irrFormat, ir.size = irrSize;
         m.irradiance = ir;
     }
     PRISM_GET(lut, c.object(j, "", "brdfLut"));
@@ -802,7 +832,8 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
     PRISM_GET(lutSamples, c.count(*lut, "/brdfLut", "samples"));
     if (lutFormat != kBrdfLutFormat) return c.error("/brdfLut/format", "expected R16G16_SFLOAT");
     if (lutSize == 0) return c.error("/brdfLut/size", "must be positive");
-    m.brdfLut = {lutFile, lutFormat, lutSize, lutSamples};
+    PRISM_GET(lutHash, c.fileHash(*lut, "/brdfLut"));
+    m.brdfLut = {lutFile, lutHash, lutFormat, lutSize, lutSamples};
 
     // Optional sheen products (--sheen).
     if (j.contains("sheen")) {
@@ -828,7 +859,8 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
             if (!(alpha[i] > 0.0f && alpha[i] <= 1.0f))
                 return c.error("/sheen/alpha", "expected values in (0, 1], got " + nlohmann::json(alpha[i]).dump() +
                                                    " at " + std::to_string(i));
-        sh.file = file, sh.format = format, sh.size = size, sh.mipCount = mipCount;
+        PRISM_GET(hash, c.fileHash(*sheen, "/sheen"));
+        sh.file = file, sh.hash = hash, sh.format = format, sh.size = size, sh.mipCount = mipCount;
         sh.roughness = roughness, sh.alpha = alpha;
         m.sheen = sh;
     }
@@ -839,7 +871,8 @@ Result<Manifest> parseManifest(const Json& j, const Checker& c, const fs::path& 
         PRISM_GET(size, c.count(*sl, "/sheenLut", "size"));
         if (format != kSheenLutFormat) return c.error("/sheenLut/format", "expected R16G16_SFLOAT");
         if (size == 0) return c.error("/sheenLut/size", "must be positive");
-        m.sheenLut = Manifest::SheenLut{file, format, size};
+        PRISM_GET(hash, c.fileHash(*sl, "/sheenLut"));
+        m.sheenLut = Manifest::SheenLut{file, hash, format, size};
     }
     return m;
 }
@@ -889,8 +922,14 @@ Result<Manifest> readManifest(const fs::path& path) {
 }
 
 Result<image::Ktx2Texture> readManifestTexture(const fs::path& file, VkFormat format, uint32_t faces, uint32_t size,
-                                       uint32_t levels) {
-    auto t = image::readKtx2(file);
+                                       uint32_t levels, const std::string& hash) {
+    auto bytes = readFile(file);
+    if (!bytes) return std::move(bytes).takeError();
+    // A damaged file whose sizes still add up (zeroed texels, a flipped byte) decodes as texels: only its hash
+    // tells (a zeroed irradiance cube in the cache had rendered 5 dB from the right image without a word).
+    if (!hash.empty() && hex64(hash64(*bytes)) != hash)
+        return fail("%s: its bytes do not match the hash in the manifest (a damaged file)", file.c_str());
+    auto t = image::decodeKtx2(*bytes, file.string());
     if (!t) return std::move(t).takeError();
     if (t->format != format)
         return fail("%s: format %s, the manifest says %s", file.c_str(), image::formatName(t->format),
@@ -918,25 +957,26 @@ Result<LoadedIbl> loadBakeOutput(const fs::path& dir) {
     out.manifest = std::move(*manifest);
     const Manifest& m = out.manifest;
     if (!m.lutOnly) {
-        auto spec = readManifestTexture(m.specular->file, m.specular->format, 6, m.specular->size, m.specular->mipCount);
+        auto spec = readManifestTexture(m.specular->file, m.specular->format, 6, m.specular->size, m.specular->mipCount,
+                                        m.specular->hash);
         if (!spec) return std::move(spec).takeError();
         out.specular = toCube(*spec);
-        auto irr = readManifestTexture(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1);
+        auto irr = readManifestTexture(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1, m.irradiance->hash);
         if (!irr) return std::move(irr).takeError();
         out.irradiance = toCube(*irr);
     }
-    auto lut = readManifestTexture(m.brdfLut.file, m.brdfLut.format, 1, m.brdfLut.size, 1);
+    auto lut = readManifestTexture(m.brdfLut.file, m.brdfLut.format, 1, m.brdfLut.size, 1, m.brdfLut.hash);
     if (!lut) return std::move(lut).takeError();
     const image::Image img = image::textureImage(*lut, 0);
     out.lutSize = m.brdfLut.size;
     out.lut = img.pixels;  // R16G16 decodes to 2 channels (A, B)
     if (m.sheen) {
-        auto sheen = readManifestTexture(m.sheen->file, m.sheen->format, 6, m.sheen->size, m.sheen->mipCount);
+        auto sheen = readManifestTexture(m.sheen->file, m.sheen->format, 6, m.sheen->size, m.sheen->mipCount, m.sheen->hash);
         if (!sheen) return std::move(sheen).takeError();
         out.sheen = toCube(*sheen);
     }
     if (m.sheenLut) {
-        auto sl = readManifestTexture(m.sheenLut->file, m.sheenLut->format, 1, m.sheenLut->size, 1);
+        auto sl = readManifestTexture(m.sheenLut->file, m.sheenLut->format, 1, m.sheenLut->size, 1, m.sheenLut->hash);
         if (!sl) return std::move(sl).takeError();
         out.sheenLutSize = m.sheenLut->size;
         out.sheenLut = image::textureImage(*sl, 0).pixels;  // (DFG, E)

@@ -95,7 +95,8 @@ struct Manifest {
     };
     std::optional<Source> source;  // absent for --lut-only
     struct Specular {
-        fs::path file;  // absolute or relative to the current directory (manifest dir / name)
+        fs::path file;
+        std::string hash;  // hex64(hash64) of the file's bytes; empty: not recorded (an older bake)  // absolute or relative to the current directory (manifest dir / name)
         VkFormat format = VK_FORMAT_UNDEFINED;
         uint32_t size = 0, mipCount = 0;
         std::vector<float> roughness;
@@ -104,6 +105,7 @@ struct Manifest {
     std::optional<Specular> specular;  // present unless lutOnly
     struct Irradiance {
         fs::path file;
+        std::string hash;
         VkFormat format = VK_FORMAT_UNDEFINED;
         uint32_t size = 0;
         std::array<std::array<float, 3>, 9> sh9{};
@@ -111,12 +113,14 @@ struct Manifest {
     std::optional<Irradiance> irradiance;  // present unless lutOnly
     struct BrdfLut {
         fs::path file;
+        std::string hash;
         VkFormat format = VK_FORMAT_UNDEFINED;
         uint32_t size = 0, samples = 0;
     } brdfLut;
     // Optional (--sheen; absent in other manifests, which stay version 1).
     struct Sheen {
         fs::path file;
+        std::string hash;
         VkFormat format = VK_FORMAT_UNDEFINED;
         uint32_t size = 0, mipCount = 0;
         std::vector<float> roughness;  // sheen roughness per mip
@@ -125,6 +129,7 @@ struct Manifest {
     std::optional<Sheen> sheen;  // present with --sheen unless lutOnly
     struct SheenLut {
         fs::path file;
+        std::string hash;
         VkFormat format = VK_FORMAT_UNDEFINED;
         uint32_t size = 0;
     };
@@ -148,10 +153,10 @@ struct LoadedIbl {
     std::vector<float> sheenLut;  // sheenLutSize^2 (DFG, E) pairs; empty without manifest.sheenLut
 };
 
-// One texture of a bake directory, checked against what the manifest says about it (format, size, faces, levels):
-// errors name the file. For readers that want the stored texels (gpu/ uploads half floats without a round trip).
+// One texture of a bake directory, checked against what the manifest says about it (its bytes' hash where the
+// manifest records one, format, size, faces, levels): errors name the file. For readers that want the stored texels (gpu/ uploads half floats without a round trip).
 Result<image::Ktx2Texture> readManifestTexture(const fs::path& file, VkFormat format, uint32_t faces, uint32_t size,
-                                               uint32_t levels);
+                                               uint32_t levels, const std::string& hash = {});
 
 // Reads DIR/ibl.json and its KTX2 files; each texture must match the manifest (format, size, faces, mips).
 Result<LoadedIbl> loadBakeOutput(const fs::path& dir);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/files.h"
 #include "core/log.h"
 #include "ibl/manifest.h"
 #include "ibl/preview.h"
@@ -413,11 +414,58 @@ TEST(ReadManifest, KeysGivenTwiceAreOneWarningAndTheLastValueIsUsed) {
                                ": keys given twice, the last value used: /generator, /specular/mipCount");
 }
 
+// The manifest of a bake made before the textures' hashes were recorded (or by hand): the same without them.
+void dropHashes(const fs::path& manifest) {
+    Json j = Json::parse(slurp(manifest));
+    for (const char* product : {"specular", "irradiance", "brdfLut", "sheen", "sheenLut"})
+        if (j.contains(product)) j[product].erase("hash");
+    spit(manifest, j.dump(2));
+}
+
+// Each texture's bytes against the hash its manifest records: texels zeroed, or one byte changed, where every size
+// still adds up, are a damaged file (they had been shaded as they were: a zeroed irradiance cube in the renderer's
+// cache rendered at 5 dB from the right image, without a word). A malformed hash is an error of the manifest.
+TEST(LoadBakeOutput, TexturesThatDoNotMatchTheirHashAreDamaged) {
+    const fs::path dir = scratchDir("hashes") / "out";
+    ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));
+    ASSERT_TRUE(loadBakeOutput(dir));
+    const Json j = Json::parse(slurp(dir / "ibl.json"));
+    for (const char* product : {"specular", "irradiance", "brdfLut"}) {
+        ASSERT_TRUE(j[product].contains("hash")) << product;
+        auto bytes = readFile(dir / j[product]["file"].get<std::string>());
+        ASSERT_TRUE(bytes);
+        EXPECT_EQ(j[product]["hash"], hex64(hash64(*bytes))) << product;
+    }
+    const std::string irradiance = slurp(dir / "irradiance.ktx2");
+    std::string damaged = irradiance;
+    damaged[damaged.size() - 3] ^= 0x01;  // a texel's byte: every header field still right
+    spit(dir / "irradiance.ktx2", damaged);
+    auto loaded = loadBakeOutput(dir);
+    ASSERT_FALSE(loaded);
+    EXPECT_EQ(loaded.error(),
+              (dir / "irradiance.ktx2").string() + ": its bytes do not match the hash in the manifest (a damaged file)");
+    spit(dir / "irradiance.ktx2", irradiance);
+    ASSERT_TRUE(loadBakeOutput(dir));
+    Json bad = j;
+    bad["brdfLut"]["hash"] = "XYZ";
+    spit(dir / "ibl.json", bad.dump(2));
+    auto refused = loadBakeOutput(dir);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error(), (dir / "ibl.json").string() + ": /brdfLut/hash: expected 16 lowercase hex digits");
+    // A manifest without hashes: loaded, the texture checked as before.
+    dropHashes(dir / "ibl.json");
+    EXPECT_TRUE(loadBakeOutput(dir));
+}
+
 TEST(LoadBakeOutput, TextureThatDisagreesWithTheManifestIsAnError) {
     const fs::path dir = scratchDir("disagree") / "out";
     ASSERT_TRUE(writeBakeOutput(dir, syntheticResult(), syntheticInfo()));
     fs::copy_file(dir / "irradiance.ktx2", dir / "specular.ktx2", fs::copy_options::overwrite_existing);
     auto loaded = loadBakeOutput(dir);
+    ASSERT_FALSE(loaded);
+    EXPECT_NE(loaded.error().find("specular.ktx2: its bytes do not match the hash"), std::string::npos) << loaded.error();
+    dropHashes(dir / "ibl.json");  // the checks a manifest without hashes still gets
+    loaded = loadBakeOutput(dir);
     ASSERT_FALSE(loaded);
     EXPECT_NE(loaded.error().find("specular.ktx2: 4x4, the manifest says 16x16"), std::string::npos) << loaded.error();
     spit(dir / "specular.ktx2", "KTX");
@@ -460,6 +508,7 @@ TEST(LoadBakeOutput, NonFiniteTexelsAreAnError) {
                 }
             }
             ASSERT_TRUE(image::writeKtx2(dir / "specular.ktx2", *t));
+            dropHashes(dir / "ibl.json");  // else the hash tells first
             auto loaded = loadBakeOutput(dir);
             ASSERT_FALSE(loaded);
             EXPECT_EQ(loaded.error(), (dir / "specular.ktx2").string() +

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include "core/log.h"
 #include "gpu/environment.h"
@@ -353,6 +354,14 @@ TEST(Environment, IblDirectoryFromPrismBake) {
     ASSERT_TRUE(image::writeKtx2(dir / "damaged" / ibl::kSpecularFile, *t));
     env.file = dir / "damaged";
     auto damaged = loadEnvironment(gpu(), env, cacheIn(dir / "cache"));
+    ASSERT_FALSE(damaged);
+    EXPECT_EQ(damaged.error(), (dir / "damaged" / ibl::kSpecularFile).string() +
+                                   ": its bytes do not match the hash in the manifest (a damaged file)");
+    // A manifest that records no hashes (an older bake's): the texels' own check names the level and face.
+    nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "damaged" / ibl::kManifestFile));
+    for (const char* product : {"specular", "irradiance", "brdfLut"}) m[product].erase("hash");
+    std::ofstream(dir / "damaged" / ibl::kManifestFile) << m.dump(2);
+    damaged = loadEnvironment(gpu(), env, cacheIn(dir / "cache"));
     ASSERT_FALSE(damaged);
     EXPECT_EQ(damaged.error(), (dir / "damaged" / ibl::kSpecularFile).string() +
                                    ": level 0 face 3 holds 1 NaN or Inf samples (a damaged file)");
