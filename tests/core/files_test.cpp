@@ -281,15 +281,20 @@ TEST(Files, SiblingNamesFitTheFileSystem) {
     EXPECT_FALSE(nameFits(dir, std::string(256, 'd')));
 }
 
+// The PID of a process that has exited and been reaped (0 if fork failed): no process has it, for a while.
+pid_t deadPid() {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    if (child < 0) return 0;
+    int status = 0;
+    return ::waitpid(child, &status, 0) == child ? child : 0;
+}
+
 // A writer removes the temporaries of its target that dead processes left (SIGKILL) once they are a minute
 // old, also in the hashed form of a long name; a fresh one, a live process's and another target's stay.
 TEST(Files, AWriterRemovesTheStaleTemporariesOfItsTarget) {
-    const pid_t child = ::fork();
-    if (child == 0) ::_exit(0);
-    ASSERT_GT(child, 0);
-    int status = 0;
-    ASSERT_EQ(::waitpid(child, &status, 0), child);
-    const std::string dead = std::to_string(child);
+    const std::string dead = std::to_string(deadPid());
+    ASSERT_NE(dead, "0");
     const fs::path dir = scratchFile("stale").parent_path() / "stale";
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -323,12 +328,8 @@ TEST(Files, AWriterRemovesTheStaleTemporariesOfItsTarget) {
 // The sweep of a whole folder (the IBL cache, where a hit writes nothing and so never sweeps its entry): every
 // NAME + tag + dead PID a minute old goes, directories too; a fresh one, a live process's and another tag's stay.
 TEST(Files, AFolderSweepRemovesEveryStaleTemporary) {
-    const pid_t child = ::fork();
-    if (child == 0) ::_exit(0);
-    ASSERT_GT(child, 0);
-    int status = 0;
-    ASSERT_EQ(::waitpid(child, &status, 0), child);
-    const std::string dead = std::to_string(child);
+    const std::string dead = std::to_string(deadPid());
+    ASSERT_NE(dead, "0");
     const fs::path dir = scratchFile("sweep").parent_path() / "sweep";
     fs::remove_all(dir);
     fs::create_directories(dir);
