@@ -72,10 +72,10 @@ void removeStaleTemporariesIn(const fs::path& dir, const std::string& tag);
 // Whether `name` fits the longest file name of `dir` (pathconf NAME_MAX: 255 on the usual Linux file systems).
 bool nameFits(const fs::path& dir, const std::string& name);
 
-// Writes bytes to path atomically; or the pieces, one after another.
 // Writes `bytes` into the temporary of `file` without committing it: the caller renames it into place later, as
 // the bake does with a preview outside its directory once the directory is in.
 Status writeStaged(AtomicFile& file, std::span<const uint8_t> bytes);
+// Writes bytes to path atomically; or the pieces, one after another.
 Status writeFileAtomic(const fs::path& path, std::span<const uint8_t> bytes);
 Status writeFileAtomic(const fs::path& path, std::span<const std::span<const uint8_t>> pieces);
 

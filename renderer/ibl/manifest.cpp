@@ -715,7 +715,6 @@ public:
         if (!f) return error(pointer + "/" + key, "unknown format '" + *s + "'");
         return *f;
     }
-    // A file name inside the bake directory that exists there.
     // The optional "hash" of a product's file: 16 lowercase hex digits (core/files.h hex64), "" when absent.
     Result<std::string> fileHash(const Json& parent, const std::string& pointer) const {
         const auto it = parent.find("hash");
@@ -725,6 +724,7 @@ public:
         if (!ok) return error(pointer + "/hash", "expected 16 lowercase hex digits");
         return it->get<std::string>();
     }
+    // A file name inside the bake directory that exists there.
     Result<fs::path> file(const Json& parent, const std::string& pointer, const char* key, const fs::path& dir) const {
         auto s = string(parent, pointer, key);
         if (!s) return std::move(s).takeError();
@@ -961,7 +961,8 @@ Result<LoadedIbl> loadBakeOutput(const fs::path& dir) {
                                         m.specular->hash);
         if (!spec) return std::move(spec).takeError();
         out.specular = toCube(*spec);
-        auto irr = readManifestTexture(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1, m.irradiance->hash);
+        auto irr =
+            readManifestTexture(m.irradiance->file, m.irradiance->format, 6, m.irradiance->size, 1, m.irradiance->hash);
         if (!irr) return std::move(irr).takeError();
         out.irradiance = toCube(*irr);
     }
@@ -971,12 +972,14 @@ Result<LoadedIbl> loadBakeOutput(const fs::path& dir) {
     out.lutSize = m.brdfLut.size;
     out.lut = img.pixels;  // R16G16 decodes to 2 channels (A, B)
     if (m.sheen) {
-        auto sheen = readManifestTexture(m.sheen->file, m.sheen->format, 6, m.sheen->size, m.sheen->mipCount, m.sheen->hash);
+        auto sheen =
+            readManifestTexture(m.sheen->file, m.sheen->format, 6, m.sheen->size, m.sheen->mipCount, m.sheen->hash);
         if (!sheen) return std::move(sheen).takeError();
         out.sheen = toCube(*sheen);
     }
     if (m.sheenLut) {
-        auto sl = readManifestTexture(m.sheenLut->file, m.sheenLut->format, 1, m.sheenLut->size, 1, m.sheenLut->hash);
+        auto sl =
+            readManifestTexture(m.sheenLut->file, m.sheenLut->format, 1, m.sheenLut->size, 1, m.sheenLut->hash);
         if (!sl) return std::move(sl).takeError();
         out.sheenLutSize = m.sheenLut->size;
         out.sheenLut = image::textureImage(*sl, 0).pixels;  // (DFG, E)

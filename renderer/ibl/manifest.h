@@ -95,8 +95,8 @@ struct Manifest {
     };
     std::optional<Source> source;  // absent for --lut-only
     struct Specular {
-        fs::path file;
-        std::string hash;  // hex64(hash64) of the file's bytes; empty: not recorded (an older bake)  // absolute or relative to the current directory (manifest dir / name)
+        fs::path file;     // absolute or relative to the current directory (manifest dir / name)
+        std::string hash;  // hex64(hash64) of the file's bytes; empty: not recorded (an older bake)
         VkFormat format = VK_FORMAT_UNDEFINED;
         uint32_t size = 0, mipCount = 0;
         std::vector<float> roughness;
@@ -154,7 +154,8 @@ struct LoadedIbl {
 };
 
 // One texture of a bake directory, checked against what the manifest says about it (its bytes' hash where the
-// manifest records one, format, size, faces, levels): errors name the file. For readers that want the stored texels (gpu/ uploads half floats without a round trip).
+// manifest records one, format, size, faces, levels): errors name the file. For readers that want the stored
+// texels (gpu/ uploads half floats without a round trip).
 Result<image::Ktx2Texture> readManifestTexture(const fs::path& file, VkFormat format, uint32_t faces, uint32_t size,
                                                uint32_t levels, const std::string& hash = {});
 
