@@ -132,4 +132,12 @@ inline constexpr double kVisibilityPixelCost = 2.7, kVisibilityTexturedPixelCost
 // every draw shares the union of their features. Each variant is one more LLVM compile on lavapipe on the first
 // frame (~0.1-0.3 s) against a shading pass that skips the code of absent features.
 inline constexpr uint32_t kMaxSurfaceVariants = 4;
+
+// Levels of detail (scene::Primitive::lods: the automatic procedural spheres): each frame a draw gets its
+// coarsest level whose error (how far its silhouette can stray: for a sphere, at the middle of a quad's
+// diagonal), at the nearest depth of its bounds, spans less than this many pixels of the image. A quality for
+// speed trade, set by the pictures: at two thirds of a pixel the default scene draws its spheres at 32 segments
+// instead of 48 (0.49 pixels), 23% fewer instructions a frame, and its picture is 44.9 dB from the 48-segment
+// one (24 segments, 0.87 pixels, would be 40.6 dB).
+inline constexpr float kLodPixelError = 2.0f / 3.0f;
 }  // namespace prism::config

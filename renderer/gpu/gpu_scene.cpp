@@ -244,12 +244,18 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
         for (const scene::Primitive& p : mesh.primitives) {
             if (p.material >= int32_t(model.materials.size()))
                 return fail("mesh '%s': material %d out of range", mesh.name.c_str(), p.material);
-            for (uint32_t idx : p.indices)
-                if (idx >= p.vertices.size())
-                    return fail("mesh '%s': index %u out of range (%zu vertices)", mesh.name.c_str(), idx,
-                                p.vertices.size());
-            vertexCount += p.vertices.size();
-            indexCount += p.indices.size();
+            // The primitive and each of its levels of detail.
+            auto count = [&](const std::vector<scene::Vertex>& vs, const std::vector<uint32_t>& is) -> Status {
+                for (uint32_t idx : is)
+                    if (idx >= vs.size())
+                        return fail("mesh '%s': index %u out of range (%zu vertices)", mesh.name.c_str(), idx,
+                                    vs.size());
+                vertexCount += vs.size();
+                indexCount += is.size();
+                return {};
+            };
+            PRISM_TRY(count(p.vertices, p.indices));
+            for (const scene::PrimitiveLod& l : p.lods) PRISM_TRY(count(l.vertices, l.indices));
         }
     if (vertexCount > uint64_t(INT32_MAX) || indexCount > uint64_t(UINT32_MAX))
         return fail("scene too large: %llu vertices, %llu indices", (unsigned long long)vertexCount,
@@ -263,20 +269,31 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
     std::vector<uint32_t> indices;
     vertices.reserve(vertexCount);
     indices.reserve(indexCount);
-    struct Range { uint32_t firstIndex, indexCount; int32_t vertexOffset; scene::Bounds bounds; bool colored; };
+    struct Range {
+        DrawLod geometry;
+        std::vector<DrawLod> lods;  // errors in object space here
+        scene::Bounds bounds;
+        bool colored;
+    };
+    // Whole triangles only (a loaded primitive has them; a hand-made one may not): every draw then starts at a
+    // multiple of 3, which the visibility pass's triangle ids count on (render/vis_vertex.glsl).
+    auto append = [&](const std::vector<scene::Vertex>& vs, const std::vector<uint32_t>& is, float error) {
+        const size_t whole = is.size() - is.size() % 3;
+        const DrawLod l{uint32_t(indices.size()), uint32_t(whole), int32_t(vertices.size()), error};
+        vertices.insert(vertices.end(), vs.begin(), vs.end());
+        indices.insert(indices.end(), is.begin(), is.begin() + std::ptrdiff_t(whole));
+        return l;
+    };
     std::vector<std::vector<Range>> ranges(model.meshes.size());
     for (size_t mi = 0; mi < model.meshes.size(); ++mi)
         for (const scene::Primitive& p : model.meshes[mi].primitives) {
-            // Whole triangles only (a loaded primitive has them; a hand-made one may not): every draw then starts
-            // at a multiple of 3, which the visibility pass's triangle ids count on (render/vis_vertex.glsl).
-            const size_t whole = p.indices.size() - p.indices.size() % 3;
-            Range r{uint32_t(indices.size()), uint32_t(whole), int32_t(vertices.size()), p.bounds, false};
+            Range r{append(p.vertices, p.indices, p.error), {}, p.bounds, false};
+            for (const scene::PrimitiveLod& l : p.lods)
+                if (l.indices.size() >= 3) r.lods.push_back(append(l.vertices, l.indices, l.error));
             if (r.bounds.empty())  // the loader normally fills it; a hand-made model may not
                 for (const scene::Vertex& v : p.vertices) r.bounds.extend(v.position);
             for (const scene::Vertex& v : p.vertices) r.colored |= v.color != glm::vec4(1.0f);
-            vertices.insert(vertices.end(), p.vertices.begin(), p.vertices.end());
-            indices.insert(indices.end(), p.indices.begin(), p.indices.begin() + std::ptrdiff_t(whole));
-            ranges[mi].push_back(r);
+            ranges[mi].push_back(std::move(r));
         }
 
     // The textures as uploaded (occlusion packed with metallic-roughness where a material allows), then which
@@ -311,11 +328,19 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
         for (uint32_t pi = 0; pi < mesh.primitives.size(); ++pi) {
             const scene::Primitive& p = mesh.primitives[pi];
             const Range& r = ranges[inst.mesh][pi];
-            if (r.indexCount == 0) continue;
+            if (r.geometry.indexCount == 0) continue;
             DrawItem d;
-            d.firstIndex = r.firstIndex;
-            d.indexCount = r.indexCount;
-            d.vertexOffset = r.vertexOffset;
+            d.firstIndex = r.geometry.firstIndex;
+            d.indexCount = r.geometry.indexCount;
+            d.vertexOffset = r.geometry.vertexOffset;
+            // Errors in world units: the object's times the largest scale of the instance.
+            const glm::mat3 m3(inst.world);
+            const float scale = std::max({glm::length(m3[0]), glm::length(m3[1]), glm::length(m3[2])});
+            d.error = r.geometry.error * scale;
+            for (DrawLod l : r.lods) {
+                l.error *= scale;
+                d.lods.push_back(l);
+            }
             d.material = p.material < 0 ? defaultIndex : uint32_t(p.material);
             const scene::Material defaults;
             const scene::Material& m = p.material < 0 ? defaults : model.materials[size_t(p.material)];
@@ -331,7 +356,7 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
             d.mesh = inst.mesh;
             d.primitive = pi;
             bounds_.extend(d.worldBounds);
-            stats_.triangles += r.indexCount / 3;
+            stats_.triangles += r.geometry.indexCount / 3;
             draws_.push_back(d);
         }
     }

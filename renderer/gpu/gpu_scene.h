@@ -25,9 +25,18 @@ class Context;
 
 namespace prism::gpu {
 
-struct DrawItem {
+// A level of detail of a draw (scene::PrimitiveLod): its range in the scene's buffers and its error.
+struct DrawLod {
     uint32_t firstIndex = 0, indexCount = 0;
     int32_t vertexOffset = 0;
+    float error = 0;  // world units
+};
+
+struct DrawItem {
+    uint32_t firstIndex = 0, indexCount = 0;  // the geometry drawn (passes/lod.h may swap in a coarser level)
+    int32_t vertexOffset = 0;
+    float error = 0;             // of that geometry, world units (with lods only)
+    std::vector<DrawLod> lods;   // coarser levels, each coarser than the one before; most draws have none
     uint32_t material = 0;  // index of the material's record in the material buffer (the default one too)
     scene::AlphaMode alphaMode = scene::AlphaMode::Opaque;  // from the material
     bool doubleSided = false;

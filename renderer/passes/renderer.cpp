@@ -10,6 +10,7 @@
 #include "gpu/environment.h"
 #include "gpu/gpu_scene.h"
 #include "image/pack.h"
+#include "passes/lod.h"
 #include "passes/pass_helpers.h"
 #include "passes/surface_features.h"
 #include "shader/embedded.h"
@@ -717,14 +718,20 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     if (dataView) fd.frame.exposure.x = 1.0f;
     ensureShadowLayers(uint32_t(fd.shadows.size()));
     std::memcpy(frameUbo.mapped(), &fd.frame, sizeof(gpu::Frame));
-    ShadowKey shadowKey{gs.id(), {}};
+    // The frame's draws, each at the level of detail its size in this view asks for. The shadow pass draws the
+    // same levels: a caster's surface then matches the one its shadow falls on (no acne where they differ).
+    std::vector<gpu::DrawItem> draws;
+    draws.reserve(gs.draws().size());
+    for (const gpu::DrawItem& d : gs.draws()) draws.push_back(withLevelFor(d, fd.frame.viewProj, width_, height_));
+
+    ShadowKey shadowKey{gs.id(), {}, {}};
     for (const ShadowCaster& c : fd.shadows) shadowKey.viewProj.push_back(c.viewProj);
+    for (const gpu::DrawItem& d : draws) shadowKey.firstIndex.push_back(d.firstIndex);
     const bool renderShadows = !fd.shadows.empty() && (!options.cacheShadows || shadowKey != shadowKey_);
     out.shadowMaps = uint32_t(fd.shadows.size());
 
     // Draw order: opaque, then mask (front to back would help early-z; the order inside a class is the
     // model's), then blend back to front by the distance of each draw's bounds centre from the eye.
-    const auto& draws = gs.draws();
     // Each draw's screen rectangle (its world box projected, conservatively). A draw with an empty one lies
     // outside the image or wholly behind the eye: the camera's passes leave it out (the shadow pass keeps every
     // caster, since one outside the view may shadow what is in it).
@@ -844,7 +851,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
             : std::vector<uint32_t>(draws.size(), gpu::kFeatureAll);
     const VkPipelineStageFlags2 attachStages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     if (useVis) {
-        recordVisibility(cmd, slot, gs, env, opaque, visRects, features, out);
+        recordVisibility(cmd, slot, gs, env, draws, opaque, visRects, features, out);
     } else {
         // --- main pass: opaque + mask, then blend (the background and the MSAA resolve are the composite's) ---
         const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;

@@ -234,8 +234,10 @@ private:
     // The visibility pass and the shade dispatches of record() (`list`: the opaque then mask draws, `rects`
     // their screen rectangles, `features` every draw's surface variant), leaving resolved_ in GENERAL after
     // compute writes.
+    // `draws`: the frame's (at their levels of detail); `list`: which of them, by index.
     void recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::GpuScene& gs, const gpu::GpuEnvironment& env,
-                          const std::vector<uint32_t>& list, const std::vector<VkRect2D>& rects,
+                          const std::vector<gpu::DrawItem>& draws, const std::vector<uint32_t>& list,
+                          const std::vector<VkRect2D>& rects,
                           const std::vector<uint32_t>& features, FrameStats& out);
     void ensureShadowLayers(uint32_t layers);
     // Set 0 of a draw: the frame, its material record and textures (bindMaterial); bindSurface adds what the
@@ -272,6 +274,7 @@ private:
     struct ShadowKey {
         uint64_t scene = 0;
         std::vector<glm::mat4> viewProj;
+        std::vector<uint32_t> firstIndex;  // each draw's, which tells its level of detail
         bool operator==(const ShadowKey&) const = default;
     } shadowKey_;
     vk::Sampler shadowSampler_, pointSampler_;

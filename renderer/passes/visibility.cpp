@@ -14,10 +14,9 @@ namespace prism::passes {
 using namespace detail;
 
 void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::GpuScene& gs,
-                                const gpu::GpuEnvironment& env, const std::vector<uint32_t>& list,
-                                const std::vector<VkRect2D>& rects, const std::vector<uint32_t>& features,
-                                FrameStats& out) {
-    const auto& draws = gs.draws();
+                                const gpu::GpuEnvironment& env, const std::vector<gpu::DrawItem>& draws,
+                                const std::vector<uint32_t>& list, const std::vector<VkRect2D>& rects,
+                                const std::vector<uint32_t>& features, FrameStats& out) {
     const vk::Buffer& frameUbo = frameBuffers_[slot];
     vk::GpuTimer& timer = *timers_[slot];
 

@@ -119,12 +119,24 @@ struct Texture {
     uint32_t sampler = 0;  // index into Model::samplers (the importer adds a default sampler when needed)
 };
 
+// A coarser stand-in for a primitive's surface, drawn when the primitive is small enough on screen that its
+// error stays under config::kLodPixelError (the procedural spheres make them; glTF files have none).
+struct PrimitiveLod {
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;
+    float error = 0;  // object space: how far the surface strays from the shape it stands for
+};
+
 struct Primitive {
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;  // triangle list, always indexed (non-indexed input gets 0..n-1)
     int32_t material = -1;          // index into Model::materials; -1 = the glTF default material
     bool hasTangents = false;       // false: no TANGENT and none generated: the shader derives a frame per pixel
     Bounds bounds;                  // object space
+    // Coarser versions, each coarser than the one before (empty: the primitive is drawn as it is). The
+    // vertices and indices above are the finest, with `error` their own error.
+    std::vector<PrimitiveLod> lods;
+    float error = 0;
 };
 
 struct Mesh {

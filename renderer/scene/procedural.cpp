@@ -35,10 +35,11 @@ Model single(const char* name, Primitive primitive, const Material& material) {
 uint32_t sphereAround(uint32_t segments) { return std::clamp(segments, 3u, 1024u); }
 uint32_t sphereRings(uint32_t around) { return std::max(around / 2, 2u); }
 
-Primitive spherePrimitive(float radius, uint32_t segments) {
-    const uint32_t around = sphereAround(segments);
+// The surface of a UV sphere of `around` segments.
+PrimitiveLod sphereSurface(float radius, uint32_t around) {
     const uint32_t rings = sphereRings(around);
-    std::vector<Vertex> vertices;
+    PrimitiveLod out;
+    std::vector<Vertex>& vertices = out.vertices;
     vertices.reserve(size_t(rings + 1) * (around + 1));
     for (uint32_t i = 0; i <= rings; ++i) {
         const float v = float(i) / float(rings);
@@ -60,7 +61,7 @@ Primitive spherePrimitive(float radius, uint32_t segments) {
             vertices.push_back(vert);
         }
     }
-    std::vector<uint32_t> indices;
+    std::vector<uint32_t>& indices = out.indices;
     auto at = [&](uint32_t i, uint32_t j) { return i * (around + 1) + j; };
     for (uint32_t i = 0; i < rings; ++i)
         for (uint32_t j = 0; j < around; ++j) {
@@ -70,19 +71,55 @@ Primitive spherePrimitive(float radius, uint32_t segments) {
             if (i + 1 != rings) indices.insert(indices.end(), {a, b, c});
             if (i != 0) indices.insert(indices.end(), {a, c, d});
         }
-    return finish(std::move(vertices), std::move(indices), 0);
+    // A silhouette runs along edges, and strays most at the middle of the longest: a quad's diagonal at the
+    // equator, nearly twice a ring edge's r (1 - cos(pi / around)). Measured rather than derived.
+    for (size_t t = 0; t + 2 < indices.size(); t += 3)
+        for (size_t e = 0; e < 3; ++e) {
+            const glm::vec3 mid = (vertices[indices[t + e]].position + vertices[indices[t + (e + 1) % 3]].position) * 0.5f;
+            out.error = std::max(out.error, radius - glm::length(mid));
+        }
+    return out;
+}
+
+// A sphere with its levels (sphereLevels) as the primitive and its lods.
+Primitive spherePrimitive(float radius, uint32_t segments, uint32_t finest) {
+    const std::vector<uint32_t> levels = sphereLevels(segments, finest);
+    PrimitiveLod top = sphereSurface(radius, levels[0]);
+    Primitive p;
+    for (const Vertex& v : top.vertices) p.bounds.extend(v.position);
+    p.vertices = std::move(top.vertices);
+    p.indices = std::move(top.indices);
+    p.error = top.error;
+    p.material = 0;
+    p.hasTangents = true;
+    for (size_t i = 1; i < levels.size(); ++i) p.lods.push_back(sphereSurface(radius, levels[i]));
+    return p;
 }
 
 }  // namespace
 
-// Two triangles per quad, one at each pole: around x (2 rings - 2).
-size_t sphereTriangleCount(uint32_t segments) {
-    const uint32_t around = sphereAround(segments);
-    return size_t(around) * (2 * size_t(sphereRings(around)) - 2);
+std::vector<uint32_t> sphereLevels(uint32_t segments, uint32_t finest) {
+    if (segments != kAutoSegments) return {sphereAround(segments)};
+    // About 2/3 from one level to the next: a level is chosen when its error is under config::kLodPixelError,
+    // so the one drawn errs by 0.44 to 1 times that (the error goes as 1 / segments^2). None below 24: a small
+    // sphere's picture then drifts from the fine one's by more than the golden tests allow, its silhouette
+    // within the error but edge pixels a large part of it (12 pixels of radius at 16 segments: 35.6 dB
+    // against 48 segments' picture; 24: 41.2 dB).
+    std::vector<uint32_t> out{sphereAround(finest)};
+    for (uint32_t s : {64u, 48u, 32u, 24u})
+        if (s < out.front()) out.push_back(s);
+    return out;
+}
+
+// Two triangles per quad, one at each pole: around x (2 rings - 2), for each level.
+size_t sphereTriangleCount(uint32_t segments, uint32_t finest) {
+    size_t n = 0;
+    for (uint32_t around : sphereLevels(segments, finest)) n += size_t(around) * (2 * size_t(sphereRings(around)) - 2);
+    return n;
 }
 
 size_t sphereGridTriangleCount(uint32_t rows, uint32_t columns, uint32_t segments) {
-    return size_t(rows) * columns * sphereTriangleCount(segments);
+    return size_t(rows) * columns * sphereTriangleCount(segments, kGridAutoFinest);
 }
 
 namespace {
@@ -168,7 +205,7 @@ Material defaultShapeMaterial() {
 }
 
 Model makeSphere(float radius, uint32_t segments, const Material& material) {
-    return single("sphere", spherePrimitive(radius, segments), material);
+    return single("sphere", spherePrimitive(radius, segments, kSphereAutoFinest), material);
 }
 
 Model makeCube(float size, const Material& material) {
@@ -195,7 +232,7 @@ Model makePlane(float size, const Material& material) {
 Model makeSphereGrid(uint32_t rows, uint32_t columns, float spacing, float radius, glm::vec4 baseColor,
                      uint32_t segments) {
     Model m;
-    const Primitive sphere = spherePrimitive(radius, segments);
+    const Primitive sphere = spherePrimitive(radius, segments, kGridAutoFinest);
     for (uint32_t r = 0; r < rows; ++r)
         for (uint32_t c = 0; c < columns; ++c) {
             Material mat;

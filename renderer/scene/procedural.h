@@ -8,6 +8,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -20,14 +21,24 @@ namespace prism::scene {
 // metallic 1 and roughness 1, looks like dull lead on a shape).
 Material defaultShapeMaterial();
 
+// `segments` of a sphere that tessellates itself to its size on screen: the sphere carries levels of detail
+// (Primitive::lods) from the finest (kSphereAutoFinest, or kGridAutoFinest in a grid) down to 24 segments, and
+// the renderer draws, each frame, the coarsest whose silhouette strays less than config::kLodPixelError.
+inline constexpr uint32_t kAutoSegments = 0;
+inline constexpr uint32_t kSphereAutoFinest = 64, kGridAutoFinest = 48;
+
 // UV sphere about the origin: `segments` around the equator (clamped to 3..1024), half as many (at least 2)
-// from pole to pole. Texture mapping as three.js's SphereGeometry: u = 0 at -X, u = 0.25 at +Z, u = 0.5 at +X,
-// increasing eastward seen from outside; v = 0 at the north pole (+Y).
+// from pole to pole, or kAutoSegments. Texture mapping as three.js's SphereGeometry: u = 0 at -X, u = 0.25 at
+// +Z, u = 0.5 at +X, increasing eastward seen from outside; v = 0 at the north pole (+Y).
 Model makeSphere(float radius = 0.5f, uint32_t segments = 64, const Material& material = defaultShapeMaterial());
 
-// The triangles the shapes make (segments clamped as makeSphere clamps them), for a budget checked before
-// anything is generated (the scene loader's, config::kMaxProceduralTriangles).
-size_t sphereTriangleCount(uint32_t segments);
+// The segments of each level a sphere of `segments` has, finest first: `segments` alone (clamped as makeSphere
+// clamps them), or for kAutoSegments `finest` and the coarser levels.
+std::vector<uint32_t> sphereLevels(uint32_t segments, uint32_t finest);
+
+// The triangles the shapes make, every level counted, for a budget checked before anything is generated (the
+// scene loader's, config::kMaxProceduralTriangles).
+size_t sphereTriangleCount(uint32_t segments, uint32_t finest = kSphereAutoFinest);
 size_t sphereGridTriangleCount(uint32_t rows, uint32_t columns, uint32_t segments);
 inline constexpr size_t kCubeTriangles = 12, kPlaneTriangles = 2;
 
@@ -42,7 +53,8 @@ Model makePlane(float size = 10.0f, const Material& material = defaultShapeMater
 // rows x columns spheres in the z = 0 plane facing +Z, centred on the origin, `spacing` between centres. Row r
 // (top to bottom) has metallic r / (rows - 1), column c (left to right, +X) roughness c / (columns - 1) (0 for
 // a single row or column). Each sphere is its own mesh with its own material named "m0.25 r0.50" (metallic,
-// roughness), instanced once: a Primitive carries its material, so spheres cannot share one mesh.
+// roughness), instanced once: a Primitive carries its material, so spheres cannot share one mesh. `segments`
+// as makeSphere's (kAutoSegments: up to kGridAutoFinest).
 Model makeSphereGrid(uint32_t rows, uint32_t columns, float spacing, float radius, glm::vec4 baseColor,
                      uint32_t segments = 48);
 

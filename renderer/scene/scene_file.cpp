@@ -384,7 +384,8 @@ Model parseShape(Reader& r, const Json& j, const std::string& ptr, const std::st
     if (shape == "sphere") {
         r.checkKeys(j, ptr, joined({&kModelKeys, &kSphereKeys}), kShapeKeys, "a sphere");
         const float radius = Reader::number(j, ptr, "radius", 0.5f, kPositive);
-        const uint32_t segments = Reader::count(j, ptr, "segments", 64, 3, 1024);
+        // Without "segments" the sphere tessellates to its size on screen (kAutoSegments).
+        const uint32_t segments = Reader::count(j, ptr, "segments", kAutoSegments, 3, 1024);
         spendTriangles(triangles, sphereTriangleCount(segments), ptr, shape);
         return makeSphere(radius, segments, material());
     }
@@ -408,10 +409,10 @@ Model parseShape(Reader& r, const Json& j, const std::string& ptr, const std::st
         const auto v = Reader::numbers(*c, ptr + "/baseColor", 3, 4, kUnit);
         color = {v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f};
     }
-    const uint32_t segments = Reader::count(j, ptr, "segments", 48, 3, 1024);
+    const uint32_t segments = Reader::count(j, ptr, "segments", kAutoSegments, 3, 1024);
     spendTriangles(triangles, sphereGridTriangleCount(rows, columns, segments), ptr, shape,
                    std::to_string(rows) + " x " + std::to_string(columns) + " spheres of " +
-                       std::to_string(sphereTriangleCount(segments)));
+                       std::to_string(sphereTriangleCount(segments, kGridAutoFinest)));
     return makeSphereGrid(rows, columns, spacing, radius, color, segments);
 }
 

@@ -20,8 +20,9 @@
 //               directional, candela otherwise), direction [0, 0, -1], position 0, range infinite, cones
 //               inner 0 / outer 45 degrees, shadows false.
 //   shapes      material defaultShapeMaterial() (grey dielectric, roughness 0.5) with the given fields over
-//               it; sphere radius 0.5 segments 64; cube size 1; plane size 10; sphereGrid 5 x 5, spacing 1.25,
-//               radius 0.5, baseColor white, segments 48 (metallic over rows, roughness over columns).
+//               it; sphere radius 0.5, segments automatic (levels of detail up to 64); cube size 1; plane size
+//               10; sphereGrid 5 x 5, spacing 1.25, radius 0.5, baseColor white, segments automatic (up to 48)
+//               (metallic over rows, roughness over columns).
 //   render      RenderSettings' defaults (scene/scene.h).
 #pragma once
 #include <functional>

@@ -12,6 +12,7 @@
 #include "gpu/gpu_scene.h"
 #include "gpu_test.h"
 #include "image/image.h"
+#include "scene/procedural.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 
@@ -448,6 +449,42 @@ TEST(GpuScene, ImageLargerThanTheDeviceLimitIsAnErrorNamingIt) {
     EXPECT_NE(s.error().find("huge.png"), std::string::npos) << s.error();
     EXPECT_NE(s.error().find("maxImageDimension2D"), std::string::npos) << s.error();
     EXPECT_EQ(s.error().find('\n'), std::string::npos);
+}
+
+// A primitive's levels of detail are uploaded after it, each a range of its own in the draw, with the errors
+// in world units (scaled by the instance's largest scale); a level's bad index is an error like the
+// primitive's own.
+TEST(GpuScene, LevelsOfDetailAreRangesOfTheirDraw) {
+    scene::Model m = scene::makeSphere(0.5f, scene::kAutoSegments);
+    m.instances[0].world = glm::scale(glm::mat4(1), glm::vec3(1, 3, 2));
+    const scene::Primitive& p = m.meshes[0].primitives[0];
+    auto s = create(m);
+    ASSERT_TRUE(s);
+    ASSERT_EQ(s->draws().size(), 1u);
+    const DrawItem& d = s->draws()[0];
+    EXPECT_EQ(d.indexCount, p.indices.size());
+    EXPECT_FLOAT_EQ(d.error, p.error * 3);
+    ASSERT_EQ(d.lods.size(), p.lods.size());
+    auto gotV = vk::readbackBuffer(gpu(), s->vertexBuffer());
+    auto gotI = vk::readbackBuffer(gpu(), s->indexBuffer());
+    for (size_t i = 0; i < p.lods.size(); ++i) {
+        SCOPED_TRACE(i);
+        const scene::PrimitiveLod& l = p.lods[i];
+        const DrawLod& r = d.lods[i];
+        EXPECT_FLOAT_EQ(r.error, l.error * 3);
+        ASSERT_EQ(r.indexCount, l.indices.size());
+        ASSERT_LE((r.firstIndex + r.indexCount) * 4, gotI.size());
+        ASSERT_LE((size_t(r.vertexOffset) + l.vertices.size()) * sizeof(scene::Vertex), gotV.size());
+        EXPECT_EQ(std::memcmp(gotI.data() + r.firstIndex * 4, l.indices.data(), l.indices.size() * 4), 0);
+        EXPECT_EQ(std::memcmp(gotV.data() + size_t(r.vertexOffset) * sizeof(scene::Vertex), l.vertices.data(),
+                              l.vertices.size() * sizeof(scene::Vertex)),
+                  0);
+    }
+    EXPECT_EQ(s->stats().triangles, p.indices.size() / 3) << "the scene's triangles are its finest levels'";
+    m.meshes[0].primitives[0].lods[1].indices[4] = 1u << 20;
+    auto bad = GpuScene::create(gpu(), m);
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().find("index 1048576"), std::string::npos) << bad.error();
 }
 
 TEST(GpuScene, BadIndicesAreErrors) {

@@ -83,7 +83,8 @@ TEST(Procedural, Sphere) {
     }
     EXPECT_EQ(facingZ, 1);
     EXPECT_EQ(m.materials[0].metallicFactor, defaultShapeMaterial().metallicFactor);
-    EXPECT_EQ(makeSphere(1.0f, 0).meshes[0].primitives[0].indices.size() / 3, 2u * 3 * 2 - 2 * 3);  // clamped to 3
+    EXPECT_EQ(makeSphere(1.0f, 1).meshes[0].primitives[0].indices.size() / 3, 2u * 3 * 2 - 2 * 3);  // clamped to 3
+    EXPECT_TRUE(p.lods.empty()) << "a sphere of given segments has no levels of detail";
 }
 
 TEST(Procedural, Cube) {
@@ -110,16 +111,63 @@ TEST(Procedural, PlaneFacesUp) {
     EXPECT_EQ(m.materials[0].name, "plane");
 }
 
-// The count the scene loader budgets with (before generating) is what the shapes make.
+// Triangles of a model's primitives and of their levels of detail.
+size_t everyTriangle(const Model& m) {
+    size_t n = 0;
+    for (const Instance& inst : m.instances)
+        for (const Primitive& p : m.meshes[inst.mesh].primitives) {
+            n += p.indices.size() / 3;
+            for (const PrimitiveLod& l : p.lods) n += l.indices.size() / 3;
+        }
+    return n;
+}
+
+// The count the scene loader budgets with (before generating) is what the shapes make, levels of detail too.
 TEST(Procedural, TriangleCountsAreWhatTheShapesMake) {
-    for (uint32_t segments : {0u, 2u, 3u, 4u, 5u, 16u, 63u, 64u, 1024u, 5000u}) {
+    for (uint32_t segments : {kAutoSegments, 1u, 2u, 3u, 4u, 5u, 16u, 63u, 64u, 1024u, 5000u}) {
         SCOPED_TRACE(segments);
         const Model sphere = makeSphere(1.0f, segments);
-        EXPECT_EQ(sphereTriangleCount(segments), sphere.triangleCount());
+        EXPECT_EQ(sphereTriangleCount(segments), everyTriangle(sphere));
     }
     EXPECT_EQ(kCubeTriangles, makeCube().triangleCount());
     EXPECT_EQ(kPlaneTriangles, makePlane().triangleCount());
-    EXPECT_EQ(sphereGridTriangleCount(3, 5, 16), makeSphereGrid(3, 5, 1.0f, 0.25f, glm::vec4(1), 16).triangleCount());
+    for (uint32_t segments : {kAutoSegments, 16u})
+        EXPECT_EQ(sphereGridTriangleCount(3, 5, segments),
+                  everyTriangle(makeSphereGrid(3, 5, 1.0f, 0.25f, glm::vec4(1), segments)));
+}
+
+// A sphere without given segments carries coarser levels, each a whole sphere, whose errors are what their
+// silhouettes stray: the most any edge's midpoint lies inside the sphere, which for a UV sphere is at the middle
+// of a quad's diagonal at the equator: from (theta, phi) = (90 - d, 0) to (90, d) degrees, d = 360 / segments.
+TEST(Procedural, AutomaticSpheresCarryLevelsOfDetail) {
+    const float r = 2.0f;
+    const Model m = makeSphere(r, kAutoSegments);
+    const Primitive& p = m.meshes[0].primitives[0];
+    EXPECT_EQ(p.indices.size() / 3, size_t(kSphereAutoFinest) * (kSphereAutoFinest - 2));
+    ASSERT_EQ(p.lods.size(), 3u);
+    const uint32_t segments[] = {48, 32, 24};
+    float previous = p.error;
+    auto diagonalError = [r](uint32_t n) {
+        const double d = 2 * 3.14159265358979323846 / n;
+        // Unit ends (sin(90 - d), cos(90 - d), 0) and (cos d, 0, sin d): the cosine of the angle between them.
+        const double c = std::cos(d) * std::cos(d);
+        return float(r * (1 - std::sqrt((1 + c) / 2)));  // r (1 - cos(angle / 2))
+    };
+    EXPECT_NEAR(p.error, diagonalError(kSphereAutoFinest), 1e-5f);
+    for (size_t i = 0; i < p.lods.size(); ++i) {
+        SCOPED_TRACE(i);
+        const PrimitiveLod& l = p.lods[i];
+        EXPECT_EQ(l.indices.size() / 3, size_t(segments[i]) * (segments[i] - 2));
+        for (const Vertex& v : l.vertices) EXPECT_NEAR(glm::length(v.position), r, 1e-5f);
+        for (uint32_t idx : l.indices) ASSERT_LT(idx, l.vertices.size());
+        EXPECT_GT(l.error, previous);
+        EXPECT_NEAR(l.error, diagonalError(segments[i]), 1e-5f);
+        previous = l.error;
+    }
+    EXPECT_EQ(sphereLevels(kAutoSegments, kGridAutoFinest), (std::vector<uint32_t>{48, 32, 24}));
+    EXPECT_EQ(sphereLevels(16, kGridAutoFinest), (std::vector<uint32_t>{16}));
+    for (const Mesh& mesh : makeSphereGrid(2, 2, 1.0f, 0.25f, glm::vec4(1), kAutoSegments).meshes)
+        EXPECT_EQ(mesh.primitives[0].lods.size(), 2u);
 }
 
 TEST(Procedural, SphereGrid) {
