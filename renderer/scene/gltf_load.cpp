@@ -148,10 +148,14 @@ std::string translate(const std::string& err, const std::string& base) {
 
 // The bytes tinygltf's base64 decoder makes of `payload`, counted without decoding: it reads up to the first
 // '=' or other character outside the alphabet (is_base64 in tiny_gltf.h), 3 bytes per 4 characters.
-size_t base64DecodedSize(std::string_view payload) {
+size_t base64AlphabetRun(std::string_view payload) {
     auto inAlphabet = [](unsigned char c) { return std::isalnum(c) || c == '+' || c == '/'; };
     size_t n = 0;
     while (n < payload.size() && inAlphabet(static_cast<unsigned char>(payload[n]))) ++n;
+    return n;
+}
+size_t base64DecodedSize(std::string_view payload) {
+    const size_t n = base64AlphabetRun(payload);
     return n / 4 * 3 + (n % 4 ? n % 4 - 1 : 0);
 }
 
@@ -175,7 +179,18 @@ Status checkDataUriBuffers(const nlohmann::json& doc) {
                         "application/octet-stream or application/gltf-buffer are)",
                         i, log::printable(text.substr(0, std::min<size_t>(end == std::string::npos ? 40 : end + 1, 40))).c_str());
         }
-        const size_t bytes = base64DecodedSize(std::string_view(text).substr(text.find(',') + 1));
+        const std::string_view payload = std::string_view(text).substr(text.find(',') + 1);
+        // Base64 is the alphabet, then at most two '=' to end it: tinygltf decodes up to the first other
+        // character and drops the rest, so "AAAA!!!!garbage" had loaded as three bytes without a word.
+        const size_t alphabet = base64AlphabetRun(payload);
+        size_t end = alphabet;
+        while (end < payload.size() && end - alphabet < 2 && payload[end] == '=') ++end;
+        if (end != payload.size())
+            return fail("buffer %zu: data URI: %s at base64 character %zu", i,
+                        payload[end] == '=' ? "'=' beyond the padding"
+                                            : ("'" + log::printable(std::string(1, payload[end])) + "' is not base64").c_str(),
+                        end);
+        const size_t bytes = base64DecodedSize(payload);
         const uint64_t byteLength = length->get<uint64_t>();
         if (bytes != byteLength)
             return fail("buffer %zu: data URI has %zu bytes, its byteLength is %llu", i, bytes,
@@ -200,14 +215,26 @@ public:
     bool number_float(number_float_t v, const string_t& s) { return keys_.value(), Base::number_float(v, s); }
     bool string(string_t& v) { return keys_.value(), Base::string(v); }
     bool binary(binary_t& v) { return keys_.value(), Base::binary(v); }
-    bool start_object(std::size_t n) { return keys_.start(true), Base::start_object(n); }
+    bool start_object(std::size_t n) { return deeper() && (keys_.start(true), Base::start_object(n)); }
     bool key(string_t& k) { return keys_.key(k), Base::key(k); }
-    bool end_object() { return keys_.end(), Base::end_object(); }
-    bool start_array(std::size_t n) { return keys_.start(false), Base::start_array(n); }
-    bool end_array() { return keys_.end(), Base::end_array(); }
+    bool end_object() { return --depth_, keys_.end(), Base::end_object(); }
+    bool start_array(std::size_t n) { return deeper() && (keys_.start(false), Base::start_array(n)); }
+    bool end_array() { return --depth_, keys_.end(), Base::end_array(); }
+
+    // Objects and arrays nest at most kMaxDepth deep: tinygltf converts extras and extensions recursively, and
+    // 50,000 levels of nested arrays (a 100 KB file) had overflowed its stack. The parse stops at the first
+    // level beyond, with tooDeep() set.
+    static constexpr int kMaxDepth = 512;
+    bool tooDeep() const { return tooDeep_; }
 
 private:
+    bool deeper() {
+        tooDeep_ = ++depth_ > kMaxDepth;
+        return !tooDeep_;
+    }
     DuplicateKeys& keys_;
+    int depth_ = 0;
+    bool tooDeep_ = false;
 };
 
 // asset.minVersion, the oldest glTF an asset can be read as: a client MUST NOT load an asset whose minVersion
@@ -238,7 +265,11 @@ Status precheck(const char* text, size_t length, const std::filesystem::path& fi
     DuplicateKeys duplicates;
     try {
         DocumentAndDuplicateKeys sax(doc, duplicates);
-        if (!nlohmann::json::sax_parse(text, text + length, &sax)) return fail("invalid JSON");  // it throws first
+        if (!nlohmann::json::sax_parse(text, text + length, &sax)) {
+            if (sax.tooDeep())
+                return fail("invalid JSON: nested deeper than %d objects and arrays", DocumentAndDuplicateKeys::kMaxDepth);
+            return fail("invalid JSON");  // a syntax error throws first
+        }
     } catch (const nlohmann::json::exception& e) {
         return fail("invalid JSON: %s", jsonErrorMessage(e.what()).c_str());
     }

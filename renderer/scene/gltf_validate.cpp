@@ -1,7 +1,11 @@
 #include "scene/gltf_validate.h"
 
+#include <cmath>
+#include <cstdint>
 #include <initializer_list>
+#include <limits>
 #include <string>
+#include <vector>
 
 namespace prism::scene::gltf {
 
@@ -236,10 +240,85 @@ Status lights(const json& doc) {
     return {};
 }
 
+// Every number outside `extras` fits what tinygltf reads it into: an integer an int (a reference, an enum, a
+// texCoord), except the sizes (byteOffset, byteLength, count, byteStride: size_t), and any other number a float.
+// tinygltf had read a mesh index of 2^32 as mesh 0 and a translation of 1e39 as infinity, without a word. The
+// path is built only for the message: a megabyte of accessor bounds is a walk, not string work.
+class NumberRanges {
+public:
+    Status check(const json& v) {
+        if (v.is_object()) {
+            for (auto it = v.begin(); it != v.end(); ++it) {
+                if (it.key() == "extras") continue;  // application data, which tinygltf keeps as it is
+                path_.push_back({&it.key(), 0});
+                PRISM_TRY(check(it.value()));
+                path_.pop_back();
+            }
+        } else if (v.is_array()) {
+            for (size_t i = 0; i < v.size(); ++i) {
+                path_.push_back({nullptr, i});
+                PRISM_TRY(check(v[i]));
+                path_.pop_back();
+            }
+        } else if (v.is_number_integer() || v.is_number_unsigned()) {
+            const bool size = sized();
+            const bool fits = v.is_number_unsigned() ? v.get<uint64_t>() <= (size ? UINT64_MAX : uint64_t(INT32_MAX))
+                                                     : v.get<int64_t>() >= INT32_MIN;
+            if (!fits)
+                return fail("%s: %s is out of range (at most %d)", where().c_str(), v.dump().c_str(), INT32_MAX);
+        } else if (v.is_number_float()) {
+            const double d = v.get<double>();
+            if (!(std::abs(d) <= double(std::numeric_limits<float>::max())))
+                return fail("%s: %s is beyond single precision's range", where().c_str(), v.dump().c_str());
+        }
+        return {};
+    }
+
+private:
+    struct Step {
+        const std::string* key;  // null: an array element
+        size_t index;
+    };
+    bool sized() const {
+        for (auto s = path_.rbegin(); s != path_.rend(); ++s)
+            if (s->key) return *s->key == "byteOffset" || *s->key == "byteLength" || *s->key == "count" ||
+                               *s->key == "byteStride";
+        return false;
+    }
+    std::string where() const {
+        std::string w;
+        for (const Step& s : path_) w += s.key ? (w.empty() ? "" : ".") + *s.key : "[" + std::to_string(s.index) + "]";
+        return w;
+    }
+    std::vector<Step> path_;
+};
+
+// A primitive's attributes and morph targets name accessors that exist, used or not (the spec's rule):
+// tinygltf reads only the ones it knows, so a dangling JOINTS_0 or _CUSTOM had passed unseen.
+Status attributeAccessors(const json& doc) {
+    const auto accessors = doc.find("accessors");
+    const size_t count = accessors == doc.end() ? 0 : accessors->size();
+    return each(doc, "meshes", "meshes", [&](const json& m, const std::string& mw) {
+        return each(m, "primitives", at(mw, "primitives"), [&](const json& p, const std::string& pw) -> Status {
+            auto check = [&](const json& set, const std::string& w) -> Status {
+                if (!set.is_object()) return {};
+                for (auto a = set.begin(); a != set.end(); ++a)
+                    if (a->is_number_unsigned() && a->get<uint64_t>() >= count)
+                        return fail("%s.%s: accessor %llu does not exist (%zu accessors)", w.c_str(),
+                                    a.key().c_str(), (unsigned long long)a->get<uint64_t>(), count);
+                return {};
+            };
+            PRISM_TRY(check(p["attributes"], at(pw, "attributes")));
+            return each(p, "targets", at(pw, "targets"), check);
+        });
+    });
+}
+
 }  // namespace
 
 Status validateJson(const json& doc) {
     if (!doc.is_object()) return fail("the document is not a JSON object");
+    PRISM_TRY(NumberRanges{}.check(doc));
     PRISM_TRY(fields(doc, "glTF",
                      {{"asset", Kind::Object, 0, true}, {"scene", Kind::Index}, {"extensionsUsed", Kind::Strings},
                       {"extensionsRequired", Kind::Strings}, {"accessors", Kind::Objects},
@@ -274,6 +353,7 @@ Status validateJson(const json& doc) {
         return fields(v, w, {{"nodes", Kind::Indices}});
     }));
     PRISM_TRY(each(doc, "cameras", "cameras", camera));
+    PRISM_TRY(attributeAccessors(doc));
     return lights(doc);
 }
 

@@ -2,7 +2,9 @@
 // tinygltf silently skips a property of the wrong type ("scale": "not a number", "primitives": {...}, an index
 // of -1), which would render a broken file as if it were fine; here each is an error naming the property:
 // "materials[0].normalTexture.scale: expected a number". Only types, required properties and array lengths
-// are checked; references and ranges are checked where they are used (gltf.cpp, gltf_accessors.cpp).
+// are checked, and that every number fits what tinygltf reads it into (an int, a size_t, a float) and that
+// attributes name accessors that exist; other references and ranges are checked where they are used (gltf.cpp,
+// gltf_accessors.cpp).
 #pragma once
 #include <nlohmann/json.hpp>
 

@@ -122,12 +122,12 @@ TEST(GltfFiles, DataUriBufferOfTheWrongSize) {
         EXPECT_EQ(model.error(), (dir / "model.gltf").string() + ": buffer 0: data URI has " + std::to_string(size) +
                                      " bytes, its byteLength is " + std::to_string(byteLength));
     }
-    // Characters outside base64's alphabet end the data (as tinygltf's decoder reads it): "!" has none.
+    // A character outside base64's alphabet is named (tinygltf's decoder would end the data there).
     writeText(dir / "bang.gltf", R"({"asset": {"version": "2.0"},
         "buffers": [{"byteLength": 3, "uri": "data:application/octet-stream;base64,!AAA"}]})");
     auto bang = importGltf(dir / "bang.gltf");
     ASSERT_FALSE(bang.ok());
-    EXPECT_EQ(bang.error(), (dir / "bang.gltf").string() + ": buffer 0: data URI has 0 bytes, its byteLength is 3");
+    EXPECT_EQ(bang.error(), (dir / "bang.gltf").string() + ": buffer 0: data URI: '!' is not base64 at base64 character 0");
 }
 
 // A data URI tinygltf does not decode (another media type, or not base64) is named as such: it had been looked
@@ -299,8 +299,83 @@ TEST(GltfFiles, ABadDataUriIsQuotedShort) {
     auto model = importGltf(dir / "uri.gltf");
     ASSERT_FALSE(model.ok());
     EXPECT_LT(model.error().size(), 400u) << model.error().substr(0, 400);
-    EXPECT_EQ(model.error().rfind((dir / "uri.gltf").string() + ": invalid glTF: Failed to decode 'uri' : data:", 0),
-              0u) << model.error().substr(0, 400);
+    EXPECT_EQ(model.error(), (dir / "uri.gltf").string() + ": buffer 0: data URI: '!' is not base64 at base64 character 0")
+        << model.error().substr(0, 400);
+}
+
+// Base64 that runs on past its end: tinygltf decodes up to the first character outside the alphabet and drops
+// the rest, so these had loaded as if whole.
+TEST(GltfFiles, DataUrisWithMoreThanBase64AreErrors) {
+    const fs::path dir = testScratchDir();
+    struct Case {
+        const char* payload;
+        const char* message;
+    };
+    for (const Case c : {Case{"AAAA!!!!garbage", "'!' is not base64 at base64 character 4"},
+                         Case{"AAA====", "'=' beyond the padding at base64 character 5"},
+                         Case{"AA AA", "' ' is not base64 at base64 character 2"}}) {
+        writeText(dir / "uri.gltf", std::string(R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 3, "uri": )") +
+                                        R"("data:application/octet-stream;base64,)" + c.payload + R"("}]})");
+        auto model = importGltf(dir / "uri.gltf");
+        ASSERT_FALSE(model.ok()) << c.payload;
+        EXPECT_EQ(model.error(), (dir / "uri.gltf").string() + ": buffer 0: data URI: " + c.message);
+    }
+}
+
+// What tinygltf reads into an int, a size_t or a float must fit there: it had read a mesh index of 2^32 as mesh
+// 0, and a translation of 1e39 as infinity. Sizes may pass 2^31; extras hold anything. And objects nest at most
+// 512 deep: 50,000 levels of extras had overflowed tinygltf's stack.
+TEST(GltfFiles, NumbersBeyondWhatTheReaderHoldsAndDeepNestingAreErrors) {
+    const fs::path dir = testScratchDir();
+    struct Case {
+        std::string doc;
+        std::string message;  // empty: loads
+    };
+    const std::string head = R"({"asset": {"version": "2.0"}, )";
+    const Case cases[] = {
+        {head + R"("nodes": [{"mesh": 4294967296}]})", "nodes[0].mesh: 4294967296 is out of range (at most 2147483647)"},
+        {head + R"("scenes": [{"nodes": [1, 2147483648]}]})",
+         "scenes[0].nodes[1]: 2147483648 is out of range (at most 2147483647)"},
+        {head + R"("nodes": [{"translation": [0, 1e39, 0]}]})",
+         "nodes[0].translation[1]: 1e+39 is beyond single precision's range"},
+        {head + R"("nodes": [{"extras": {"big": 1e300, "id": 99999999999}}]})", ""},
+        {head + R"("buffers": [{"byteLength": 8589934592, "uri": "none.bin"}]})", "missing buffer file 'none.bin'"},
+        {head + R"("extras": )" + std::string(50000, '[') + std::string(50000, ']') + "}",
+         "invalid JSON: nested deeper than 512 objects and arrays"},
+        {head + R"("extras": )" + std::string(500, '[') + std::string(500, ']') + "}", ""},
+    };
+    for (const Case& c : cases) {
+        writeText(dir / "n.gltf", c.doc);
+        auto model = importGltf(dir / "n.gltf");
+        if (c.message.empty()) {
+            EXPECT_TRUE(model.ok()) << model.error();
+            continue;
+        }
+        ASSERT_FALSE(model.ok()) << c.doc.substr(0, 200);
+        EXPECT_EQ(model.error(), (dir / "n.gltf").string() + ": " + c.message);
+    }
+}
+
+// Every attribute names an accessor that exists, read or not (a dangling JOINTS_0 or _CUSTOM had passed).
+TEST(GltfFiles, AttributesNamingNoAccessorAreErrors) {
+    const fs::path dir = testScratchDir();
+    for (const char* attribute : {"_CUSTOM", "JOINTS_0", "TEXCOORD_5"}) {
+        GltfBuilder b = quad();
+        b.j["meshes"][0]["primitives"][0]["attributes"][attribute] = 999;
+        auto model = importGltf(b.write(dir, "dangling"));
+        ASSERT_FALSE(model.ok()) << attribute;
+        EXPECT_NE(model.error().find(std::string("meshes[0].primitives[0].attributes.") + attribute +
+                                     ": accessor 999 does not exist (4 accessors)"),
+                  std::string::npos)
+            << model.error();
+    }
+    GltfBuilder b = quad();
+    b.j["meshes"][0]["primitives"][0]["targets"] = json::array({{{"POSITION", 7}}});
+    auto model = importGltf(b.write(dir, "target"));
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("meshes[0].primitives[0].targets[0].POSITION: accessor 7 does not exist"),
+              std::string::npos)
+        << model.error();
 }
 
 TEST(GltfFiles, ExternalFilesResolveOnlyAgainstTheModelDirectory) {

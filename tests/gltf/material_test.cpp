@@ -313,7 +313,8 @@ TEST(GltfMaterials, FactorsOutOfRangeAreErrors) {
         const char* message;
     };
     const Case cases[] = {
-        {{{"emissiveFactor", {1e39, 1, 1}}}, "material 0: emissiveFactor[0] 1e+39: expected 0..1"},
+        {{{"emissiveFactor", {1e39, 1, 1}}}, "materials[0].emissiveFactor[0]: 1e+39 is beyond single precision's range"},
+        {{{"emissiveFactor", {2, 1, 1}}}, "material 0: emissiveFactor[0] 2: expected 0..1"},
         {{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1.5, 1}}}}}, "material 0: baseColorFactor[2] 1.5: expected 0..1"},
         {{{"pbrMetallicRoughness", {{"metallicFactor", -0.1}}}}, "material 0: metallicFactor -0.1: expected 0..1"},
         {{{"pbrMetallicRoughness", {{"roughnessFactor", 2}}}}, "material 0: roughnessFactor 2: expected 0..1"},
@@ -322,7 +323,8 @@ TEST(GltfMaterials, FactorsOutOfRangeAreErrors) {
         {{{"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", -5}}}}}},
          "material 0: emissiveStrength -5: expected a number >= 0"},
         {{{"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 1e39}}}}}},
-         "material 0: emissiveStrength 1e+39: expected a number >= 0"},
+         "materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength: 1e+39 is beyond single "
+         "precision's range"},
         {{{"extensions", {{"KHR_materials_ior", {{"ior", 0.5}}}}}}, "material 0: ior 0.5: expected 0 or a number >= 1"},
         {{{"extensions", {{"KHR_materials_specular", {{"specularFactor", 1.5}}}}}},
          "material 0: specularFactor 1.5: expected 0..1"},

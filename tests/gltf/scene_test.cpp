@@ -399,9 +399,11 @@ TEST(GltfScene, PunctualLightsOutOfRangeAreErrors) {
     };
     const Case cases[] = {
         {{{"type", "point"}, {"intensity", -1}}, "light 0: intensity -1: expected a number >= 0"},
-        {{{"type", "point"}, {"intensity", 1e39}}, "light 0: intensity 1e+39: expected a number >= 0"},
+        {{{"type", "point"}, {"intensity", 1e39}},
+         "extensions.KHR_lights_punctual.lights[0].intensity: 1e+39 is beyond single precision's range"},
         {{{"type", "directional"}, {"color", {1, -0.5, 1}}}, "light 0: color[1] -0.5: expected 0..1"},
-        {{{"type", "point"}, {"range", 1e39}}, "light 0: range 1e+39: expected a number > 0"},
+        {{{"type", "point"}, {"range", 1e39}},
+         "extensions.KHR_lights_punctual.lights[0].range: 1e+39 is beyond single precision's range"},
         // The extension requires range > 0 when present (absent is infinite); 0 had been taken as absent.
         {{{"type", "point"}, {"range", 0}}, "light 0: range 0: expected a number > 0"},
         {{{"type", "spot"}, {"range", 0.0}}, "light 0: range 0: expected a number > 0"},
