@@ -729,9 +729,11 @@ public:
         auto s = string(parent, pointer, key);
         if (!s) return std::move(s).takeError();
         const fs::path name(*s);
-        if (name.empty() || name.is_absolute() ||
+        // (A NUL would end the name for the system: "a.ktx2\u0000x" had read a.ktx2.)
+        if (name.empty() || name.is_absolute() || s->find('\0') != std::string::npos ||
             std::any_of(name.begin(), name.end(), [](const fs::path& part) { return part == ".."; }))
-            return error(pointer + "/" + key, "expected a file name inside the bake directory, got '" + *s + "'");
+            return error(pointer + "/" + key,
+                         "expected a file name inside the bake directory, got '" + log::printable(*s) + "'");
         const fs::path full = dir / name;
         std::error_code ec;
         const auto status = fs::status(full, ec);

@@ -293,6 +293,15 @@ private:
     std::vector<Step> path_;
 };
 
+// A uri (checked to be a string) without NUL, where a file name would end for the system: "a.bin\u0000x"
+// had read a.bin.
+Status noNul(const json& o, const std::string& w) {
+    const auto uri = o.find("uri");
+    if (uri != o.end() && uri->get_ref<const std::string&>().find('\0') != std::string::npos)
+        return fail("%s.uri: a URI must not hold a NUL character (\\u0000)", w.c_str());
+    return {};
+}
+
 // A primitive's attributes and morph targets name accessors that exist, used or not (the spec's rule):
 // tinygltf reads only the ones it knows, so a dangling JOINTS_0 or _CUSTOM had passed unseen.
 Status attributeAccessors(const json& doc) {
@@ -334,10 +343,12 @@ Status validateJson(const json& doc) {
                              {"target", Kind::Index}});
     }));
     PRISM_TRY(each(doc, "buffers", "buffers", [](const json& v, const std::string& w) {
-        return fields(v, w, {{"uri", Kind::String}, {"byteLength", Kind::Index, 0, true}});
+        Status f = fields(v, w, {{"uri", Kind::String}, {"byteLength", Kind::Index, 0, true}});
+        return f ? noNul(v, w) : f;
     }));
     PRISM_TRY(each(doc, "images", "images", [](const json& v, const std::string& w) {
-        return fields(v, w, {{"uri", Kind::String}, {"mimeType", Kind::String}, {"bufferView", Kind::Index}});
+        Status f = fields(v, w, {{"uri", Kind::String}, {"mimeType", Kind::String}, {"bufferView", Kind::Index}});
+        return f ? noNul(v, w) : f;
     }));
     PRISM_TRY(each(doc, "samplers", "samplers", [](const json& v, const std::string& w) {
         return fields(v, w, {{"magFilter", Kind::Index}, {"minFilter", Kind::Index}, {"wrapS", Kind::Index},

@@ -263,6 +263,9 @@ public:
     fs::path resolve(const Json& j, const std::string& pointer) const {
         const std::string s = string(j, pointer);
         if (s.empty()) bad(pointer, "empty path");
+        // A path ends at its first NUL for the system: "a.glb\u0000.gltf" had loaded a.glb, and an output
+        // "x.png\u0000.exr" had written EXR bytes into x.png.
+        if (s.find('\0') != std::string::npos) bad(pointer, "a path must not hold a NUL character (\\u0000)");
         const fs::path p(s);
         return (p.is_absolute() || dir_.empty() ? p : dir_ / p).lexically_normal();
     }

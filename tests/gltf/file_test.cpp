@@ -356,6 +356,15 @@ TEST(GltfFiles, NumbersBeyondWhatTheReaderHoldsAndDeepNestingAreErrors) {
     }
 }
 
+// A NUL in a uri would end the file name for the system ("a.bin\u0000x" had read a.bin).
+TEST(GltfFiles, UrisWithANulAreErrors) {
+    const fs::path dir = testScratchDir();
+    writeText(dir / "nul.gltf", R"({"asset": {"version": "2.0"}, "images": [{"uri": "a.png\u0000.jpg"}]})");
+    auto model = importGltf(dir / "nul.gltf");
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), (dir / "nul.gltf").string() + ": images[0].uri: a URI must not hold a NUL character (\\u0000)");
+}
+
 // Every attribute names an accessor that exists, read or not (a dangling JOINTS_0 or _CUSTOM had passed).
 TEST(GltfFiles, AttributesNamingNoAccessorAreErrors) {
     const fs::path dir = testScratchDir();

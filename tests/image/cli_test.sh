@@ -133,7 +133,7 @@ grep -q "^bgr.exr: EXR, 2x1, 3 channels, 32-bit float" out.txt || fail "info bgr
 grep -q "^  B: min 0.25 max 0.5 mean 0.375" out.txt || fail "info bgr.exr: B: $(cat out.txt)"
 ! grep -q "^  A:" out.txt || fail "info bgr.exr: an alpha the file does not hold: $(cat out.txt)"
 # A render's EXR with --exr-layers: the layers' channels are there too, with their statistics.
-write_exr layers.exr 2 1 R=1,1 G=1,1 B=1,1 A=1,0.5 Z=3,7 N.X=-1,1 albedo.R=0.5,0.5
+write_exr layers.exr 2 1 R=1,-1 G=1,1 B=1,1 A=1,0.5 Z=3,7 N.X=-1,1 albedo.R=0.5,0.5
 expect_ok info layers.exr --json
 python3 - out.txt <<'PY' || fail "info --json of a layered EXR: $(cat out.txt)"
 import json, sys
@@ -141,7 +141,8 @@ j = json.load(open(sys.argv[1]))
 assert j["channels"] == 7 and j["channelNames"] == ["R", "G", "B", "A", "N.X", "Z", "albedo.R"], j["channelNames"]
 z = j["stats"][5]
 assert z["name"] == "Z" and z["min"] == 3 and z["max"] == 7 and z["mean"] == 5, z
-# N.X = -1 is a negative sample: a bad pixel to a bake, which clamps it, though not a NaN or Inf.
+# R = -1 (the second pixel) is a bad pixel to a bake, which clamps it, though not a NaN or Inf; N.X = -1 (the
+# first) is a normal, which a bake does not read (it had counted).
 assert j["stats"][4]["min"] == -1 and j["badPixels"] == 1 and j["nonFinitePixels"] == 0 and j["negativePixels"] == 1, j
 PY
 expect_ok info layers.exr

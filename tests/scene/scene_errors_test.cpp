@@ -75,6 +75,11 @@ TEST(SceneFileErrors, EveryBadValueNamesItsPointer) {
         {R"({"models": [{"shape": "torus"}]})",
          "scene.json: /models/0/shape: unknown value 'torus' (allowed: sphere, cube, plane, sphereGrid)"},
         {R"({"models": [{"gltf": 3}]})", "scene.json: /models/0/gltf: expected string"},
+        // A NUL ends a file name for the system: these had loaded a.glb and written EXR bytes into x.png.
+        {R"({"models": [{"gltf": "a.glb\u0000.gltf"}]})",
+         "scene.json: /models/0/gltf: a path must not hold a NUL character (\\u0000)"},
+        {R"({"render": {"output": "x.png\u0000.exr"}})",
+         "scene.json: /render/output: a path must not hold a NUL character (\\u0000)"},
         {R"({"models": [{"shape": "sphere", "radius": -1}]})", "scene.json: /models/0/radius: must be > 0, got -1"},
         {R"({"models": [{"shape": "sphere", "radius": 0}]})", "scene.json: /models/0/radius: must be > 0, got 0"},
         {R"({"models": [{"shape": "sphere", "segments": 2.5}]})", "scene.json: /models/0/segments: expected integer"},

@@ -103,11 +103,13 @@ int info(const std::string& path, bool json) {
     // Pixels a bake or a render clamps when it reads the file (image::isBadSample: the count their warnings and
     // ibl.json's badPixels give), and of those the ones with a NaN or Inf sample (bad in any image) and with a
     // negative one (legal in a float file, as below-black colour or a signed normal). The statistics are of the
-    // file's own values.
+    // file's own values. Only the colour channels a bake reads count (an EXR's depth or normal layer, such as
+    // Z or N.X, is not light, and its negative normals had counted as bad pixels).
     uint64_t badPixels = 0, nonFinitePixels = 0, negativePixels = 0;
     for (size_t p = 0; p < pixels; ++p) {
         bool bad = false, nonFinite = false, negative = false;
         for (size_t c = 0; c < planes.size(); ++c) {
+            if (names[c] != "R" && names[c] != "G" && names[c] != "B" && names[c] != "A" && names[c] != "Y") continue;
             const float v = planes[c][p * stride];
             bad |= image::isBadSample(v);
             nonFinite |= !std::isfinite(v);
