@@ -153,7 +153,14 @@ Result<LoadedImage> decodePngJpeg(std::span<const uint8_t> bytes, const std::str
     int x = 0, y = 0, n = 0;
     void* data = sixteen ? static_cast<void*>(stbi_load_16_from_memory(bytes.data(), len, &x, &y, &n, 0))
                          : static_cast<void*>(stbi_load_from_memory(bytes.data(), len, &x, &y, &n, 0));
-    if (!data) return fail("%s: corrupt %s data (%s)", file, kind, reason().c_str());
+    if (!data) {
+        // stb_image's reason is the last loader's: it tries every format, so a JPEG's could be "bad png sig".
+        const std::string why = reason();
+        if (why == "outofmem") return fail("%s: out of memory decoding the %dx%d %s image", file, w, h, kind);
+        if (why.empty() || (format == FileFormat::Jpeg && why.find("png") != std::string::npos))
+            return fail("%s: corrupt %s data", file, kind);
+        return fail("%s: corrupt %s data (%s)", file, kind, why.c_str());
+    }
     if (x != w || y != h || n < 1 || n > 4) {
         stbi_image_free(data);
         return fail("%s: inconsistent %s header", file, kind);
