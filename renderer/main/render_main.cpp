@@ -258,7 +258,21 @@ int run(const Options& o, Clock::time_point start) {
     gpu::EnvironmentOptions eo;
     eo.useCache = !o.noCache;
     eo.progress = [&](const char* stage, float done) { progress.update(stage, done); };
-    auto env = gpu::loadEnvironment(c, s.environment, eo);
+    // Out of memory here is the environment's, which --size and --msaa (the advice for the frame's images, at
+    // the end of main) do not change: a 529-byte EXR whose display window is 16384x8192 had been told so.
+    const std::string envName = s.environment.file.empty() ? o.scene : s.environment.file.string();
+    auto envTooLarge = [&](const std::string& what) {
+        progress.clear();
+        return app::printError(tool, envName + ": " + what + ": the environment is too large for this machine's memory");
+    };
+    Result<gpu::GpuEnvironment> env = Error{""};
+    try {
+        env = gpu::loadEnvironment(c, s.environment, eo);
+    } catch (const vk::OutOfMemory& e) {
+        return envTooLarge(e.what());
+    } catch (const std::bad_alloc&) {
+        return envTooLarge("out of host memory");
+    }
     progress.clear();
     if (!env) return app::printError(tool, env.error());
     const double envMs = msSince(envStart);
