@@ -214,6 +214,12 @@ Status node(const json& n, const std::string& w) {
                             {"weights", Kind::Numbers}}));
     if (auto ext = n.find("extensions"); ext != n.end())
         PRISM_TRY(child(*ext, "KHR_lights_punctual", at(w, "extensions"), {{"light", Kind::Index, 0, true}}));
+    // "A node MAY have either a matrix or any combination of translation/rotation/scale" (glTF 2.0, 3.5.3):
+    // which one a reader takes is not defined, so a file giving both is refused rather than read one way.
+    if (n.contains("matrix"))
+        for (const char* trs : {"translation", "rotation", "scale"})
+            if (n.contains(trs))
+                return fail("%s: has both matrix and %s (glTF allows one or the other)", w.c_str(), trs);
     return {};
 }
 

@@ -323,8 +323,8 @@ TEST(GltfFiles, DataUrisWithMoreThanBase64AreErrors) {
 }
 
 // What tinygltf reads into an int, a size_t or a float must fit there: it had read a mesh index of 2^32 as mesh
-// 0, and a translation of 1e39 as infinity. Sizes may pass 2^31; extras hold anything. And objects nest at most
-// 512 deep: 50,000 levels of extras had overflowed tinygltf's stack.
+// 0, and a translation of 1e39 as infinity. Sizes may pass 2^31; extras hold anything. Objects nest at most
+// 512 deep: 50,000 levels of extras had overflowed tinygltf's stack. And a node has a matrix or TRS, not both.
 TEST(GltfFiles, NumbersBeyondWhatTheReaderHoldsAndDeepNestingAreErrors) {
     const fs::path dir = testScratchDir();
     struct Case {
@@ -343,6 +343,8 @@ TEST(GltfFiles, NumbersBeyondWhatTheReaderHoldsAndDeepNestingAreErrors) {
         {head + R"("extras": )" + std::string(50000, '[') + std::string(50000, ']') + "}",
          "invalid JSON: nested deeper than 512 objects and arrays"},
         {head + R"("extras": )" + std::string(500, '[') + std::string(500, ']') + "}", ""},
+        {head + R"("nodes": [{"matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], "scale": [2, 2, 2]}]})",
+         "nodes[0]: has both matrix and scale (glTF allows one or the other)"},
     };
     for (const Case& c : cases) {
         writeText(dir / "n.gltf", c.doc);
