@@ -176,6 +176,33 @@ TEST(BadInput, FlippedBytesNeverCrash) {
     }
 }
 
+// A broken PNG or JPEG's message gives stb_image's reason only when it is that format's: stb tries every loader,
+// and the last one's reason stays, so a JPEG with a zeroed header byte had read "corrupt JPEG data (bad png
+// sig)", and some PNGs "corrupt PNG data ()".
+TEST(BadInput, DecoderReasonsAreTheFormatsOwn) {
+    auto append = [](void* ctx, void* data, int n) {
+        auto* out = static_cast<std::vector<uint8_t>*>(ctx);
+        out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + n);
+    };
+    std::vector<uint8_t> rgb(64 * 64 * 3, 100), jpeg, png;
+    stbi_write_jpg_to_func(append, &jpeg, 64, 64, 3, rgb.data(), 90);
+    stbi_write_png_to_func(append, &png, 64, 64, 3, rgb.data(), 64 * 3);
+    int failures = 0;
+    for (auto [bytes, name] : {std::pair{&jpeg, "x.jpg"}, std::pair{&png, "x.png"}})
+        for (size_t i = 2; i < bytes->size(); ++i) {
+            std::vector<uint8_t> m = *bytes;
+            m[i] = 0;
+            auto r = decodeImage(m, name);
+            if (r) continue;
+            ++failures;
+            EXPECT_EQ(r.error().find("()"), std::string::npos) << i << ": " << r.error();
+            if (std::string(name) == "x.jpg") {
+                EXPECT_EQ(r.error().find("png"), std::string::npos) << i << ": " << r.error();
+            }
+        }
+    EXPECT_GT(failures, 10);
+}
+
 TEST(BadInput, CorruptHdrScanlines) {
     std::vector<uint8_t> base = test::bytesOf("#?RADIANCE\n\n-Y 1 +X 8\n");
     // Each padded to the 12 bytes an RLE scanline of width 8 takes at least: shorter, the file is refused as
