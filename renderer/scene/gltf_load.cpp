@@ -120,8 +120,15 @@ std::string translate(const std::string& err, const std::string& base) {
         return p;
     };
     constexpr std::string_view notFound = "File not found : ";
-    if (line.compare(0, notFound.size(), notFound) == 0)
-        return "missing buffer file '" + line.substr(notFound.size()) + "'";
+    if (line.compare(0, notFound.size(), notFound) == 0) {
+        const std::string uri = line.substr(notFound.size());
+        // Files are read from the model's directory only (an absolute uri too), so an existing /abs/x.bin or
+        // /dev/zero had been called missing without the reason.
+        if (!uri.empty() && uri.front() == '/')
+            return "missing buffer file '" + uri + "' (an absolute path: a glTF's files are read from its own directory)";
+        return "missing buffer file '" + uri + "'";
+    }
+    if (line == "File not found :") return "missing buffer file (a buffer's uri names no file)";
     // readWholeFile's "File read error : PATH : why", after tinygltf's own "File read error : URI : ".
     constexpr std::string_view readError = "File read error : ";
     if (line.compare(0, readError.size(), readError) == 0) {

@@ -401,6 +401,21 @@ TEST(GltfFiles, ExternalFilesResolveOnlyAgainstTheModelDirectory) {
     fs::remove(fs::current_path() / "cwd_only.bin");
     ASSERT_FALSE(model.ok());
     EXPECT_NE(model.error().find("missing buffer file 'cwd_only.bin'"), std::string::npos) << model.error();
+    // An absolute path is not read either, though the file exists: the message says why.
+    writeBytes(dir / "abs.bin", b.bin);
+    g.j["buffers"] = json::array({{{"byteLength", b.bin.size()}, {"uri", (dir / "abs.bin").string()}}});
+    writeText(dir / "abs.gltf", g.j.dump());
+    model = importGltf(dir / "abs.gltf");
+    ASSERT_FALSE(model.ok());
+    EXPECT_NE(model.error().find("missing buffer file '" + (dir / "abs.bin").string() +
+                                 "' (an absolute path: a glTF's files are read from its own directory)"),
+              std::string::npos)
+        << model.error();
+    g.j["buffers"] = json::array({{{"byteLength", b.bin.size()}, {"uri", "."}}});
+    writeText(dir / "dot.gltf", g.j.dump());
+    model = importGltf(dir / "dot.gltf");
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error(), (dir / "dot.gltf").string() + ": missing buffer file (a buffer's uri names no file)");
 }
 
 TEST(GltfFiles, MutatedFilesNeverCrash) {
