@@ -974,13 +974,17 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         extras_->wireframe.bind(cmd);
         setViewport(cmd, width_, height_);
         bindGeometry(cmd, gs);
-        for (const gpu::DrawItem& d : draws) {
-            vk::Descriptors ds(extras_->wireframe);
-            ds.buffer(gpu::kBindingFrame, frameUbo);
-            ds.push(cmd);
-            extras_->wireframe.pushConstants(cmd, drawPush(d));
-            vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
-        }
+        // The draws in view, as the camera's passes drew them (their levels of detail: the overlay shows them).
+        for (const std::vector<uint32_t>* list : {&opaque, &blend})
+            for (uint32_t i : *list) {
+                const gpu::DrawItem& d = draws[i];
+                vk::Descriptors ds(extras_->wireframe);
+                ds.buffer(gpu::kBindingFrame, frameUbo);
+                ds.push(cmd);
+                extras_->wireframe.pushConstants(cmd, drawPush(d));
+                vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, d.vertexOffset, 0);
+                ++out.drawCalls;
+            }
         vkCmdEndRendering(cmd);
     }
     for (const vk::Image* t : targets)

@@ -93,6 +93,11 @@ TEST(Culling, DrawsOutsideTheViewAreSkippedYetCastTheirShadows) {
         EXPECT_EQ(r.output.drawCalls, 1u) << "the blocker outside the view was drawn";
         EXPECT_LT(redAt(r.hdr, floorPixel(s.camera, {0, 0, 0}, 128)), 0.02f * lit) << "its shadow is missing";
         EXPECT_NEAR(redAt(r.hdr, floorPixel(s.camera, {0, 0, 0.9f}, 128)), lit, 0.01f * lit);
+        // The wireframe overlay draws what the camera's passes drew: the floor once more.
+        ro.wireframe = true;
+        test::Rendered w = test::renderScene(s, false, ro);
+        ASSERT_FALSE(w.hdr.empty());
+        EXPECT_EQ(w.output.drawCalls, 2u) << "the overlay drew the blocker outside the view";
     }
     // Nothing in view: the camera looks up, away from both.
     s.camera = scene::lookAtCamera({0, 10, 0}, {0, 20, 0}, {0, 0, -1});
