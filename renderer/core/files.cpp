@@ -66,19 +66,29 @@ fs::path siblingPath(const fs::path& target, const std::string& tag) { return si
 
 namespace {
 
-// Removes the entries of `dir` named NAME + tag + PID that `ours(entry, pid)` accepts, once no process has that
-// PID and they have not changed for a minute.
-void removeStale(const fs::path& dir, const std::string& tag,
-                 const std::function<bool(const std::string& entry, long pid)>& ours) {
+// The PID of an entry named NAME + tag + digits (at most 9), or 0.
+long pidAfter(const std::string& entry, const std::string& tag) {
+    const size_t at = entry.rfind(tag);
+    if (at == std::string::npos || at + tag.size() == entry.size() || entry.size() - at - tag.size() > 9 ||
+        entry.find_first_not_of("0123456789", at + tag.size()) != std::string::npos)
+        return 0;
+    return std::stol(entry.substr(at + tag.size()));
+}
+
+// Removes the entries of `dir` named NAME + one of `tags` + PID that `ours(entry, tag, pid)` accepts, once no
+// process has that PID and they have not changed for a minute. One scan of `dir` for every tag.
+void removeStale(const fs::path& dir, std::span<const std::string> tags,
+                 const std::function<bool(const std::string& entry, const std::string& tag, long pid)>& ours) {
     std::error_code ec;
     for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
         const std::string entry = it->path().filename().string();
-        const size_t at = entry.rfind(tag);
-        if (at == std::string::npos || at + tag.size() == entry.size() || entry.size() - at - tag.size() > 9 ||
-            entry.find_first_not_of("0123456789", at + tag.size()) != std::string::npos)
-            continue;
-        const long pid = std::stol(entry.substr(at + tag.size()));
-        if (pid <= 0 || pid == ::getpid() || !ours(entry, pid)) continue;
+        long pid = 0;
+        for (const std::string& tag : tags) {
+            pid = pidAfter(entry, tag);
+            if (pid > 0 && ours(entry, tag, pid)) break;
+            pid = 0;
+        }
+        if (pid <= 0 || pid == ::getpid()) continue;
         if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask about)
         struct stat st {};
         if (::lstat(it->path().c_str(), &st) != 0 || ::time(nullptr) - st.st_mtime < 60) continue;
@@ -91,12 +101,14 @@ void removeStale(const fs::path& dir, const std::string& tag,
 
 void removeStaleTemporaries(const fs::path& target, const std::string& tag) {
     // NAME + tag + digits (or, for a long NAME, its head + hash + tag + digits): the names target's would have.
-    removeStale(target.has_parent_path() ? target.parent_path() : fs::path("."), tag,
-                [&](const std::string& entry, long pid) { return siblingPathOf(target, tag, pid).filename() == entry; });
+    removeStale(target.has_parent_path() ? target.parent_path() : fs::path("."), std::span(&tag, 1),
+                [&](const std::string& entry, const std::string&, long pid) {
+                    return siblingPathOf(target, tag, pid).filename() == entry;
+                });
 }
 
-void removeStaleTemporariesIn(const fs::path& dir, const std::string& tag) {
-    removeStale(dir, tag, [](const std::string&, long) { return true; });
+void removeStaleTemporariesIn(const fs::path& dir, std::initializer_list<std::string> tags) {
+    removeStale(dir, std::span(tags.begin(), tags.size()), [](const std::string&, const std::string&, long) { return true; });
 }
 
 void giveOwner(const fs::path& path, uid_t uid, gid_t gid) {

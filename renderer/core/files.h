@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <span>
 #include <string>
 #include <vector>
@@ -65,9 +66,10 @@ fs::path siblingPath(const fs::path& target, const std::string& tag);
 // a minute (a process in another PID namespace writing there, sharing the directory, keeps its own). Each
 // writer calls it before it makes its own temporary, so a killed bake's `DIR.tmp-PID` goes at the next bake.
 void removeStaleTemporaries(const fs::path& target, const std::string& tag);
-// The same for every NAME + tag + PID in `dir`, whatever NAME: for a folder of a program's own (the IBL cache,
-// whose killed writer's `KEY.tmp-PID` the next write of KEY removes, but a cache hit writes nothing).
-void removeStaleTemporariesIn(const fs::path& dir, const std::string& tag);
+// The same for every NAME + tag + PID in `dir`, whatever NAME, for each of `tags` in one scan: for a folder of a
+// program's own (the IBL cache, whose killed writer's `KEY.tmp-PID` the next write of KEY removes, but a cache hit
+// writes nothing).
+void removeStaleTemporariesIn(const fs::path& dir, std::initializer_list<std::string> tags);
 
 // Whether `name` fits the longest file name of `dir` (pathconf NAME_MAX: 255 on the usual Linux file systems).
 bool nameFits(const fs::path& dir, const std::string& name);

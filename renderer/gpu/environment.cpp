@@ -313,8 +313,7 @@ Result<GpuEnvironment> bakeOrLoad(vk::Context& ctx, const std::function<Result<i
         // The default specular size follows from the source's width, which its content hash already covers.
         entry = cacheRoot / cacheKey(contentHash, bakeSignature(0));
         // What killed bakes of any entry left (a hit writes nothing, so its own entry's sweep never comes).
-        removeStaleTemporariesIn(cacheRoot, ".tmp-");
-        removeStaleTemporariesIn(cacheRoot, ".old-");
+        removeStaleTemporariesIn(cacheRoot, {".tmp-", ".old-"});
         std::error_code ec;
         if (unreadableEntry(entry, name)) entry.clear();
         std::string broken = entry.empty() ? "" : entryWithoutManifest(entry);

@@ -341,13 +341,19 @@ TEST(Files, AFolderSweepRemovesEveryStaleTemporary) {
     fs::create_directories(entry);
     const timespec old[2] = {{::time(nullptr) - 120, 0}, {::time(nullptr) - 120, 0}};
     for (const fs::path& p : {a, b, live, otherTag, entry}) ASSERT_EQ(::utimensat(AT_FDCWD, p.c_str(), old, 0), 0) << p;
-    removeStaleTemporariesIn(dir, ".tmp-");
+    removeStaleTemporariesIn(dir, {".tmp-"});
     EXPECT_FALSE(fs::exists(a));
     EXPECT_FALSE(fs::exists(b));
     EXPECT_TRUE(fs::exists(fresh)) << "changed within the minute";
     EXPECT_TRUE(fs::exists(live)) << "PID 1 is alive";
     EXPECT_TRUE(fs::exists(otherTag)) << "another tag's";
     EXPECT_TRUE(fs::exists(entry)) << "no temporary";
+    // Both tags in one sweep (the cache's .tmp- and .old-): the other tag's goes too, the rest stay.
+    removeStaleTemporariesIn(dir, {".tmp-", ".old-"});
+    EXPECT_FALSE(fs::exists(otherTag));
+    EXPECT_TRUE(fs::exists(fresh));
+    EXPECT_TRUE(fs::exists(live));
+    EXPECT_TRUE(fs::exists(entry));
     fs::remove_all(dir);
 }
 
