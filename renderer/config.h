@@ -141,3 +141,15 @@ inline constexpr uint32_t kMaxSurfaceVariants = 4;
 // one (24 segments, 0.87 pixels, would be 40.6 dB).
 inline constexpr float kLodPixelError = 2.0f / 3.0f;
 }  // namespace prism::config
+
+// --- Interactive window (renderer/window, interact::DynamicResolution) ---
+namespace prism::config {
+// Dynamic resolution: while the view moves, the window renders frames smaller than itself and scales them up,
+// sized so that a frame's GPU time meets this target (the interactive budget); a still view is rendered again
+// at full size. On lavapipe at 1280x720 the default scene's full frame takes 70-90 ms; a GPU meets the target
+// at full size and never scales.
+inline constexpr float kDynamicResolutionTargetMs = 33.0f;
+// The smallest scale per axis (a quarter of the pixels): below it the moving picture blurs more than a lower
+// frame rate costs.
+inline constexpr float kDynamicResolutionMinScale = 0.5f;
+}  // namespace prism::config

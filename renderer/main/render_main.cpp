@@ -50,7 +50,9 @@ struct Options {
     int64_t bench = 0;
     bool stats = false, json = false, quiet = false, noCache = false, exrFloat = false;
     // --window
-    bool window = false, noVsync = false, wireframe = false, noShadowCache = false;
+    bool window = false, noVsync = false, wireframe = false, noShadowCache = false, fixedResolution = false;
+    float frameTarget = prism::config::kDynamicResolutionTargetMs;
+    bool frameTargetGiven = false;
     uint64_t frames = 0;
     std::string screenshot, script, shaderDir;
     std::string path = "auto";
@@ -174,6 +176,8 @@ int runWindow(const Options& o) {
     vo.json = o.json;
     vo.useCache = !o.noCache;
     vo.cacheShadows = !o.noShadowCache;
+    vo.dynamicResolution = !o.fixedResolution;
+    vo.frameTargetMs = o.frameTarget;
     vo.path = shadingPath(o.path);
     vo.device = o.device;
     vo.overrides = [o](scene::Scene& reloaded) { return applyOverrides(o, reloaded); };
@@ -184,8 +188,10 @@ int runWindow(const Options& o) {
 int run(const Options& o, Clock::time_point start) {
     const std::string& tool = kTool;
     if (o.window) return runWindow(o);
-    if (o.frames || !o.screenshot.empty() || !o.script.empty() || !o.shaderDir.empty() || o.noVsync)
-        return app::printError(tool, "--frames, --screenshot, --script, --shader-dir and --no-vsync need --window",
+    if (o.frames || !o.screenshot.empty() || !o.script.empty() || !o.shaderDir.empty() || o.noVsync ||
+        o.fixedResolution || o.frameTargetGiven)
+        return app::printError(tool, "--frames, --screenshot, --script, --shader-dir, --no-vsync, --no-dynamic-resolution and --frame-target "
+                               "need --window",
                                app::kExitUsage);
     app::ProgressBar progress(!o.quiet && !o.json);
 
@@ -481,6 +487,12 @@ int main(int argc, char** argv) {
         ->check(app::nonEmpty());
     app.add_flag("--wireframe", o.wireframe, "Draw every triangle edge over the PNG (as the window's overlay)");
     app.add_flag("--no-vsync", o.noVsync, "--window: present without waiting for vertical blank");
+    app.add_flag("--no-dynamic-resolution", o.fixedResolution,
+                 "--window: render a moving view at the window's full size, however long its frames take (default: "
+                 "smaller frames, scaled up, while the view moves and frames take over 33 ms of GPU time)");
+    app.add_option("--frame-target", o.frameTarget,
+                   "--window: the GPU milliseconds a moving view's frames aim at (dynamic resolution; default 33)")
+        ->check(CLI::Range(0.1f, 10000.0f));
     app.add_flag("--no-shadow-cache", o.noShadowCache,
                  "Render the shadow maps every frame, even when the view, lights and scene are unchanged (benchmarks)");
     app.add_option("--path", o.path,
@@ -490,6 +502,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"auto", "forward", "visibility"}));
     app::addDeviceOptions(app, o.device);
     if (auto code = app::parseCommandLine(app, argc, argv, kTool)) return *code;
+    o.frameTargetGiven = app.count("--frame-target") > 0;
     if (o.quiet) log::setLevel(log::Level::Error);  // warnings hidden too, as with prism-bake -q
     if (o.device.listDevices) {
         Status st = app::printDeviceList(stdout, o.json);

@@ -178,7 +178,8 @@ ShadowCaster spotShadow(const scene::Bounds& bounds, const scene::Light& light, 
 FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, const FrameOptions& options) {
     FrameData out;
     gpu::Frame& f = out.frame;
-    const float aspect = float(options.width) / float(std::max(options.height, 1u));
+    const float aspect =
+        options.aspect > 0.0f ? options.aspect : float(options.width) / float(std::max(options.height, 1u));
     const scene::Camera& cam = scene.camera;
     f.view = scene::viewMatrix(cam);
     f.proj = scene::projectionMatrix(cam, cam.aspectRatio > 0 ? cam.aspectRatio : aspect);
@@ -257,15 +258,27 @@ FrameData buildFrame(const scene::Scene& scene, const EnvironmentInfo& env, cons
             unshadowed.push_back("'" + l.name + "'");
             continue;
         }
+        const uint32_t texels = options.shadowTexels > 0 ? std::min(options.shadowTexels, options.shadowMapSize)
+                                                         : options.shadowMapSize;
         ShadowCaster s = l.type == scene::LightType::Directional
-                             ? directionalShadow(bounds, visible, glm::normalize(l.direction), options.shadowMapSize)
-                             : spotShadow(bounds, l, options.shadowMapSize);
+                             ? directionalShadow(bounds, visible, glm::normalize(l.direction), texels)
+                             : spotShadow(bounds, l, texels);
         s.light = uint32_t(i);
+        s.texels = texels;
+        // Onto the layer's top-left square of that side: clip x and y from [-1, 1] to [-1, 2u - 1], u its
+        // share of the layer (the lookup's uv = clip * 0.5 + 0.5 then spans [0, u]).
+        const float u = float(texels) / float(options.shadowMapSize);
+        if (texels != options.shadowMapSize) {
+            glm::mat4 square(1.0f);
+            square[0][0] = square[1][1] = u;
+            square[3][0] = square[3][1] = u - 1.0f;
+            s.viewProj = square * s.viewProj;
+        }
         const auto layer = uint32_t(out.shadows.size());
         g.color.w = float(layer);
         f.shadows[layer].viewProj = s.viewProj;
         f.shadows[layer].params = glm::vec4(1.0f / float(options.shadowMapSize), s.texelWorld,
-                                            config::kShadowPcfOffset, 0);
+                                            config::kShadowPcfOffset, u);
         out.shadows.push_back(s);
     }
     if (!unshadowed.empty()) {

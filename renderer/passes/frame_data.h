@@ -25,6 +25,7 @@ struct ShadowCaster {
     uint32_t light = 0;  // index into scene.model.lights
     glm::mat4 viewProj{1};
     float texelWorld = 0;  // world size of one shadow-map texel at the receiver (normal offset)
+    uint32_t texels = 0;   // the side of the layer's top-left square that holds the map (FrameOptions)
 };
 
 struct FrameData {
@@ -35,7 +36,14 @@ struct FrameData {
 
 struct FrameOptions {
     uint32_t width = 0, height = 0;
+    // The projection's aspect when the camera gives none; 0: width / height. A smaller frame of the window's
+    // view (dynamic resolution) keeps the window's, since the frame is stretched to the window's size.
+    float aspect = 0.0f;
     uint32_t shadowMapSize = 2048;
+    // The side of the top-left square of each shadow-map layer that the map is rendered into (0: the whole
+    // layer): a moving view's smaller frame (the window's dynamic resolution) gets coarser shadows as well, whose
+    // pass costs its texels. viewProj maps the light's view onto that square; lookups beyond it are unshadowed.
+    uint32_t shadowTexels = 0;
     uint32_t debugView = gpu::kDebugNone;
     float maxRadiance = 65504.0f;  // the largest value the radiance targets hold (half float's; Frame.exposure.y)
 };

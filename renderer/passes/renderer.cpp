@@ -683,6 +683,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
                             const gpu::GpuEnvironment& env, const RenderOptions& options) {
     slot %= kSlots;
     FrameStats out;
+    // The frame's size: the targets', or the smaller extent asked for (the window's dynamic resolution).
+    frame_ = {options.extent.width > 0 ? std::min(options.extent.width, width_) : width_,
+              options.extent.height > 0 ? std::min(options.extent.height, height_) : height_};
+    const uint32_t w = frame_.width, h = frame_.height;
     const vk::Buffer& frameUbo = frameBuffers_[slot];
     vk::GpuTimer& timer = *timers_[slot];
     EnvironmentInfo envInfo;
@@ -692,9 +696,13 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     envInfo.radianceScale = env.radianceScale;
     envInfo.useSh = scene.environment.irradiance == scene::IrradianceSource::Sh9;
     FrameOptions fo;
-    fo.width = width_;
-    fo.height = height_;
+    fo.width = w;
+    fo.height = h;
+    fo.aspect = float(width_) / float(height_);
     fo.shadowMapSize = config::kShadowMapSize;
+    // A smaller frame (dynamic resolution) renders its shadow maps at its scale too.
+    if (w != width_)
+        fo.shadowTexels = std::max(1u, uint32_t(std::lround(double(config::kShadowMapSize) * w / width_)));
     fo.debugView = options.debugView;
     fo.maxRadiance = floatTargets() ? std::numeric_limits<float>::max() : 65504.0f;
     FrameData fd = buildFrame(scene, envInfo, fo);
@@ -722,7 +730,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     // same levels: a caster's surface then matches the one its shadow falls on (no acne where they differ).
     std::vector<gpu::DrawItem> draws;
     draws.reserve(gs.draws().size());
-    for (const gpu::DrawItem& d : gs.draws()) draws.push_back(withLevelFor(d, fd.frame.viewProj, width_, height_));
+    for (const gpu::DrawItem& d : gs.draws()) draws.push_back(withLevelFor(d, fd.frame.viewProj, w, h));
 
     ShadowKey shadowKey{gs.id(), {}, {}};
     for (const ShadowCaster& c : fd.shadows) shadowKey.viewProj.push_back(c.viewProj);
@@ -737,7 +745,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     // caster, since one outside the view may shadow what is in it).
     std::vector<VkRect2D> onScreen(draws.size());
     for (uint32_t i = 0; i < draws.size(); ++i)
-        onScreen[i] = screenRect(draws[i].worldBounds, fd.frame.viewProj, width_, height_);
+        onScreen[i] = screenRect(draws[i].worldBounds, fd.frame.viewProj, w, h);
     std::vector<uint32_t> opaque, blend;
     for (uint32_t i = 0; i < draws.size(); ++i)
         if (onScreen[i].extent.width > 0 && onScreen[i].extent.height > 0)
@@ -779,9 +787,12 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         for (uint32_t layer = 0; layer < fd.shadows.size(); ++layer) {
             const VkRenderingAttachmentInfo da =
                 depthAttachment(shadowLayerViews_[layer], VK_ATTACHMENT_STORE_OP_STORE);
-            const VkRenderingInfo ri = renderingInfo(size, size, {}, &da);
+            // Only the layer's square that holds the map is cleared and drawn (FrameOptions::shadowTexels).
+            const uint32_t texels = fd.shadows[layer].texels;
+            const VkRenderingInfo ri = renderingInfo(texels, texels, {}, &da);
             vkCmdBeginRendering(cmd, &ri);
             setViewport(cmd, size, size);
+            vkCmdSetScissor(cmd, 0, 1, &ri.renderArea);
             vkCmdSetDepthBias(cmd, config::kShadowBiasConstant, 0.0f, config::kShadowBiasSlope);
             // No culling in the light's view: single-sided and double-sided casters alike shadow from both
             // sides, and closed meshes shadow themselves.
@@ -872,12 +883,12 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
         ca.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // the background is composited later
         const VkRenderingAttachmentInfo da = depthAttachment(depth_.view(), VK_ATTACHMENT_STORE_OP_DONT_CARE);
-        VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
+        VkRenderingInfo ri = renderingInfo(w, h, {&ca, 1}, &da);
         ri.renderArea = renderAreaOver(drawnRects);
 
         timer.begin(cmd, "forward");
         vkCmdBeginRendering(cmd, &ri);
-        setViewport(cmd, width_, height_);
+        setViewport(cmd, w, h);
         vkCmdSetScissor(cmd, 0, 1, &ri.renderArea);
         bindGeometry(cmd, gs);
         auto drawList = [&](bool blended, const std::vector<uint32_t>& list) {
@@ -931,7 +942,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
         a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
         outs.push_back(a);
     }
-    const VkRenderingInfo ci = renderingInfo(width_, height_, outs, nullptr);
+    const VkRenderingInfo ci = renderingInfo(w, h, outs, nullptr);
     vkCmdBeginRendering(cmd, &ci);
     gpu::TonemapPush tp{};
     tp.mapper = debug && options.debugView == gpu::kDebugDepth ? gpu::kCompositeDepthView
@@ -943,7 +954,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
                                      ? compositePipeline(input, hdrOut, tp.mapper, fd.frame.counts.w)
                                      : compositePipeline(input, hdrOut, fromUniforms, fromUniforms);
         cp.bind(cmd);
-        setViewport(cmd, width_, height_);
+        setViewport(cmd, w, h);
         vk::Descriptors cds(cp);
         cds.buffer(gpu::kBindingFrame, frameUbo);
         cds.image(1, radiance.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, pointSampler_.handle());
@@ -960,7 +971,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     // background alone goes there, without reading it.
     if (drawn.extent.width > 0)
         composite(readMsaa ? CompositeInput::Msaa : CompositeInput::Resolved, std::span(&drawn, 1));
-    composite(CompositeInput::None, bandsAround(drawn, width_, height_));
+    composite(CompositeInput::None, bandsAround(drawn, w, h));
     vkCmdEndRendering(cmd);
     if (wireframe) {
         vk::imageBarrier(cmd, ldr_,
@@ -969,10 +980,10 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
                           VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
         VkRenderingAttachmentInfo wa = outs[0];
         wa.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-        const VkRenderingInfo wi = renderingInfo(width_, height_, {&wa, 1}, nullptr);
+        const VkRenderingInfo wi = renderingInfo(w, h, {&wa, 1}, nullptr);
         vkCmdBeginRendering(cmd, &wi);
         extras_->wireframe.bind(cmd);
-        setViewport(cmd, width_, height_);
+        setViewport(cmd, w, h);
         bindGeometry(cmd, gs);
         // The draws in view, as the camera's passes drew them (their levels of detail: the overlay shows them).
         for (const std::vector<uint32_t>* list : {&opaque, &blend})

@@ -80,6 +80,11 @@ struct RenderOptions {
     // Specialised pipelines (shaders/shared/features.h; the composite's tone mapper and background); false:
     // the generic shaders for every draw, which test at run time what the specialised ones fix. Tests compare.
     bool specialize = true;
+    // The frame's size inside the targets, from their top-left corner: every pass draws, and the image holds,
+    // only that rectangle, with the camera's aspect and field of view unchanged (a smaller frame of the same
+    // view). {0, 0}: the whole target, as headless renders always use. The window's dynamic resolution renders
+    // smaller frames while the view moves and scales them up into the window.
+    VkExtent2D extent{0, 0};
 };
 
 struct RenderOutput {
@@ -248,6 +253,7 @@ private:
 
     vk::Context& ctx_;
     uint32_t width_ = 0, height_ = 0;
+    VkExtent2D frame_{0, 0};  // the frame being recorded: RenderOptions::extent, clamped to the targets
     VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
     VkFormat hdrFormat_ = VK_FORMAT_R16G16B16A16_SFLOAT;  // HdrTargets: RGBA16F or RGBA32F
     VkFormat ldrFormat_ = VK_FORMAT_R8G8B8A8_SRGB;        // LdrOrder: R8G8B8A8_SRGB or B8G8R8A8_SRGB

@@ -69,10 +69,10 @@ void Renderer::recordVisibility(VkCommandBuffer cmd, uint32_t slot, const gpu::G
     const VkRenderingAttachmentInfo da = depthAttachment(depth_.view(), VK_ATTACHMENT_STORE_OP_STORE);
     // Only the draws' rectangles are cleared and drawn: classify and shade read nothing outside them, and
     // nothing else reads these images (on lavapipe the clear of a 1280x720 frame's 4 samples costs ~3 ms).
-    VkRenderingInfo ri = renderingInfo(width_, height_, {&ca, 1}, &da);
+    VkRenderingInfo ri = renderingInfo(frame_.width, frame_.height, {&ca, 1}, &da);
     ri.renderArea = renderAreaOver(rects);
     vkCmdBeginRendering(cmd, &ri);
-    setViewport(cmd, width_, height_);
+    setViewport(cmd, frame_.width, frame_.height);
     vkCmdSetScissor(cmd, 0, 1, &ri.renderArea);
     const vk::Pipeline* bound = nullptr;
     for (size_t k = 0; k < list.size(); ++k) {

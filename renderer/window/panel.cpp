@@ -75,7 +75,11 @@ void statsSection(ViewerState& s) {
                                          [](const vk::PassTime& p) { return p.name == "shadow"; });
     if (!shadowTimed) ImGui::Text("  %-10s  %s", "shadow", st.shadowsCached ? "cached" : "none");
     for (const auto& p : st.passes) ImGui::Text("  %-10s %7.2f ms", p.name.c_str(), p.ms);
-    ImGui::Text("%ux%u, MSAA %u, %s", st.width, st.height, st.samples, st.presentMode.c_str());
+    if (st.frameWidth > 0 && (st.frameWidth != st.width || st.frameHeight != st.height))  // dynamic resolution
+        ImGui::Text("%ux%u (moving: %ux%u), MSAA %u, %s", st.width, st.height, st.frameWidth, st.frameHeight,
+                    st.samples, st.presentMode.c_str());
+    else
+        ImGui::Text("%ux%u, MSAA %u, %s", st.width, st.height, st.samples, st.presentMode.c_str());
     ImGui::Text("%llu triangles, %u draws", (unsigned long long)st.triangles, st.drawCalls);
     ImGui::Text("%zu meshes, %zu materials, %zu textures, %zu lights", s.scene.model.meshes.size(),
                 s.scene.model.materials.size(), s.scene.model.textures.size(), s.scene.model.lights.size());

@@ -165,8 +165,16 @@ int Viewer::run() {
         if (!fatal_.empty()) return app::printError(kTool, fatal_);
         if (quit_) break;
         FrameInputs inputs = frameInputs();
-        const bool render = !haveImage_ || !lastRendered_ || *lastRendered_ != inputs;
-        if (!drawFrame(render)) continue;
+        const bool changed = !haveImage_ || !lastRendered_ || *lastRendered_ != inputs;
+        // Dynamic resolution: a view that changed in the frame before too is moving, and renders at the size
+        // that keeps it to the frame-time target; a picture that is kept (a screenshot, a capture, the last
+        // frame) is full size, and so is a still view shown after a smaller frame (rendered once more).
+        const bool kept = !pendingScreenshots_.empty() || !pendingCaptures_.empty() || quitAfterFrame_ ||
+                          (o_.frames > 0 && frame_ + 1 >= o_.frames);
+        const bool scaled = o_.dynamicResolution && changed && changedLastFrame_ && !kept;
+        const bool render = changed || shownScaled();
+        if (!drawFrame(render, scaled)) continue;
+        changedLastFrame_ = changed;
         if (render) {
             lastRendered_ = std::move(inputs);
             ++renderedFrames_;
@@ -223,6 +231,9 @@ int Viewer::run() {
         nlohmann::ordered_json j;
         j["frames"] = frame_;
         j["renderedFrames"] = renderedFrames_;  // the others showed the last image again (nothing had changed)
+        // Of those, the frames a moving view rendered smaller than the window, and the smallest scale (per axis).
+        j["scaledFrames"] = scaledFrames_;
+        j["smallestScale"] = smallestScale_;
         j["frameMs"] = {{"median", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
                         {"min", sorted.empty() ? 0.0 : sorted.front()},
                         {"max", sorted.empty() ? 0.0 : sorted.back()}};

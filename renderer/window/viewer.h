@@ -5,8 +5,10 @@
 // dropped on the window replace the models or the environment; Ctrl+S saves the scene file.
 //
 // Frames: two in flight (Renderer::kSlots), each with its own command buffer, fence and acquire semaphore; the
-// swapchain image is written by a blit of the renderer's tone-mapped image, then the UI pass; presenting waits
-// on a per-image semaphore.
+// swapchain image is written by a copy (or blit) of the renderer's tone-mapped image, then the UI pass;
+// presenting waits on a per-image semaphore. While the view moves, frames are rendered smaller than the window
+// when full ones would miss the frame-time target, and scaled up by the blit (dynamic resolution); a still view,
+// a screenshot and a capture are always full size.
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include <string>
 
 #include "app/devices.h"
+#include "config.h"
 #include "core/result.h"
 #include "passes/renderer.h"
 #include "scene/scene.h"
@@ -34,6 +37,10 @@ struct ViewerOptions {
     bool json = false;                  // print frame statistics at exit as one JSON object on stdout
     bool useCache = true;               // environment bake cache
     bool cacheShadows = true;           // --no-shadow-cache: false
+    // While the view moves, frames smaller than the window (interact::DynamicResolution) when full ones would
+    // miss config::kDynamicResolutionTargetMs; --no-dynamic-resolution: false.
+    bool dynamicResolution = true;
+    float frameTargetMs = config::kDynamicResolutionTargetMs;  // --frame-target: the GPU time it aims at
     passes::ShadingPath path = passes::ShadingPath::Auto;  // --path
     app::DeviceOptions device;
     // The command line's overrides of the scene file (--exposure, --tonemap, --msaa, --camera, ...): applied to

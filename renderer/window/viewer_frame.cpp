@@ -39,6 +39,9 @@ bool Viewer::copiesFrame() const {
 void Viewer::takeTimings(uint32_t slot) {
     if (!slotUsed_[slot]) return;
     auto passes = renderer_->passTimes(slot);
+    double sceneMs = 0;
+    for (const auto& p : passes) sceneMs += p.ms;
+    dynamicResolution_.measured(slotScale_[slot], float(sceneMs));
     if (presentTimers_[slot]->supported())
         for (vk::PassTime& t : presentTimers_[slot]->results()) passes.push_back(std::move(t));
     if (!passes.empty()) {
@@ -55,7 +58,7 @@ Viewer::FrameInputs Viewer::frameInputs() const {
             st_.wireframe};
 }
 
-bool Viewer::drawFrame(bool renderScene) {
+bool Viewer::drawFrame(bool renderScene, bool scaled) {
     if (!swapchain_->valid()) return false;
     const uint32_t slot = uint32_t(frame_ % kSlots);
     VkDevice dev = ctx_->device();
@@ -87,6 +90,17 @@ bool Viewer::drawFrame(bool renderScene) {
         ro.readLdr = false;
         ro.cacheShadows = o_.cacheShadows;
         ro.path = o_.path;
+        const uint32_t fullW = renderer_->width(), fullH = renderer_->height();
+        ro.extent = {fullW, fullH};
+        if (scaled) dynamicResolution_.extent(fullW, fullH, ro.extent.width, ro.extent.height);
+        slotScale_[slot] = float(ro.extent.width) / float(fullW);
+        if (ro.extent.width != fullW || ro.extent.height != fullH) {
+            ++scaledFrames_;
+            smallestScale_ = std::min(smallestScale_, slotScale_[slot]);
+        }
+        shown_ = ro.extent;
+        st_.stats.frameWidth = ro.extent.width;
+        st_.stats.frameHeight = ro.extent.height;
         const passes::FrameStats fs = renderer_->record(cmd, slot, s, *gpuScene_, *env_, ro);
         if (frame_ == 0)
             for (const auto& w : fs.warnings) PRISM_WARN("%s: %s", o_.scenePath.string().c_str(), w.c_str());
@@ -120,7 +134,7 @@ bool Viewer::drawFrame(bool renderScene) {
     // The acquire semaphore is waited at the transfer stage: the copy (or blit) is the image's first use.
     barrier(VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
             VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    if (haveImage_ && copiesFrame()) {
+    if (haveImage_ && copiesFrame() && !shownScaled()) {
         // The renderer's image is the swapchain's size and byte order: a copy (sRGB codes as they are; also
         // right for a UNORM swapchain, which shows the codes the display expects).
         VkImageCopy region{};
@@ -131,10 +145,11 @@ bool Viewer::drawFrame(bool renderScene) {
     } else if (haveImage_) {
         VkImageBlit region{};
         region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        region.srcOffsets[1] = {int32_t(renderer_->width()), int32_t(renderer_->height()), 1};
+        // The frame the image holds: all of it, or a moving view's smaller one in its top-left corner.
+        region.srcOffsets[1] = {int32_t(shown_.width), int32_t(shown_.height), 1};
         region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.dstOffsets[1] = {int32_t(e.width), int32_t(e.height), 1};
-        const bool same = renderer_->width() == e.width && renderer_->height() == e.height;
+        const bool same = shown_.width == e.width && shown_.height == e.height;
         vkCmdBlitImage(cmd, renderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region, same ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
     } else {
@@ -222,6 +237,9 @@ bool Viewer::drawFrame(bool renderScene) {
 Status Viewer::screenshot(const fs::path& path) {
     if (!haveImage_) return fail("%s: no frame rendered yet", path.string().c_str());
     PRISM_TRY(refuseInput(path, false));
+    // A moving view's frame is smaller than the window: the picture is the view at full size, rendered now.
+    if (shownScaled() && (!drawFrame(true) || shownScaled()))
+        return fail("%s: no full-size frame could be presented", path.string().c_str());
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
     return image::writePng(path, renderer_->readLdr());
 }

@@ -16,11 +16,13 @@
 
 #include "app/errors.h"
 #include "app/measure.h"
+#include "config.h"
 #include "core/files.h"
 #include "core/log.h"
 #include "gpu/environment.h"
 #include "gpu/gpu_scene.h"
 #include "image/image.h"
+#include "interact/dynamic_resolution.h"
 #include "interact/input_script.h"
 #include "passes/debug_views.h"
 #include "passes/renderer.h"
@@ -78,7 +80,12 @@ private:
     // One frame: acquire, record (scene unless renderScene is false: the last image is shown again, for
     // progress frames during a bake and frames whose inputs did not change), copy (or blit) into the swapchain
     // image, UI, submit, present. False when the window cannot present now.
-    bool drawFrame(bool renderScene);
+    // `scaled`: the scene at the dynamic resolution's size (a moving view), else at the renderer's full size.
+    bool drawFrame(bool renderScene, bool scaled = false);
+    // The renderer's image holds a frame smaller than itself (a moving view's): a still view renders again.
+    bool shownScaled() const {
+        return haveImage_ && (shown_.width != renderer_->width() || shown_.height != renderer_->height());
+    }
     // The renderer's byte order for this swapchain, and whether a frame goes into it as a copy (same size and
     // order) rather than a blit (scaled after a resize the device refused, or another format).
     passes::LdrOrder ldrOrder() const;
@@ -131,6 +138,15 @@ private:
     // panel.
     std::unique_ptr<vk::GpuTimer> presentTimers_[kSlots];
     bool haveImage_ = false;  // the renderer's image holds a frame (progress frames can show it again)
+    // Dynamic resolution: the controller, the scale each slot's frame had (its GPU time is measured at it), the
+    // size of the frame the renderer's image holds (its top-left corner), and whether the last loop rendered
+    // because the inputs changed (a view changing frame after frame is moving).
+    interact::DynamicResolution dynamicResolution_{o_.frameTargetMs, config::kDynamicResolutionMinScale};
+    float slotScale_[kSlots]{};
+    VkExtent2D shown_{0, 0};
+    bool changedLastFrame_ = false;
+    uint64_t scaledFrames_ = 0;  // frames rendered smaller than the window (--json's scaledFrames)
+    float smallestScale_ = 1.0f;
     // What a frame's picture depends on besides the GPU objects: a frame whose inputs equal those of the last
     // rendered one shows that image again instead of rendering it anew (a still view had kept lavapipe
     // redrawing the same picture on both cores). Replacing a GPU object the frame uses (the scene upload, the

@@ -24,6 +24,7 @@ struct ViewerStats {
     uint32_t drawCalls = 0;
     uint64_t triangles = 0;
     uint32_t width = 0, height = 0, samples = 1;
+    uint32_t frameWidth = 0, frameHeight = 0;  // the last rendered frame's: smaller while the view moves
     std::string device, presentMode;
     static constexpr size_t kHistory = 240;
 };

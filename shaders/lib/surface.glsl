@@ -120,7 +120,8 @@ float shadowFactor(uint layer, vec3 worldPos, vec3 n, vec3 l) {
     vec4 clip = sh.viewProj * vec4(p, 1.0);
     clip.xyz /= clip.w;
     const vec2 uv = clip.xy * 0.5 + 0.5;
-    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || clip.z <= 0.0 || clip.z > 1.0) return 1.0;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(sh.params.w))) || clip.z <= 0.0 || clip.z > 1.0)
+        return 1.0;
     // Four bilinear compare taps at (+-o, +-o) texels: a smooth (2o+2)^2-texel footprint for the cost of four.
     const float o = sh.params.z * sh.params.x;
     float sum = texture(shadowMaps, vec4(uv + vec2(-o, -o), float(layer), clip.z));

@@ -47,7 +47,9 @@ struct Light {
 
 struct Shadow {
     mat4 viewProj;  // world -> light clip space (reversed-Z: the caster nearest the light has the largest depth)
-    vec4 params;    // x = 1 / map size, y = normal offset (world units per texel), z = PCF tap offset (texels), w unused
+    // x = 1 / layer size, y = normal offset (world units per texel), z = PCF tap offset (texels), w = the share
+    // of the layer's side that holds the map (its top-left square; 1 but for a moving view's coarser shadows)
+    vec4 params;
 };
 
 // Frame.flags bits.

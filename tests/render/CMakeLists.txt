@@ -3,7 +3,7 @@
 # golden images on the device, and the prism-render CLI's contract.
 prism_add_test(prism_render_tests GPU SOURCES analytic_test.cpp lighting_test.cpp tonemap_test.cpp debug_view_test.cpp
                renderer_api_test.cpp visibility_test.cpp shader_variant_test.cpp irradiance_test.cpp msaa_test.cpp
-               pass_helpers_test.cpp lod_test.cpp
+               pass_helpers_test.cpp lod_test.cpp frame_extent_test.cpp
                LIBS prism_passes prism_reference)
 prism_add_test(prism_render_golden_tests GPU SOURCES golden_test.cpp LIBS prism_passes)
 if(PRISM_HAVE_SHARED)  # extended goldens on ../shared/assets/models

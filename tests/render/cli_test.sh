@@ -330,6 +330,8 @@ PRISM_DEVICE=llvmpipe expect_error 1 "out of device memory for 'visibility work 
   big.png -- "$scene" -o big.png --size 16384x16384 --msaa 1 --path visibility
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --frames 3
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --screenshot s.png
+expect_error 2 "need --window" out.png -- "$scene" -o out.png --no-dynamic-resolution
+expect_error 2 "need --window" out.png -- "$scene" -o out.png --frame-target 20
 # Screenshots are PNGs: another extension had been written as PNG bytes under that name (no display needed).
 expect_error 2 "--screenshot shot.exr: must be .png" shot.exr -- "$scene" --window --screenshot shot.exr
 expect_error 1 "--screenshot $long.png: cannot write: File name too long" - -- "$scene" --window --screenshot "$long.png"

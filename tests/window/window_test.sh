@@ -44,6 +44,10 @@
 #               a widget outside the window) fail the run with exit 1 and leave the inputs as they were; file
 #               names with control bytes are escaped; --frames ending a script early is reported; a two-frame
 #               --json run has its passes timed
+#   dynamic-resolution  a moving view renders smaller than the window when its frames miss --frame-target
+#               (--json scaledFrames, smallestScale); script screenshots and captures, F12 during the motion and the
+#               still view after it are full size and equal the headless render of the scene saved then;
+#               --no-dynamic-resolution renders every frame full size
 #   reload-camera  editing the scene file (its exposure) keeps the view the user moved to, also after a Ctrl+S
 #               saved the view before; the scene file and its HDR rewritten in the same poll reload both, and a broken HDR is reported; the command line's
 #               overrides (--exposure, --tonemap, --msaa, --camera) apply to a reload too, and with --camera an
@@ -559,6 +563,42 @@ JSON
   python3 -c 'import json, sys; m = [x["gltf"] for x in json.load(open(sys.argv[1]))["models"]]; assert len(m) == 2 and m[0].endswith("BoxTextured.gltf"), m' t.json ||
     fail "t.json does not name both dropped models: $(grep -A3 models t.json)"
   headless t.json ht.png && same t.png ht.png
+  ;;
+dynamic-resolution)
+  # With a frame target no frame meets (0.1 ms), a moving view renders at half the window's size per axis; what
+  # is kept is full size: a script's screenshot and capture (frame 6), F12 during the motion (frame 8), and the
+  # still view after it (rendered once more), which the last capture and --screenshot show.
+  python3 -c '
+import json
+ev = [{"frame": 1, "key": "H"}] + [{"frame": f, "orbit": [4, 0]} for f in range(1, 11)]
+ev += [{"frame": 6, "save": "a.json"}, {"frame": 6, "screenshot": "a.png"}, {"frame": 6, "capture": "win-a.png"}]
+ev += [{"frame": 8, "key": "F12"}, {"frame": 8, "save": "f12.json"}]
+ev += [{"frame": 14, "save": "b.json"}, {"frame": 14, "capture": "win-b.png"}]
+print(json.dumps(sorted(ev, key=lambda e: e["frame"])))' >script.json
+  window_run "a moving view" "$scene" --window --size 320x180 --frames 15 --frame-target 0.1 --script script.json \
+    --json --screenshot end.png
+  # Frames 0-10 render (the inputs change), 11 renders the still view at full size, 12-14 show it again.
+  python3 -c '
+import json, sys
+t = open(sys.argv[1]).read()
+j = json.loads(t[t.index("{"):t.rindex("}") + 1])
+assert j["renderedFrames"] == 12, j["renderedFrames"]
+assert 6 <= j["scaledFrames"] <= 9, j["scaledFrames"]
+assert abs(j["smallestScale"] - 0.5) < 0.01, j["smallestScale"]' out.txt ||
+    fail "a moving view: renderedFrames is not 12, scaledFrames not 6..9 or smallestScale not 0.5: $(cat out.txt)"
+  for f in a.png default-8.png end.png win-a.png win-b.png; do
+    [ "$(size_of $f)" = 320x180 ] || fail "$f is $(size_of $f), expected 320x180"
+  done
+  headless a.json ha.png && same a.png ha.png
+  same win-a.png a.png
+  headless f12.json hf.png && same default-8.png hf.png
+  headless b.json hb.png && same end.png hb.png
+  same win-b.png end.png
+  # The same run without dynamic resolution renders no frame smaller.
+  window_run "a moving view, fixed size" "$scene" --window --size 320x180 --frames 15 --frame-target 0.1 \
+    --no-dynamic-resolution --script script.json --json
+  grep -q '"scaledFrames":0,' out.txt || fail "--no-dynamic-resolution rendered smaller frames: $(cat out.txt)"
+  same a.png ha.png
   ;;
 minimize)
   cat >script.json <<'JSON'

@@ -1,0 +1,21 @@
+#include "interact/dynamic_resolution.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace prism::interact {
+
+void DynamicResolution::measured(float scale, float ms) {
+    if (!(ms > 0.0f) || !std::isfinite(ms) || !(scale > 0.0f)) return;  // no timing (a device without them)
+    const float wanted = std::clamp(scale * std::sqrt(0.9f * targetMs_ / ms), minScale_, 1.0f);
+    const float next = scale_ + 0.5f * (wanted - scale_);
+    // Within a pixel's worth of a 1280-wide window of the wanted scale: there (half steps never arrive).
+    scale_ = std::clamp(std::fabs(next - wanted) < 1.0f / 1024.0f ? wanted : next, minScale_, 1.0f);
+}
+
+void DynamicResolution::extent(uint32_t width, uint32_t height, uint32_t& w, uint32_t& h) const {
+    w = std::clamp(uint32_t(std::lround(double(width) * scale_)), 1u, std::max(width, 1u));
+    h = std::clamp(uint32_t(std::lround(double(height) * scale_)), 1u, std::max(height, 1u));
+}
+
+}  // namespace prism::interact

@@ -1,0 +1,100 @@
+// interact::DynamicResolution: the scale a moving view renders at, from the GPU times measured at earlier scales.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "interact/dynamic_resolution.h"
+
+namespace prism::interact {
+namespace {
+
+// A frame's milliseconds: `fixed` plus the rest of a full-size frame's `full` times its share of the pixels.
+float cost(float scale, float fixed, float full) { return fixed + (full - fixed) * scale * scale; }
+
+TEST(DynamicResolution, StartsAtFullSizeAndStaysThereWhenFramesMeetTheTarget) {
+    DynamicResolution d(33.0f, 0.5f);
+    EXPECT_EQ(d.scale(), 1.0f);
+    for (int i = 0; i < 20; ++i) d.measured(d.scale(), 12.0f);
+    EXPECT_EQ(d.scale(), 1.0f);
+}
+
+TEST(DynamicResolution, SettlesWhereFramesMeetTheTarget) {
+    // Proportional to the pixels, 80 ms at full size: the scale whose frames take 90% of 33 ms is
+    // sqrt(29.7 / 80) = 0.609.
+    DynamicResolution d(33.0f, 0.5f);
+    float s = 1.0f;
+    for (int i = 0; i < 30; ++i) {
+        d.measured(s, cost(s, 0.0f, 80.0f));
+        s = d.scale();
+    }
+    EXPECT_NEAR(s, std::sqrt(0.9f * 33.0f / 80.0f), 1e-3f);
+    EXPECT_LE(cost(s, 0.0f, 80.0f), 33.0f);
+    // With a part that does not shrink (the shadow pass, the panel), it settles lower, still meeting the target.
+    DynamicResolution e(33.0f, 0.3f);
+    s = 1.0f;
+    for (int i = 0; i < 60; ++i) {
+        e.measured(s, cost(s, 8.0f, 80.0f));
+        s = e.scale();
+    }
+    EXPECT_LT(s, std::sqrt(0.9f * 33.0f / 80.0f));
+    EXPECT_LE(cost(s, 8.0f, 80.0f), 33.0f);
+    EXPECT_GT(cost(s, 8.0f, 80.0f), 0.8f * 33.0f);
+}
+
+TEST(DynamicResolution, MeasurementsTwoFramesLateDoNotOscillate) {
+    // The viewer measures each frame two frames after it rendered it (two in flight).
+    DynamicResolution d(33.0f, 0.5f);
+    float pending[2] = {1.0f, 1.0f};
+    float lo = 1.0f, hi = 0.0f;
+    for (int i = 0; i < 40; ++i) {
+        const float measuredScale = pending[i % 2];
+        d.measured(measuredScale, cost(measuredScale, 0.0f, 80.0f));
+        pending[i % 2] = d.scale();
+        if (i >= 20) lo = std::min(lo, d.scale()), hi = std::max(hi, d.scale());
+    }
+    EXPECT_LT(hi - lo, 0.01f);
+    EXPECT_NEAR(d.scale(), std::sqrt(0.9f * 33.0f / 80.0f), 0.01f);
+}
+
+TEST(DynamicResolution, ClampsToTheSmallestScaleAndReachesIt) {
+    DynamicResolution d(1.0f, 0.5f);
+    for (int i = 0; i < 20; ++i) d.measured(d.scale(), cost(d.scale(), 0.0f, 80.0f));
+    EXPECT_EQ(d.scale(), 0.5f);
+    // And back to full size once frames are cheap again.
+    DynamicResolution e(33.0f, 0.5f);
+    for (int i = 0; i < 10; ++i) e.measured(e.scale(), 200.0f);
+    EXPECT_EQ(e.scale(), 0.5f);
+    for (int i = 0; i < 20; ++i) e.measured(e.scale(), 2.0f);
+    EXPECT_EQ(e.scale(), 1.0f);
+}
+
+TEST(DynamicResolution, IgnoresMissingTimings) {
+    DynamicResolution d(33.0f, 0.5f);
+    d.measured(1.0f, 0.0f);  // a device without timestamps
+    d.measured(1.0f, std::numeric_limits<float>::quiet_NaN());
+    d.measured(1.0f, std::numeric_limits<float>::infinity());
+    d.measured(0.0f, 100.0f);
+    EXPECT_EQ(d.scale(), 1.0f);
+}
+
+TEST(DynamicResolution, ExtentIsTheScaledWindowAtLeastOnePixel) {
+    DynamicResolution d(33.0f, 0.5f);
+    uint32_t w = 0, h = 0;
+    d.extent(1280, 720, w, h);
+    EXPECT_EQ(w, 1280u);
+    EXPECT_EQ(h, 720u);
+    for (int i = 0; i < 20; ++i) d.measured(d.scale(), 1000.0f);
+    d.extent(1280, 720, w, h);
+    EXPECT_EQ(w, 640u);
+    EXPECT_EQ(h, 360u);
+    d.extent(1, 1, w, h);
+    EXPECT_EQ(w, 1u);
+    EXPECT_EQ(h, 1u);
+    d.extent(3, 1, w, h);
+    EXPECT_EQ(w, 2u);  // 1.5 rounds away from zero
+    EXPECT_EQ(h, 1u);
+}
+
+}  // namespace
+}  // namespace prism::interact
