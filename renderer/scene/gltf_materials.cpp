@@ -2,6 +2,7 @@
 // unsupported extension (KHR_texture_basisu, EXT_texture_webp, ...) are dropped with a warning and every
 // reference to them becomes "no texture"; images are kept only if a texture uses them, in first-use order.
 #include <cmath>
+#include <map>
 #include <span>
 #include <string>
 
@@ -231,6 +232,9 @@ Status convertMaterials(const tinygltf::Model& gltf, Model& model, std::vector<i
     }
 
     std::vector<int32_t> imageMap(gltf.images.size(), -1);  // glTF image -> Model image
+    // glTF images of the same bytes (one uri, or one buffer view) -> their one Model image: decoded and uploaded
+    // once (a file naming one image file eight times had decoded it eight times).
+    std::map<std::pair<int, std::string>, int32_t> imageBySource;
     int32_t defaultSampler = -1;
     c.textureMap.assign(gltf.textures.size(), -1);
     for (size_t i = 0; i < gltf.textures.size(); ++i) {
@@ -260,10 +264,16 @@ Status convertMaterials(const tinygltf::Model& gltf, Model& model, std::vector<i
             out.sampler = uint32_t(defaultSampler);
         }
         int32_t& image = imageMap[size_t(t.source)];
+        const tinygltf::Image& src = gltf.images[size_t(t.source)];
+        // Its bytes: its buffer view, else its uri (with neither, an error when decoded, it shares nothing).
+        const bool named = src.bufferView >= 0 || !src.uri.empty();
+        const std::pair<int, std::string> source{src.bufferView, src.bufferView >= 0 ? std::string() : src.uri};
+        if (image < 0 && named)
+            if (auto same = imageBySource.find(source); same != imageBySource.end()) image = same->second;
         if (image < 0) {
             image = int32_t(model.images.size());
+            if (named) imageBySource[source] = image;
             TextureImage ti;
-            const tinygltf::Image& src = gltf.images[size_t(t.source)];
             const bool dataUri = src.uri.compare(0, 5, "data:") == 0;
             ti.name = !src.uri.empty() && !dataUri ? src.uri
                       : !src.name.empty()          ? src.name

@@ -37,10 +37,11 @@ GltfBuilder withTriangle(int material) {
 TEST(GltfMaterials, MetallicRoughnessWithEveryTextureAndExtension) {
     const fs::path dir = testScratchDir();
     writeBytes(dir / "a.png", twoPixelPng(dir));
+    writeBytes(dir / "b.png", twoPixelPng(dir));
     GltfBuilder b = withTriangle(0);
     b.j["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_ior",
                              "KHR_materials_specular", "KHR_materials_unlit"};
-    b.j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "a.png"}}});
+    b.j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "b.png"}}});
     b.j["samplers"] = json::array({{{"magFilter", 9728}, {"minFilter", 9986}, {"wrapS", 33071}, {"wrapT", 33648}},
                                    json::object()});
     b.j["textures"] = json::array({{{"source", 0}, {"sampler", 0}},  // 0: colour and data
@@ -138,8 +139,9 @@ TEST(GltfMaterials, MetallicRoughnessWithEveryTextureAndExtension) {
 TEST(GltfMaterials, DefaultsAndSlotFlags) {
     const fs::path dir = testScratchDir();
     writeBytes(dir / "a.png", twoPixelPng(dir));
+    writeBytes(dir / "b.png", twoPixelPng(dir));
     GltfBuilder b = withTriangle(0);
-    b.j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "a.png"}}});
+    b.j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "b.png"}}});
     b.j["textures"] = json::array({{{"source", 0}}, {{"source", 1}}});
     b.j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}},
                                      {"normalTexture", {{"index", 1}}}}});
@@ -186,6 +188,40 @@ TEST(GltfMaterials, ImagesFromBufferViewDataUriAndFile) {
         EXPECT_EQ(model->images[0].name, "image 0");
         EXPECT_EQ(model->images[2].name, "file.png");
     }
+}
+
+TEST(GltfMaterials, ImagesOfTheSameBytesAreOneImage) {
+    // Images naming one file, or one buffer view, are decoded (and uploaded) once; their slots' view formats
+    // add up. A data URI image and another file stay their own.
+    const fs::path dir = testScratchDir();
+    const std::vector<uint8_t> png = twoPixelPng(dir);
+    writeBytes(dir / "a.png", png);
+    writeBytes(dir / "b.png", png);
+    GltfBuilder b = withTriangle(0);
+    const int view = b.view(png);
+    b.j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "a.png"}}, {{"bufferView", view}, {"mimeType", "image/png"}},
+                                 {{"bufferView", view}, {"mimeType", "image/png"}}, {{"uri", "b.png"}}});
+    b.j["textures"] = json::array({{{"source", 0}}, {{"source", 1}}, {{"source", 2}}, {{"source", 3}}, {{"source", 4}}});
+    b.j["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}},
+                                                              {"metallicRoughnessTexture", {{"index", 2}}}}},
+                                     {"normalTexture", {{"index", 1}}},
+                                     {"emissiveTexture", {{"index", 3}}},
+                                     {"occlusionTexture", {{"index", 4}}}}});
+    auto model = importGltf(b.write(dir, "same"));
+    ASSERT_TRUE(model.ok()) << model.error();
+    ASSERT_EQ(model->images.size(), 3u);
+    ASSERT_EQ(model->textures.size(), 5u);
+    const std::vector<uint32_t> expected = {0, 0, 1, 1, 2};
+    for (size_t t = 0; t < 5; ++t) EXPECT_EQ(model->textures[t].image, expected[t]) << "texture " << t;
+    EXPECT_EQ(model->images[0].name, "a.png");
+    EXPECT_EQ(model->images[2].name, "b.png");
+    for (const scene::TextureImage& img : model->images) {
+        EXPECT_TRUE(img.usedAsLinear) << img.name;
+        EXPECT_EQ(img.rgba8, (std::vector<uint8_t>{255, 0, 0, 255, 0, 128, 255, 64})) << img.name;
+    }
+    EXPECT_TRUE(model->images[0].usedAsSrgb);   // base colour, with the normal map's linear view
+    EXPECT_TRUE(model->images[1].usedAsSrgb);   // emissive, with metallic-roughness
+    EXPECT_FALSE(model->images[2].usedAsSrgb);  // occlusion alone
 }
 
 TEST(GltfMaterials, GreyImagesAreReplicatedToRgb) {
