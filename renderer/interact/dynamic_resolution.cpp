@@ -2,12 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace prism::interact {
 
+DynamicResolution::DynamicResolution(float targetMs, float minScale)
+    : targetMs_(targetMs > 0.0f ? targetMs : std::numeric_limits<float>::infinity()),
+      minScale_(std::isfinite(minScale) ? std::clamp(minScale, 0.0f, 1.0f) : 1.0f) {}
+
 void DynamicResolution::measured(float scale, float ms) {
     if (!(ms > 0.0f) || !std::isfinite(ms) || !(scale > 0.0f)) return;  // no timing (a device without them)
-    const float wanted = std::clamp(scale * std::sqrt(0.9f * targetMs_ / ms), minScale_, 1.0f);
+    const float ratio = std::sqrt(0.9f * targetMs_ / ms);
+    if (std::isnan(ratio)) return;
+    const float wanted = std::clamp(scale * ratio, minScale_, 1.0f);
     const float next = scale_ + 0.5f * (wanted - scale_);
     // Within a pixel's worth of a 1280-wide window of the wanted scale: there (half steps never arrive).
     scale_ = std::clamp(std::fabs(next - wanted) < 1.0f / 1024.0f ? wanted : next, minScale_, 1.0f);

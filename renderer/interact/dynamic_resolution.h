@@ -8,7 +8,8 @@ namespace prism::interact {
 
 class DynamicResolution {
 public:
-    DynamicResolution(float targetMs, float minScale) : targetMs_(targetMs), minScale_(minScale) {}
+    // A target that is no positive number never scales.
+    DynamicResolution(float targetMs, float minScale);
 
     // A rendered frame's GPU milliseconds at the scale it was rendered at. A frame's cost is taken as
     // proportional to its pixels (the scale squared), so the scale that meets the target (with a 10% margin)

@@ -492,7 +492,16 @@ int main(int argc, char** argv) {
                  "smaller frames, scaled up, while the view moves and frames take over 33 ms of GPU time)");
     app.add_option("--frame-target", o.frameTarget,
                    "--window: the GPU milliseconds a moving view's frames aim at (dynamic resolution; default 33)")
-        ->check(CLI::Range(0.1f, 10000.0f));
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                // A number (NaN and the infinities are not) in range; CLI11's Range alone let NaN through.
+                float ms = 0;
+                if (!CLI::detail::lexical_cast(v, ms) || !std::isfinite(ms)) return "not a finite number: " + v;
+                if (ms < 0.1f || ms > 10000.0f) return v + ": expected 0.1 to 10000";
+                return std::string();
+            },
+            "MS", "FRAME_TARGET"))
+        ->excludes("--no-dynamic-resolution");
     app.add_flag("--no-shadow-cache", o.noShadowCache,
                  "Render the shadow maps every frame, even when the view, lights and scene are unchanged (benchmarks)");
     app.add_option("--path", o.path,

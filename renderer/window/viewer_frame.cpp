@@ -237,9 +237,16 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
 Status Viewer::screenshot(const fs::path& path) {
     if (!haveImage_) return fail("%s: no frame rendered yet", path.string().c_str());
     PRISM_TRY(refuseInput(path, false));
-    // A moving view's frame is smaller than the window: the picture is the view at full size, rendered now.
-    if (shownScaled() && (!drawFrame(true) || shownScaled()))
-        return fail("%s: no full-size frame could be presented", path.string().c_str());
+    // The picture is the view as it is now (a save in the same frame writes that camera) at full size: rendered
+    // now when the last frame showed another view (input since, F12 or the exit in the middle of a move) or was
+    // a moving view's smaller frame.
+    FrameInputs inputs = frameInputs();
+    if (shownScaled() || !lastRendered_ || *lastRendered_ != inputs) {
+        if (!drawFrame(true) || shownScaled())
+            return fail("%s: no full-size frame could be presented", path.string().c_str());
+        lastRendered_ = std::move(inputs);
+        ++renderedFrames_;
+    }
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
     return image::writePng(path, renderer_->readLdr());
 }

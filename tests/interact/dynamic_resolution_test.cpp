@@ -69,6 +69,18 @@ TEST(DynamicResolution, ClampsToTheSmallestScaleAndReachesIt) {
     EXPECT_EQ(e.scale(), 1.0f);
 }
 
+TEST(DynamicResolution, ATargetThatIsNoPositiveNumberNeverScales) {
+    for (float target : {std::numeric_limits<float>::quiet_NaN(), 0.0f, -5.0f}) {
+        DynamicResolution d(target, 0.5f);
+        for (int i = 0; i < 10; ++i) d.measured(d.scale(), 100.0f);
+        EXPECT_EQ(d.scale(), 1.0f) << target;
+    }
+    // A NaN floor is no floor below full size either.
+    DynamicResolution n(33.0f, std::numeric_limits<float>::quiet_NaN());
+    for (int i = 0; i < 10; ++i) n.measured(n.scale(), 100.0f);
+    EXPECT_EQ(n.scale(), 1.0f);
+}
+
 TEST(DynamicResolution, IgnoresMissingTimings) {
     DynamicResolution d(33.0f, 0.5f);
     d.measured(1.0f, 0.0f);  // a device without timestamps

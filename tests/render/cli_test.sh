@@ -332,6 +332,11 @@ expect_error 2 "need --window" out.png -- "$scene" -o out.png --frames 3
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --screenshot s.png
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --no-dynamic-resolution
 expect_error 2 "need --window" out.png -- "$scene" -o out.png --frame-target 20
+# Checked before a window opens: NaN had passed CLI11's range check and let frames shrink to one pixel.
+expect_error 2 "--frame-target: not a finite number: nan" out.png -- "$scene" --window --frame-target nan
+expect_error 2 "--frame-target: 0.05: expected 0.1 to 10000" out.png -- "$scene" --window --frame-target 0.05
+expect_error 2 "--no-dynamic-resolution excludes --frame-target" out.png -- "$scene" --window --frame-target 5 \
+  --no-dynamic-resolution
 # Screenshots are PNGs: another extension had been written as PNG bytes under that name (no display needed).
 expect_error 2 "--screenshot shot.exr: must be .png" shot.exr -- "$scene" --window --screenshot shot.exr
 expect_error 1 "--screenshot $long.png: cannot write: File name too long" - -- "$scene" --window --screenshot "$long.png"

@@ -595,10 +595,13 @@ assert abs(j["smallestScale"] - 0.5) < 0.01, j["smallestScale"]' out.txt ||
   headless b.json hb.png && same end.png hb.png
   same win-b.png end.png
   # The same run without dynamic resolution renders no frame smaller.
-  window_run "a moving view, fixed size" "$scene" --window --size 320x180 --frames 15 --frame-target 0.1 \
-    --no-dynamic-resolution --script script.json --json
+  window_run "a moving view, fixed size" "$scene" --window --size 320x180 --frames 15 --no-dynamic-resolution \
+    --script script.json --json
   grep -q '"scaledFrames":0,' out.txt || fail "--no-dynamic-resolution rendered smaller frames: $(cat out.txt)"
   same a.png ha.png
+  # F12 after a full-size frame (here every frame is) is the view as moved in its own frame too, as the save made
+  # with it: it had written the frame before's picture.
+  same default-8.png hf.png
   ;;
 minimize)
   cat >script.json <<'JSON'
