@@ -699,7 +699,8 @@ Result<Scene> parseDocument(const Json& doc, const fs::path& path, const LoadOpt
         if (const Json* j = Reader::find(doc, "lights")) parseLights(r, *j, "/lights", scene.model.lights);
     } catch (const FieldError& e) {
         warnUnknown();
-        return fail("%s: %s: %s", file.c_str(), e.pointer.empty() ? "/" : e.pointer.c_str(), e.what.c_str());
+        // Joined, not formatted: a name in the message (a glTF camera's) may hold a NUL, which %s stops at.
+        return Error{file + ": " + (e.pointer.empty() ? std::string("/") : e.pointer) + ": " + e.what};
     }
     warnUnknown();
     return scene;

@@ -304,6 +304,19 @@ TEST(SceneFileErrors, GltfCameraNotFoundListsTheAvailableOnes) {
     }
 }
 
+// A camera's name with a NUL in it: the list goes on past it (the message had been cut at the NUL).
+TEST(SceneFileErrors, TheCameraListGoesOnPastANulInAName) {
+    ScratchDir dir;
+    dir.write("m.glb", "x");
+    FakeGltf fake;
+    fake.sideName = std::string("si\0de", 5);
+    const fs::path file = dir.write("scene.json", R"({"models": [{"gltf": "m.glb"}], "camera": {"gltf": "hero"}})");
+    auto s = loadScene(file, fake.options());
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error(), file.string() + ": /camera/gltf: no camera named 'hero' (the models have 2: 'front', 'si" +
+                             std::string(1, '\0') + "de')");
+}
+
 // A glTF camera that its model's placement puts beyond float's reach is refused like an eye given there.
 TEST(SceneFileErrors, AGltfCameraBeyondTheWorldReachIsAnError) {
     ScratchDir dir;

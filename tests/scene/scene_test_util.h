@@ -65,6 +65,7 @@ struct FakeGltf {
     std::vector<fs::path> calls;
     float sideAspect = 0;  // the "side" camera's aspectRatio (0: the image's)
     bool sideOrthographic = false;  // "side" orthographic, ymag 2, instead of perspective
+    std::string sideName = "side";
     LoadOptions options() {
         LoadOptions o;
         o.importModel = [this](const fs::path& path) -> Result<Model> {
@@ -75,7 +76,7 @@ struct FakeGltf {
             front.yfov = glm::radians(30.0f);
             front.world[3] = glm::vec4(0, 0, 5, 1);
             Camera side = front;
-            side.name = "side";
+            side.name = sideName;
             side.aspectRatio = sideAspect;
             if (sideOrthographic) {
                 side.projection = Projection::Orthographic;
