@@ -341,7 +341,8 @@ Status validateJson(const json& doc) {
                       {"cameras", Kind::Objects}, {"images", Kind::Objects}, {"materials", Kind::Objects},
                       {"meshes", Kind::Objects}, {"nodes", Kind::Objects}, {"samplers", Kind::Objects},
                       {"scenes", Kind::Objects}, {"skins", Kind::Objects}, {"textures", Kind::Objects}}));
-    PRISM_TRY(fields(doc["asset"], "asset", {{"version", Kind::String, 0, true}, {"minVersion", Kind::String}}));
+    PRISM_TRY(fields(doc["asset"], "asset", {{"version", Kind::String, 0, true}, {"minVersion", Kind::String},
+                                             {"generator", Kind::String}, {"copyright", Kind::String}}));
     PRISM_TRY(each(doc, "accessors", "accessors", accessor));
     PRISM_TRY(each(doc, "bufferViews", "bufferViews", [](const json& v, const std::string& w) {
         return fields(v, w, {{"buffer", Kind::Index, 0, true}, {"byteOffset", Kind::Index},

@@ -273,6 +273,22 @@ TEST(GltfFiles, AMinVersionOtherThan20IsRefused) {
     }
 }
 
+// The asset's text fields are strings, as the schema has them: a number for a generator had loaded.
+TEST(GltfFiles, TheAssetsTextFieldsAreStrings) {
+    const fs::path dir = testScratchDir();
+    for (const char* key : {"generator", "copyright"}) {
+        SCOPED_TRACE(key);
+        GltfBuilder b = quad();
+        b.j["asset"][key] = "Prism tests";
+        expectQuad(importGltf(b.write(dir, "asset")));
+        b.j["asset"][key] = 7;
+        const fs::path file = b.write(dir, "asset");
+        auto model = importGltf(file);
+        ASSERT_FALSE(model.ok());
+        EXPECT_EQ(model.error(), file.string() + ": asset." + key + ": expected a string");
+    }
+}
+
 TEST(GltfFiles, MalformedJsonIsAOneLineError) {
     const fs::path dir = testScratchDir();
     for (const char* text : {"", "{", "[1, 2]", "{\"asset\": {}}", "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": 5}",
