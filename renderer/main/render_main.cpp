@@ -9,6 +9,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <future>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -190,8 +191,9 @@ int run(const Options& o, Clock::time_point start) {
     if (o.window) return runWindow(o);
     if (o.frames || !o.screenshot.empty() || !o.script.empty() || !o.shaderDir.empty() || o.noVsync ||
         o.fixedResolution || o.frameTargetGiven)
-        return app::printError(tool, "--frames, --screenshot, --script, --shader-dir, --no-vsync, --no-dynamic-resolution and --frame-target "
-                               "need --window",
+        return app::printError(tool,
+                               "--frames, --screenshot, --script, --shader-dir, --no-vsync, --no-dynamic-resolution "
+                               "and --frame-target need --window",
                                app::kExitUsage);
     app::ProgressBar progress(!o.quiet && !o.json);
 
@@ -495,8 +497,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Validator(
             [](std::string& v) {
                 // A number (NaN and the infinities are not) in range; CLI11's Range alone let NaN through.
-                float ms = 0;
-                if (!CLI::detail::lexical_cast(v, ms) || !std::isfinite(ms)) return "not a finite number: " + v;
+                char* end = nullptr;
+                const float ms = std::strtof(v.c_str(), &end);
+                if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(ms)) return "not a finite number: " + v;
                 if (ms < 0.1f || ms > 10000.0f) return v + ": expected 0.1 to 10000";
                 return std::string();
             },
