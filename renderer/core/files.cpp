@@ -108,7 +108,8 @@ void removeStaleTemporaries(const fs::path& target, const std::string& tag) {
 }
 
 void removeStaleTemporariesIn(const fs::path& dir, std::initializer_list<std::string> tags) {
-    removeStale(dir, std::span(tags.begin(), tags.size()), [](const std::string&, const std::string&, long) { return true; });
+    removeStale(dir, std::span(tags.begin(), tags.size()),
+                [](const std::string&, const std::string&, long) { return true; });
 }
 
 void giveOwner(const fs::path& path, uid_t uid, gid_t gid) {
