@@ -679,6 +679,14 @@ void Renderer::bindSurface(vk::Descriptors& ds, uint32_t slot, const gpu::GpuSce
              shadowSampler_.handle());
 }
 
+Renderer::ShadowKey Renderer::shadowKeyOf(const gpu::GpuScene& gs, const FrameData& fd,
+                                          std::span<const gpu::DrawItem> draws) {
+    ShadowKey key{gs.id(), {}, {}, fd.shadows.empty() ? 0u : fd.shadows.front().texels};
+    for (const ShadowCaster& c : fd.shadows) key.viewProj.push_back(c.viewProj);
+    for (const gpu::DrawItem& d : draws) key.firstIndex.push_back(d.firstIndex);
+    return key;
+}
+
 FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Scene& scene, const gpu::GpuScene& gs,
                             const gpu::GpuEnvironment& env, const RenderOptions& options) {
     slot %= kSlots;
@@ -700,12 +708,31 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     fo.height = h;
     fo.aspect = float(width_) / float(height_);
     fo.shadowMapSize = config::kShadowMapSize;
-    // A smaller frame (dynamic resolution) renders its shadow maps at its scale too.
+    // A smaller frame (dynamic resolution) renders its shadow maps at its scale too, where it must render them.
     if (w != width_)
         fo.shadowTexels = std::max(1u, uint32_t(std::lround(double(config::kShadowMapSize) * w / width_)));
     fo.debugView = options.debugView;
     fo.maxRadiance = floatTargets() ? std::numeric_limits<float>::max() : 65504.0f;
     FrameData fd = buildFrame(scene, envInfo, fo);
+    // The frame's draws, each at the level of detail its size in this view asks for. The shadow pass draws the
+    // same levels: a caster's surface then matches the one its shadow falls on (no acne where they differ).
+    std::vector<gpu::DrawItem> draws;
+    draws.reserve(gs.draws().size());
+    for (const gpu::DrawItem& d : gs.draws()) draws.push_back(withLevelFor(d, fd.frame.viewProj, w, h));
+    ShadowKey shadowKey = shadowKeyOf(gs, fd, draws);
+    // Kept maps of more texels than this smaller frame's hold its shadows when only the scale differs (a moving
+    // window view asks for another scale every frame, which had re-rendered the maps every frame): the frame
+    // samples those, sharper and no dearer, instead of rendering its own. A full-size frame only takes full-size
+    // maps, so that it stays the headless render.
+    if (options.cacheShadows && fo.shadowTexels > 0 && shadowKey_.texels > fo.shadowTexels && !fd.shadows.empty()) {
+        FrameOptions kept = fo;
+        kept.shadowTexels = shadowKey_.texels;
+        FrameData keptFrame = buildFrame(scene, envInfo, kept);
+        if (ShadowKey keptKey = shadowKeyOf(gs, keptFrame, draws); keptKey == shadowKey_) {
+            fd = std::move(keptFrame);
+            shadowKey = std::move(keptKey);
+        }
+    }
     out.warnings = fd.warnings;
     // Debug views and the wireframe use pipelines made on their first frame; if those fail to compile (a
     // hot-reload folder with a broken shader), the frame is the plain image, with a warning.
@@ -726,15 +753,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     if (dataView) fd.frame.exposure.x = 1.0f;
     ensureShadowLayers(uint32_t(fd.shadows.size()));
     std::memcpy(frameUbo.mapped(), &fd.frame, sizeof(gpu::Frame));
-    // The frame's draws, each at the level of detail its size in this view asks for. The shadow pass draws the
-    // same levels: a caster's surface then matches the one its shadow falls on (no acne where they differ).
-    std::vector<gpu::DrawItem> draws;
-    draws.reserve(gs.draws().size());
-    for (const gpu::DrawItem& d : gs.draws()) draws.push_back(withLevelFor(d, fd.frame.viewProj, w, h));
 
-    ShadowKey shadowKey{gs.id(), {}, {}};
-    for (const ShadowCaster& c : fd.shadows) shadowKey.viewProj.push_back(c.viewProj);
-    for (const gpu::DrawItem& d : draws) shadowKey.firstIndex.push_back(d.firstIndex);
     const bool renderShadows = !fd.shadows.empty() && (!options.cacheShadows || shadowKey != shadowKey_);
     out.shadowMaps = uint32_t(fd.shadows.size());
 

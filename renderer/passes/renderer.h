@@ -27,6 +27,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -281,8 +282,10 @@ private:
         uint64_t scene = 0;
         std::vector<glm::mat4> viewProj;
         std::vector<uint32_t> firstIndex;  // each draw's, which tells its level of detail
+        uint32_t texels = 0;               // the side of the square of each layer that the maps fill
         bool operator==(const ShadowKey&) const = default;
     } shadowKey_;
+    static ShadowKey shadowKeyOf(const gpu::GpuScene& gs, const FrameData& fd, std::span<const gpu::DrawItem> draws);
     vk::Sampler shadowSampler_, pointSampler_;
     vk::Buffer frameBuffers_[kSlots];  // gpu::Frame per slot, host-visible
     vk::Buffer visDraws_[kSlots];      // gpu::VisDraw per opaque/mask draw and slot, host-visible, grown on demand

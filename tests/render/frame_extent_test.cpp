@@ -78,6 +78,61 @@ TEST(FrameExtent, ASmallerFramesShadowsAreTheSameShadowsCoarser) {
     EXPECT_GT(a->psnr, b->psnr + 8.0) << "against no shadows, " << b->psnr;
 }
 
+// Frames of one view rendered one after another by one w x h renderer, at the extents given (0x0: full size),
+// with the light direction `lights[i]` for frame i; what each frame rendered and its picture.
+std::vector<passes::RenderOutput> renderFrames(uint32_t w, uint32_t h, const std::vector<VkExtent2D>& extents,
+                                               const std::vector<glm::vec3>& lights) {
+    scene::Scene s = gridScene(w, h, true);
+    std::vector<passes::RenderOutput> out;
+    gpu::EnvironmentOptions eo;
+    eo.useCache = false;
+    auto env = gpu::loadEnvironment(test::gpu(), s.environment, eo);
+    auto gs = gpu::GpuScene::create(test::gpu(), s.model);
+    auto r = passes::Renderer::create(test::gpu(), w, h, 4);
+    EXPECT_TRUE(env.ok() && gs.ok() && r.ok());
+    if (!env || !gs || !r) return out;
+    for (size_t i = 0; i < extents.size(); ++i) {
+        s.model.lights[0].direction = glm::normalize(lights[i]);
+        passes::RenderOptions ro;
+        ro.path = passes::ShadingPath::Forward;
+        ro.readLdr = true;
+        ro.extent = extents[i];
+        auto f = (*r)->render(s, **gs, *env, ro);
+        EXPECT_TRUE(f.ok()) << (f.ok() ? "" : f.error());
+        if (!f) return {};
+        out.push_back(std::move(*f));
+    }
+    return out;
+}
+
+TEST(FrameExtent, SmallerFramesSampleTheKeptFullSizeShadowMaps) {
+    // A moving window view asks for another scale every frame. The full-size maps of the frame before still hold
+    // its shadows: no shadow pass, and the picture is the render at its size (whose maps are full size too).
+    const glm::vec3 sun(0.5f, -0.7f, -0.5f), turned(0.4f, -0.8f, -0.3f);
+    const auto alone = renderFrames(160, 90, {{0, 0}}, {sun});
+    ASSERT_EQ(alone.size(), 1u);
+    const auto frames = renderFrames(320, 180, {{0, 0}, {160, 90}, {200, 112}, {0, 0}}, {sun, sun, sun, sun});
+    ASSERT_EQ(frames.size(), 4u);
+    EXPECT_TRUE(frames[0].shadowsRendered);
+    EXPECT_FALSE(frames[1].shadowsRendered) << "the full-size maps were valid";
+    EXPECT_FALSE(frames[2].shadowsRendered);
+    EXPECT_FALSE(frames[3].shadowsRendered);
+    EXPECT_EQ(topLeft(frames[1].ldr, 160, 90).pixels, alone[0].ldr.pixels);
+    EXPECT_EQ(frames[3].ldr.pixels, frames[0].ldr.pixels);
+
+    // Maps rendered at a smaller scale (the light moved during the motion) serve no larger frame: a larger
+    // scale and the full-size frame after it render their own, and the full-size picture is the headless one.
+    const auto moved = renderFrames(320, 180, {{0, 0}, {160, 90}, {160, 90}, {200, 112}, {0, 0}}, {sun, turned, turned, turned, turned});
+    ASSERT_EQ(moved.size(), 5u);
+    EXPECT_TRUE(moved[1].shadowsRendered) << "the light moved";
+    EXPECT_FALSE(moved[2].shadowsRendered) << "the same scale";
+    EXPECT_TRUE(moved[3].shadowsRendered) << "a larger scale than the kept maps'";
+    EXPECT_TRUE(moved[4].shadowsRendered) << "full size";
+    const auto headless = renderFrames(320, 180, {{0, 0}}, {turned});
+    ASSERT_EQ(headless.size(), 1u);
+    EXPECT_EQ(moved[4].ldr.pixels, headless[0].ldr.pixels);
+}
+
 TEST(FrameExtent, ShadowTexelsMapTheLightsViewOntoTheLayersTopLeftSquare) {
     scene::Scene s = gridScene(320, 180, true);
     passes::EnvironmentInfo env;
