@@ -175,6 +175,15 @@ int Viewer::run() {
         const bool render = changed || shownScaled();
         if (!drawFrame(render, scaled)) continue;
         changedLastFrame_ = changed;
+        // dt was the last loop's: when it rendered the scene, what its GPU time leaves of dt is the unscaled part
+        // (an average of a few frames). Not under FIFO, where the display's refresh paces the frames: waiting for
+        // it would count as such, and shrink frames that already keep the pace.
+        if (frame_ > 1 && renderedLastLoop_ && lastSceneMs_ > 0.0f &&
+            swapchain_->presentMode() != VK_PRESENT_MODE_FIFO_KHR) {
+            const float unscaled = std::clamp(dt * 1000.0f - lastSceneMs_, 0.0f, o_.frameTargetMs);
+            unscaledMs_ += 0.25f * (unscaled - unscaledMs_);
+        }
+        renderedLastLoop_ = render;
         if (render) {
             lastRendered_ = std::move(inputs);
             ++renderedFrames_;
@@ -234,6 +243,7 @@ int Viewer::run() {
         // Of those, the frames a moving view rendered smaller than the window, and the smallest scale (per axis).
         j["scaledFrames"] = scaledFrames_;
         j["smallestScale"] = smallestScale_;
+        j["unscaledMs"] = unscaledMs_;  // the frame time dynamic resolution left room for (not under vsync)
         j["frameMs"] = {{"median", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
                         {"min", sorted.empty() ? 0.0 : sorted.front()},
                         {"max", sorted.empty() ? 0.0 : sorted.back()}};

@@ -41,7 +41,8 @@ void Viewer::takeTimings(uint32_t slot) {
     auto passes = renderer_->passTimes(slot);
     double sceneMs = 0;
     for (const auto& p : passes) sceneMs += p.ms;
-    dynamicResolution_.measured(slotScale_[slot], float(sceneMs));
+    lastSceneMs_ = float(sceneMs);
+    dynamicResolution_.measured(slotScale_[slot], float(sceneMs), unscaledMs_);
     if (presentTimers_[slot]->supported())
         for (vk::PassTime& t : presentTimers_[slot]->results()) passes.push_back(std::move(t));
     if (!passes.empty()) {

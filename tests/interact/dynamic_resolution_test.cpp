@@ -69,6 +69,33 @@ TEST(DynamicResolution, ClampsToTheSmallestScaleAndReachesIt) {
     EXPECT_EQ(e.scale(), 1.0f);
 }
 
+TEST(DynamicResolution, LeavesRoomForThePartOfTheFrameNoScaleChanges) {
+    // The window's present (12 ms here) comes on top of the scene's 80 ms at full size: the frames settle where
+    // the two together take 90% of 33 ms, sqrt((29.7 - 12) / 80) = 0.470, not at the scene's 0.609.
+    DynamicResolution d(33.0f, 0.3f);
+    float s = 1.0f;
+    for (int i = 0; i < 40; ++i) {
+        d.measured(s, cost(s, 0.0f, 80.0f), 12.0f);
+        s = d.scale();
+    }
+    EXPECT_NEAR(s, std::sqrt((0.9f * 33.0f - 12.0f) / 80.0f), 1e-3f);
+    EXPECT_LE(12.0f + cost(s, 0.0f, 80.0f), 33.0f);
+    // A scene that meets the target with room to spare for it stays full size.
+    DynamicResolution e(33.0f, 0.5f);
+    for (int i = 0; i < 20; ++i) e.measured(e.scale(), 15.0f, 12.0f);
+    EXPECT_EQ(e.scale(), 1.0f);
+    // A part that alone misses the target: the smallest scale, where the frame is as near it as it can be.
+    DynamicResolution f(33.0f, 0.5f);
+    for (int i = 0; i < 20; ++i) f.measured(f.scale(), 5.0f, 40.0f);
+    EXPECT_EQ(f.scale(), 0.5f);
+    // No such part measured (NaN, negative): the scene's time alone counts.
+    for (float unknown : {std::numeric_limits<float>::quiet_NaN(), -4.0f}) {
+        DynamicResolution g(33.0f, 0.5f);
+        for (int i = 0; i < 20; ++i) g.measured(g.scale(), 20.0f, unknown);
+        EXPECT_EQ(g.scale(), 1.0f) << unknown;
+    }
+}
+
 TEST(DynamicResolution, ATargetThatIsNoPositiveNumberNeverScales) {
     for (float target : {std::numeric_limits<float>::quiet_NaN(), 0.0f, -5.0f}) {
         DynamicResolution d(target, 0.5f);
