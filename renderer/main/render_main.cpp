@@ -491,9 +491,9 @@ int main(int argc, char** argv) {
     app.add_flag("--no-vsync", o.noVsync, "--window: present without waiting for vertical blank");
     app.add_flag("--no-dynamic-resolution", o.fixedResolution,
                  "--window: render a moving view at the window's full size, however long its frames take (default: "
-                 "smaller frames, scaled up, while the view moves and frames take over 33 ms of GPU time)");
+                 "smaller frames, scaled up, while the view moves and frames take over 33 ms)");
     app.add_option("--frame-target", o.frameTarget,
-                   "--window: the GPU milliseconds a moving view's frames aim at (dynamic resolution; default 33)")
+                   "--window: the milliseconds a moving view's frames aim at (dynamic resolution; default 33)")
         ->check(CLI::Validator(
             [](std::string& v) {
                 // A number (NaN and the infinities are not) in range; CLI11's Range alone let NaN through.

@@ -40,7 +40,7 @@ struct ViewerOptions {
     // While the view moves, frames smaller than the window (interact::DynamicResolution) when full ones would
     // miss config::kDynamicResolutionTargetMs; --no-dynamic-resolution: false.
     bool dynamicResolution = true;
-    float frameTargetMs = config::kDynamicResolutionTargetMs;  // --frame-target: the GPU time it aims at
+    float frameTargetMs = config::kDynamicResolutionTargetMs;  // --frame-target: the frame time it aims at
     passes::ShadingPath path = passes::ShadingPath::Auto;  // --path
     app::DeviceOptions device;
     // The command line's overrides of the scene file (--exposure, --tonemap, --msaa, --camera, ...): applied to
