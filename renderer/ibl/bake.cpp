@@ -484,8 +484,7 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
         for (uint32_t m = 0; m < specMips; ++m) addReadback(specular, m);
         addReadback(irradiance, 0);
     }
-    vk::Buffer results(ctx, {readbackBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback,
-                             "ibl results readback"});
+    vk::Buffer results;  // made once the equirect is freed (below)
     auto texels = [&](const vk::Image& img, uint32_t level) {
         const auto r = std::find_if(readbacks.begin(), readbacks.end(),
                                     [&](const Readback& x) { return x.image == &img && x.level == level; });
@@ -496,7 +495,10 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
 
     PRISM_TRY(P.finish());
 
-    // --- Passes, one submission ---
+    // --- Passes: the equirect's upload and resampling into the cube, then the rest ---
+    // Two submissions, so that the equirect's staging buffer and GPU image (RGBA32F: 2 x 537 MB for an 8192x4096
+    // map) are freed before the results' readback buffer is made: the bake's peak memory is that much lower (on
+    // lavapipe device memory is host memory).
     report("baking", 0.1f);
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
         timer.reset(cmd);
@@ -523,7 +525,15 @@ Result<BakeResult> bake(vk::Context& ctx, const image::Image& env, const BakeSet
                                                                     std::clamp(perTexel, 1u, 16u)});
             vkCmdDispatch(cmd, groups(size), groups(size), 6);
             timer.end(cmd);
-
+        }
+    });
+    source = vk::Image();
+    sourceStaging = vk::Buffer();
+    results = vk::Buffer(ctx, {readbackBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUsage::Readback,
+                               "ibl results readback"});
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        writesToReads(cmd);  // the first submission's cube levels 0
+        if (!s.lutOnly) {
             timer.begin(cmd, "radiance mips");
             P.downsample.bind(cmd);
             for (uint32_t m = 1; m < radianceLevels; ++m) {
