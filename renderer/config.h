@@ -146,8 +146,9 @@ inline constexpr float kLodPixelError = 2.0f / 3.0f;
 namespace prism::config {
 // Dynamic resolution: while the view moves, the window renders frames smaller than itself and scales them up,
 // sized so that a frame meets this target (the interactive budget: its scene's GPU time plus what no scale
-// changes, the present under X, ~17 ms at 1280x720 under Xvfb); a still view is rendered again at full size. On lavapipe at 1280x720 the default scene's full frame takes 70-90 ms; a GPU meets the target
-// at full size and never scales.
+// changes, the present under X, ~17 ms at 1280x720 under Xvfb); a still view is rendered again at full size.
+// On lavapipe at 1280x720 the default scene's full frame takes 60-90 ms; a GPU meets the target at full size
+// and never scales.
 inline constexpr float kDynamicResolutionTargetMs = 33.0f;
 // The smallest scale per axis (a quarter of the pixels): below it the moving picture blurs more than a lower
 // frame rate costs.

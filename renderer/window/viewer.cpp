@@ -176,9 +176,11 @@ int Viewer::run() {
         if (!drawFrame(render, scaled)) continue;
         changedLastFrame_ = changed;
         // dt was the last loop's: when it rendered the scene, what its GPU time leaves of dt is the unscaled part
-        // (an average of a few frames). Not under FIFO, where the display's refresh paces the frames: waiting for
-        // it would count as such, and shrink frames that already keep the pace.
-        if (frame_ > 1 && renderedLastLoop_ && lastSceneMs_ > 0.0f &&
+        // (an average of a few frames, each counted up to the target: a part that alone misses it sends the scale
+        // to its floor, and an outlier, a reload or a screenshot's write, then moves the average less). Not under
+        // FIFO, where the display's refresh paces the frames: waiting for it would count as such, and shrink
+        // frames that already keep the pace.
+        if (o_.dynamicResolution && frame_ > 1 && renderedLastLoop_ && lastSceneMs_ > 0.0f &&
             swapchain_->presentMode() != VK_PRESENT_MODE_FIFO_KHR) {
             const float unscaled = std::clamp(dt * 1000.0f - lastSceneMs_, 0.0f, o_.frameTargetMs);
             unscaledMs_ += 0.25f * (unscaled - unscaledMs_);

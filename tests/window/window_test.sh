@@ -171,8 +171,9 @@ f = j["frameMs"]
 assert 0 < f["min"] <= f["median"] <= f["max"], f
 p = j["passes"]
 assert "blit + panel" in p and "composite" in p and all(v >= 0 for v in p.values()), p
-assert abs(j["gpuMs"] - sum(p.values())) < 1e-6 * max(1.0, j["gpuMs"]), j' out.txt ||
-    fail "scripted run: --json frameMs is not min <= median <= max, or passes lack the window's blit + panel, or gpuMs is not their sum: $(cat out.txt)"
+assert abs(j["gpuMs"] - sum(p.values())) < 1e-6 * max(1.0, j["gpuMs"]), j
+assert j["presentMode"] != "fifo (vsync)" or j["unscaledMs"] == 0, j' out.txt ||
+    fail "scripted run: --json frameMs is not min <= median <= max, or passes lack the window's blit + panel, or gpuMs is not their sum, or unscaledMs is not 0 under vsync: $(cat out.txt)"
   # A frame whose inputs are those of the last rendered one shows that image again: 9 frames change the view
   # or the size (0, 2, 3, 4, 8, 9, 12, 14, 15), a resize may take one more; the rest (H, nothing) do not render.
   python3 -c '
@@ -576,16 +577,19 @@ ev += [{"frame": 8, "key": "F12"}, {"frame": 8, "save": "f12.json"}]
 ev += [{"frame": 14, "save": "b.json"}, {"frame": 14, "capture": "win-b.png"}]
 print(json.dumps(sorted(ev, key=lambda e: e["frame"])))' >script.json
   window_run "a moving view" "$scene" --window --size 320x180 --frames 15 --frame-target 0.1 --script script.json \
-    --json --screenshot end.png
-  # Frames 0-10 render (the inputs change), 11 renders the still view at full size, 12-14 show it again.
+    --json --screenshot end.png --no-vsync
+  # Frames 0-10 render (the inputs change), 11 renders the still view at full size, 12-14 show it again. Without
+  # vsync the controller measured the frame time that the scene's GPU time leaves (the present), each frame's
+  # counted up to the target.
   python3 -c '
 import json, sys
 t = open(sys.argv[1]).read()
 j = json.loads(t[t.index("{"):t.rindex("}") + 1])
 assert j["renderedFrames"] == 12, j["renderedFrames"]
 assert 6 <= j["scaledFrames"] <= 9, j["scaledFrames"]
-assert abs(j["smallestScale"] - 0.5) < 0.01, j["smallestScale"]' out.txt ||
-    fail "a moving view: renderedFrames is not 12, scaledFrames not 6..9 or smallestScale not 0.5: $(cat out.txt)"
+assert abs(j["smallestScale"] - 0.5) < 0.01, j["smallestScale"]
+assert 0 < j["unscaledMs"] <= 0.1 + 1e-6, j["unscaledMs"]' out.txt ||
+    fail "a moving view: renderedFrames is not 12, scaledFrames not 6..9, smallestScale not 0.5 or unscaledMs not in (0, 0.1]: $(cat out.txt)"
   for f in a.png default-8.png end.png win-a.png win-b.png; do
     [ "$(size_of $f)" = 320x180 ] || fail "$f is $(size_of $f), expected 320x180"
   done
@@ -596,8 +600,9 @@ assert abs(j["smallestScale"] - 0.5) < 0.01, j["smallestScale"]' out.txt ||
   same win-b.png end.png
   # The same run without dynamic resolution renders no frame smaller.
   window_run "a moving view, fixed size" "$scene" --window --size 320x180 --frames 15 --no-dynamic-resolution \
-    --script script.json --json
+    --script script.json --json --no-vsync
   grep -q '"scaledFrames":0,' out.txt || fail "--no-dynamic-resolution rendered smaller frames: $(cat out.txt)"
+  grep -q '"unscaledMs":0.0,' out.txt || fail "--no-dynamic-resolution measured an unscaled time: $(cat out.txt)"
   same a.png ha.png
   # F12 after a full-size frame (here every frame is) is the view as moved in its own frame too, as the save made
   # with it: it had written the frame before's picture.
