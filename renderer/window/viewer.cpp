@@ -245,7 +245,7 @@ int Viewer::run() {
         // Of those, the frames a moving view rendered smaller than the window, and the smallest scale (per axis).
         j["scaledFrames"] = scaledFrames_;
         j["smallestScale"] = smallestScale_;
-        j["unscaledMs"] = unscaledMs_;  // the frame time dynamic resolution left room for (not under vsync)
+        j["unscaledMs"] = unscaledMs_;  // what dynamic resolution left room for (0: vsync, or none)
         j["frameMs"] = {{"median", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
                         {"min", sorted.empty() ? 0.0 : sorted.front()},
                         {"max", sorted.empty() ? 0.0 : sorted.back()}};

@@ -144,8 +144,8 @@ private:
     interact::DynamicResolution dynamicResolution_{o_.frameTargetMs, config::kDynamicResolutionMinScale};
     float slotScale_[kSlots]{};
     // The frame time that the scene's GPU time does not explain, smoothed (Viewer::run): the blit, the panel and
-    // the present, which on lavapipe under X copies the image to the server (~12 ms of a 1280x720 frame). The
-    // controller leaves room for it. lastSceneMs_: the scene's GPU time of the last frame measured.
+    // the present, which on lavapipe under Xvfb copies the image down the X socket (~17 ms of a 1280x720 frame in
+    // all). The controller leaves room for it. lastSceneMs_: the scene's GPU time of the last frame measured.
     float unscaledMs_ = 0.0f, lastSceneMs_ = 0.0f;
     bool renderedLastLoop_ = false;
     VkExtent2D shown_{0, 0};
