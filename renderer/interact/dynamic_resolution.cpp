@@ -10,9 +10,9 @@ DynamicResolution::DynamicResolution(float targetMs, float minScale)
     : targetMs_(targetMs > 0.0f ? targetMs : std::numeric_limits<float>::infinity()),
       minScale_(std::isfinite(minScale) ? std::clamp(minScale, 0.0f, 1.0f) : 1.0f) {}
 
-void DynamicResolution::measured(float scale, float ms, float fixedMs) {
+void DynamicResolution::measured(float scale, float ms, float unscaledMs) {
     if (!(ms > 0.0f) || !std::isfinite(ms) || !(scale > 0.0f)) return;  // no timing (a device without them)
-    const float budget = 0.9f * targetMs_ - (fixedMs > 0.0f && std::isfinite(fixedMs) ? fixedMs : 0.0f);
+    const float budget = 0.9f * targetMs_ - (unscaledMs > 0.0f && std::isfinite(unscaledMs) ? unscaledMs : 0.0f);
     const float ratio = budget > 0.0f ? std::sqrt(budget / ms) : 0.0f;
     if (std::isnan(ratio)) return;
     const float wanted = std::clamp(scale * ratio, minScale_, 1.0f);

@@ -12,6 +12,13 @@ namespace {
 // A frame's milliseconds: `fixed` plus the rest of a full-size frame's `full` times its share of the pixels.
 float cost(float scale, float fixed, float full) { return fixed + (full - fixed) * scale * scale; }
 
+// The scale after `frames` frames, each measured at the scale before it: the scene's cost(scale, fixed, full),
+// and `unscaledMs` beside it.
+float settle(DynamicResolution& d, int frames, float fixed, float full, float unscaledMs = 0.0f) {
+    for (int i = 0; i < frames; ++i) d.measured(d.scale(), cost(d.scale(), fixed, full), unscaledMs);
+    return d.scale();
+}
+
 TEST(DynamicResolution, StartsAtFullSizeAndStaysThereWhenFramesMeetTheTarget) {
     DynamicResolution d(33.0f, 0.5f);
     EXPECT_EQ(d.scale(), 1.0f);
@@ -23,20 +30,12 @@ TEST(DynamicResolution, SettlesWhereFramesMeetTheTarget) {
     // Proportional to the pixels, 80 ms at full size: the scale whose frames take 90% of 33 ms is
     // sqrt(29.7 / 80) = 0.609.
     DynamicResolution d(33.0f, 0.5f);
-    float s = 1.0f;
-    for (int i = 0; i < 30; ++i) {
-        d.measured(s, cost(s, 0.0f, 80.0f));
-        s = d.scale();
-    }
+    float s = settle(d, 30, 0.0f, 80.0f);
     EXPECT_NEAR(s, std::sqrt(0.9f * 33.0f / 80.0f), 1e-3f);
     EXPECT_LE(cost(s, 0.0f, 80.0f), 33.0f);
     // With a part that does not shrink (the shadow pass, the panel), it settles lower, still meeting the target.
     DynamicResolution e(33.0f, 0.3f);
-    s = 1.0f;
-    for (int i = 0; i < 60; ++i) {
-        e.measured(s, cost(s, 8.0f, 80.0f));
-        s = e.scale();
-    }
+    s = settle(e, 60, 8.0f, 80.0f);
     EXPECT_LT(s, std::sqrt(0.9f * 33.0f / 80.0f));
     EXPECT_LE(cost(s, 8.0f, 80.0f), 33.0f);
     EXPECT_GT(cost(s, 8.0f, 80.0f), 0.8f * 33.0f);
@@ -59,8 +58,7 @@ TEST(DynamicResolution, MeasurementsTwoFramesLateDoNotOscillate) {
 
 TEST(DynamicResolution, ClampsToTheSmallestScaleAndReachesIt) {
     DynamicResolution d(1.0f, 0.5f);
-    for (int i = 0; i < 20; ++i) d.measured(d.scale(), cost(d.scale(), 0.0f, 80.0f));
-    EXPECT_EQ(d.scale(), 0.5f);
+    EXPECT_EQ(settle(d, 20, 0.0f, 80.0f), 0.5f);
     // And back to full size once frames are cheap again.
     DynamicResolution e(33.0f, 0.5f);
     for (int i = 0; i < 10; ++i) e.measured(e.scale(), 200.0f);
@@ -73,11 +71,7 @@ TEST(DynamicResolution, LeavesRoomForThePartOfTheFrameNoScaleChanges) {
     // The window's present (12 ms here) comes on top of the scene's 80 ms at full size: the frames settle where
     // the two together take 90% of 33 ms, sqrt((29.7 - 12) / 80) = 0.470, not at the scene's 0.609.
     DynamicResolution d(33.0f, 0.3f);
-    float s = 1.0f;
-    for (int i = 0; i < 40; ++i) {
-        d.measured(s, cost(s, 0.0f, 80.0f), 12.0f);
-        s = d.scale();
-    }
+    const float s = settle(d, 40, 0.0f, 80.0f, 12.0f);
     EXPECT_NEAR(s, std::sqrt((0.9f * 33.0f - 12.0f) / 80.0f), 1e-3f);
     EXPECT_LE(12.0f + cost(s, 0.0f, 80.0f), 33.0f);
     // A scene that meets the target with room to spare for it stays full size.
