@@ -140,6 +140,11 @@ inline constexpr uint32_t kMaxSurfaceVariants = 4;
 // instead of 48 (0.49 pixels), 23% fewer instructions a frame, and its picture is 44.9 dB from the 48-segment
 // one (24 segments, 0.87 pixels, would be 40.6 dB).
 inline constexpr float kLodPixelError = 2.0f / 3.0f;
+// The same for the frames of a moving window view (RenderOptions::moving), which also take the spheres' levels
+// kept for them (scene::sphereMovingLevels): such a frame is rendered smaller than the window and scaled up, and
+// is shown for one frame. At 1.5 pixels the default scene's spheres are drawn at 16 segments in a half-size
+// frame, where the still rule keeps 24.
+inline constexpr float kMovingLodPixelError = 1.5f;
 }  // namespace prism::config
 
 // --- Interactive window (renderer/window, interact::DynamicResolution) ---
@@ -153,4 +158,9 @@ inline constexpr float kDynamicResolutionTargetMs = 33.0f;
 // The smallest scale per axis (a quarter of the pixels): below it the moving picture blurs more than a lower
 // frame rate costs.
 inline constexpr float kDynamicResolutionMinScale = 0.5f;
+// Samples per pixel of a moving view's frames (when the scene asks for more): a second renderer draws them. On
+// lavapipe 4x MSAA is ~40% of a frame (per-sample depth tests, stores and the composite's resolve: at 640x360
+// the default scene 18.1 ms against 10.7 with one sample, the bench scene at 704x396 16.1 against 10.9), time
+// the controller gives to pixels instead; a still view is rendered again with the scene's samples.
+inline constexpr uint32_t kMovingMsaa = 1;
 }  // namespace prism::config

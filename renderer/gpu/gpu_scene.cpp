@@ -279,7 +279,7 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
     // multiple of 3, which the visibility pass's triangle ids count on (render/vis_vertex.glsl).
     auto append = [&](const std::vector<scene::Vertex>& vs, const std::vector<uint32_t>& is, float error) {
         const size_t whole = is.size() - is.size() % 3;
-        const DrawLod l{uint32_t(indices.size()), uint32_t(whole), int32_t(vertices.size()), error};
+        const DrawLod l{uint32_t(indices.size()), uint32_t(whole), int32_t(vertices.size()), error, false};
         vertices.insert(vertices.end(), vs.begin(), vs.end());
         indices.insert(indices.end(), is.begin(), is.begin() + std::ptrdiff_t(whole));
         return l;
@@ -289,7 +289,10 @@ Status GpuScene::build(const scene::Model& model, const GpuSceneOptions& options
         for (const scene::Primitive& p : model.meshes[mi].primitives) {
             Range r{append(p.vertices, p.indices, p.error), {}, p.bounds, false};
             for (const scene::PrimitiveLod& l : p.lods)
-                if (l.indices.size() >= 3) r.lods.push_back(append(l.vertices, l.indices, l.error));
+                if (l.indices.size() >= 3) {
+                    r.lods.push_back(append(l.vertices, l.indices, l.error));
+                    r.lods.back().moving = l.moving;
+                }
             if (r.bounds.empty())  // the loader normally fills it; a hand-made model may not
                 for (const scene::Vertex& v : p.vertices) r.bounds.extend(v.position);
             for (const scene::Vertex& v : p.vertices) r.colored |= v.color != glm::vec4(1.0f);

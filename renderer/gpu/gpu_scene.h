@@ -29,7 +29,8 @@ namespace prism::gpu {
 struct DrawLod {
     uint32_t firstIndex = 0, indexCount = 0;
     int32_t vertexOffset = 0;
-    float error = 0;  // world units
+    float error = 0;      // world units
+    bool moving = false;  // only a moving view's frames draw it (scene::PrimitiveLod::moving)
 };
 
 struct DrawItem {

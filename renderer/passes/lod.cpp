@@ -23,13 +23,15 @@ float pixelsPerUnit(const scene::Bounds& b, const glm::mat4& viewProj, uint32_t 
     return across * 0.5f / w;
 }
 
-gpu::DrawItem withLevelFor(const gpu::DrawItem& draw, const glm::mat4& viewProj, uint32_t width, uint32_t height) {
+gpu::DrawItem withLevelFor(const gpu::DrawItem& draw, const glm::mat4& viewProj, uint32_t width, uint32_t height,
+                           bool moving) {
     gpu::DrawItem out = draw;
     out.lods.clear();
     if (draw.lods.empty()) return out;
     const float scale = pixelsPerUnit(draw.worldBounds, viewProj, width, height);
+    const float limit = moving ? config::kMovingLodPixelError : config::kLodPixelError;
     for (auto l = draw.lods.rbegin(); l != draw.lods.rend(); ++l)  // coarsest first
-        if (l->error * scale < config::kLodPixelError) {
+        if ((moving || !l->moving) && l->error * scale < limit) {
             out.firstIndex = l->firstIndex;
             out.indexCount = l->indexCount;
             out.vertexOffset = l->vertexOffset;

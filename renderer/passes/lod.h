@@ -14,7 +14,10 @@ namespace prism::passes {
 float pixelsPerUnit(const scene::Bounds& bounds, const glm::mat4& viewProj, uint32_t width, uint32_t height);
 
 // `draw` with its geometry replaced by the coarsest level whose error spans less than config::kLodPixelError
-// pixels (the draw as it is when no level does, or when it has none); its lods are left out of the copy.
-gpu::DrawItem withLevelFor(const gpu::DrawItem& draw, const glm::mat4& viewProj, uint32_t width, uint32_t height);
+// pixels (the draw as it is when no level does, or when it has none); its lods are left out of the copy. A
+// frame of a moving view (`moving`) may also take the levels kept for such frames (gpu::DrawLod::moving), and
+// allows config::kMovingLodPixelError.
+gpu::DrawItem withLevelFor(const gpu::DrawItem& draw, const glm::mat4& viewProj, uint32_t width, uint32_t height,
+                           bool moving = false);
 
 }  // namespace prism::passes

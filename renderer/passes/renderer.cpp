@@ -718,7 +718,7 @@ FrameStats Renderer::record(VkCommandBuffer cmd, uint32_t slot, const scene::Sce
     // same levels: a caster's surface then matches the one its shadow falls on (no acne where they differ).
     std::vector<gpu::DrawItem> draws;
     draws.reserve(gs.draws().size());
-    for (const gpu::DrawItem& d : gs.draws()) draws.push_back(withLevelFor(d, fd.frame.viewProj, w, h));
+    for (const gpu::DrawItem& d : gs.draws()) draws.push_back(withLevelFor(d, fd.frame.viewProj, w, h, options.moving));
     ShadowKey shadowKey = shadowKeyOf(gs, fd, draws);
     // Kept maps of more texels than this smaller frame's hold its shadows when only the scale differs (a moving
     // window view asks for another scale every frame, which had re-rendered the maps every frame): the frame

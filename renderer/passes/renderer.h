@@ -86,6 +86,9 @@ struct RenderOptions {
     // view). {0, 0}: the whole target, as headless renders always use. The window's dynamic resolution renders
     // smaller frames while the view moves and scales them up into the window.
     VkExtent2D extent{0, 0};
+    // The frame is one of a moving view (the window's, while it moves): levels of detail may stray further
+    // (passes/lod.h, config::kMovingLodPixelError). A still or headless picture never sets it.
+    bool moving = false;
 };
 
 struct RenderOutput {

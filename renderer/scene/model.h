@@ -125,6 +125,9 @@ struct PrimitiveLod {
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;
     float error = 0;  // object space: how far the surface strays from the shape it stands for
+    // Drawn only in the frames of a moving view (passes/lod.h, config::kMovingLodPixelError), never in a still
+    // or headless picture.
+    bool moving = false;
 };
 
 struct Primitive {

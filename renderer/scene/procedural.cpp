@@ -93,6 +93,10 @@ Primitive spherePrimitive(float radius, uint32_t segments, uint32_t finest) {
     p.material = 0;
     p.hasTangents = true;
     for (size_t i = 1; i < levels.size(); ++i) p.lods.push_back(sphereSurface(radius, levels[i]));
+    for (uint32_t s : sphereMovingLevels(segments)) {
+        p.lods.push_back(sphereSurface(radius, s));
+        p.lods.back().moving = true;
+    }
     return p;
 }
 
@@ -111,10 +115,21 @@ std::vector<uint32_t> sphereLevels(uint32_t segments, uint32_t finest) {
     return out;
 }
 
+std::vector<uint32_t> sphereMovingLevels(uint32_t segments) {
+    // While the view moves the window renders smaller frames, scaled up, and a picture only lasts a frame: the
+    // default scene's 25 spheres at 24 segments (13k triangles) took ~14 ms of a 640x360 frame on lavapipe, whose
+    // rasterizer pays per triangle; at 16 segments they are 5.6k. No still picture draws these (the golden
+    // tests' small spheres drift too far from the fine ones'; see sphereLevels).
+    if (segments != kAutoSegments) return {};
+    return {16u, 12u};
+}
+
 // Two triangles per quad, one at each pole: around x (2 rings - 2), for each level.
 size_t sphereTriangleCount(uint32_t segments, uint32_t finest) {
     size_t n = 0;
-    for (uint32_t around : sphereLevels(segments, finest)) n += size_t(around) * (2 * size_t(sphereRings(around)) - 2);
+    std::vector<uint32_t> levels = sphereLevels(segments, finest);
+    for (uint32_t s : sphereMovingLevels(segments)) levels.push_back(s);
+    for (uint32_t around : levels) n += size_t(around) * (2 * size_t(sphereRings(around)) - 2);
     return n;
 }
 

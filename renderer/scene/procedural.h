@@ -23,7 +23,8 @@ Material defaultShapeMaterial();
 
 // `segments` of a sphere that tessellates itself to its size on screen: the sphere carries levels of detail
 // (Primitive::lods) from the finest (kSphereAutoFinest, or kGridAutoFinest in a grid) down to 24 segments, and
-// the renderer draws, each frame, the coarsest whose silhouette strays less than config::kLodPixelError.
+// the renderer draws, each frame, the coarsest whose silhouette strays less than config::kLodPixelError; below
+// those, the levels of sphereMovingLevels, which only the frames of a moving view draw.
 inline constexpr uint32_t kAutoSegments = 0;
 inline constexpr uint32_t kSphereAutoFinest = 64, kGridAutoFinest = 48;
 
@@ -35,6 +36,10 @@ Model makeSphere(float radius = 0.5f, uint32_t segments = 64, const Material& ma
 // The segments of each level a sphere of `segments` has, finest first: `segments` alone (clamped as makeSphere
 // clamps them), or for kAutoSegments `finest` and the coarser levels.
 std::vector<uint32_t> sphereLevels(uint32_t segments, uint32_t finest);
+
+// The segments of the levels below sphereLevels' that only a moving view's frames draw (PrimitiveLod::moving),
+// finest first: none unless `segments` is kAutoSegments.
+std::vector<uint32_t> sphereMovingLevels(uint32_t segments);
 
 // The triangles the shapes make, every level counted, for a budget checked before anything is generated (the
 // scene loader's, config::kMaxProceduralTriangles).

@@ -12,6 +12,7 @@ Viewer::~Viewer() {
             if (acquired_[i]) vkDestroySemaphore(ctx_->device(), acquired_[i], nullptr);
         }
         if (pool_) vkDestroyCommandPool(ctx_->device(), pool_, nullptr);
+        movingRenderer_.reset();
         renderer_.reset();
         gpuScene_.reset();
         env_.reset();
@@ -113,6 +114,7 @@ Status Viewer::init() {
                                              ldrOrder());
     if (!renderer) return std::move(renderer).takeError();
     renderer_ = std::move(*renderer);
+    makeMovingRenderer();
     auto gs = uploadModel(st_.scene.model);
     if (!gs) return std::move(gs).takeError();
     useGpuScene(std::move(*gs));
@@ -246,6 +248,11 @@ int Viewer::run() {
         j["scaledFrames"] = scaledFrames_;
         j["smallestScale"] = smallestScale_;
         j["unscaledMs"] = unscaledMs_;  // what dynamic resolution left room for (0: vsync, or none)
+        // Triangles: the last frame's (still, when the run ends still), and the fewest of a moving view's frame,
+        // whose levels of detail may be coarser (0: no frame of a moving view).
+        j["triangles"] = st_.stats.triangles;
+        j["movingTriangles"] = movingTriangles_;
+        j["movingMsaa"] = movingSamples_;  // 0: no frame of a moving view
         j["frameMs"] = {{"median", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
                         {"min", sorted.empty() ? 0.0 : sorted.front()},
                         {"max", sorted.empty() ? 0.0 : sorted.back()}};

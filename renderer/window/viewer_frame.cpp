@@ -14,6 +14,14 @@ Status Viewer::recreateSwapchain() {
         // Too big for the device: the old size goes on, scaled by the blit into the window.
         if (Status s = renderer_->resize(swapchain_->extent().width, swapchain_->extent().height); !s)
             message("resize: " + s.error());
+        if (movingRenderer_) {
+            // The main renderer's size, which the moving frames' scale is of.
+            Status s = movingRenderer_->resize(renderer_->width(), renderer_->height());
+            if (!s || movingRenderer_->width() != renderer_->width() || movingRenderer_->height() != renderer_->height()) {
+                message("resize: moving frames at the scene's samples: " + (s ? std::string("size refused") : s.error()));
+                movingRenderer_.reset();
+            }
+        }
         haveImage_ = false;
     }
     framebufferResized_ = false;
@@ -36,13 +44,30 @@ bool Viewer::copiesFrame() const {
            renderer_->height() == swapchain_->extent().height;
 }
 
+void Viewer::makeMovingRenderer() {
+    movingRenderer_.reset();
+    movingMeasured_ = false;
+    if (!o_.dynamicResolution || renderer_->samples() <= config::kMovingMsaa) return;
+    auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), config::kMovingMsaa,
+                                      shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half, ldrOrder());
+    if (r) movingRenderer_ = std::move(*r);
+    else message("moving frames at the scene's samples: " + r.error());
+}
+
 void Viewer::takeTimings(uint32_t slot) {
     if (!slotUsed_[slot]) return;
-    auto passes = renderer_->passTimes(slot);
+    passes::Renderer& renderer = *slotRenderer_[slot];
+    auto passes = renderer.passTimes(slot);
     double sceneMs = 0;
     for (const auto& p : passes) sceneMs += p.ms;
     lastSceneMs_ = float(sceneMs);
-    dynamicResolution_.measured(slotScale_[slot], float(sceneMs), unscaledMs_);
+    // The controller scales the moving frames. With a renderer of their own, a still frame's time (more samples
+    // per pixel) overestimates theirs: it only counts until a moving frame has been measured (the first move
+    // then starts small, rather than at full size, and grows).
+    const bool moving = &renderer == movingRenderer_.get();
+    if (!movingRenderer_ || moving || !movingMeasured_)
+        dynamicResolution_.measured(slotScale_[slot], float(sceneMs), unscaledMs_);
+    movingMeasured_ = movingMeasured_ || moving;
     if (presentTimers_[slot]->supported())
         for (vk::PassTime& t : presentTimers_[slot]->results()) passes.push_back(std::move(t));
     if (!passes.empty()) {
@@ -94,6 +119,7 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
         const uint32_t fullW = renderer_->width(), fullH = renderer_->height();
         ro.extent = {fullW, fullH};
         if (scaled) dynamicResolution_.extent(fullW, fullH, ro.extent.width, ro.extent.height);
+        ro.moving = scaled;  // coarser levels of detail too, for a frame shown once
         slotScale_[slot] = float(ro.extent.width) / float(fullW);
         if (ro.extent.width != fullW || ro.extent.height != fullH) {
             ++scaledFrames_;
@@ -102,7 +128,9 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
         shown_ = ro.extent;
         st_.stats.frameWidth = ro.extent.width;
         st_.stats.frameHeight = ro.extent.height;
-        const passes::FrameStats fs = renderer_->record(cmd, slot, s, *gpuScene_, *env_, ro);
+        passes::Renderer& renderer = scaled && movingRenderer_ ? *movingRenderer_ : *renderer_;
+        slotRenderer_[slot] = shownRenderer_ = &renderer;
+        const passes::FrameStats fs = renderer.record(cmd, slot, s, *gpuScene_, *env_, ro);
         if (frame_ == 0)
             for (const auto& w : fs.warnings) PRISM_WARN("%s: %s", o_.scenePath.string().c_str(), w.c_str());
         // A pipeline the frame needed and could not make (a broken shader of a view switched on): the frame went
@@ -117,6 +145,10 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
         st_.stats.drawCalls = fs.drawCalls;
         slotShadowsCached_[slot] = fs.shadowMaps > 0 && !fs.shadowsRendered;
         st_.stats.triangles = fs.triangles;
+        if (ro.moving) {
+            movingTriangles_ = movingTriangles_ == 0 ? fs.triangles : std::min(movingTriangles_, fs.triangles);
+            movingSamples_ = renderer.samples();
+        }
         slotUsed_[slot] = true;
         haveImage_ = true;
     }
@@ -141,7 +173,7 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
         VkImageCopy region{};
         region.srcSubresource = region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.extent = {e.width, e.height, 1};
-        vkCmdCopyImage(cmd, renderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
+        vkCmdCopyImage(cmd, shownRenderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
     } else if (haveImage_) {
         VkImageBlit region{};
@@ -151,7 +183,7 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
         region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.dstOffsets[1] = {int32_t(e.width), int32_t(e.height), 1};
         const bool same = shown_.width == e.width && shown_.height == e.height;
-        vkCmdBlitImage(cmd, renderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
+        vkCmdBlitImage(cmd, shownRenderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region, same ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
     } else {
         VkClearColorValue grey{{0.05f, 0.05f, 0.05f, 1.0f}};

@@ -82,10 +82,16 @@ private:
     // image, UI, submit, present. False when the window cannot present now.
     // `scaled`: the scene at the dynamic resolution's size (a moving view), else at the renderer's full size.
     bool drawFrame(bool renderScene, bool scaled = false);
-    // The renderer's image holds a frame smaller than itself (a moving view's): a still view renders again.
+    // The frame shown is a moving view's (smaller than the renderer, or the moving renderer's): a still view
+    // renders again.
     bool shownScaled() const {
-        return haveImage_ && (shown_.width != renderer_->width() || shown_.height != renderer_->height());
+        return haveImage_ && (shownRenderer_ != renderer_.get() || shown_.width != renderer_->width() ||
+                              shown_.height != renderer_->height());
     }
+    // Makes the renderer of a moving view's frames (config::kMovingMsaa samples) where dynamic resolution is on
+    // and the scene asks for more samples, else drops it; a failure to make it is a message, and the moving
+    // frames are the main renderer's.
+    void makeMovingRenderer();
     // The renderer's byte order for this swapchain, and whether a frame goes into it as a copy (same size and
     // order) rather than a blit (scaled after a resize the device refused, or another format).
     passes::LdrOrder ldrOrder() const;
@@ -128,6 +134,13 @@ private:
     std::unique_ptr<gpu::GpuScene> gpuScene_;
     std::unique_ptr<gpu::GpuEnvironment> env_;
     std::unique_ptr<passes::Renderer> renderer_;
+    // A moving view's frames (dynamic resolution): the same size, fewer samples per pixel (config::kMovingMsaa);
+    // null where they are the main renderer's. Which renderer recorded each slot (its timings), and whose image
+    // holds the frame shown.
+    std::unique_ptr<passes::Renderer> movingRenderer_;
+    passes::Renderer* slotRenderer_[kSlots]{};
+    passes::Renderer* shownRenderer_ = nullptr;
+    bool movingMeasured_ = false;  // the controller has measured a frame of movingRenderer_
     VkCommandPool pool_ = VK_NULL_HANDLE;
     VkCommandBuffer cmds_[kSlots]{};
     VkFence fences_[kSlots]{};
@@ -152,6 +165,8 @@ private:
     bool changedLastFrame_ = false;
     uint64_t scaledFrames_ = 0;  // frames rendered smaller than the window (--json's scaledFrames)
     float smallestScale_ = 1.0f;
+    uint64_t movingTriangles_ = 0;  // the fewest triangles a moving view's frame drew (--json's movingTriangles)
+    uint32_t movingSamples_ = 0;    // the samples per pixel of the last moving view's frame (--json's movingMsaa)
     // What a frame's picture depends on besides the GPU objects: a frame whose inputs equal those of the last
     // rendered one shows that image again instead of rendering it anew (a still view had kept lavapipe
     // redrawing the same picture on both cores). Replacing a GPU object the frame uses (the scene upload, the

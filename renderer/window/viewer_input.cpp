@@ -225,7 +225,9 @@ void Viewer::handleRequests() {
                                           shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half,
                                           ldrOrder());
         if (r) {
+            movingRenderer_.reset();
             renderer_ = std::move(*r);
+            makeMovingRenderer();
             st_.scene.render.msaa = renderer_->samples();
             haveImage_ = false;
             for (bool& u : slotUsed_) u = false;

@@ -70,7 +70,9 @@ void Viewer::reloadShaders(Clock::time_point detected) {
     VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
     ++reloadAttempts_;
     lastRendered_.reset();  // a failed reload may still have replaced some pipelines
-    if (Status s = renderer_->reloadShaders(o_.shaderDir); !s) {
+    Status s = renderer_->reloadShaders(o_.shaderDir);
+    if (s && movingRenderer_) s = movingRenderer_->reloadShaders(o_.shaderDir);
+    if (!s) {
         st_.shaderStatus = s.error();
         st_.shaderError = true;
         // One line per error, like the compiler's; the last good pipelines keep running.

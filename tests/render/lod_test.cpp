@@ -73,6 +73,20 @@ TEST(Lod, TheCoarsestLevelUnderThePixelErrorIsDrawn) {
     EXPECT_EQ(levelAt(depthFor(0.01f) * 0.99f).firstIndex, 0u);
     EXPECT_EQ(levelAt(depthFor(0.01f) * 0.99f).indexCount, 300u);
     EXPECT_TRUE(levelAt(1000.0f).lods.empty()) << "a frame's draw keeps no levels";
+    // A level kept for a moving view: a still frame never draws it; a moving one draws it, and any level, where
+    // its error spans less than the moving view's pixel error.
+    d.lods.push_back({333, 3, 30, 1.0f, true});
+    auto movingAt = [&](float depth) {
+        return passes::withLevelFor(d, perspective(fov, {0, 0, depth + 0.5f}, {0, 0, 0}), kW, kH, true);
+    };
+    auto movingDepthFor = [&](float error) { return depthFor(error) * config::kLodPixelError / config::kMovingLodPixelError; };
+    EXPECT_EQ(levelAt(1e6f).firstIndex, 330u);
+    EXPECT_EQ(movingAt(movingDepthFor(1.0f) * 1.01f).firstIndex, 333u);
+    EXPECT_EQ(movingAt(movingDepthFor(1.0f) * 0.99f).firstIndex, 330u);
+    EXPECT_EQ(movingAt(movingDepthFor(0.1f) * 0.99f).firstIndex, 300u);
+    EXPECT_EQ(movingAt(movingDepthFor(0.01f) * 1.01f).firstIndex, 300u);
+    EXPECT_EQ(movingAt(movingDepthFor(0.01f) * 0.99f).firstIndex, 0u);
+    d.lods.pop_back();
     // Without levels, the draw as it is.
     d.lods.clear();
     EXPECT_EQ(levelAt(1000.0f).indexCount, 300u);
@@ -118,6 +132,34 @@ TEST(Lod, AutomaticSpheresDrawTheLevelTheirSizeAsksFor) {
             EXPECT_LE(a.output.triangles, gridTriangles(48));
         }
     }
+}
+
+// A moving view's frame (the window's, RenderOptions::moving) may draw the levels kept for it, under the larger
+// pixel error; the shadow pass draws the same. A still frame of the same view never does (the test above), nor
+// does a grid of given segments, which has no other level.
+TEST(Lod, OnlyAMovingViewsFramesDrawTheLevelsKeptForThem) {
+    // At orbit radius 8 the nearest sphere is ~7.4 away, where a unit spans 90 / (7.4 tan 22.5) = 29 pixels at
+    // 320x180: the 12-segment level's error (0.0323) spans 0.95 pixels, under config::kMovingLodPixelError (at
+    // radius 6 the nearest sphere's, 1.29 pixels at 5.4 away, is not: it takes 16).
+    static_assert(config::kMovingLodPixelError == 1.5f, "the levels below are the ones this pixel error asks for");
+    passes::RenderOptions moving;
+    moving.moving = true;
+    const scene::Scene automatic = gridScene("", 320, 180, 8.0f);
+    test::Rendered still = test::renderScene(automatic, true);
+    test::Rendered m = test::renderScene(automatic, true, moving);
+    test::Rendered f = test::renderScene(gridScene(", \"segments\": 12", 320, 180, 8.0f), true);
+    ASSERT_FALSE(still.ldr.empty());
+    ASSERT_FALSE(m.ldr.empty());
+    ASSERT_FALSE(f.ldr.empty());
+    EXPECT_EQ(still.output.triangles, gridTriangles(24));
+    EXPECT_EQ(m.output.triangles, gridTriangles(12));
+    EXPECT_EQ(m.ldr.pixels, f.ldr.pixels) << "the moving frame is the 12-segment grid's picture, shadows included";
+    EXPECT_NE(m.ldr.pixels, still.ldr.pixels);
+    // Given segments: the one level, moving or not.
+    const scene::Scene fixed = gridScene(", \"segments\": 24", 320, 180, 8.0f);
+    test::Rendered fm = test::renderScene(fixed, true, moving);
+    EXPECT_EQ(fm.output.triangles, gridTriangles(24));
+    EXPECT_EQ(fm.ldr.pixels, still.ldr.pixels);
 }
 
 }  // namespace

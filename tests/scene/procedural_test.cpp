@@ -144,8 +144,9 @@ TEST(Procedural, AutomaticSpheresCarryLevelsOfDetail) {
     const Model m = makeSphere(r, kAutoSegments);
     const Primitive& p = m.meshes[0].primitives[0];
     EXPECT_EQ(p.indices.size() / 3, size_t(kSphereAutoFinest) * (kSphereAutoFinest - 2));
-    ASSERT_EQ(p.lods.size(), 3u);
-    const uint32_t segments[] = {48, 32, 24};
+    // Then those kept for a moving view's frames.
+    ASSERT_EQ(p.lods.size(), 5u);
+    const uint32_t segments[] = {48, 32, 24, 16, 12};
     float previous = p.error;
     auto diagonalError = [r](uint32_t n) {
         const double d = 2 * 3.14159265358979323846 / n;
@@ -162,12 +163,16 @@ TEST(Procedural, AutomaticSpheresCarryLevelsOfDetail) {
         for (uint32_t idx : l.indices) ASSERT_LT(idx, l.vertices.size());
         EXPECT_GT(l.error, previous);
         EXPECT_NEAR(l.error, diagonalError(segments[i]), 1e-5f);
+        EXPECT_EQ(l.moving, segments[i] < 24);
         previous = l.error;
     }
     EXPECT_EQ(sphereLevels(kAutoSegments, kGridAutoFinest), (std::vector<uint32_t>{48, 32, 24}));
     EXPECT_EQ(sphereLevels(16, kGridAutoFinest), (std::vector<uint32_t>{16}));
+    EXPECT_EQ(sphereMovingLevels(kAutoSegments), (std::vector<uint32_t>{16, 12}));
+    EXPECT_TRUE(sphereMovingLevels(16).empty()) << "a sphere of given segments has one level";
+    EXPECT_TRUE(makeSphere(r, 16).meshes[0].primitives[0].lods.empty());
     for (const Mesh& mesh : makeSphereGrid(2, 2, 1.0f, 0.25f, glm::vec4(1), kAutoSegments).meshes)
-        EXPECT_EQ(mesh.primitives[0].lods.size(), 2u);
+        EXPECT_EQ(mesh.primitives[0].lods.size(), 4u);
 }
 
 TEST(Procedural, SphereGrid) {

@@ -45,7 +45,8 @@
 #               names with control bytes are escaped; --frames ending a script early is reported; a two-frame
 #               --json run has its passes timed
 #   dynamic-resolution  a moving view renders smaller than the window when its frames miss --frame-target
-#               (--json scaledFrames, smallestScale); script screenshots and captures, F12 during the motion and the
+#               (--json scaledFrames, smallestScale) with coarser spheres (movingTriangles) and one sample per
+#               pixel (movingMsaa); script screenshots and captures, F12 during the motion and the
 #               still view after it are full size and equal the headless render of the scene saved then;
 #               --no-dynamic-resolution renders every frame full size
 #   reload-camera  editing the scene file (its exposure) keeps the view the user moved to, also after a Ctrl+S
@@ -588,8 +589,12 @@ j = json.loads(t[t.index("{"):t.rindex("}") + 1])
 assert j["renderedFrames"] == 12, j["renderedFrames"]
 assert 6 <= j["scaledFrames"] <= 9, j["scaledFrames"]
 assert abs(j["smallestScale"] - 0.5) < 0.01, j["smallestScale"]
-assert 0 < j["unscaledMs"] <= 0.1 + 1e-6, j["unscaledMs"]' out.txt ||
-    fail "a moving view: renderedFrames is not 12, scaledFrames not 6..9, smallestScale not 0.5 or unscaledMs not in (0, 0.1]: $(cat out.txt)"
+assert 0 < j["unscaledMs"] <= 0.1 + 1e-6, j["unscaledMs"]
+# The moving frames drew the spheres coarser than the still one (config::kMovingLodPixelError), with one sample
+# per pixel where the scene asks for 4 (config::kMovingMsaa).
+assert 0 < j["movingTriangles"] < j["triangles"], (j["movingTriangles"], j["triangles"])
+assert j["msaa"] == 4 and j["movingMsaa"] == 1, (j["msaa"], j["movingMsaa"])' out.txt ||
+    fail "a moving view: renderedFrames is not 12, scaledFrames not 6..9, smallestScale not 0.5, unscaledMs not in (0, 0.1], movingTriangles not under triangles or movingMsaa not 1: $(cat out.txt)"
   for f in a.png default-8.png end.png win-a.png win-b.png; do
     [ "$(size_of $f)" = 320x180 ] || fail "$f is $(size_of $f), expected 320x180"
   done
@@ -603,6 +608,7 @@ assert 0 < j["unscaledMs"] <= 0.1 + 1e-6, j["unscaledMs"]' out.txt ||
     --script script.json --json --no-vsync
   grep -q '"scaledFrames":0,' out.txt || fail "--no-dynamic-resolution rendered smaller frames: $(cat out.txt)"
   grep -q '"unscaledMs":0.0,' out.txt || fail "--no-dynamic-resolution measured an unscaled time: $(cat out.txt)"
+  grep -q '"movingTriangles":0,"movingMsaa":0,' out.txt || fail "--no-dynamic-resolution drew moving frames: $(cat out.txt)"
   same a.png ha.png
   # F12 after a full-size frame (here every frame is) is the view as moved in its own frame too, as the save made
   # with it: it had written the frame before's picture.
