@@ -26,4 +26,14 @@ void DynamicResolution::extent(uint32_t width, uint32_t height, uint32_t& w, uin
     h = std::clamp(uint32_t(std::lround(double(height) * scale_)), 1u, std::max(height, 1u));
 }
 
+std::vector<TexelCopy> upscaleEdgeCopies(uint32_t width, uint32_t height, uint32_t imageWidth, uint32_t imageHeight) {
+    std::vector<TexelCopy> out;
+    if (width == 0 || height == 0) return out;
+    const bool column = width < imageWidth, row = height < imageHeight;
+    if (column) out.push_back({width - 1, 0, width, 0, 1, height});
+    if (row) out.push_back({0, height - 1, 0, height, width, 1});
+    if (column && row) out.push_back({width - 1, height - 1, width, height, 1, 1});
+    return out;
+}
+
 }  // namespace prism::interact

@@ -4,6 +4,7 @@
 // views, screenshots and the frame after motion at scale 1.
 #pragma once
 #include <cstdint>
+#include <vector>
 
 namespace prism::interact {
 
@@ -28,5 +29,18 @@ private:
     float targetMs_, minScale_;
     float scale_ = 1.0f;
 };
+
+// A texel copy inside one image: width x height texels from (srcX, srcY) to (dstX, dstY).
+struct TexelCopy {
+    uint32_t srcX, srcY, dstX, dstY, width, height;
+};
+
+// What a frame of width x height in the top-left corner of an image of imageWidth x imageHeight needs before a
+// linear blit scales it up: its last column copied into the column after it, its last row into the row below,
+// and the corner, where the image has them. A linear blit's footprint at the frame's right and bottom edges
+// reaches one texel beyond the region (it clamps to the image's edge, not the region's), and that texel held an
+// earlier frame's picture (a stale line along the window's edge while the view moved); with the copies the blit
+// clamps at the frame's edge. None for a frame the image's size.
+std::vector<TexelCopy> upscaleEdgeCopies(uint32_t width, uint32_t height, uint32_t imageWidth, uint32_t imageHeight);
 
 }  // namespace prism::interact

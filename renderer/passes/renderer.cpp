@@ -505,8 +505,9 @@ void Renderer::createTargets() {
     resolved_ = vk::Image(ctx_, {hdrFormat_, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
                                  attach | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | shadeOut,
                                  "hdr"});
+    // TRANSFER_DST: the window repeats a smaller frame's edge texels past it before scaling it up.
     ldr_ = vk::Image(ctx_, {ldrFormat_, width_, height_, 1, 1, false, VK_SAMPLE_COUNT_1_BIT,
-                            attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "ldr"});
+                            attach | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "ldr"});
     hdrOut_ = {};
 }
 

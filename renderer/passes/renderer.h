@@ -143,8 +143,9 @@ public:
                                 const gpu::GpuEnvironment& env, const RenderOptions& options = {});
 
     // Records one frame into `cmd` for a caller that submits it itself (the window's frame loop). The tone-mapped
-    // image is ldrImage(), left in TRANSFER_SRC_OPTIMAL (and the EXR image when options.readHdr). The caller
-    // must not record `slot` again before that submission completed; passTimes(slot) then gives its timings.
+    // image is ldrImage(), left in TRANSFER_SRC_OPTIMAL (and the EXR image when options.readHdr), which the
+    // caller may also copy into. The caller must not record `slot` again before that submission completed;
+    // passTimes(slot) then gives its timings.
     FrameStats record(VkCommandBuffer cmd, uint32_t slot, const scene::Scene& scene, const gpu::GpuScene& gpuScene,
                       const gpu::GpuEnvironment& env, const RenderOptions& options = {});
     std::vector<vk::PassTime> passTimes(uint32_t slot);

@@ -176,6 +176,33 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
         vkCmdCopyImage(cmd, shownRenderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
     } else if (haveImage_) {
+        const vk::Image& shown = shownRenderer_->ldrImage();
+        // A smaller frame's edge texels repeated past it, so that the linear blit clamps at its edge (it reads a
+        // texel beyond the region, which held an older picture).
+        const std::vector<interact::TexelCopy> edges =
+            interact::upscaleEdgeCopies(shown_.width, shown_.height, shown.width(), shown.height());
+        if (!edges.empty()) {
+            const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+            vk::imageBarrier(cmd, shown.handle(), all,
+                             {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                              VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_NONE,
+                              VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT});
+            std::vector<VkImageCopy> copies;
+            for (const interact::TexelCopy& c : edges) {
+                VkImageCopy ic{};
+                ic.srcSubresource = ic.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+                ic.srcOffset = {int32_t(c.srcX), int32_t(c.srcY), 0};
+                ic.dstOffset = {int32_t(c.dstX), int32_t(c.dstY), 0};
+                ic.extent = {c.width, c.height, 1};
+                copies.push_back(ic);
+            }
+            vkCmdCopyImage(cmd, shown.handle(), VK_IMAGE_LAYOUT_GENERAL, shown.handle(), VK_IMAGE_LAYOUT_GENERAL,
+                           uint32_t(copies.size()), copies.data());
+            vk::imageBarrier(cmd, shown.handle(), all,
+                             {VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                              VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                              VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+        }
         VkImageBlit region{};
         region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         // The frame the image holds: all of it, or a moving view's smaller one in its top-left corner.
@@ -183,7 +210,7 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
         region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.dstOffsets[1] = {int32_t(e.width), int32_t(e.height), 1};
         const bool same = shown_.width == e.width && shown_.height == e.height;
-        vkCmdBlitImage(cmd, shownRenderer_->ldrImage().handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
+        vkCmdBlitImage(cmd, shown.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region, same ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
     } else {
         VkClearColorValue grey{{0.05f, 0.05f, 0.05f, 1.0f}};

@@ -1,8 +1,11 @@
 // interact::DynamicResolution: the scale a moving view renders at, from the GPU times measured at earlier scales.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "interact/dynamic_resolution.h"
 
@@ -127,6 +130,65 @@ TEST(DynamicResolution, ExtentIsTheScaledWindowAtLeastOnePixel) {
     d.extent(3, 1, w, h);
     EXPECT_EQ(w, 2u);  // 1.5 rounds away from zero
     EXPECT_EQ(h, 1u);
+}
+
+// A linear blit of the w x h top-left region of `image` (iw wide, ih high) onto dw x dh, as Vulkan defines it
+// (the source position of a destination texel's centre, filtered between the texels around it, which are
+// clamped to the IMAGE's edge, not the region's).
+std::vector<float> linearBlit(const std::vector<float>& image, uint32_t iw, uint32_t ih, uint32_t w, uint32_t h,
+                              uint32_t dw, uint32_t dh) {
+    auto at = [&](int x, int y) {
+        return image[size_t(std::clamp(y, 0, int(ih) - 1)) * iw + size_t(std::clamp(x, 0, int(iw) - 1))];
+    };
+    std::vector<float> out(size_t(dw) * dh);
+    for (uint32_t y = 0; y < dh; ++y)
+        for (uint32_t x = 0; x < dw; ++x) {
+            const float u = (float(x) + 0.5f) * float(w) / float(dw) - 0.5f;
+            const float v = (float(y) + 0.5f) * float(h) / float(dh) - 0.5f;
+            const int x0 = int(std::floor(u)), y0 = int(std::floor(v));
+            const float fx = u - float(x0), fy = v - float(y0);
+            out[size_t(y) * dw + x] = (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
+                                      (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
+        }
+    return out;
+}
+
+// With the edge copies, scaling up a smaller frame inside a larger image reads nothing of the image beyond the
+// frame: it equals scaling up the frame alone. Without them, the texels past the frame's right and bottom edges
+// (an older picture) bleed into the window's last column and row.
+TEST(DynamicResolution, UpscaleEdgeCopiesKeepTheBlitInsideTheFrame) {
+    struct Case {
+        uint32_t w, h, iw, ih, dw, dh;
+    };
+    for (const Case c : {Case{160, 90, 320, 180, 320, 180}, Case{161, 91, 320, 180, 320, 180},
+                         Case{7, 5, 10, 9, 23, 17}, Case{10, 4, 10, 9, 10, 9}, Case{3, 9, 10, 9, 10, 9},
+                         Case{1, 1, 4, 4, 4, 4}}) {
+        SCOPED_TRACE(std::to_string(c.w) + "x" + std::to_string(c.h) + " in " + std::to_string(c.iw) + "x" +
+                     std::to_string(c.ih));
+        std::vector<float> image(size_t(c.iw) * c.ih, 1000.0f);  // an older picture around the frame
+        std::vector<float> frame(size_t(c.w) * c.h);
+        for (uint32_t y = 0; y < c.h; ++y)
+            for (uint32_t x = 0; x < c.w; ++x)
+                image[size_t(y) * c.iw + x] = frame[size_t(y) * c.w + x] = float(x * 7 + y * 13 % 5);
+        const std::vector<float> alone = linearBlit(frame, c.w, c.h, c.w, c.h, c.dw, c.dh);
+        const std::vector<TexelCopy> copies = upscaleEdgeCopies(c.w, c.h, c.iw, c.ih);
+        EXPECT_EQ(copies.size(), size_t(c.w < c.iw) + size_t(c.h < c.ih) + size_t(c.w < c.iw && c.h < c.ih));
+        EXPECT_NE(linearBlit(image, c.iw, c.ih, c.w, c.h, c.dw, c.dh), alone) << "the case tests nothing";
+        // The copies read only the frame and write only outside it (no overlap, as vkCmdCopyImage asks).
+        for (const TexelCopy& t : copies) {
+            EXPECT_LE(t.srcX + t.width, c.w);
+            EXPECT_LE(t.srcY + t.height, c.h);
+            EXPECT_TRUE(t.dstX >= c.w || t.dstY >= c.h);
+            EXPECT_LE(t.dstX + t.width, c.iw);
+            EXPECT_LE(t.dstY + t.height, c.ih);
+            for (uint32_t y = 0; y < t.height; ++y)
+                for (uint32_t x = 0; x < t.width; ++x)
+                    image[size_t(t.dstY + y) * c.iw + t.dstX + x] = image[size_t(t.srcY + y) * c.iw + t.srcX + x];
+        }
+        EXPECT_EQ(linearBlit(image, c.iw, c.ih, c.w, c.h, c.dw, c.dh), alone);
+    }
+    EXPECT_TRUE(upscaleEdgeCopies(320, 180, 320, 180).empty());
+    EXPECT_TRUE(upscaleEdgeCopies(0, 0, 320, 180).empty());
 }
 
 }  // namespace
