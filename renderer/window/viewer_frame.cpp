@@ -19,7 +19,7 @@ Status Viewer::recreateSwapchain() {
             Status s = movingRenderer_->resize(renderer_->width(), renderer_->height());
             if (!s || movingRenderer_->width() != renderer_->width() || movingRenderer_->height() != renderer_->height()) {
                 message("resize: moving frames at the scene's samples: " + (s ? std::string("size refused") : s.error()));
-                movingRenderer_.reset();
+                dropMovingRenderer();
             }
         }
         haveImage_ = false;
@@ -44,9 +44,17 @@ bool Viewer::copiesFrame() const {
            renderer_->height() == swapchain_->extent().height;
 }
 
-void Viewer::makeMovingRenderer() {
+void Viewer::dropMovingRenderer() {
+    // The slots it recorded have no timings to take any more (the device is idle when it goes).
+    for (uint32_t i = 0; i < kSlots; ++i)
+        if (slotRenderer_[i] == movingRenderer_.get()) slotUsed_[i] = false;
+    if (shownRenderer_ == movingRenderer_.get()) haveImage_ = false;
     movingRenderer_.reset();
     movingMeasured_ = false;
+}
+
+void Viewer::makeMovingRenderer() {
+    dropMovingRenderer();
     if (!o_.dynamicResolution || renderer_->samples() <= config::kMovingMsaa) return;
     auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), config::kMovingMsaa,
                                       shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half, ldrOrder());

@@ -92,6 +92,7 @@ private:
     // and the scene asks for more samples, else drops it; a failure to make it is a message, and the moving
     // frames are the main renderer's.
     void makeMovingRenderer();
+    void dropMovingRenderer();  // with the device idle
     // The renderer's byte order for this swapchain, and whether a frame goes into it as a copy (same size and
     // order) rather than a blit (scaled after a resize the device refused, or another format).
     passes::LdrOrder ldrOrder() const;

@@ -225,7 +225,7 @@ void Viewer::handleRequests() {
                                           shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half,
                                           ldrOrder());
         if (r) {
-            movingRenderer_.reset();
+            dropMovingRenderer();
             renderer_ = std::move(*r);
             makeMovingRenderer();
             st_.scene.render.msaa = renderer_->samples();
