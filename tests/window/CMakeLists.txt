@@ -7,7 +7,7 @@ if(NOT XVFB)
   return()
 endif()
 set(cases scripted hot-reload reload-checks scene-reload panel cameras drop no-display script-outputs reload-camera
-          dynamic-resolution)
+          dynamic-resolution moving-edges)
 find_program(TWM twm)  # a window manager for the minimise case (tools/packages.txt)
 if(TWM)
   list(APPEND cases minimize)

@@ -44,6 +44,8 @@
 #               a widget outside the window) fail the run with exit 1 and leave the inputs as they were; file
 #               names with control bytes are escaped; --frames ending a script early is reported; a two-frame
 #               --json run has its passes timed
+#   moving-edges  the moving frames as Xvfb shows them (its screen file): after the exposure drops mid-orbit
+#               the window is black to its last column and row (no texel of an older frame scaled in)
 #   dynamic-resolution  a moving view renders smaller than the window when its frames miss --frame-target
 #               (--json scaledFrames, smallestScale) with coarser spheres (movingTriangles) and one sample per
 #               pixel (movingMsaa); script screenshots and captures, F12 during the motion and the
@@ -70,7 +72,8 @@ scene=$src/renderer/scene/default/default.json
 xvfb() {
   local numfile server display rc
   numfile=$(mktemp "$work/xvfb.XXXXXX")
-  Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$numfile" 2>"$numfile.log" &
+  # XVFB_FBDIR: the server keeps its screen in that folder's Xvfb_screen0 (XWD), which a test can read.
+  Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp ${XVFB_FBDIR:+-fbdir "$XVFB_FBDIR"} 3>"$numfile" 2>"$numfile.log" &
   server=$!
   for _ in $(seq 200); do
     [ -s "$numfile" ] && break
@@ -565,6 +568,41 @@ JSON
   python3 -c 'import json, sys; m = [x["gltf"] for x in json.load(open(sys.argv[1]))["models"]]; assert len(m) == 2 and m[0].endswith("BoxTextured.gltf"), m' t.json ||
     fail "t.json does not name both dropped models: $(grep -A3 models t.json)"
   headless t.json ht.png && same t.png ht.png
+  ;;
+moving-edges)
+  # The moving frames as shown, read from Xvfb's screen: after the exposure drops to -20 EV mid-orbit the
+  # picture is black, its last column and row included (a linear blit of the smaller frame had read a texel
+  # past it, an older frame's, and left a grey line along the window's right and bottom edges).
+  python3 -c '
+import json
+ev = [{"frame": 1, "key": "H"}] + [{"frame": f, "orbit": [1, 0]} for f in range(2, 2000)]
+ev += [{"frame": 30, "exposure": -20}, {"frame": 40, "save": "dark.json"}]
+print(json.dumps(sorted(ev, key=lambda e: e["frame"])))' >script.json
+  mkdir -p fb
+  XVFB_FBDIR=$work/fb xvfb "$tool" "$scene" --window --size 320x180 --frames 2000 --frame-target 0.1 --no-vsync \
+    --script script.json >out.txt 2>err.txt &
+  pid=$!
+  wait_for dark.json || fail "the moving run did not save dark.json: $(tail -3 err.txt)"
+  sleep 1  # moving frames after the save
+  cp fb/Xvfb_screen0 screen.xwd || fail "no Xvfb screen file"
+  kill "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  no_validation "moving edges"
+  # The window's 320x180 pixels at the screen's top-left corner (no window manager): every one black.
+  python3 -c '
+import struct, sys
+d = open(sys.argv[1], "rb").read()
+h = struct.unpack(">25I", d[:100])
+header, width, height, order, bpp, line, colours = h[0], h[4], h[5], h[7], h[11], h[12], h[19]
+assert bpp == 32, bpp
+pixels = header + colours * 12
+def rgb(x, y):
+    p = d[pixels + y * line + x * 4: pixels + y * line + x * 4 + 4]
+    v = int.from_bytes(p, "little" if order == 0 else "big")
+    return (v >> 16) & 255, (v >> 8) & 255, v & 255
+bad = [(x, y, rgb(x, y)) for y in range(180) for x in range(320) if max(rgb(x, y)) > 2]
+assert not bad, "%d pixels not black, e.g. %s (last column: %s, last row: %s)" % (
+    len(bad), bad[:3], rgb(319, 90), rgb(160, 179))' screen.xwd || fail "moving frames after the exposure drop: $(cat out.txt)"
   ;;
 dynamic-resolution)
   # With a frame target no frame meets (0.1 ms), a moving view renders at half the window's size per axis; what
