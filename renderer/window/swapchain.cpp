@@ -89,7 +89,16 @@ Status Swapchain::recreate(uint32_t width, uint32_t height, bool vsync) {
     info.clipped = VK_TRUE;
     info.oldSwapchain = swapchain_;
     VkSwapchainKHR next;
-    VK_CHECK(vkCreateSwapchainKHR(ctx_.device(), &info, nullptr, &next));
+    const VkResult created = vkCreateSwapchainKHR(ctx_.device(), &info, nullptr, &next);
+    if (created == VK_ERROR_OUT_OF_DEVICE_MEMORY || created == VK_ERROR_OUT_OF_HOST_MEMORY) {
+        // A window too large for the memory left (an error to report, not a fatal one): the old swapchain is
+        // retired even so, and its views are gone, so none is left.
+        if (swapchain_) vkDestroySwapchainKHR(ctx_.device(), swapchain_, nullptr);
+        swapchain_ = VK_NULL_HANDLE;
+        extent_ = {0, 0};
+        return fail("out of memory for the window's %ux%u swapchain", extent.width, extent.height);
+    }
+    VK_CHECK(created);
     if (swapchain_) vkDestroySwapchainKHR(ctx_.device(), swapchain_, nullptr);
     swapchain_ = next;
     format_ = chosen.format;

@@ -18,9 +18,12 @@ Status Viewer::recreateSwapchain() {
             // The main renderer's size, which the moving frames' scale is of.
             Status s = movingRenderer_->resize(renderer_->width(), renderer_->height());
             if (!s || movingRenderer_->width() != renderer_->width() || movingRenderer_->height() != renderer_->height()) {
-                message("resize: moving frames at the scene's samples: " + (s ? std::string("size refused") : s.error()));
+                message("resize: the moving frames' renderer (one sample per pixel) is gone, they take the scene's "
+                        "samples: " + (s ? std::string("its size was refused") : s.error()));
                 dropMovingRenderer();
             }
+        } else {
+            makeMovingRenderer();  // one dropped at a size it could not take may fit this one
         }
         haveImage_ = false;
     }
@@ -59,7 +62,7 @@ void Viewer::makeMovingRenderer() {
     auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), config::kMovingMsaa,
                                       shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half, ldrOrder());
     if (r) movingRenderer_ = std::move(*r);
-    else message("moving frames at the scene's samples: " + r.error());
+    else message("no renderer for the moving frames at one sample per pixel, they take the scene's: " + r.error());
 }
 
 void Viewer::takeTimings(uint32_t slot) {
@@ -128,10 +131,13 @@ bool Viewer::drawFrame(bool renderScene, bool scaled) {
         ro.extent = {fullW, fullH};
         if (scaled) dynamicResolution_.extent(fullW, fullH, ro.extent.width, ro.extent.height);
         ro.moving = scaled;  // coarser levels of detail too, for a frame shown once
-        slotScale_[slot] = float(ro.extent.width) / float(fullW);
+        // The controller's scale of this frame: the square root of its share of the pixels (the axes round
+        // apart, and a 1-pixel-wide window keeps its width); --json's smallestScale is per axis.
+        const float sx = float(ro.extent.width) / float(fullW), sy = float(ro.extent.height) / float(fullH);
+        slotScale_[slot] = std::sqrt(sx * sy);
         if (ro.extent.width != fullW || ro.extent.height != fullH) {
             ++scaledFrames_;
-            smallestScale_ = std::min(smallestScale_, slotScale_[slot]);
+            smallestScale_ = std::min({smallestScale_, sx, sy});
         }
         shown_ = ro.extent;
         st_.stats.frameWidth = ro.extent.width;
