@@ -143,7 +143,7 @@ inline constexpr float kLodPixelError = 2.0f / 3.0f;
 // The same for the frames of a moving window view (RenderOptions::moving), which also take the spheres' levels
 // kept for them (scene::sphereMovingLevels): such a frame is rendered smaller than the window and scaled up, and
 // is shown for one frame. At 1.5 pixels the default scene's spheres are drawn at 16 segments in a half-size
-// frame, where the still rule keeps 24.
+// frame of a 1280x720 window (its five farthest at 12: 5082 triangles), where the still rule keeps 24 (13202).
 inline constexpr float kMovingLodPixelError = 1.5f;
 }  // namespace prism::config
 
