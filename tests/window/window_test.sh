@@ -585,7 +585,9 @@ print(json.dumps(sorted(ev, key=lambda e: e["frame"])))' >script.json
   wait_for dark.json || fail "the moving run did not save dark.json: $(tail -3 err.txt)"
   sleep 1  # moving frames after the save
   cp fb/Xvfb_screen0 screen.xwd || fail "no Xvfb screen file"
-  kill "$pid" 2>/dev/null
+  # Ends the run: its server and prism-render are the background shell's children (killing that shell alone
+  # had left both running).
+  pkill -TERM -P "$pid"
   wait "$pid" 2>/dev/null
   no_validation "moving edges"
   # The window's 320x180 pixels at the screen's top-left corner (no window manager): every one black.
