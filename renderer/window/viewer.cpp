@@ -109,9 +109,7 @@ Status Viewer::init() {
 
     const VkExtent2D e = swapchain_->valid() ? swapchain_->extent() : VkExtent2D{st_.scene.render.width, st_.scene.render.height};
     shadersFromDir_ = o_.compileShaderDirAtStart;
-    auto renderer = passes::Renderer::create(*ctx_, e.width, e.height, st_.scene.render.msaa,
-                                             shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half,
-                                             ldrOrder());
+    auto renderer = createRenderer(e.width, e.height, st_.scene.render.msaa);
     if (!renderer) return std::move(renderer).takeError();
     renderer_ = std::move(*renderer);
     makeMovingRenderer();
@@ -244,7 +242,7 @@ int Viewer::run() {
         nlohmann::ordered_json j;
         j["frames"] = frame_;
         j["renderedFrames"] = renderedFrames_;  // the others showed the last image again (nothing had changed)
-        // Of those, the frames a moving view rendered smaller than the window, and the smallest scale (per axis).
+        // Of those, the frames a moving view rendered smaller than the window, and the smallest scale of an axis.
         j["scaledFrames"] = scaledFrames_;
         j["smallestScale"] = smallestScale_;
         j["unscaledMs"] = unscaledMs_;  // what dynamic resolution left room for (0: vsync, or none)

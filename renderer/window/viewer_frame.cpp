@@ -47,6 +47,11 @@ bool Viewer::copiesFrame() const {
            renderer_->height() == swapchain_->extent().height;
 }
 
+Result<std::unique_ptr<passes::Renderer>> Viewer::createRenderer(uint32_t width, uint32_t height, uint32_t msaa) {
+    return passes::Renderer::create(*ctx_, width, height, msaa, shadersFromDir_ ? o_.shaderDir : fs::path{},
+                                    passes::HdrTargets::Half, ldrOrder());
+}
+
 void Viewer::dropMovingRenderer() {
     // The slots it recorded have no timings to take any more (the device is idle when it goes).
     for (uint32_t i = 0; i < kSlots; ++i)
@@ -59,8 +64,7 @@ void Viewer::dropMovingRenderer() {
 void Viewer::makeMovingRenderer() {
     dropMovingRenderer();
     if (!o_.dynamicResolution || renderer_->samples() <= config::kMovingMsaa) return;
-    auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), config::kMovingMsaa,
-                                      shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half, ldrOrder());
+    auto r = createRenderer(renderer_->width(), renderer_->height(), config::kMovingMsaa);
     if (r) movingRenderer_ = std::move(*r);
     else message("no renderer for the moving frames at one sample per pixel, they take the scene's: " + r.error());
 }

@@ -93,6 +93,9 @@ private:
     // and the scene asks for more samples, else drops it; a failure to make it is a message, and the moving
     // frames are the main renderer's.
     void makeMovingRenderer();
+    // A renderer for this window: its size and samples, the shaders it runs now (the folder's after a reload),
+    // the swapchain's byte order.
+    Result<std::unique_ptr<passes::Renderer>> createRenderer(uint32_t width, uint32_t height, uint32_t msaa);
     void dropMovingRenderer();  // with the device idle
     // The renderer's byte order for this swapchain, and whether a frame goes into it as a copy (same size and
     // order) rather than a blit (scaled after a resize the device refused, or another format).

@@ -221,9 +221,7 @@ void Viewer::handleRequests() {
     }
     if (rq.msaa) {
         VK_CHECK(vkDeviceWaitIdle(ctx_->device()));
-        auto r = passes::Renderer::create(*ctx_, renderer_->width(), renderer_->height(), rq.msaa,
-                                          shadersFromDir_ ? o_.shaderDir : fs::path{}, passes::HdrTargets::Half,
-                                          ldrOrder());
+        auto r = createRenderer(renderer_->width(), renderer_->height(), rq.msaa);
         if (r) {
             dropMovingRenderer();
             renderer_ = std::move(*r);
